@@ -1,0 +1,343 @@
+//! The per-frame tracker of §4.3.1: back projection → threshold at the frame's maximum →
+//! largest 8-connected blob, on a fixed workspace with no per-frame set-up or allocation.
+//!
+//! # Fast path and reference path
+//!
+//! [`Tracker::track`] is what the robot runs. It never converts to RGB or HSV per pixel:
+//! when the model is set it fills a table from quantized (Y, U, V) — 5 bits of luma, 6 bits
+//! each of chroma, 128 KiB — to the back-projection value of the cell's centre, computed by
+//! the exact chain. A frame then costs one table look-up per pixel (pass 1, which keeps only
+//! the per-row maximum, no full-frame intermediate), and a second look-up only on the rows
+//! that reach the frame's maximum (pass 2, which emits runs straight into the labeller).
+//! A scene touches few cells of the table, so its working set stays in a Geode's 64 KiB L1.
+//!
+//! [`Tracker::track_reference`] runs the exact OpenCV-equal chain (HSY → back projection →
+//! threshold → labelling); the two are compared on many rendered and random scenes in the
+//! tests (same blob bbox within 1 px on ≥ 99 % of scene frames).
+
+use crate::blob::{Blob, Labeller};
+use crate::color::{hue_saturation, Chroma};
+use crate::error::VisionError;
+use crate::frame::{BBox, YuyvFrame, HEIGHT, PIXELS, WIDTH};
+use crate::histogram::{Mode, ObjectModel, BINS, HUE_BIN};
+
+/// Luma bits of the fast-path table.
+pub const LUT_Y_BITS: u32 = 5;
+/// Chroma bits (each of U and V) of the fast-path table.
+pub const LUT_UV_BITS: u32 = 6;
+/// Entries of the fast-path table.
+pub const LUT_LEN: usize = 1 << (LUT_Y_BITS + 2 * LUT_UV_BITS);
+/// Table entry of a cell whose pixels must be evaluated exactly.
+const AMBIGUOUS: u16 = 0x100;
+/// Base hue/saturation margin (8-bit units) added to the range seen at a cell's corners; it
+/// grows for dark and weakly coloured cells, where one unit of R, G or B moves H and S most
+/// (H by ≈ 30 / spread, S by ≈ 255 / V), to cover rounding and clipping inside the cell.
+const CELL_MARGIN: i32 = 2;
+/// Below this RGB spread (max − min) at any corner, the hue of a cell is taken as unknown.
+const GREY_SPREAD: i32 = 24;
+
+/// Tracking parameters (spec §4).
+#[derive(Copy, Clone, Debug, PartialEq)]
+pub struct TrackerParams {
+    /// Keep pixels with back projection ≥ max − δ (§4.3.1 keeps only the maximum: δ = 0).
+    pub delta: u8,
+    /// Blobs smaller than this are ignored (§5.1: 500 px).
+    pub min_area: u32,
+}
+
+impl Default for TrackerParams {
+    fn default() -> Self {
+        Self { delta: 0, min_area: 1 }
+    }
+}
+
+#[inline(always)]
+fn lut_index(y: u8, uv: usize) -> usize {
+    (((y >> (8 - LUT_Y_BITS)) as usize) << (2 * LUT_UV_BITS) | uv) & (LUT_LEN - 1)
+}
+
+#[inline(always)]
+fn lut_uv(u: u8, v: u8) -> usize {
+    ((u >> (8 - LUT_UV_BITS)) as usize) << LUT_UV_BITS | (v >> (8 - LUT_UV_BITS)) as usize
+}
+
+/// The tracker: an object model, its fast-path table and the labelling workspace.
+///
+/// About 620 KB; build it once (in a `Box` or a `static`) and reuse it every frame.
+pub struct Tracker {
+    model: ObjectModel,
+    params: TrackerParams,
+    lut: [u16; LUT_LEN],
+    row_max: [u8; HEIGHT],
+    labeller: Labeller,
+    scratch: [u8; PIXELS],
+}
+
+impl Tracker {
+    /// A tracker for `model`. Builds the fast-path table (≈ 1 M evaluations of the exact chain).
+    pub fn new(model: ObjectModel, params: TrackerParams) -> Self {
+        let mut t = Self {
+            model,
+            params,
+            lut: [0; LUT_LEN],
+            row_max: [0; HEIGHT],
+            labeller: Labeller::new(),
+            scratch: [0; PIXELS],
+        };
+        t.rebuild_table();
+        t
+    }
+
+    /// Replaces the model in place (no allocation) and rebuilds the table.
+    pub fn set_model(&mut self, model: ObjectModel) {
+        self.model = model;
+        self.rebuild_table();
+    }
+
+    /// Specifies the object from a patch of a frame (§4.2) and replaces the model.
+    pub fn specify(&mut self, frame: &YuyvFrame<'_>, bbox: BBox, mode: Mode) -> Result<(), VisionError> {
+        let m = ObjectModel::from_patch(frame, bbox, mode)?;
+        self.set_model(m);
+        Ok(())
+    }
+
+    /// The model in use.
+    pub fn model(&self) -> &ObjectModel {
+        &self.model
+    }
+
+    /// The parameters in use.
+    pub fn params(&self) -> TrackerParams {
+        self.params
+    }
+
+    /// Sets the parameters.
+    pub fn set_params(&mut self, params: TrackerParams) {
+        self.params = params;
+    }
+
+    /// Classifies every cell of the table (see the module docs).
+    fn rebuild_table(&mut self) {
+        let y_step = 1i32 << (8 - LUT_Y_BITS);
+        let uv_step = 1i32 << (8 - LUT_UV_BITS);
+        for yq in 0..1i32 << LUT_Y_BITS {
+            for uq in 0..1i32 << LUT_UV_BITS {
+                for vq in 0..1i32 << LUT_UV_BITS {
+                    let (y0, u0, v0) = (yq * y_step, uq * uv_step, vq * uv_step);
+                    let entry = self.classify_cell(y0, y0 + y_step - 1, u0, u0 + uv_step - 1, v0, v0 + uv_step - 1);
+                    self.lut[lut_index(y0 as u8, lut_uv(u0 as u8, v0 as u8))] = entry;
+                }
+            }
+        }
+    }
+
+    /// The common back-projection value of a cell, or [`AMBIGUOUS`].
+    fn classify_cell(&self, y0: i32, y1: i32, u0: i32, u1: i32, v0: i32, v1: i32) -> u16 {
+        let (mut smin, mut smax) = (255i32, 0i32);
+        let mut hues = [0i32; 8];
+        let mut grey = false;
+        let (mut min_spread, mut min_v) = (255i32, 255i32);
+        let mut k = 0;
+        for y in [y0, y1] {
+            for u in [u0, u1] {
+                for v in [v0, v1] {
+                    let rgb = Chroma::new(u as u8, v as u8).rgb(y as u8);
+                    let spread = *rgb.iter().max().unwrap_or(&0) as i32 - *rgb.iter().min().unwrap_or(&0) as i32;
+                    grey |= spread < GREY_SPREAD;
+                    min_spread = min_spread.min(spread.max(1));
+                    min_v = min_v.min((*rgb.iter().max().unwrap_or(&0) as i32).max(1));
+                    let [h, s, _] = crate::color::rgb_to_hsv(rgb);
+                    smin = smin.min(s as i32);
+                    smax = smax.max(s as i32);
+                    hues[k] = h as i32;
+                    k += 1;
+                }
+            }
+        }
+        let margin_s = CELL_MARGIN + 2 * 255 / min_v;
+        let margin_h = CELL_MARGIN + 90 / min_spread;
+        let sb0 = ((smin - margin_s).max(0) >> 3) as usize;
+        let sb1 = ((smax + margin_s).min(255) >> 3) as usize;
+        // The hue bins the cell can reach: all of them near grey, else the corners' arc.
+        let mut hue_bins = [false; BINS];
+        if grey {
+            hue_bins = [true; BINS];
+        } else {
+            let (mut lo, mut hi) = (i32::MAX, i32::MIN);
+            let wraps = hues.iter().any(|&h| h < 45) && hues.iter().any(|&h| h >= 135);
+            for &h in hues.iter() {
+                let h = if wraps && h < 90 { h + 180 } else { h };
+                lo = lo.min(h);
+                hi = hi.max(h);
+            }
+            for h in lo - margin_h..=hi + margin_h {
+                hue_bins[HUE_BIN[h.rem_euclid(180) as usize] as usize] = true;
+            }
+        }
+        let mut value: Option<u8> = None;
+        for (hb, _) in hue_bins.iter().enumerate().filter(|(_, &on)| on) {
+            for sb in sb0..=sb1 {
+                let v = self.model.value_of_bins(hb, sb);
+                match value {
+                    None => value = Some(v),
+                    Some(w) if w != v => return AMBIGUOUS,
+                    _ => {}
+                }
+            }
+        }
+        value.map_or(AMBIGUOUS, u16::from)
+    }
+
+    /// The exact value of one pixel, from the table when its cell is unambiguous.
+    #[inline(always)]
+    fn pixel_value(&self, luma: u8, u: u8, v: u8, uv: usize) -> u8 {
+        let e = self.lut[lut_index(luma, uv)];
+        if e < AMBIGUOUS {
+            e as u8
+        } else {
+            let (h, s) = hue_saturation(luma, &Chroma::new(u, v));
+            self.model.value(h, s)
+        }
+    }
+
+    /// The share of table cells that are ambiguous (for measurements).
+    pub fn ambiguous_cell_fraction(&self) -> f64 {
+        self.lut.iter().filter(|&&e| e >= AMBIGUOUS).count() as f64 / LUT_LEN as f64
+    }
+
+    /// The fast-path back-projection value of one (Y, U, V) (for measurements and tests).
+    pub fn fast_value(&self, y: u8, u: u8, v: u8) -> u8 {
+        self.pixel_value(y, u, v, lut_uv(u, v))
+    }
+
+    /// The per-frame path (§4.3.1): the largest blob of pixels at the frame's maximum back
+    /// projection (≥ max − δ), or `None` when the maximum is 0 or no blob reaches `min_area`.
+    pub fn track(&mut self, frame: &YuyvFrame<'_>) -> Option<Blob> {
+        // Pass 1: the maximum of every row.
+        let mut global = 0u8;
+        for y in 0..HEIGHT {
+            let mut row_max = 0u8;
+            for px in frame.row(y).chunks_exact(4) {
+                let uv = lut_uv(px[1], px[3]);
+                let a = self.pixel_value(px[0], px[1], px[3], uv);
+                let b = self.pixel_value(px[2], px[1], px[3], uv);
+                row_max = row_max.max(a).max(b);
+            }
+            self.row_max[y] = row_max;
+            global = global.max(row_max);
+        }
+        if global == 0 {
+            return None;
+        }
+        let threshold = global.saturating_sub(self.params.delta).max(1);
+        // Pass 2: runs of the rows that reach the threshold, straight into the labeller.
+        self.labeller.reset();
+        for y in 0..HEIGHT {
+            if self.row_max[y] < threshold {
+                continue;
+            }
+            self.labeller.begin_row(y as u16);
+            let mut start: i32 = -1;
+            for (pair, px) in frame.row(y).chunks_exact(4).enumerate() {
+                let uv = lut_uv(px[1], px[3]);
+                let x = 2 * pair as i32;
+                for (k, luma) in [px[0], px[2]].into_iter().enumerate() {
+                    let on = self.pixel_value(luma, px[1], px[3], uv) >= threshold;
+                    let xk = x + k as i32;
+                    if on && start < 0 {
+                        start = xk;
+                    } else if !on && start >= 0 {
+                        self.labeller.push_run(start as u16, (xk - 1) as u16);
+                        start = -1;
+                    }
+                }
+            }
+            if start >= 0 {
+                self.labeller.push_run(start as u16, (WIDTH - 1) as u16);
+            }
+        }
+        self.labeller.largest(self.params.min_area)
+    }
+
+    /// The exact reference path: OpenCV-equal back projection, threshold and labelling.
+    pub fn track_reference(&mut self, frame: &YuyvFrame<'_>) -> Option<Blob> {
+        let mut bp = core::mem::replace(&mut self.scratch, [0; PIXELS]);
+        // The scratch buffer has the right size, so this cannot fail.
+        let _ = self.model.back_project(frame, &mut bp);
+        let result = self.label_back_projection(&bp);
+        self.scratch = bp;
+        result
+    }
+
+    /// Thresholds a back projection at its maximum (≥ max − δ) and returns the largest blob.
+    pub fn label_back_projection(&mut self, bp: &[u8; PIXELS]) -> Option<Blob> {
+        let max = bp.iter().copied().max().unwrap_or(0);
+        if max == 0 {
+            return None;
+        }
+        let threshold = max.saturating_sub(self.params.delta).max(1);
+        self.labeller
+            .label_region(BBox::FULL, |x, y| bp[y * WIDTH + x] >= threshold, self.params.min_area)
+    }
+
+    /// The exact back projection of a frame into `out` (76,800 bytes).
+    pub fn back_project(&self, frame: &YuyvFrame<'_>, out: &mut [u8]) -> Result<(), VisionError> {
+        self.model.back_project(frame, out)
+    }
+
+    /// The fast-path back projection (the table's values) of a frame into `out`.
+    pub fn back_project_fast(&self, frame: &YuyvFrame<'_>, out: &mut [u8]) -> Result<(), VisionError> {
+        if out.len() != PIXELS {
+            return Err(VisionError::BufferSize { what: "back projection", expected: PIXELS, got: out.len() });
+        }
+        for (px, o) in frame.bytes().chunks_exact(4).zip(out.chunks_exact_mut(2)) {
+            let uv = lut_uv(px[1], px[3]);
+            o[0] = self.pixel_value(px[0], px[1], px[3], uv);
+            o[1] = self.pixel_value(px[2], px[1], px[3], uv);
+        }
+        Ok(())
+    }
+}
+
+/// Object specification (§4.2, §5.1): the largest 8-connected blob of pixels with saturation
+/// ≥ `min_saturation` inside `region`, ignoring blobs smaller than `min_area` (§5.1: 500).
+/// Saturation is the exact reference value.
+pub fn find_saturated_blob(
+    frame: &YuyvFrame<'_>,
+    region: BBox,
+    min_saturation: u8,
+    min_area: u32,
+    labeller: &mut Labeller,
+) -> Result<Option<Blob>, VisionError> {
+    let region = region.validate()?;
+    Ok(labeller.label_region(
+        region,
+        |x, y| {
+            let (yy, u, v) = frame.yuv(x, y);
+            hue_saturation(yy, &Chroma::new(u, v)).1 >= min_saturation
+        },
+        min_area,
+    ))
+}
+
+/// The outcome of the hand check of §5.5.
+#[derive(Copy, Clone, Debug, PartialEq)]
+pub struct HandCheck {
+    /// True when a saturated blob larger than the threshold lies in the hand region.
+    pub held: bool,
+    /// The largest saturated blob in the region, if any (whatever its area).
+    pub blob: Option<Blob>,
+}
+
+/// §5.5: after sitting up, the cube is held when a saturated blob of at least `min_area`
+/// pixels lies inside the hand's image region.
+pub fn hand_check(
+    frame: &YuyvFrame<'_>,
+    hand_region: BBox,
+    min_saturation: u8,
+    min_area: u32,
+    labeller: &mut Labeller,
+) -> Result<HandCheck, VisionError> {
+    let blob = find_saturated_blob(frame, hand_region, min_saturation, 1, labeller)?;
+    Ok(HandCheck { held: blob.is_some_and(|b| b.area >= min_area), blob })
+}
