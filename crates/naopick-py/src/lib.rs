@@ -1,1 +1,19 @@
+//! Python bindings of naopick (`import naopick`): numpy in and out, typed errors as
+//! `ValueError` / `TypeError` with messages.
 
+mod convert;
+mod geom;
+mod vision;
+
+use pyo3::prelude::*;
+
+/// The native module, re-exported by the `naopick` package.
+#[pymodule]
+fn _native(m: &Bound<'_, PyModule>) -> PyResult<()> {
+    m.add_class::<geom::PyCamera>()?;
+    m.add_class::<vision::PyBlob>()?;
+    m.add_class::<vision::PyTracker>()?;
+    m.add_function(wrap_pyfunction!(vision::yuyv_to_hsy, m)?)?;
+    m.add_function(wrap_pyfunction!(vision::find_saturated_blob, m)?)?;
+    Ok(())
+}

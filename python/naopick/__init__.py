@@ -1,0 +1,12 @@
+"""naopick — vision-based pick-up of objects with the humanoid robot Nao.
+
+The thesis's system ("Vision-based pick up of objects with the humanoid robot Nao", TU Graz
+2012) as a Rust library with Python bindings: camera geometry (``Camera``), the YUYV
+hue/saturation tracker (``yuyv_to_hsy``, ``Tracker``, ``find_saturated_blob``), control laws
+and the simulator. Arrays are numpy; images are uint8 YUYV 320x240.
+"""
+
+from . import _native
+from ._native import *  # noqa: F401,F403
+
+__all__ = [name for name in dir(_native) if not name.startswith("_")]
