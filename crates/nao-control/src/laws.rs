@@ -1,0 +1,194 @@
+//! Head tracking (eq. 4.1), the walk velocity law (eq. 4.2–4.3), the stop rule (§4.3.4) and
+//! the search pattern (§5.1).
+
+use crate::params::{HeadParams, SearchParams, WalkParams};
+use nao_geom::camera::{CameraModel, Pixel};
+use nao_geom::GeomError;
+
+/// Eq. 4.1: `u = (o_a − t_a) ⊙ h_c`, the head angle change (d_yaw, d_pitch) that moves the
+/// object pixel towards the target pixel; angles from [`CameraModel::pixel_to_angles`].
+pub fn head_control(camera: &CameraModel, object_px: Pixel, params: &HeadParams) -> Result<(f64, f64), GeomError> {
+    let (oy, op) = camera.pixel_to_angles(object_px)?;
+    let (ty, tp) = camera.pixel_to_angles(Pixel::new(params.target_px[0], params.target_px[1]))?;
+    Ok(((oy - ty) * params.gain_yaw, (op - tp) * params.gain_pitch))
+}
+
+/// Applies a head change and clamps to the joint limits (§4.3.3).
+pub fn apply_head(yaw: f64, pitch: f64, delta: (f64, f64), params: &HeadParams) -> (f64, f64) {
+    (
+        (yaw + delta.0).clamp(params.yaw_limits[0], params.yaw_limits[1]),
+        (pitch + delta.1).clamp(params.pitch_limits[0], params.pitch_limits[1]),
+    )
+}
+
+/// Eq. 4.2–4.3: `(v_x, v_Θ)` from the head angles, both clamped to [−1, 1].
+/// `v_Θ = c_Θ · yaw³`; `v_x = (1 − exp(−c_x · (−pitch + c_MD))) · (1 − |v_Θ|)`.
+pub fn walk_velocity(head_yaw: f64, head_pitch: f64, params: &WalkParams) -> (f64, f64) {
+    if !head_yaw.is_finite() || !head_pitch.is_finite() {
+        return (0.0, 0.0);
+    }
+    let vt = (params.c_theta * head_yaw * head_yaw * head_yaw).clamp(-1.0, 1.0);
+    let vx = ((1.0 - libm::exp(-params.c_x * (-head_pitch + params.c_md))) * (1.0 - vt.abs())).clamp(-1.0, 1.0);
+    (vx, vt)
+}
+
+/// §4.3.4: stop when |v_Θ| < 0.02 and v_x < 0.21 for 10 consecutive steps.
+#[derive(Copy, Clone, Debug, Default, PartialEq, Eq)]
+pub struct StopCriterion {
+    count: u32,
+}
+
+impl StopCriterion {
+    /// Feeds one step; returns true on the step that completes the run of qualifying steps.
+    pub fn update(&mut self, vx: f64, vtheta: f64, params: &WalkParams) -> bool {
+        if vtheta.abs() < params.stop_theta && vx < params.stop_x {
+            self.count = self.count.saturating_add(1);
+        } else {
+            self.count = 0;
+        }
+        self.count >= params.stop_steps
+    }
+    /// Consecutive qualifying steps so far.
+    pub fn count(&self) -> u32 {
+        self.count
+    }
+    /// Starts over.
+    pub fn reset(&mut self) {
+        self.count = 0;
+    }
+}
+
+/// What the search does next (§5.1).
+#[derive(Copy, Clone, Debug, PartialEq)]
+pub enum SearchStep {
+    /// Look with the head at (yaw, pitch).
+    Look {
+        /// Head yaw.
+        yaw: f64,
+        /// Head pitch.
+        pitch: f64,
+    },
+    /// Turn the body by this angle (rad, positive left).
+    Turn(f64),
+    /// All poses of all sweeps seen: the room is empty.
+    Exhausted,
+}
+
+/// The search pattern: every (pitch, yaw) pose, then a body rotation, for each of the sweeps.
+#[derive(Copy, Clone, Debug, PartialEq, Eq, Default)]
+pub struct SearchPattern {
+    sweep: usize,
+    pose: usize,
+}
+
+impl SearchPattern {
+    /// The next step, advancing the pattern.
+    pub fn next(&mut self, params: &SearchParams) -> SearchStep {
+        let poses = params.pitches.len() * params.yaws.len();
+        if self.sweep >= params.body_rotations.len() {
+            return SearchStep::Exhausted;
+        }
+        if self.pose < poses {
+            let (pi, yi) = (self.pose / params.yaws.len(), self.pose % params.yaws.len());
+            self.pose += 1;
+            return SearchStep::Look { yaw: params.yaws[yi], pitch: params.pitches[pi] };
+        }
+        let turn = params.body_rotations[self.sweep];
+        self.sweep += 1;
+        self.pose = 0;
+        if self.sweep >= params.body_rotations.len() || turn == 0.0 {
+            // The last sweep's rotation (0 in §5.1) ends the search.
+            self.sweep = params.body_rotations.len();
+            return SearchStep::Exhausted;
+        }
+        SearchStep::Turn(turn)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::params::ControlParams;
+    use nao_geom::camera::BOTTOM_CAMERA_V33;
+
+    #[test]
+    fn walk_law_spot_values_fig_4_8() {
+        let w = ControlParams::default().walk;
+        let (vx, vt) = walk_velocity(0.0, 0.43, &w);
+        assert!(vx.abs() < 1e-12 && vt == 0.0);
+        let (vx, _) = walk_velocity(0.0, -0.6720, &w);
+        assert!((vx - (1.0 - (-5.0f64 * (0.6720 + 0.43)).exp())).abs() < 1e-12);
+        assert!(walk_velocity(0.5, 0.0, &w).1 > 0.0);
+        assert!(walk_velocity(-0.5, 0.0, &w).1 < 0.0);
+        assert!((walk_velocity(0.5, 0.0, &w).1 - 0.8 * 0.125).abs() < 1e-12);
+        // clamping: v_Θ saturates at ±1, and then v_x is 0
+        let (vx, vt) = walk_velocity(2.0, 0.0, &w);
+        assert_eq!(vt, 1.0);
+        assert_eq!(vx, 0.0);
+        // pitch beyond c_MD makes v_x negative (walk back), clamped to [-1, 1]
+        assert!(walk_velocity(0.0, 0.5149, &w).0 < 0.0);
+        assert!(walk_velocity(0.0, 100.0, &w).0 >= -1.0);
+    }
+
+    #[test]
+    fn stop_fires_on_tenth_step_and_resets() {
+        let w = ControlParams::default().walk;
+        let mut s = StopCriterion::default();
+        for i in 1..=9 {
+            assert!(!s.update(0.1, 0.01, &w), "step {i}");
+        }
+        assert!(s.update(0.1, 0.01, &w));
+        s.reset();
+        for _ in 0..9 {
+            s.update(0.1, 0.0, &w);
+        }
+        assert!(!s.update(0.3, 0.0, &w), "non-qualifying step resets");
+        assert_eq!(s.count(), 0);
+        for _ in 0..9 {
+            assert!(!s.update(0.0, -0.019, &w));
+        }
+        assert!(s.update(0.0, -0.019, &w));
+    }
+
+    #[test]
+    fn search_visits_15_poses_then_turns() {
+        let p = ControlParams::default().search;
+        let mut s = SearchPattern::default();
+        let mut looks = 0;
+        let mut turns = [0.0; 3];
+        let mut nturns = 0;
+        loop {
+            match s.next(&p) {
+                SearchStep::Look { yaw, pitch } => {
+                    assert!(p.yaws.contains(&yaw) && p.pitches.contains(&pitch));
+                    looks += 1;
+                    if nturns == 0 && looks <= 15 {
+                        assert_eq!(looks > 15, false);
+                    }
+                }
+                SearchStep::Turn(t) => {
+                    assert_eq!(looks % 15, 0, "turn only after a full sweep");
+                    turns[nturns] = t;
+                    nturns += 1;
+                }
+                SearchStep::Exhausted => break,
+            }
+        }
+        assert_eq!(looks, 45);
+        assert_eq!(nturns, 2);
+        assert_eq!(&turns[..2], &[2.0, 2.0]);
+        assert_eq!(s.next(&p), SearchStep::Exhausted);
+    }
+
+    #[test]
+    fn head_moves_towards_the_object() {
+        let h = ControlParams::default().head;
+        let cam = BOTTOM_CAMERA_V33;
+        // Object right of and below the target: turn right (yaw < 0) and look down (pitch > 0).
+        let (dy, dp) = head_control(&cam, Pixel::new(250.0, 150.0), &h).unwrap();
+        assert!(dy < 0.0 && dp > 0.0);
+        let (dy, dp) = head_control(&cam, Pixel::new(160.0, 80.0), &h).unwrap();
+        assert!(dy.abs() < 1e-12 && dp.abs() < 1e-12);
+        assert_eq!(apply_head(2.0, 0.5, (1.0, 1.0), &h), (2.0857, 0.5149));
+    }
+}

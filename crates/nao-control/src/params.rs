@@ -1,0 +1,358 @@
+//! Every constant of the thesis's control (spec §5), once, with its source.
+//!
+//! In `std` builds (`feature = "std"`) the parameters load from and save to TOML
+//! (`assets/params.toml`); [`ControlParams::validate`] rejects out-of-range values with a
+//! message naming the field, and unknown fields are rejected by the parser.
+
+#[cfg(feature = "std")]
+use serde::{Deserialize, Serialize};
+
+/// A parameter that failed validation.
+#[derive(Copy, Clone, Debug, PartialEq)]
+pub struct ParamError {
+    /// The field's path, e.g. `walk.c_x`.
+    pub field: &'static str,
+    /// What is wrong.
+    pub reason: &'static str,
+}
+
+impl core::fmt::Display for ParamError {
+    fn fmt(&self, f: &mut core::fmt::Formatter<'_>) -> core::fmt::Result {
+        write!(f, "parameter {}: {}", self.field, self.reason)
+    }
+}
+
+/// Head tracking (§4.3.2, eq. 4.1) and the head's joint limits (§4.3.3).
+#[derive(Copy, Clone, Debug, PartialEq)]
+#[cfg_attr(feature = "std", derive(Serialize, Deserialize), serde(deny_unknown_fields))]
+pub struct HeadParams {
+    /// Yaw gain `yaw_c` of eq. 4.1 (§4.3.2: 0.9).
+    pub gain_yaw: f64,
+    /// Pitch gain `pitch_c` of eq. 4.1 (§4.3.2: 0.4).
+    pub gain_pitch: f64,
+    /// Target pixel `t_c` (§4.3.2: (160, 80)).
+    pub target_px: [f64; 2],
+    /// HeadYaw limits, rad (§4.3.3: ±2.0857).
+    pub yaw_limits: [f64; 2],
+    /// HeadPitch limits, rad, positive down (§4.3.3: −0.6720 … 0.5149).
+    pub pitch_limits: [f64; 2],
+}
+
+/// Walking velocity from the head angles (§4.3.3, eq. 4.2–4.3) and the stop rule (§4.3.4).
+#[derive(Copy, Clone, Debug, PartialEq)]
+#[cfg_attr(feature = "std", derive(Serialize, Deserialize), serde(deny_unknown_fields))]
+pub struct WalkParams {
+    /// `c_Θ` of eq. 4.2 (§4.3.4: 0.8).
+    pub c_theta: f64,
+    /// `c_x` of eq. 4.3 (§4.3.4: 5.0).
+    pub c_x: f64,
+    /// `c_MD` of eq. 4.3, the most-downward head pitch (§4.3.3: 0.43 rad).
+    pub c_md: f64,
+    /// Stop when |v_Θ| is below this (§4.3.4: 0.02) ...
+    pub stop_theta: f64,
+    /// ... and v_x is below this (§4.3.4: 0.21) ...
+    pub stop_x: f64,
+    /// ... for this many consecutive steps (§4.3.4: 10).
+    pub stop_steps: u32,
+}
+
+/// The search pattern (§5.1).
+#[derive(Copy, Clone, Debug, PartialEq)]
+#[cfg_attr(feature = "std", derive(Serialize, Deserialize), serde(deny_unknown_fields))]
+pub struct SearchParams {
+    /// Head pitches, rad (§5.1: −0.4363, 0.0, 0.4363).
+    pub pitches: [f64; 3],
+    /// Head yaws, rad (§5.1: −1.047, −0.524, 0, 0.524, 1.047).
+    pub yaws: [f64; 5],
+    /// Body rotations between sweeps, rad (§5.1: 2, 2, 0).
+    pub body_rotations: [f64; 3],
+    /// Minimum blob area, px (§5.1: th = 500).
+    pub min_area: u32,
+    /// Minimum saturation of an object pixel (ours: 120; the thesis names no value).
+    pub min_saturation: u8,
+    /// Seconds to let the head settle at a search pose before looking (ours: 0.3 s).
+    pub settle_s: f64,
+}
+
+/// Fine positioning (§5.3).
+#[derive(Copy, Clone, Debug, PartialEq)]
+#[cfg_attr(feature = "std", derive(Serialize, Deserialize), serde(deny_unknown_fields))]
+pub struct FinePositionParams {
+    /// Target object position `p_o` in the Nao frame, m (§5.3.2: (0.35, −0.06)).
+    pub target: [f64; 2],
+    /// Accept when the object is within this distance of `p_o`, m (ours: 0.015 m; the thesis
+    /// names none; bowing itself displaces the robot by σ_y = 0.031 m, §5.3.2).
+    pub tolerance: f64,
+    /// Largest single corrective step, m (ours: 0.06 m).
+    pub max_step: f64,
+    /// Give up after this many corrective steps (ours: 12).
+    pub max_iterations: u32,
+    /// Head pitch for looking at the cube at the feet, rad (ours: 0.5, near the 0.5149 limit).
+    pub head_pitch: f64,
+}
+
+/// Grasping by IBVS of the virtual thumb (§3.4, §5.5).
+#[derive(Copy, Clone, Debug, PartialEq)]
+#[cfg_attr(feature = "std", derive(Serialize, Deserialize), serde(deny_unknown_fields))]
+pub struct GraspParams {
+    /// Gain λ (§5.5: 0.25).
+    pub lambda: f64,
+    /// Control period = the integration step Δt of eq. 3.17, s (§5.5: 0.3 s).
+    pub period_s: f64,
+    /// Converged when ‖e‖ ≤ this, px (§5.5: f_Th = 5).
+    pub error_threshold_px: f64,
+    /// Give up after this many control steps (§5.5: 40).
+    pub max_steps: u32,
+    /// Motion plane height above the floor, m (§5.5: 0.075).
+    pub motion_plane_height: f64,
+    /// (x_offset, y_offset) added to the bbox bottom centre for s*, px (§5.5: (3, 40)).
+    pub target_offset_px: [f64; 2],
+    /// L̂⁻¹ row-major, m/px (§5.5: [[−0.001291, 0.0004441], [−0.0003545, −0.0007072]]).
+    pub interaction_inverse: [[f64; 2]; 2],
+    /// Lift of the left (support) arm after convergence, m (§5.5: 0.025).
+    pub support_arm_lift: f64,
+    /// Final move along the plane normal towards the object, m (§5.5: 0.030).
+    pub approach: f64,
+    /// The thumb tip in the hand frame, m (Table 2.3, mean of experiments 1–4).
+    pub thumb_in_hand: [f64; 3],
+    /// Start of the servo in the torso frame (x, y), m (ours: over the expected cube position).
+    pub start_xy: [f64; 2],
+}
+
+/// Checking the hand after sitting up (§5.5).
+#[derive(Copy, Clone, Debug, PartialEq)]
+#[cfg_attr(feature = "std", derive(Serialize, Deserialize), serde(deny_unknown_fields))]
+pub struct HandCheckParams {
+    /// Minimum saturation of a cube pixel (ours: 120).
+    pub min_saturation: u8,
+    /// Minimum blob area inside the hand region, px (ours: 150; §5.7 lowered it after
+    /// "hand is empty" misdetections).
+    pub min_area: u32,
+    /// Half-size of the image region around the projected hand, px (ours: 60).
+    pub region_half_size: u16,
+}
+
+/// Retries and time bounds of the state machine (§5.7; the bounds are ours).
+#[derive(Copy, Clone, Debug, PartialEq)]
+#[cfg_attr(feature = "std", derive(Serialize, Deserialize), serde(deny_unknown_fields))]
+pub struct MachineParams {
+    /// Grasp attempts before giving up (§5.7: 3).
+    pub max_attempts: u32,
+    /// Frames without the cube before it counts as lost while walking (ours: 20, ≈ 1.3 s at 15 Hz).
+    pub lost_frames: u32,
+    /// Longest walk before the cube counts as pushed away — the thesis's "never ending walk" (ours: 90 s).
+    pub walk_timeout_s: f64,
+    /// Longest recorded motion (bow down, sit up, stand up) or walk-to step (ours: 20 s).
+    pub motion_timeout_s: f64,
+    /// Longest search, including body turns (ours: 120 s).
+    pub search_timeout_s: f64,
+    /// The cube counts as pushed away when its measured position jumps by more than this
+    /// between two fine-positioning looks, m (ours: 0.10 m).
+    pub pushed_jump: f64,
+}
+
+/// All control parameters.
+#[derive(Copy, Clone, Debug, PartialEq)]
+#[cfg_attr(feature = "std", derive(Serialize, Deserialize), serde(deny_unknown_fields))]
+pub struct ControlParams {
+    /// Head tracking.
+    pub head: HeadParams,
+    /// Walk velocity and stopping.
+    pub walk: WalkParams,
+    /// Search.
+    pub search: SearchParams,
+    /// Fine positioning.
+    pub fine: FinePositionParams,
+    /// Grasp.
+    pub grasp: GraspParams,
+    /// Hand check.
+    pub hand_check: HandCheckParams,
+    /// State machine.
+    pub machine: MachineParams,
+}
+
+impl Default for ControlParams {
+    fn default() -> Self {
+        Self {
+            head: HeadParams {
+                gain_yaw: 0.9,
+                gain_pitch: 0.4,
+                target_px: [160.0, 80.0],
+                yaw_limits: [-2.0857, 2.0857],
+                pitch_limits: [-0.6720, 0.5149],
+            },
+            walk: WalkParams { c_theta: 0.8, c_x: 5.0, c_md: 0.43, stop_theta: 0.02, stop_x: 0.21, stop_steps: 10 },
+            search: SearchParams {
+                pitches: [-0.4363, 0.0, 0.4363],
+                yaws: [-1.047, -0.524, 0.0, 0.524, 1.047],
+                body_rotations: [2.0, 2.0, 0.0],
+                min_area: 500,
+                min_saturation: 120,
+                settle_s: 0.3,
+            },
+            fine: FinePositionParams { target: [0.35, -0.06], tolerance: 0.015, max_step: 0.06, max_iterations: 12, head_pitch: 0.5 },
+            grasp: GraspParams {
+                lambda: 0.25,
+                period_s: 0.3,
+                error_threshold_px: 5.0,
+                max_steps: 40,
+                motion_plane_height: 0.075,
+                target_offset_px: [3.0, 40.0],
+                interaction_inverse: [[-0.001291, 0.0004441], [-0.0003545, -0.0007072]],
+                support_arm_lift: 0.025,
+                approach: 0.030,
+                thumb_in_hand: [0.00295, -0.00305, -0.04205],
+                start_xy: [0.20, -0.10],
+            },
+            hand_check: HandCheckParams { min_saturation: 120, min_area: 150, region_half_size: 60 },
+            machine: MachineParams {
+                max_attempts: 3,
+                lost_frames: 20,
+                walk_timeout_s: 90.0,
+                motion_timeout_s: 20.0,
+                search_timeout_s: 120.0,
+                pushed_jump: 0.10,
+            },
+        }
+    }
+}
+
+fn check(cond: bool, field: &'static str, reason: &'static str) -> Result<(), ParamError> {
+    if cond {
+        Ok(())
+    } else {
+        Err(ParamError { field, reason })
+    }
+}
+
+fn finite(vals: &[f64], field: &'static str) -> Result<(), ParamError> {
+    check(vals.iter().all(|v| v.is_finite()), field, "must be finite")
+}
+
+impl ControlParams {
+    /// Checks every field's range; the error names the first bad field.
+    pub fn validate(&self) -> Result<(), ParamError> {
+        let h = &self.head;
+        finite(&[h.gain_yaw, h.gain_pitch], "head.gain")?;
+        check(h.gain_yaw > 0.0 && h.gain_yaw <= 2.0, "head.gain_yaw", "must be in (0, 2]")?;
+        check(h.gain_pitch > 0.0 && h.gain_pitch <= 2.0, "head.gain_pitch", "must be in (0, 2]")?;
+        finite(&h.target_px, "head.target_px")?;
+        check((0.0..320.0).contains(&h.target_px[0]) && (0.0..240.0).contains(&h.target_px[1]), "head.target_px", "must lie in the 320x240 image")?;
+        finite(&h.yaw_limits, "head.yaw_limits")?;
+        check(h.yaw_limits[0] < h.yaw_limits[1], "head.yaw_limits", "lower must be < upper")?;
+        finite(&h.pitch_limits, "head.pitch_limits")?;
+        check(h.pitch_limits[0] < h.pitch_limits[1], "head.pitch_limits", "lower must be < upper")?;
+        let w = &self.walk;
+        finite(&[w.c_theta, w.c_x, w.c_md, w.stop_theta, w.stop_x], "walk")?;
+        check(w.c_theta >= 0.0, "walk.c_theta", "must be >= 0 (eq. 4.2)")?;
+        check(w.c_x >= 0.0, "walk.c_x", "must be >= 0 (eq. 4.3)")?;
+        check(w.stop_theta > 0.0 && w.stop_x > 0.0, "walk.stop_theta/stop_x", "must be > 0")?;
+        check(w.stop_steps >= 1, "walk.stop_steps", "must be >= 1")?;
+        let s = &self.search;
+        finite(&s.pitches, "search.pitches")?;
+        finite(&s.yaws, "search.yaws")?;
+        finite(&s.body_rotations, "search.body_rotations")?;
+        check(s.min_area >= 1 && s.min_area <= 76_800, "search.min_area", "must be in 1..=76800")?;
+        check(s.settle_s.is_finite() && s.settle_s >= 0.0, "search.settle_s", "must be >= 0")?;
+        let f = &self.fine;
+        finite(&f.target, "fine.target")?;
+        check(f.tolerance.is_finite() && f.tolerance > 0.0, "fine.tolerance", "must be > 0")?;
+        check(f.max_step.is_finite() && f.max_step > 0.0, "fine.max_step", "must be > 0")?;
+        check(f.max_iterations >= 1, "fine.max_iterations", "must be >= 1")?;
+        check(f.head_pitch.is_finite(), "fine.head_pitch", "must be finite")?;
+        let g = &self.grasp;
+        check(g.lambda.is_finite() && g.lambda > 0.0 && g.lambda <= 1.0, "grasp.lambda", "must be in (0, 1]")?;
+        check(g.period_s.is_finite() && g.period_s > 0.0, "grasp.period_s", "must be > 0")?;
+        check(g.error_threshold_px.is_finite() && g.error_threshold_px > 0.0, "grasp.error_threshold_px", "must be > 0")?;
+        check(g.max_steps >= 1, "grasp.max_steps", "must be >= 1")?;
+        check(g.motion_plane_height.is_finite() && g.motion_plane_height >= 0.0, "grasp.motion_plane_height", "must be >= 0")?;
+        finite(&g.target_offset_px, "grasp.target_offset_px")?;
+        finite(g.interaction_inverse.as_flattened(), "grasp.interaction_inverse")?;
+        let l = g.interaction_inverse;
+        check((l[0][0] * l[1][1] - l[0][1] * l[1][0]).abs() > 1e-12, "grasp.interaction_inverse", "must be invertible")?;
+        finite(&[g.support_arm_lift, g.approach], "grasp.support_arm_lift/approach")?;
+        finite(&g.thumb_in_hand, "grasp.thumb_in_hand")?;
+        finite(&g.start_xy, "grasp.start_xy")?;
+        let c = &self.hand_check;
+        check(c.min_area >= 1, "hand_check.min_area", "must be >= 1")?;
+        check(c.region_half_size >= 1 && c.region_half_size <= 160, "hand_check.region_half_size", "must be in 1..=160")?;
+        let m = &self.machine;
+        check(m.max_attempts >= 1 && m.max_attempts <= 10, "machine.max_attempts", "must be in 1..=10")?;
+        check(m.lost_frames >= 1, "machine.lost_frames", "must be >= 1")?;
+        for (v, name) in [
+            (m.walk_timeout_s, "machine.walk_timeout_s"),
+            (m.motion_timeout_s, "machine.motion_timeout_s"),
+            (m.search_timeout_s, "machine.search_timeout_s"),
+            (m.pushed_jump, "machine.pushed_jump"),
+        ] {
+            check(v.is_finite() && v > 0.0, name, "must be a positive number")?;
+        }
+        Ok(())
+    }
+}
+
+#[cfg(feature = "std")]
+mod io {
+    extern crate std;
+    use super::ControlParams;
+    use std::string::{String, ToString};
+
+    impl ControlParams {
+        /// Parses TOML and validates it. Unknown keys and out-of-range values are errors
+        /// whose message names the field.
+        pub fn from_toml(text: &str) -> Result<Self, String> {
+            let p: ControlParams = toml::from_str(text).map_err(|e| e.to_string())?;
+            p.validate().map_err(|e| e.to_string())?;
+            Ok(p)
+        }
+        /// Loads a TOML file (e.g. `assets/params.toml`).
+        pub fn load(path: &std::path::Path) -> Result<Self, String> {
+            let text = std::fs::read_to_string(path).map_err(|e| std::format!("{}: {e}", path.display()))?;
+            Self::from_toml(&text).map_err(|e| std::format!("{}: {e}", path.display()))
+        }
+        /// The parameters as TOML.
+        pub fn to_toml(&self) -> String {
+            toml::to_string_pretty(self).unwrap_or_default()
+        }
+        /// Saves as TOML.
+        pub fn save(&self, path: &std::path::Path) -> Result<(), String> {
+            std::fs::write(path, self.to_toml()).map_err(|e| std::format!("{}: {e}", path.display()))
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn defaults_are_valid_and_the_thesis_values() {
+        let p = ControlParams::default();
+        p.validate().unwrap();
+        assert_eq!(p.head.gain_yaw, 0.9);
+        assert_eq!(p.walk.c_md, 0.43);
+        assert_eq!(p.grasp.lambda, 0.25);
+    }
+
+    #[test]
+    fn bad_values_name_the_field() {
+        let mut p = ControlParams::default();
+        p.grasp.lambda = -1.0;
+        assert_eq!(p.validate().unwrap_err().field, "grasp.lambda");
+        let mut p = ControlParams::default();
+        p.walk.c_x = f64::NAN;
+        assert_eq!(p.validate().unwrap_err().field, "walk");
+    }
+
+    #[cfg(feature = "std")]
+    #[test]
+    fn toml_round_trip_and_unknown_keys() {
+        let p = ControlParams::default();
+        let text = p.to_toml();
+        assert_eq!(ControlParams::from_toml(&text).unwrap(), p);
+        let bad = text.replace("[walk]", "[walk]\nspeed = 3.0");
+        assert!(ControlParams::from_toml(&bad).unwrap_err().contains("speed"));
+        let bad = text.replace("lambda = 0.25", "lambda = 7.0");
+        assert!(ControlParams::from_toml(&bad).unwrap_err().contains("grasp.lambda"));
+    }
+}
