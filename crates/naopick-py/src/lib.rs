@@ -1,6 +1,7 @@
 //! Python bindings of naopick (`import naopick`): numpy in and out, typed errors as
 //! `ValueError` / `TypeError` with messages.
 
+mod control;
 mod convert;
 mod geom;
 mod vision;
@@ -15,5 +16,9 @@ fn _native(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<vision::PyTracker>()?;
     m.add_function(wrap_pyfunction!(vision::yuyv_to_hsy, m)?)?;
     m.add_function(wrap_pyfunction!(vision::find_saturated_blob, m)?)?;
+    m.add_function(wrap_pyfunction!(control::walk_velocity, m)?)?;
+    m.add_function(wrap_pyfunction!(control::head_control, m)?)?;
+    m.add_function(wrap_pyfunction!(control::estimate_interaction_inverse, m)?)?;
+    m.add_function(wrap_pyfunction!(control::ibvs_step, m)?)?;
     Ok(())
 }

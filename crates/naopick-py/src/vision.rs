@@ -1,6 +1,6 @@
 //! `naopick.yuyv_to_hsy`, `Tracker`, `Blob`, `find_saturated_blob`.
 
-use crate::convert::{type_error, value_error, yuyv_bytes};
+use crate::convert::{value_error, yuyv_bytes};
 use nao_vision::frame::{HSY_BYTES, PIXELS};
 use nao_vision::{BBox, Labeller, Mode, ObjectModel, Tracker, TrackerParams, YuyvFrame};
 use numpy::{PyArray1, PyArray2, PyArray3, PyArrayMethods};
@@ -184,9 +184,4 @@ impl PyTracker {
             times[times.len() / 2]
         }))
     }
-}
-
-#[allow(dead_code)]
-fn _unused() -> PyErr {
-    type_error("")
 }
