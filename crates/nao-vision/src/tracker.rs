@@ -213,19 +213,26 @@ impl Tracker {
     /// The per-frame path (§4.3.1): the largest blob of pixels at the frame's maximum back
     /// projection (≥ max − δ), or `None` when the maximum is 0 or no blob reaches `min_area`.
     pub fn track(&mut self, frame: &YuyvFrame<'_>) -> Option<Blob> {
-        // Pass 1: the maximum of every row.
-        let mut global = 0u8;
+        // Pass 1: the maximum of every row, one 32-bit word (Y0 U Y1 V) per pixel pair.
+        let mut global = 0u16;
         for y in 0..HEIGHT {
-            let mut row_max = 0u8;
+            let mut row_max = 0u16;
             for px in frame.row(y).chunks_exact(4) {
-                let uv = lut_uv(px[1], px[3]);
-                let a = self.pixel_value(px[0], px[1], px[3], uv);
-                let b = self.pixel_value(px[2], px[1], px[3], uv);
-                row_max = row_max.max(a).max(b);
+                let w = u32::from_le_bytes([px[0], px[1], px[2], px[3]]);
+                let uv = (((w >> 10) & 0x3F) << 6 | (w >> 26)) as usize;
+                let i0 = (((w & 0xF8) << 9) as usize | uv) & (LUT_LEN - 1);
+                let i1 = ((((w >> 16) & 0xF8) << 9) as usize | uv) & (LUT_LEN - 1);
+                let (mut a, mut b) = (self.lut[i0], self.lut[i1]);
+                if (a | b) >= AMBIGUOUS {
+                    a = self.pixel_value(px[0], px[1], px[3], uv) as u16;
+                    b = self.pixel_value(px[2], px[1], px[3], uv) as u16;
+                }
+                row_max = row_max.max(a.max(b));
             }
-            self.row_max[y] = row_max;
+            self.row_max[y] = row_max as u8;
             global = global.max(row_max);
         }
+        let global = global as u8;
         if global == 0 {
             return None;
         }

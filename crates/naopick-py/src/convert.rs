@@ -75,5 +75,8 @@ pub fn yuyv_bytes(obj: &Bound<'_, PyAny>, name: &str) -> PyResult<Vec<u8>> {
     }
     let arr = a.cast::<PyArrayDyn<u8>>().map_err(|_| type_error(format!("{name} must be uint8")))?;
     let ro = arr.readonly();
+    if let Ok(slice) = ro.as_slice() {
+        return Ok(slice.to_vec());
+    }
     Ok(ro.as_array().iter().copied().collect())
 }

@@ -1,0 +1,62 @@
+"""Times naopick's Tracker.track() against the equivalent single-threaded OpenCV chain
+(cvtColor x2 + calcBackProject + threshold + connectedComponentsWithStats) and against a copy
+of the frame (the memory floor), in one run. Prints medians and ratios.
+
+    .venv/bin/python benches/compare_opencv.py
+"""
+
+import sys
+import time
+from pathlib import Path
+
+import cv2
+import numpy as np
+
+sys.path.insert(0, str(Path(__file__).resolve().parent.parent / "tests" / "python"))
+import naopick  # noqa: E402
+from scenes import scene  # noqa: E402
+
+cv2.setNumThreads(1)
+
+
+def median_time(fn, repeats=300):
+    times = []
+    for _ in range(repeats):
+        t = time.perf_counter()
+        fn()
+        times.append(time.perf_counter() - t)
+    return float(np.median(times))
+
+
+def main():
+    frame0, rects = scene(7, 2)
+    frame = scene(1007, 2)[0]
+    tracker = naopick.Tracker.from_patch(frame0, rects[0])
+    hsv0 = cv2.cvtColor(cv2.cvtColor(frame0.reshape(240, 320, 2), cv2.COLOR_YUV2RGB_YUYV), cv2.COLOR_RGB2HSV)
+    x, y, w, h = rects[0]
+    patch = hsv0[y:y + h, x:x + w]
+    hh = cv2.normalize(cv2.calcHist([patch], [0], None, [32], [0, 180]), None, 0, 255, cv2.NORM_MINMAX)
+    hs = cv2.normalize(cv2.calcHist([patch], [1], None, [32], [0, 256]), None, 0, 255, cv2.NORM_MINMAX)
+    yuyv = frame.reshape(240, 320, 2)
+
+    def opencv_chain():
+        hsv = cv2.cvtColor(cv2.cvtColor(yuyv, cv2.COLOR_YUV2RGB_YUYV), cv2.COLOR_RGB2HSV)
+        bh = cv2.calcBackProject([hsv], [0], hh, [0, 180], 1)
+        bs = cv2.calcBackProject([hsv], [1], hs, [0, 256], 1)
+        bp = cv2.multiply(bh, bs, scale=1 / 255)
+        _, mask = cv2.threshold(bp, int(bp.max()) - 1, 255, cv2.THRESH_BINARY)
+        return cv2.connectedComponentsWithStats(mask, connectivity=8)
+
+    buf = np.empty_like(frame)
+    t_copy = median_time(lambda: np.copyto(buf, frame))
+    t_cv = median_time(opencv_chain)
+    t_track_py = median_time(lambda: tracker.track(frame))
+    t_track = tracker.time_track(frame, 300)
+    print(f"frame copy (memory floor)      {t_copy * 1e6:9.1f} us")
+    print(f"OpenCV chain (1 thread)        {t_cv * 1e6:9.1f} us")
+    print(f"naopick track() via Python     {t_track_py * 1e6:9.1f} us   ({t_cv / t_track_py:5.1f}x faster than OpenCV)")
+    print(f"naopick track() in Rust        {t_track * 1e6:9.1f} us   ({t_cv / t_track:5.1f}x faster than OpenCV, {t_track / t_copy:5.1f}x the copy)")
+
+
+if __name__ == "__main__":
+    main()
