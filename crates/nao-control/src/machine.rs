@@ -301,10 +301,16 @@ impl PickUp {
                 if self.waiting(now, &sensed) {
                     return None;
                 }
+                // Look back at where the cube was measured last (the recorded motions move the head).
+                let yaw = self.last_object.map_or(0.0, |o| libm::atan2(o[1], o[0]));
+                robot.set_head(yaw, self.params.fine.head_pitch);
                 self.fine_iterations = 0;
                 self.last_object = None;
                 self.looking = false;
-                self.go(StateKind::FinePosition, now)
+                self.lost = 0;
+                let t = self.go(StateKind::FinePosition, now);
+                self.wait_until = now + self.params.search.settle_s;
+                t
             }
             StateKind::Done | StateKind::Failed(_) => None,
         }

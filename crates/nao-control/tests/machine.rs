@@ -36,6 +36,7 @@ struct Fake {
     fallen: bool,
     holding: bool,
     sitting: bool,
+    bowed: bool,
     closes: u32,
     thumb_target: Point3<Torso>,
     script: Script,
@@ -55,6 +56,7 @@ impl Fake {
             fallen: false,
             holding: false,
             sitting: false,
+            bowed: false,
             closes: 0,
             thumb_target: Point3::new(0.15, -0.1, -0.2),
             script,
@@ -72,8 +74,16 @@ impl Fake {
         let cam = Isometry::<Camera, Torso>::from_xyz_rpy([0.0488, 0.0, 0.02381], [0.0, 0.6981, 0.0]);
         neck * pitch * cam
     }
+    /// Standing: upright at 0.33 m. Bowed (§5.4): torso lowered and pitched 1 rad forward.
     fn nao_from_torso(&self) -> Isometry<Torso, Nao> {
-        Isometry::from_translation(0.0, 0.0, TORSO_HEIGHT)
+        if self.bowed {
+            Isometry::from_xyz_rpy([0.05, 0.0, 0.20], [0.0, 1.0, 0.0])
+        } else {
+            Isometry::from_translation(0.0, 0.0, TORSO_HEIGHT)
+        }
+    }
+    fn torso_from_right_leg(&self) -> Isometry<RightLeg, Torso> {
+        self.nao_from_torso().inverse() * Isometry::<RightLeg, Nao>::from_translation(0.0, -0.05, 0.0)
     }
     fn torso_from_hand(&self) -> Isometry<Hand, Torso> {
         let thumb = ControlParams::default().grasp.thumb_in_hand;
@@ -84,7 +94,7 @@ impl Fake {
     fn project(&self, p: Point3<Nao>) -> Option<(f64, f64, f64)> {
         let in_cam = (self.nao_from_torso() * self.torso_from_camera()).inverse() * p;
         let opt = optical_from_camera() * in_cam;
-        let px = BOTTOM_CAMERA_V33.project(&opt).ok()?;
+        let px = BOTTOM_CAMERA_V33.project_in_domain(&opt).ok()?;
         Some((px.x, px.y, opt.z()))
     }
 
@@ -92,7 +102,7 @@ impl Fake {
         for px in self.frame.chunks_exact_mut(4) {
             px.copy_from_slice(&[120, 128, 121, 128]);
         }
-        let mut blob = |cx: f64, cy: f64, half: f64, frame: &mut Vec<u8>| {
+        let blob = |cx: f64, cy: f64, half: f64, frame: &mut Vec<u8>| {
             for y in (cy - half).max(0.0) as usize..((cy + half).min(240.0).max(0.0)) as usize {
                 for x in ((cx - half).max(0.0) as usize & !1..((cx + half).min(320.0).max(0.0)) as usize).step_by(2) {
                     let i = y * 640 + x * 2;
@@ -146,7 +156,7 @@ impl Robot for Fake {
             head_pitch: self.head.1,
             torso_from_bottom_camera: self.torso_from_camera(),
             torso_from_hand: self.torso_from_hand(),
-            torso_from_right_leg: Isometry::<RightLeg, Torso>::from_translation(0.0, -0.05, -TORSO_HEIGHT),
+            torso_from_right_leg: self.torso_from_right_leg(),
             nao_from_torso: self.nao_from_torso(),
             moving: self.t < self.moving_until,
             fallen: self.fallen,
@@ -177,8 +187,16 @@ impl Robot for Fake {
         if !open {
             self.closes += 1;
             let thumb = self.nao_from_torso() * self.thumb_target;
-            let near = self.cube.is_some_and(|c| (c[0] - thumb.x()).hypot(c[1] - thumb.y()) < 0.06);
+            // Held when the thumb closes on the near side of the 4 cm cube within the hand's
+            // opening (≤ 6 cm in front of its near face) and no more than 3 cm to the side.
+            let near = self.cube.is_some_and(|c| {
+                let gap = (c[0] - 0.02) - thumb.x();
+                (-0.01..=0.06).contains(&gap) && (c[1] - thumb.y()).abs() <= 0.03
+            });
             self.holding = near && self.script.hold_on_close == Some(self.closes);
+            if std::env::var("FAKE_DEBUG").is_ok() {
+                eprintln!("close {}: thumb {:?} cube {:?} near {near}", self.closes, thumb, self.cube);
+            }
         } else {
             self.holding = false;
         }
@@ -186,6 +204,11 @@ impl Robot for Fake {
     fn play_motion(&mut self, motion: Motion) {
         self.moving_until = self.t + 2.0;
         self.sitting = motion == Motion::SitUp;
+        self.bowed = motion == Motion::BowDown;
+        if self.bowed {
+            // the recorded bow-down motion ends with the head pitched up to look at the feet
+            self.head = (0.0, -0.5);
+        }
         if motion == Motion::BowDown && self.script.fall_on_bow {
             self.fallen = true;
         }
@@ -223,7 +246,6 @@ fn visited(robot: &Fake, s: StateKind) -> bool {
 }
 
 #[test]
-#[ignore = "known failing: against this fake robot the machine loses the cube at the start of Walk (head tracking turns away); see the issue 4 note"]
 fn success_first_time() {
     let (state, attempt, robot) = run([0.9, 0.25], Script { hold_on_close: Some(1), ..Script::default() });
     assert_eq!(state, StateKind::Done, "{:?}", robot.transitions);
@@ -236,7 +258,6 @@ fn success_first_time() {
 }
 
 #[test]
-#[ignore = "known failing: against this fake robot the machine loses the cube at the start of Walk (head tracking turns away); see the issue 4 note"]
 fn success_on_second_and_third_attempt() {
     for n in [2u32, 3] {
         let (state, attempt, robot) = run([0.8, -0.2], Script { hold_on_close: Some(n), ..Script::default() });
@@ -247,7 +268,6 @@ fn success_on_second_and_third_attempt() {
 }
 
 #[test]
-#[ignore = "known failing: against this fake robot the machine loses the cube at the start of Walk (head tracking turns away); see the issue 4 note"]
 fn each_failure_reason() {
     let cases = [
         (Script { empty_room: true, ..Script::default() }, FailureReason::RoomEmpty),

@@ -95,6 +95,37 @@ impl Distortion {
         (x * radial + xt, y * radial + yt)
     }
 
+    /// The normalized radius up to which the radial map `r ↦ r (1 + k1 r² + k2 r⁴ + k3 r⁶)`
+    /// is increasing: beyond it eq. 2.8 folds rays back towards the centre, so a distorted
+    /// pixel no longer identifies its ray. Found by bisection (60 steps); capped at 10.
+    pub fn monotonic_radius(&self) -> f64 {
+        let slope = |r2: f64| 1.0 + r2 * (3.0 * self.k1 + r2 * (5.0 * self.k2 + r2 * 7.0 * self.k3));
+        let (mut lo, mut hi) = (0.0f64, 100.0f64);
+        if slope(hi) > 0.0 && slope(hi / 4.0) > 0.0 && slope(hi / 16.0) > 0.0 {
+            return 10.0;
+        }
+        // the first sign change of the slope on a coarse grid, then bisection
+        let mut prev = 0.0;
+        for i in 1..=400 {
+            let r2 = i as f64 * 0.25;
+            if slope(r2) <= 0.0 {
+                lo = prev;
+                hi = r2;
+                break;
+            }
+            prev = r2;
+        }
+        for _ in 0..60 {
+            let mid = 0.5 * (lo + hi);
+            if slope(mid) > 0.0 {
+                lo = mid;
+            } else {
+                hi = mid;
+            }
+        }
+        libm::sqrt(lo).min(10.0)
+    }
+
     /// The distortion map and its 2x2 Jacobian at a normalized point.
     fn distort_with_jacobian(&self, x: f64, y: f64) -> ((f64, f64), [[f64; 2]; 2]) {
         let r2 = x * x + y * y;
@@ -234,6 +265,23 @@ impl CameraModel {
         }
         let (xd, yd) = self.distortion.distort_normalized(p.x() / p.z(), p.y() / p.z());
         Ok(self.from_normalized(xd, yd))
+    }
+
+    /// Like [`CameraModel::project`], but a ray beyond the distortion polynomial's monotonic
+    /// radius is [`GeomError::OutsideDistortionDomain`] instead of a folded-back pixel. Use
+    /// this to decide whether a point is really seen (renderers, visibility checks).
+    pub fn project_in_domain(&self, p: &Point3<Optical>) -> Result<Pixel, GeomError> {
+        if !p.is_finite() {
+            return Err(GeomError::NonFinite("point"));
+        }
+        if p.z() <= 1e-12 {
+            return Err(GeomError::BehindCamera);
+        }
+        let (x, y) = (p.x() / p.z(), p.y() / p.z());
+        if libm::hypot(x, y) >= self.distortion.monotonic_radius() {
+            return Err(GeomError::OutsideDistortionDomain);
+        }
+        self.project(p)
     }
 
     /// Distorts an ideal pinhole pixel into the pixel the camera would measure (closed form).
@@ -383,6 +431,20 @@ mod tests {
             assert!(worst < 0.01, "worst residual {worst}");
             assert!(worst < 1e-6, "Newton should be far below spec, got {worst}");
         }
+    }
+
+    #[test]
+    fn monotonic_radius_of_table_2_1() {
+        // 1 + 3 k1 r² + 5 k2 r⁴ = 0 → r² = 0.5185 for k1 = 0.31431, k2 = −1.10508.
+        let r = BOTTOM_CAMERA_V33.distortion.monotonic_radius();
+        assert!((r * r - 0.51852).abs() < 1e-3, "{r}");
+        assert_eq!(Distortion::NONE.monotonic_radius(), 10.0);
+        let cam = BOTTOM_CAMERA_V33;
+        // A ray 45° off-axis folds back into the image with `project`, but is rejected here.
+        let far = Point3::<Optical>::new(1.0, 0.3, 1.0);
+        assert!(cam.contains(cam.project(&far).unwrap()));
+        assert_eq!(cam.project_in_domain(&far), Err(GeomError::OutsideDistortionDomain));
+        assert!(cam.project_in_domain(&Point3::new(0.1, 0.1, 1.0)).is_ok());
     }
 
     #[test]

@@ -13,6 +13,9 @@ pub enum GeomError {
     InvalidCamera(&'static str),
     /// The point lies on or behind the camera's image plane (z ≤ 0 in the optical frame).
     BehindCamera,
+    /// The point's ray lies beyond the radius where the distortion polynomial stops being
+    /// monotonic, where eq. 2.8 folds far-away rays back into the image.
+    OutsideDistortionDomain,
     /// An iterative method did not reach its tolerance within its iteration bound.
     NotConverged {
         /// Iterations performed.
@@ -41,6 +44,7 @@ impl fmt::Display for GeomError {
             GeomError::NonFinite(what) => write!(f, "non-finite input: {what}"),
             GeomError::InvalidCamera(why) => write!(f, "invalid camera parameters: {why}"),
             GeomError::BehindCamera => write!(f, "point is on or behind the camera plane (z <= 0)"),
+            GeomError::OutsideDistortionDomain => write!(f, "ray lies outside the lens model's valid (monotonic) radius"),
             GeomError::NotConverged { iterations, residual } => {
                 write!(f, "did not converge after {iterations} iterations (residual {residual:e})")
             }
