@@ -41,6 +41,10 @@ fn main() {
     let mut bp: Box<[u8; PIXELS]> = vec![0u8; PIXELS].into_boxed_slice().try_into().unwrap();
     model.back_project(&frame, &mut bp[..]).unwrap();
     let mut sink = 0usize;
+    if stage == "stats" {
+        println!("ambiguous pixels {} of 76800; rows at max: see track", tracker.ambiguous_pixels(&frame));
+        println!("blob {:?}", tracker.track(&frame));
+    }
     for _ in 0..n {
         match stage {
             "convert" => nao_vision::color::yuyv_to_hsy(black_box(&frame), &mut hsy).unwrap(),

@@ -131,7 +131,36 @@ impl Tracker {
         }
     }
 
-    /// The common back-projection value of a cell, or [`AMBIGUOUS`].
+    /// The exact maximum of one row. The inner loop has no branch: table entries of
+    /// ambiguous cells are ≥ 0x100, so they dominate the maximum and flag the row, which is
+    /// then rescanned with exact evaluation of its ambiguous pixels.
+    fn exact_row_max(&self, frame: &YuyvFrame<'_>, y: usize) -> u8 {
+        let lut = &self.lut;
+        let (mut m0, mut m1) = (0u32, 0u32);
+        let row: &[u8; 640] = match frame.row(y).try_into() {
+            Ok(r) => r,
+            Err(_) => return 0,
+        };
+        for c in row.as_chunks::<4>().0 {
+            let w = u32::from_le_bytes(*c);
+            let uv = (((w >> 4) & 0xFC0) | (w >> 26)) as usize;
+            m0 = m0.max(lut[(((w << 9) & 0x1F000) as usize | uv) & (LUT_LEN - 1)] as u32);
+            m1 = m1.max(lut[(((w >> 7) & 0x1F000) as usize | uv) & (LUT_LEN - 1)] as u32);
+        }
+        let m = m0.max(m1);
+        if m < AMBIGUOUS as u32 {
+            return m as u8;
+        }
+        let mut row_max = 0u8;
+        for px in frame.row(y).chunks_exact(4) {
+            let uv = lut_uv(px[1], px[3]);
+            row_max = row_max.max(self.pixel_value(px[0], px[1], px[3], uv)).max(self.pixel_value(px[2], px[1], px[3], uv));
+        }
+        row_max
+    }
+
+    /// The common back-projection value of a cell, or [`AMBIGUOUS`] ORed with the largest
+    /// value its pixels can take.
     fn classify_cell(&self, y0: i32, y1: i32, u0: i32, u1: i32, v0: i32, v1: i32) -> u16 {
         let (mut smin, mut smax) = (255i32, 0i32);
         let mut hues = [0i32; 8];
@@ -174,18 +203,20 @@ impl Tracker {
                 hue_bins[HUE_BIN[h.rem_euclid(180) as usize] as usize] = true;
             }
         }
-        let mut value: Option<u8> = None;
+        // The common value, or AMBIGUOUS with the largest reachable value in the low byte.
+        let (mut lo, mut hi) = (u8::MAX, 0u8);
         for (hb, _) in hue_bins.iter().enumerate().filter(|(_, &on)| on) {
             for sb in sb0..=sb1 {
                 let v = self.model.value_of_bins(hb, sb);
-                match value {
-                    None => value = Some(v),
-                    Some(w) if w != v => return AMBIGUOUS,
-                    _ => {}
-                }
+                lo = lo.min(v);
+                hi = hi.max(v);
             }
         }
-        value.map_or(AMBIGUOUS, u16::from)
+        if lo == hi {
+            lo as u16
+        } else {
+            AMBIGUOUS | hi as u16
+        }
     }
 
     /// The exact value of one pixel, from the table when its cell is unambiguous.
@@ -198,6 +229,17 @@ impl Tracker {
             let (h, s) = hue_saturation(luma, &Chroma::new(u, v));
             self.model.value(h, s)
         }
+    }
+
+    /// How many pixels of a frame fall in ambiguous cells (computed exactly), for measurements.
+    pub fn ambiguous_pixels(&self, frame: &YuyvFrame<'_>) -> usize {
+        let mut n = 0;
+        for px in frame.bytes().chunks_exact(4) {
+            let uv = lut_uv(px[1], px[3]);
+            n += (self.lut[lut_index(px[0], uv)] >= AMBIGUOUS) as usize;
+            n += (self.lut[lut_index(px[2], uv)] >= AMBIGUOUS) as usize;
+        }
+        n
     }
 
     /// The share of table cells that are ambiguous (for measurements).
@@ -213,26 +255,13 @@ impl Tracker {
     /// The per-frame path (§4.3.1): the largest blob of pixels at the frame's maximum back
     /// projection (≥ max − δ), or `None` when the maximum is 0 or no blob reaches `min_area`.
     pub fn track(&mut self, frame: &YuyvFrame<'_>) -> Option<Blob> {
-        // Pass 1: the maximum of every row, one 32-bit word (Y0 U Y1 V) per pixel pair.
-        let mut global = 0u16;
+        // Pass 1: the exact maximum of every row (no full-frame intermediate).
+        let mut global = 0u8;
         for y in 0..HEIGHT {
-            let mut row_max = 0u16;
-            for px in frame.row(y).chunks_exact(4) {
-                let w = u32::from_le_bytes([px[0], px[1], px[2], px[3]]);
-                let uv = (((w >> 10) & 0x3F) << 6 | (w >> 26)) as usize;
-                let i0 = (((w & 0xF8) << 9) as usize | uv) & (LUT_LEN - 1);
-                let i1 = ((((w >> 16) & 0xF8) << 9) as usize | uv) & (LUT_LEN - 1);
-                let (mut a, mut b) = (self.lut[i0], self.lut[i1]);
-                if (a | b) >= AMBIGUOUS {
-                    a = self.pixel_value(px[0], px[1], px[3], uv) as u16;
-                    b = self.pixel_value(px[2], px[1], px[3], uv) as u16;
-                }
-                row_max = row_max.max(a.max(b));
-            }
-            self.row_max[y] = row_max as u8;
-            global = global.max(row_max);
+            let m = self.exact_row_max(frame, y);
+            self.row_max[y] = m;
+            global = global.max(m);
         }
-        let global = global as u8;
         if global == 0 {
             return None;
         }
