@@ -1,0 +1,406 @@
+//! The robot model: `assets/nao_v33.urdf` loaded with urdf-rs into a kinematic tree, forward
+//! kinematics of every link, and right-arm inverse kinematics of the thumb tip.
+
+use nalgebra::{Isometry3, Translation3, UnitQuaternion, Vector3};
+use std::collections::HashMap;
+
+/// The bundled Nao V3.3 model.
+pub const NAO_V33_URDF: &str = include_str!("../../../assets/nao_v33.urdf");
+
+/// A model error, naming the element at fault.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum ModelError {
+    /// The URDF could not be parsed.
+    #[error("URDF parse error: {0}")]
+    Parse(String),
+    /// A joint names a link that does not exist.
+    #[error("joint {joint}: unknown {role} link {link:?}")]
+    UnknownLink { joint: String, role: &'static str, link: String },
+    /// A link has two parents, or there is no single root.
+    #[error("inconsistent tree: {0}")]
+    Tree(String),
+    /// A joint type this model does not support.
+    #[error("joint {0}: only revolute and fixed joints are supported")]
+    UnsupportedJoint(String),
+    /// A revolute joint without a usable axis or limits.
+    #[error("joint {joint}: {why}")]
+    BadJoint { joint: String, why: &'static str },
+    /// A mimic joint names an unknown joint.
+    #[error("joint {joint}: mimics unknown joint {target:?}")]
+    UnknownMimic { joint: String, target: String },
+    /// No such frame (link) or joint.
+    #[error("unknown frame or joint {0:?}")]
+    Unknown(String),
+    /// The IK target could not be reached within tolerance.
+    #[error("target unreachable: closest thumb position is {0:.4} m away")]
+    Unreachable(f64),
+    /// A non-finite input.
+    #[error("non-finite input: {0}")]
+    NonFinite(&'static str),
+}
+
+/// A primitive collision shape of a link.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum ShapeKind {
+    /// A box with these half extents.
+    Box(Vector3<f64>),
+    /// A cylinder along its z axis: radius and half length.
+    Cylinder(f64, f64),
+    /// A sphere.
+    Sphere(f64),
+}
+
+/// A shape placed in its link.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Shape {
+    /// The primitive.
+    pub kind: ShapeKind,
+    /// The shape's pose in the link frame.
+    pub link_from_shape: Isometry3<f64>,
+}
+
+/// A link.
+#[derive(Debug, Clone)]
+pub struct Link {
+    /// Name.
+    pub name: String,
+    /// Mass, kg.
+    pub mass: f64,
+    /// Collision primitives.
+    pub shapes: Vec<Shape>,
+}
+
+/// A joint (revolute or fixed).
+#[derive(Debug, Clone)]
+pub struct Joint {
+    /// Name.
+    pub name: String,
+    /// Parent link index.
+    pub parent: usize,
+    /// Child link index.
+    pub child: usize,
+    /// Parent-link-from-joint pose at q = 0.
+    pub origin: Isometry3<f64>,
+    /// Unit axis (revolute), in the joint frame.
+    pub axis: Option<Vector3<f64>>,
+    /// Lower and upper limits, rad.
+    pub limits: (f64, f64),
+    /// Velocity limit, rad/s.
+    pub velocity: f64,
+    /// `(joint index, multiplier, offset)` when this joint mimics another.
+    pub mimic: Option<(usize, f64, f64)>,
+}
+
+/// The kinematic model of a robot.
+#[derive(Debug, Clone)]
+pub struct RobotModel {
+    links: Vec<Link>,
+    joints: Vec<Joint>,
+    link_index: HashMap<String, usize>,
+    joint_index: HashMap<String, usize>,
+    /// Joints in an order where every parent link is placed before its children.
+    order: Vec<usize>,
+    root: usize,
+}
+
+fn pose(p: &urdf_rs::Pose) -> Isometry3<f64> {
+    Isometry3::from_parts(
+        Translation3::new(p.xyz[0], p.xyz[1], p.xyz[2]),
+        UnitQuaternion::from_euler_angles(p.rpy[0], p.rpy[1], p.rpy[2]),
+    )
+}
+
+/// Joint angles by joint index (missing = 0).
+pub type JointAngles = Vec<f64>;
+
+impl RobotModel {
+    /// The bundled Nao V3.3.
+    pub fn nao_v33() -> Self {
+        // The bundled file is checked by the tests, so it always parses.
+        Self::from_urdf_str(NAO_V33_URDF).expect("bundled URDF is valid")
+    }
+
+    /// Loads a URDF file.
+    pub fn from_urdf_file(path: &std::path::Path) -> Result<Self, ModelError> {
+        let text = std::fs::read_to_string(path).map_err(|e| ModelError::Parse(format!("{}: {e}", path.display())))?;
+        Self::from_urdf_str(&text)
+    }
+
+    /// Parses a URDF and checks it is one tree of revolute and fixed joints.
+    pub fn from_urdf_str(text: &str) -> Result<Self, ModelError> {
+        let robot = urdf_rs::read_from_string(text).map_err(|e| ModelError::Parse(e.to_string()))?;
+        let mut links = Vec::new();
+        let mut link_index = HashMap::new();
+        for l in &robot.links {
+            let shapes = l
+                .collision
+                .iter()
+                .filter_map(|c| {
+                    let kind = match &c.geometry {
+                        urdf_rs::Geometry::Box { size } => ShapeKind::Box(Vector3::new(size[0], size[1], size[2]) / 2.0),
+                        urdf_rs::Geometry::Cylinder { radius, length } => ShapeKind::Cylinder(*radius, length / 2.0),
+                        urdf_rs::Geometry::Sphere { radius } => ShapeKind::Sphere(*radius),
+                        _ => return None,
+                    };
+                    Some(Shape { kind, link_from_shape: pose(&c.origin) })
+                })
+                .collect();
+            if link_index.insert(l.name.clone(), links.len()).is_some() {
+                return Err(ModelError::Tree(format!("link {:?} defined twice", l.name)));
+            }
+            links.push(Link { name: l.name.clone(), mass: l.inertial.mass.value, shapes });
+        }
+        let mut joints = Vec::new();
+        let mut joint_index = HashMap::new();
+        let mut has_parent = vec![false; links.len()];
+        for j in &robot.joints {
+            let find = |name: &str, role| {
+                link_index.get(name).copied().ok_or_else(|| ModelError::UnknownLink { joint: j.name.clone(), role, link: name.to_string() })
+            };
+            let parent = find(&j.parent.link, "parent")?;
+            let child = find(&j.child.link, "child")?;
+            if has_parent[child] {
+                return Err(ModelError::Tree(format!("link {:?} has two parents", j.child.link)));
+            }
+            has_parent[child] = true;
+            let axis = match j.joint_type {
+                urdf_rs::JointType::Fixed => None,
+                urdf_rs::JointType::Revolute => {
+                    let a = Vector3::new(j.axis.xyz[0], j.axis.xyz[1], j.axis.xyz[2]);
+                    if !(a.norm() > 1e-9) {
+                        return Err(ModelError::BadJoint { joint: j.name.clone(), why: "zero axis" });
+                    }
+                    if !(j.limit.lower <= j.limit.upper) {
+                        return Err(ModelError::BadJoint { joint: j.name.clone(), why: "lower limit above upper" });
+                    }
+                    Some(a.normalize())
+                }
+                _ => return Err(ModelError::UnsupportedJoint(j.name.clone())),
+            };
+            joint_index.insert(j.name.clone(), joints.len());
+            joints.push(Joint {
+                name: j.name.clone(),
+                parent,
+                child,
+                origin: pose(&j.origin),
+                axis,
+                limits: (j.limit.lower, j.limit.upper),
+                velocity: j.limit.velocity,
+                mimic: None,
+            });
+        }
+        for (k, j) in robot.joints.iter().enumerate() {
+            if let Some(m) = &j.mimic {
+                let target = *joint_index
+                    .get(&m.joint)
+                    .ok_or_else(|| ModelError::UnknownMimic { joint: j.name.clone(), target: m.joint.clone() })?;
+                joints[k].mimic = Some((target, m.multiplier.unwrap_or(1.0), m.offset.unwrap_or(0.0)));
+            }
+        }
+        let roots: Vec<usize> = (0..links.len()).filter(|&i| !has_parent[i]).collect();
+        if roots.len() != 1 {
+            return Err(ModelError::Tree(format!("expected one root link, found {}", roots.len())));
+        }
+        let root = roots[0];
+        // Breadth-first order from the root.
+        let mut order = Vec::new();
+        let mut frontier = vec![root];
+        while let Some(l) = frontier.pop() {
+            for (k, j) in joints.iter().enumerate() {
+                if j.parent == l {
+                    order.push(k);
+                    frontier.push(j.child);
+                }
+            }
+        }
+        if order.len() != joints.len() {
+            return Err(ModelError::Tree("joints not connected to the root".into()));
+        }
+        Ok(Self { links, joints, link_index, joint_index, order, root })
+    }
+
+    /// The root link's name (`torso` for the Nao).
+    pub fn root_name(&self) -> &str {
+        &self.links[self.root].name
+    }
+    /// All links.
+    pub fn links(&self) -> &[Link] {
+        &self.links
+    }
+    /// All joints.
+    pub fn joints(&self) -> &[Joint] {
+        &self.joints
+    }
+    /// Names of the revolute joints.
+    pub fn joint_names(&self) -> Vec<String> {
+        self.joints.iter().filter(|j| j.axis.is_some()).map(|j| j.name.clone()).collect()
+    }
+    /// Index of a joint.
+    pub fn joint(&self, name: &str) -> Result<usize, ModelError> {
+        self.joint_index.get(name).copied().ok_or_else(|| ModelError::Unknown(name.to_string()))
+    }
+    /// Index of a link (frame).
+    pub fn link(&self, name: &str) -> Result<usize, ModelError> {
+        self.link_index.get(name).copied().ok_or_else(|| ModelError::Unknown(name.to_string()))
+    }
+    /// Limits of a revolute joint.
+    pub fn limits(&self, name: &str) -> Result<(f64, f64), ModelError> {
+        let j = &self.joints[self.joint(name)?];
+        if j.axis.is_none() {
+            return Err(ModelError::Unknown(format!("{name} (fixed joint)")));
+        }
+        Ok(j.limits)
+    }
+    /// A zero joint vector.
+    pub fn zero(&self) -> JointAngles {
+        vec![0.0; self.joints.len()]
+    }
+    /// Joint angles from (name, value) pairs; unknown names are an error.
+    pub fn angles<'a>(&self, values: impl IntoIterator<Item = (&'a str, f64)>) -> Result<JointAngles, ModelError> {
+        let mut q = self.zero();
+        for (n, v) in values {
+            if !v.is_finite() {
+                return Err(ModelError::NonFinite("joint angle"));
+            }
+            q[self.joint(n)?] = v;
+        }
+        Ok(q)
+    }
+
+    /// The effective angle of joint `k` (mimic joints follow their master).
+    fn angle(&self, q: &[f64], k: usize) -> f64 {
+        match self.joints[k].mimic {
+            Some((m, mult, off)) => q.get(m).copied().unwrap_or(0.0) * mult + off,
+            None => q.get(k).copied().unwrap_or(0.0),
+        }
+    }
+
+    /// Forward kinematics: the pose of every link in the root frame.
+    pub fn forward(&self, q: &[f64]) -> Vec<Isometry3<f64>> {
+        let mut poses = vec![Isometry3::identity(); self.links.len()];
+        for &k in &self.order {
+            let j = &self.joints[k];
+            let rot = match j.axis {
+                Some(a) => UnitQuaternion::from_axis_angle(&nalgebra::Unit::new_unchecked(a), self.angle(q, k)),
+                None => UnitQuaternion::identity(),
+            };
+            poses[j.child] = poses[j.parent] * j.origin * Isometry3::from_parts(Translation3::identity(), rot);
+        }
+        poses
+    }
+
+    /// The pose of frame `name` in the root (`torso`) frame at joint angles `q`.
+    pub fn frame(&self, name: &str, q: &[f64]) -> Result<Isometry3<f64>, ModelError> {
+        let l = self.link(name)?;
+        Ok(self.forward(q)[l])
+    }
+
+    /// Right-arm IK: joint angles (RShoulderPitch, RShoulderRoll, RElbowYaw, RElbowRoll,
+    /// RWristYaw) placing `r_thumb_tip` at `target` (torso frame), starting from `q0`,
+    /// within joint limits (damped least squares). Unreachable targets are an error carrying
+    /// the closest distance; the tolerance is 2 mm.
+    pub fn ik_right_thumb(&self, target: Vector3<f64>, q0: &[f64]) -> Result<JointAngles, ModelError> {
+        if !target.iter().all(|v| v.is_finite()) {
+            return Err(ModelError::NonFinite("target"));
+        }
+        let arm: Vec<usize> = ["RShoulderPitch", "RShoulderRoll", "RElbowYaw", "RElbowRoll", "RWristYaw"]
+            .iter()
+            .map(|n| self.joint(n))
+            .collect::<Result<_, _>>()?;
+        let tip = self.link("r_thumb_tip")?;
+        let mut q = q0.to_vec();
+        q.resize(self.joints.len(), 0.0);
+        let pos = |q: &[f64]| self.forward(q)[tip].translation.vector;
+        let mut best = (f64::INFINITY, q.clone());
+        for _ in 0..200 {
+            let p = pos(&q);
+            let e = target - p;
+            let err = e.norm();
+            if err < best.0 {
+                best = (err, q.clone());
+            }
+            if err < 1e-4 {
+                break;
+            }
+            // numerical Jacobian 3 x 5
+            let mut jac = nalgebra::SMatrix::<f64, 3, 5>::zeros();
+            for (c, &k) in arm.iter().enumerate() {
+                let mut qq = q.clone();
+                qq[k] += 1e-6;
+                jac.set_column(c, &((pos(&qq) - p) / 1e-6));
+            }
+            let lambda2 = 1e-4;
+            let jjt = jac * jac.transpose() + nalgebra::Matrix3::identity() * lambda2;
+            let Some(inv) = jjt.try_inverse() else { break };
+            let dq = jac.transpose() * inv * e;
+            for (c, &k) in arm.iter().enumerate() {
+                let (lo, hi) = self.joints[k].limits;
+                q[k] = (q[k] + dq[c].clamp(-0.3, 0.3)).clamp(lo, hi);
+            }
+        }
+        if best.0 <= 2e-3 {
+            Ok(best.1)
+        } else {
+            Err(ModelError::Unreachable(best.0))
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn zero_pose_reproduces_published_offsets() {
+        let m = RobotModel::nao_v33();
+        assert_eq!(m.root_name(), "torso");
+        let q = m.zero();
+        let t = |n: &str| m.frame(n, &q).unwrap().translation.vector;
+        assert!((t("RShoulder") - Vector3::new(0.0, -0.098, 0.100)).norm() < 1e-12);
+        assert!((t("Head") - Vector3::new(0.0, 0.0, 0.1265)).norm() < 1e-12);
+        assert!((t("CameraBottom_frame") - Vector3::new(0.0488, 0.0, 0.1265 + 0.02381)).norm() < 1e-12);
+        assert!((t("CameraTop_frame") - Vector3::new(0.0539, 0.0, 0.1265 + 0.0679)).norm() < 1e-12);
+        // shoulder to hand frame: 105 + 55.95 + 57.75 mm along x, -15 mm in y, -12.31 mm in z
+        assert!((t("r_gripper") - Vector3::new(0.21870, -0.113, 0.100 - 0.01231)).norm() < 1e-9);
+        // sole: 85 + 100 + 102.9 + 45.19 mm below the torso
+        assert!((t("r_sole") - Vector3::new(0.0, -0.05, -(0.085 + 0.1 + 0.1029 + 0.04519))).norm() < 1e-9);
+        let bottom = m.frame("CameraBottom_frame", &q).unwrap();
+        let axis = bottom.rotation * Vector3::x();
+        assert!((axis.z + 0.6981f64.sin()).abs() < 1e-9, "bottom camera 40° down");
+        assert_eq!(m.joint_names().len(), 26);
+    }
+
+    #[test]
+    fn hip_yaw_pitch_is_coupled() {
+        let m = RobotModel::nao_v33();
+        let q = m.angles([("LHipYawPitch", -0.5)]).unwrap();
+        let r = m.frame("RPelvis", &q).unwrap();
+        let l = m.frame("LPelvis", &q).unwrap();
+        // mirror images: the rotation angles are equal
+        assert!((r.rotation.angle() - l.rotation.angle()).abs() < 1e-12 && r.rotation.angle() > 0.4);
+    }
+
+    #[test]
+    fn ik_round_trips_and_refuses_far_targets() {
+        let m = RobotModel::nao_v33();
+        let q = m.angles([("RShoulderPitch", 0.6), ("RShoulderRoll", -0.3), ("RElbowYaw", 1.0), ("RElbowRoll", 0.8)]).unwrap();
+        let target = m.frame("r_thumb_tip", &q).unwrap().translation.vector;
+        let sol = m.ik_right_thumb(target, &m.zero()).unwrap();
+        let got = m.frame("r_thumb_tip", &sol).unwrap().translation.vector;
+        assert!((got - target).norm() < 2e-3);
+        for k in ["RShoulderPitch", "RShoulderRoll", "RElbowYaw", "RElbowRoll", "RWristYaw"] {
+            let (lo, hi) = m.limits(k).unwrap();
+            let v = sol[m.joint(k).unwrap()];
+            assert!(v >= lo && v <= hi);
+        }
+        assert!(matches!(m.ik_right_thumb(Vector3::new(0.6, -0.1, 0.1), &m.zero()), Err(ModelError::Unreachable(_))));
+    }
+
+    #[test]
+    fn malformed_urdf_names_the_element() {
+        let bad = NAO_V33_URDF.replace("<parent link=\"Neck\"/>", "<parent link=\"Nek\"/>");
+        let e = RobotModel::from_urdf_str(&bad).unwrap_err();
+        assert!(e.to_string().contains("HeadPitch") && e.to_string().contains("Nek"), "{e}");
+        assert!(matches!(RobotModel::from_urdf_str("<robot"), Err(ModelError::Parse(_))));
+    }
+}
