@@ -6,3 +6,4 @@
 //! See the README for what is simulated and what is still simplified.
 
 pub mod model;
+pub mod render;
