@@ -7,3 +7,5 @@
 
 pub mod model;
 pub mod render;
+pub mod world;
+pub mod trial;

@@ -1,0 +1,142 @@
+//! Trials and experiments: the pick-up state machine of nao-control driving the simulated
+//! world through the `Robot` trait, with results in the form of Tables 5.1–5.4.
+
+use crate::world::{colour_rgb, Cube, SimParams, World};
+use nalgebra::Vector3;
+use nao_control::{ControlParams, FailureReason, PickUp, StateKind, Transition};
+use nao_geom::camera::BOTTOM_CAMERA_V33;
+use nao_vision::histogram::BINS;
+use nao_vision::{Labeller, Mode, ObjectModel, Tracker, TrackerParams};
+use rand::{Rng, SeedableRng};
+use rand_chacha::ChaCha8Rng;
+
+/// Which robot (§5.8).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum RobotKind {
+    /// The nominal V3.3 with the calibration of Table 2.1.
+    Nominal,
+    /// Another V3.3: calibration and encoders perturbed within Table 5.5's spread.
+    Another,
+}
+
+/// The set-up of one trial.
+#[derive(Clone, Debug)]
+pub struct TrialSetup {
+    /// Seed of everything random in the trial.
+    pub seed: u64,
+    /// Which robot.
+    pub robot: RobotKind,
+    /// The Nao frame in the room (x, y, θ).
+    pub robot_pose: [f64; 3],
+    /// The cube's centre (x, y) and colour name.
+    pub cube: (f64, f64, String),
+    /// Simulated-time limit, s.
+    pub time_limit: f64,
+}
+
+impl TrialSetup {
+    /// A random set-up from a seed (§5.7): the robot near the room centre with a random
+    /// heading, one blue cube ≥ 0.30 m from the border and ≥ 0.25 m from the robot.
+    pub fn random(seed: u64, robot: RobotKind) -> Self {
+        let mut rng = ChaCha8Rng::seed_from_u64(seed ^ 0xC0FFEE);
+        let robot_pose: [f64; 3] = [rng.random_range(-0.2..0.2), rng.random_range(-0.2..0.2), rng.random_range(-3.14159..3.14159)];
+        let cube = loop {
+            let (x, y): (f64, f64) = (rng.random_range(-0.7..0.7), rng.random_range(-0.7..0.7));
+            if (x - robot_pose[0]).hypot(y - robot_pose[1]) > 0.25 {
+                break (x, y, "blue".to_string());
+            }
+        };
+        Self { seed, robot, robot_pose, cube, time_limit: 400.0 }
+    }
+}
+
+/// The outcome of one trial.
+#[derive(Clone, Debug, PartialEq)]
+pub struct TrialResult {
+    /// The cube really is in the hand and the robot said Done.
+    pub success: bool,
+    /// Grasp attempts made.
+    pub attempts: u32,
+    /// Why it failed (Table 5.2 names), or None.
+    pub failure_reason: Option<String>,
+    /// Simulated duration, s.
+    pub duration_s: f64,
+    /// Every state transition, for logs.
+    pub transitions: Vec<Transition>,
+}
+
+/// An observer of a running trial (e.g. an MCAP recorder).
+pub trait Observer {
+    /// Called after every control cycle.
+    fn cycle(&mut self, world: &World, machine: &PickUp, transition: Option<&Transition>);
+}
+
+/// Runs one trial to its end (or its time limit).
+pub fn run_trial(setup: &TrialSetup, params: &ControlParams, observer: Option<&mut dyn Observer>) -> TrialResult {
+    let colour = colour_rgb(&setup.cube.2).unwrap_or([25.0, 55.0, 190.0]);
+    let sim = SimParams::default();
+    let cube = Cube { position: Vector3::new(setup.cube.0, setup.cube.1, sim.cube_size / 2.0), yaw: 0.3, colour };
+    let mut world = World::new(setup.seed, setup.robot_pose, vec![cube], sim, setup.robot == RobotKind::Another);
+    let mut hue = [0.0f32; BINS];
+    hue[0] = 1.0;
+    let placeholder = ObjectModel::from_counts(hue, hue, [[1.0; BINS]; BINS], Mode::Separable).expect("valid placeholder");
+    let mut tracker = Box::new(Tracker::new(placeholder, TrackerParams::default()));
+    let mut labeller = Box::new(Labeller::new());
+    let mut machine = PickUp::new(*params, BOTTOM_CAMERA_V33, Mode::Separable, 0.0);
+    let mut transitions = Vec::new();
+    let mut observer = observer;
+    let period = 1.0 / 15.0;
+    while world.time() < setup.time_limit && !machine.finished() {
+        let t = machine.cycle(&mut world, &mut tracker, &mut labeller);
+        if let Some(obs) = observer.as_deref_mut() {
+            obs.cycle(&world, &machine, t.as_ref());
+        }
+        if let Some(t) = t {
+            transitions.push(t);
+        }
+        world.step(period);
+    }
+    let held = world.held_cube().is_some();
+    let (success, reason) = match machine.state() {
+        StateKind::Done if held => (true, None),
+        StateKind::Done => (false, Some("hand check false positive".to_string())),
+        StateKind::Failed(FailureReason::HandCheckFailed) if held => (false, Some("hand is empty (misdetection)".to_string())),
+        StateKind::Failed(r) => (false, Some(r.name().to_string())),
+        _ => (false, Some("time limit".to_string())),
+    };
+    TrialResult { success, attempts: machine.attempt(), failure_reason: reason, duration_s: world.time(), transitions }
+}
+
+/// The seed of trial `i` of an experiment with seed `seed`: `seed * 1_000_003 + i`.
+pub fn trial_seed(seed: u64, i: u64) -> u64 {
+    seed.wrapping_mul(1_000_003).wrapping_add(i)
+}
+
+/// Formats results as Tables 5.1/5.2.
+pub fn table(results: &[TrialResult]) -> String {
+    let n = results.len().max(1);
+    let ok: Vec<&TrialResult> = results.iter().filter(|r| r.success).collect();
+    let pct = |a: usize, b: usize| if b == 0 { 0.0 } else { 100.0 * a as f64 / b as f64 };
+    let by = |k: u32| ok.iter().filter(|r| r.attempts == k).count();
+    let mut s = String::new();
+    s.push_str("Outcome of the experiment                 Number  Percent\n");
+    s.push_str(&format!("Pick up was successful                    {:>6}  {:>6.1}\n", ok.len(), pct(ok.len(), n)));
+    for (k, name) in [(1, "Nao grasped the cube the first time"), (2, "Nao needed two trials"), (3, "Nao needed three trials")] {
+        s.push_str(&format!("  {:<39} {:>6}  {:>6.1}\n", name, by(k), pct(by(k), ok.len())));
+    }
+    let failed = results.len() - ok.len();
+    s.push_str(&format!("Pick up failed                            {:>6}  {:>6.1}\n\n", failed, pct(failed, n)));
+    s.push_str("Reasons for failing                       Number\n");
+    let mut reasons: Vec<(String, usize)> = Vec::new();
+    for r in results.iter().filter(|r| !r.success) {
+        let name = r.failure_reason.clone().unwrap_or_default();
+        match reasons.iter_mut().find(|(n, _)| *n == name) {
+            Some(e) => e.1 += 1,
+            None => reasons.push((name, 1)),
+        }
+    }
+    for (name, c) in reasons {
+        s.push_str(&format!("{name:<41} {c:>6}\n"));
+    }
+    s
+}

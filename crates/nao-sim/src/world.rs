@@ -1,0 +1,699 @@
+//! The simulated world: a Nao V3.3 (the URDF model, joints tracking their targets with
+//! velocity limits) in its room with foam cubes, implementing nao-control's [`Robot`] trait.
+//!
+//! What is modelled, and how (all randomness from one seeded generator per world):
+//! - **Walking** (§4.1): the normalized command times the published maxima (0.0952 m/s,
+//!   0.05 m/s sideways, 0.83 rad/s), with per-step slip: the distance walked differs from the
+//!   command (σ 6 % along, more while turning), a lateral drift proportional to turning, and a
+//!   torso sway at the step frequency that shakes the camera (and blurs its frames).
+//! - **Feet push cubes**: a cube overlapping a foot's sole rectangle is pushed out of it along
+//!   the robot's motion (a kinematic contact, not a rapier solve — see the README).
+//! - **Recorded motions** as joint keyframe interpolation: bow down (left arm supporting,
+//!   §5.4) ending with a displacement of σ_x = 0.0077 m, σ_y = 0.0312 m (Fig. 5.3); sit up;
+//!   stand up (§5.6).
+//! - **Joint temperature** rising with load and cooling at rest; the fall probability of a
+//!   bow grows with it (§5.7).
+//! - **Grasping**: the closing hand holds the cube when the cube's centre lies between thumb
+//!   and fingers (a box in the hand frame, from the finger/thumb frames of NAO_FACTS §5); a held
+//!   cube follows the hand.
+//! - **Sensing**: joint encoders with noise (and, for "another robot", fixed offsets); the
+//!   transforms the controller gets are forward kinematics of the *sensed* angles.
+
+use crate::model::{JointAngles, RobotModel};
+use crate::render::{Renderer, Room, Solid};
+use nalgebra::{Isometry3, Point3 as NPoint3, Translation3, UnitQuaternion, Vector3};
+use nao_control::robot::{CameraFrame, CameraId, Motion, Robot, SensedState};
+use nao_geom::camera::{CameraModel, Distortion, Intrinsics, BOTTOM_CAMERA_V33, ROBOT_TO_ROBOT_SIGMA};
+use nao_geom::frames::{Camera, Hand, Isometry, Nao, Point3, RightLeg, Torso};
+use nao_vision::YuyvFrame;
+use rand::{Rng, SeedableRng};
+use rand_chacha::ChaCha8Rng;
+use rand_distr::{Distribution, Normal};
+
+/// Cube colours (saturated RGB).
+pub fn colour_rgb(name: &str) -> Option<[f32; 3]> {
+    Some(match name {
+        "blue" => [25.0, 55.0, 190.0],
+        "red" => [200.0, 28.0, 32.0],
+        "green" => [30.0, 150.0, 45.0],
+        "yellow" => [215.0, 190.0, 25.0],
+        _ => return None,
+    })
+}
+
+/// Simulation parameters (our choices, documented; the thesis numbers are cited).
+#[derive(Clone, Debug)]
+pub struct SimParams {
+    /// Physics step, s.
+    pub dt: f64,
+    /// Camera frame period, s (15 Hz).
+    pub camera_period: f64,
+    /// Forward speed at command 1.0, m/s (NAO_FACTS §4: 0.0952).
+    pub max_vx: f64,
+    /// Sideways speed at command 1.0, m/s (unknown for V3; ours: 0.05).
+    pub max_vy: f64,
+    /// Turn rate at command 1.0, rad/s (NAO_FACTS §4: 0.83).
+    pub max_vtheta: f64,
+    /// Step frequency, Hz (NAO_FACTS §4: 1.67–2.38; ours 2.0).
+    pub step_hz: f64,
+    /// Relative slip of the distance walked, σ (ours: 0.06).
+    pub slip_sigma: f64,
+    /// Extra relative slip while turning, σ per unit |v_θ| (ours: 0.25).
+    pub turn_slip_sigma: f64,
+    /// Torso sway amplitude while walking, rad (ours: 0.03).
+    pub sway: f64,
+    /// Bow-down displacement σ_x, σ_y, m (Fig. 5.3: 0.0077, 0.0312).
+    pub bow_sigma: [f64; 2],
+    /// Encoder noise, rad.
+    pub encoder_sigma: f64,
+    /// Sensor noise, RGB units.
+    pub pixel_noise: f32,
+    /// Cube edge, m (ours: 0.05 — a foam cube the V3.3 hand can close on).
+    pub cube_size: f64,
+    /// Joint temperature at the start, °C (§5.7 kept it below 40).
+    pub start_temperature: f64,
+}
+
+impl Default for SimParams {
+    fn default() -> Self {
+        Self {
+            dt: 0.01,
+            camera_period: 1.0 / 15.0,
+            max_vx: 0.0952,
+            max_vy: 0.05,
+            max_vtheta: 0.83,
+            step_hz: 2.0,
+            slip_sigma: 0.06,
+            turn_slip_sigma: 0.25,
+            sway: 0.03,
+            bow_sigma: [0.0077, 0.0312],
+            encoder_sigma: 0.002,
+            pixel_noise: 2.0,
+            cube_size: 0.05,
+            start_temperature: 35.0,
+        }
+    }
+}
+
+/// A foam cube.
+#[derive(Clone, Debug)]
+pub struct Cube {
+    /// Centre in the room, m.
+    pub position: Vector3<f64>,
+    /// Yaw, rad.
+    pub yaw: f64,
+    /// RGB.
+    pub colour: [f32; 3],
+}
+
+#[derive(Clone, Copy, Debug, PartialEq)]
+enum Posture {
+    Standing,
+    Bowed,
+    Sitting,
+}
+
+#[derive(Clone, Debug)]
+struct Playback {
+    from: JointAngles,
+    to: JointAngles,
+    start: f64,
+    duration: f64,
+    motion: Motion,
+}
+
+/// The simulated robot and room.
+pub struct World {
+    /// The kinematic model.
+    pub model: RobotModel,
+    /// Parameters.
+    pub params: SimParams,
+    /// The room.
+    pub room: Room,
+    /// Cubes.
+    pub cubes: Vec<Cube>,
+    rng: ChaCha8Rng,
+    t: f64,
+    /// Room-from-Nao pose: (x, y, θ).
+    base: [f64; 3],
+    q: JointAngles,
+    q_target: JointAngles,
+    /// Fixed encoder offsets ("another robot").
+    q_bias: JointAngles,
+    posture: Posture,
+    playback: Option<Playback>,
+    walk_cmd: [f64; 3],
+    walk_to: Option<([f64; 3], f64)>,
+    step_slip: [f64; 2],
+    next_step: f64,
+    support_lift: f64,
+    held: Option<usize>,
+    hand_open: bool,
+    reachable: bool,
+    fallen: bool,
+    temperature: f64,
+    /// The camera the renderer uses (the true calibration; perturbed for "another robot").
+    pub true_camera: CameraModel,
+    renderer: Renderer,
+    frame: Vec<u8>,
+    seq: u64,
+    frame_time: f64,
+    last_camera_pose: Option<Isometry3<f64>>,
+}
+
+fn pose2(x: f64, y: f64, th: f64) -> Isometry3<f64> {
+    Isometry3::from_parts(Translation3::new(x, y, 0.0), UnitQuaternion::from_euler_angles(0.0, 0.0, th))
+}
+
+impl World {
+    /// A world: the robot's Nao frame at `robot_pose` (x, y, θ) in the room, and the cubes.
+    /// `another_robot` perturbs the camera calibration (Table 5.5 spread) and the joint
+    /// encoders (fixed offsets, σ 0.01 rad) (§5.8).
+    pub fn new(seed: u64, robot_pose: [f64; 3], cubes: Vec<Cube>, params: SimParams, another_robot: bool) -> Self {
+        let model = RobotModel::nao_v33();
+        let mut rng = ChaCha8Rng::seed_from_u64(seed);
+        let q = standing(&model);
+        let mut q_bias = model.zero();
+        let mut true_camera = BOTTOM_CAMERA_V33;
+        if another_robot {
+            let n = Normal::new(0.0, 1.0).expect("unit normal");
+            for b in q_bias.iter_mut() {
+                *b = 0.01 * n.sample(&mut rng);
+            }
+            let s = ROBOT_TO_ROBOT_SIGMA;
+            let i = true_camera.intrinsics;
+            let d = true_camera.distortion;
+            let intr = Intrinsics {
+                fx: i.fx + s.intrinsics.fx * n.sample(&mut rng),
+                fy: i.fy + s.intrinsics.fy * n.sample(&mut rng),
+                px: i.px + s.intrinsics.px * n.sample(&mut rng),
+                py: i.py + s.intrinsics.py * n.sample(&mut rng),
+            };
+            let dist = Distortion {
+                k1: d.k1 + s.distortion.k1 * n.sample(&mut rng),
+                k2: d.k2 + s.distortion.k2 * n.sample(&mut rng),
+                p1: d.p1 + s.distortion.p1 * n.sample(&mut rng),
+                p2: d.p2 + s.distortion.p2 * n.sample(&mut rng),
+                k3: 0.0,
+            };
+            true_camera = CameraModel::qvga(intr, dist).unwrap_or(BOTTOM_CAMERA_V33);
+        }
+        let renderer = Renderer::new(&true_camera);
+        let temperature = params.start_temperature;
+        let mut w = Self {
+            model,
+            params,
+            room: Room::default(),
+            cubes,
+            rng,
+            t: 0.0,
+            base: robot_pose,
+            q_target: q.clone(),
+            q,
+            q_bias,
+            posture: Posture::Standing,
+            playback: None,
+            walk_cmd: [0.0; 3],
+            walk_to: None,
+            step_slip: [1.0, 0.0],
+            next_step: 0.0,
+            support_lift: 0.0,
+            held: None,
+            hand_open: true,
+            reachable: true,
+            fallen: false,
+            temperature,
+            true_camera,
+            renderer,
+            frame: vec![0; crate::render::W * crate::render::H * 2],
+            seq: 0,
+            frame_time: 0.0,
+            last_camera_pose: None,
+        };
+        w.render();
+        w
+    }
+
+    /// Simulated time, s.
+    pub fn time(&self) -> f64 {
+        self.t
+    }
+    /// The robot's Nao frame in the room (x, y, θ): the truth.
+    pub fn robot_pose(&self) -> [f64; 3] {
+        self.base
+    }
+    /// True joint angles.
+    pub fn joint_angles(&self) -> &[f64] {
+        &self.q
+    }
+    /// Index of the held cube, if any (the truth).
+    pub fn held_cube(&self) -> Option<usize> {
+        self.held
+    }
+    /// True when the robot has fallen.
+    pub fn fallen(&self) -> bool {
+        self.fallen
+    }
+    /// Joint temperature, °C.
+    pub fn temperature(&self) -> f64 {
+        self.temperature
+    }
+    /// The latest bottom-camera frame.
+    pub fn frame(&self) -> &[u8] {
+        &self.frame
+    }
+
+    fn walking(&self) -> bool {
+        self.walk_to.is_some() || self.walk_cmd.iter().any(|v| v.abs() > 1e-6)
+    }
+
+    /// Nao-from-torso from leg kinematics: the Nao frame is midway between the soles, on the
+    /// floor, oriented like the right sole (feet flat). Plus the walking sway.
+    fn nao_from_torso_of(&self, q: &[f64], with_sway: bool) -> Isometry3<f64> {
+        let poses = self.model.forward(q);
+        let (Ok(r), Ok(l)) = (self.model.link("r_sole"), self.model.link("l_sole")) else { return Isometry3::identity() };
+        let mid = (poses[r].translation.vector + poses[l].translation.vector) / 2.0;
+        let torso_from_nao = Isometry3::from_parts(Translation3::from(mid), poses[r].rotation);
+        let mut iso = torso_from_nao.inverse();
+        if with_sway && self.walking() && self.posture == Posture::Standing {
+            let phase = 2.0 * std::f64::consts::PI * self.params.step_hz * self.t;
+            let roll = self.params.sway * phase.sin();
+            let pitch = 0.3 * self.params.sway * (2.0 * phase).sin();
+            iso = iso * Isometry3::rotation(Vector3::new(roll, pitch, 0.0));
+        }
+        if self.posture == Posture::Bowed {
+            // leaning on the support arm: lifting it tilts the robot forward (§5.5)
+            iso = Isometry3::rotation(Vector3::new(0.0, 0.6 * self.support_lift, 0.0)) * iso;
+        }
+        iso
+    }
+
+    fn room_from_torso(&self) -> Isometry3<f64> {
+        pose2(self.base[0], self.base[1], self.base[2]) * self.nao_from_torso_of(&self.q, true)
+    }
+
+    /// The true pose of a frame in the room.
+    pub fn frame_in_room(&self, name: &str) -> Option<Isometry3<f64>> {
+        let l = self.model.link(name).ok()?;
+        Some(self.room_from_torso() * self.model.forward(&self.q)[l])
+    }
+
+    fn solids(&self) -> Vec<Solid> {
+        let mut out: Vec<Solid> = self
+            .cubes
+            .iter()
+            .map(|c| Solid {
+                pose: Isometry3::from_parts(Translation3::from(c.position), UnitQuaternion::from_euler_angles(0.0, 0.0, c.yaw)),
+                half: Vector3::repeat(self.params.cube_size / 2.0),
+                colour: c.colour,
+            })
+            .collect();
+        let room_from_torso = self.room_from_torso();
+        let poses = self.model.forward(&self.q);
+        for (i, link) in self.model.links().iter().enumerate() {
+            if link.name == "Head" || link.name == "torso" {
+                continue; // the camera sits inside these
+            }
+            for s in &link.shapes {
+                let half = match s.kind {
+                    crate::model::ShapeKind::Box(h) => h,
+                    crate::model::ShapeKind::Cylinder(r, hl) => Vector3::new(r * 0.89, r * 0.89, hl),
+                    crate::model::ShapeKind::Sphere(r) => Vector3::repeat(r * 0.8),
+                };
+                out.push(Solid { pose: room_from_torso * poses[i] * s.link_from_shape, half, colour: [215.0, 215.0, 212.0] });
+            }
+        }
+        out
+    }
+
+    fn render(&mut self) {
+        let Some(cam) = self.frame_in_room("CameraBottom_frame") else { return };
+        let solids = self.solids();
+        let blur = if self.walking() { self.last_camera_pose } else { None };
+        let mut frame = std::mem::take(&mut self.frame);
+        self.renderer.render(&cam, blur.as_ref(), &self.room, &solids, self.params.pixel_noise, &mut self.rng, &mut frame);
+        self.frame = frame;
+        self.last_camera_pose = Some(cam);
+        self.seq += 1;
+        self.frame_time = self.t;
+    }
+
+    /// Advances the world by `seconds` (physics at `params.dt`, frames at the camera rate).
+    pub fn step(&mut self, seconds: f64) {
+        let n = (seconds / self.params.dt).round().max(1.0) as usize;
+        for _ in 0..n {
+            self.physics_step();
+            if self.t - self.frame_time >= self.params.camera_period - 1e-9 {
+                self.render();
+            }
+        }
+    }
+
+    fn physics_step(&mut self) {
+        let dt = self.params.dt;
+        self.t += dt;
+        // recorded motion playback
+        if let Some(p) = self.playback.clone() {
+            let a = ((self.t - p.start) / p.duration).clamp(0.0, 1.0);
+            let s = a * a * (3.0 - 2.0 * a);
+            for k in 0..self.q_target.len() {
+                self.q_target[k] = p.from[k] + s * (p.to[k] - p.from[k]);
+            }
+            if a >= 1.0 {
+                self.finish_motion(p.motion);
+                self.playback = None;
+            }
+        }
+        // joints track their targets within their velocity limits
+        for (k, j) in self.model.joints().iter().enumerate() {
+            if j.axis.is_none() {
+                continue;
+            }
+            let max = j.velocity.min(4.0) * dt;
+            let d = (self.q_target[k] - self.q[k]).clamp(-max, max);
+            self.q[k] += d;
+        }
+        // walking
+        if self.posture == Posture::Standing && !self.fallen {
+            let mut cmd = self.walk_cmd;
+            if let Some((rem, _)) = self.walk_to {
+                cmd = [
+                    (rem[0] / (self.params.max_vx * 0.5)).clamp(-1.0, 1.0),
+                    (rem[1] / (self.params.max_vy * 0.5)).clamp(-1.0, 1.0),
+                    (rem[2] / (self.params.max_vtheta * 0.5)).clamp(-1.0, 1.0),
+                ];
+            }
+            if cmd.iter().any(|v| v.abs() > 1e-6) {
+                if self.t >= self.next_step {
+                    self.next_step = self.t + 1.0 / self.params.step_hz;
+                    let n = Normal::new(0.0, 1.0).expect("unit normal");
+                    let turn = cmd[2].abs();
+                    let sigma = self.params.slip_sigma + self.params.turn_slip_sigma * turn;
+                    self.step_slip = [1.0 - 0.04 + sigma * n.sample(&mut self.rng), 0.02 * turn * n.sample(&mut self.rng)];
+                }
+                let v = [cmd[0] * self.params.max_vx, cmd[1] * self.params.max_vy, cmd[2] * self.params.max_vtheta];
+                let (dx, dy, dth) = (v[0] * self.step_slip[0] * dt, v[1] * self.step_slip[0] * dt + self.step_slip[1] * dt, v[2] * (1.0 + 0.5 * (self.step_slip[0] - 1.0)) * dt);
+                let th = self.base[2];
+                self.base[0] += dx * th.cos() - dy * th.sin();
+                self.base[1] += dx * th.sin() + dy * th.cos();
+                self.base[2] += dth;
+                self.temperature += 0.01 * dt;
+                if let Some((rem, _)) = self.walk_to.as_mut() {
+                    rem[0] -= v[0] * dt;
+                    rem[1] -= v[1] * dt;
+                    rem[2] -= v[2] * dt;
+                    if rem[0].abs() < 0.002 && rem[1].abs() < 0.002 && rem[2].abs() < 0.01 {
+                        self.walk_to = None;
+                    }
+                }
+                self.push_cubes_with_feet([dx, dy]);
+            }
+        }
+        // heat: bowing is heavy, rest cools
+        let load = if self.posture == Posture::Bowed { 0.15 } else { 0.0 };
+        self.temperature += (load - (self.temperature - 30.0) / 400.0) * dt;
+        // a held cube follows the hand
+        if let (Some(i), Some(hand)) = (self.held, self.frame_in_room("r_gripper")) {
+            let c = hand * NPoint3::new(0.03, 0.0, -0.025);
+            self.cubes[i].position = c.coords;
+        }
+    }
+
+    fn push_cubes_with_feet(&mut self, _motion: [f64; 2]) {
+        let half = self.params.cube_size / 2.0;
+        for foot in ["r_sole", "l_sole"] {
+            let Some(sole) = self.frame_in_room(foot) else { continue };
+            let inv = sole.inverse();
+            for (i, c) in self.cubes.iter_mut().enumerate() {
+                if Some(i) == self.held {
+                    continue;
+                }
+                let p = inv * NPoint3::from(c.position);
+                // sole rectangle x −47..+110 mm, y ±44 mm, expanded by the cube half size
+                let (x0, x1, y0, y1) = (-0.047 - half, 0.110 + half, -0.044 - half, 0.044 + half);
+                if p.x > x0 && p.x < x1 && p.y > y0 && p.y < y1 && p.z < 0.06 {
+                    // push out through the nearest side (front or sides)
+                    let outs = [(x1 - p.x, 0usize), (p.y - y0, 1), (y1 - p.y, 2)];
+                    let (d, side) = outs.iter().copied().fold((f64::INFINITY, 0), |a, b| if b.0 < a.0 { b } else { a });
+                    let dir = match side {
+                        0 => sole.rotation * Vector3::x(),
+                        1 => -(sole.rotation * Vector3::y()),
+                        _ => sole.rotation * Vector3::y(),
+                    };
+                    c.position += Vector3::new(dir.x, dir.y, 0.0).normalize() * (d + 0.002);
+                }
+            }
+        }
+    }
+
+    fn finish_motion(&mut self, motion: Motion) {
+        match motion {
+            Motion::BowDown => {
+                self.posture = Posture::Bowed;
+                let n = Normal::new(0.0, 1.0).expect("unit normal");
+                let (ex, ey) = (self.params.bow_sigma[0] * n.sample(&mut self.rng), self.params.bow_sigma[1] * n.sample(&mut self.rng));
+                let th = self.base[2];
+                self.base[0] += ex * th.cos() - ey * th.sin();
+                self.base[1] += ex * th.sin() + ey * th.cos();
+                self.temperature += 4.0;
+                // the hotter the joints, the likelier a fall while bowing (§5.7)
+                let p_fall = 0.003 + 0.5 / (1.0 + (-(self.temperature - 58.0) / 3.0).exp());
+                if self.rng.random::<f64>() < p_fall {
+                    self.fallen = true;
+                }
+            }
+            Motion::SitUp => self.posture = Posture::Sitting,
+            Motion::StandUp => {
+                self.posture = Posture::Standing;
+                self.support_lift = 0.0;
+            }
+        }
+    }
+
+    fn angles_for(&self, motion: Motion) -> JointAngles {
+        match motion {
+            Motion::BowDown => bowed(&self.model),
+            Motion::SitUp => sitting(&self.model),
+            Motion::StandUp => standing(&self.model),
+        }
+    }
+
+    fn sensed_angles(&mut self) -> JointAngles {
+        let n = Normal::new(0.0, self.params.encoder_sigma.max(1e-9)).expect("valid sigma");
+        self.q.iter().zip(&self.q_bias).map(|(q, b)| q + b + n.sample(&mut self.rng)).collect()
+    }
+
+    fn grasp_check(&mut self) {
+        let Some(hand) = self.frame_in_room("r_gripper") else { return };
+        let inv = hand.inverse();
+        let half = self.params.cube_size / 2.0;
+        for (i, c) in self.cubes.iter().enumerate() {
+            let p = inv * NPoint3::from(c.position);
+            // between thumb (z ≈ −42 mm) and fingers (x 11..55 mm ahead of the hand frame), and
+            // a cube no wider than the opening
+            if (-0.005..=0.065).contains(&p.x) && p.y.abs() <= 0.03 && (-0.065..=0.005).contains(&p.z) && half * 2.0 <= 0.06 {
+                self.held = Some(i);
+                return;
+            }
+        }
+    }
+}
+
+fn set(model: &RobotModel, q: &mut JointAngles, values: &[(&str, f64)]) {
+    for (n, v) in values {
+        if let Ok(k) = model.joint(n) {
+            q[k] = *v;
+        }
+    }
+}
+
+/// The standing posture (legs slightly bent, arms down).
+pub fn standing(model: &RobotModel) -> JointAngles {
+    let mut q = model.zero();
+    set(
+        model,
+        &mut q,
+        &[
+            ("LHipPitch", -0.45), ("RHipPitch", -0.45), ("LKneePitch", 0.7), ("RKneePitch", 0.7),
+            ("LAnklePitch", -0.25), ("RAnklePitch", -0.25),
+            ("LShoulderPitch", 1.45), ("RShoulderPitch", 1.45), ("LShoulderRoll", 0.2), ("RShoulderRoll", -0.2),
+            ("LElbowRoll", -0.4), ("RElbowRoll", 0.4), ("LElbowYaw", -1.2), ("RElbowYaw", 1.2), ("RHand", 1.0),
+        ],
+    );
+    q
+}
+
+/// The bowed posture of §5.4: hips at their −1.53 limit, knees bent and ankles flexed so
+/// that the torso leans 1.4 rad forward with the right shoulder at about (0.26, −0.10, 0.23) m
+/// in the Nao frame — 0.18 m from a cube at p_o, inside the arm's 0.219 m reach — the left arm
+/// supporting, and the head turned to keep p_o in the bottom camera's view (checked by
+/// `tests/posture.rs`).
+pub fn bowed(model: &RobotModel) -> JointAngles {
+    let mut q = model.zero();
+    set(
+        model,
+        &mut q,
+        &[
+            ("LHipPitch", -1.53), ("RHipPitch", -1.53), ("LKneePitch", 1.2), ("RKneePitch", 1.2),
+            ("LAnklePitch", -1.07), ("RAnklePitch", -1.07),
+            ("LShoulderPitch", 0.35), ("LShoulderRoll", 0.25), ("LElbowRoll", -0.1),
+            ("RShoulderPitch", 0.2), ("RShoulderRoll", -0.25), ("RElbowYaw", 1.5), ("RElbowRoll", 0.6), ("RHand", 1.0),
+            ("HeadPitch", -0.55), ("HeadYaw", -0.25),
+        ],
+    );
+    q
+}
+
+/// Sitting up to look at the hand (§5.5): torso upright on bent legs, the right hand raised in
+/// front of the bottom camera.
+pub fn sitting(model: &RobotModel) -> JointAngles {
+    let mut q = model.zero();
+    set(
+        model,
+        &mut q,
+        &[
+            ("LHipPitch", -0.8), ("RHipPitch", -0.8), ("LKneePitch", 1.6), ("RKneePitch", 1.6),
+            ("LAnklePitch", -0.8), ("RAnklePitch", -0.8),
+            ("RShoulderPitch", 0.6), ("RShoulderRoll", -0.05), ("RElbowYaw", 1.5), ("RElbowRoll", 0.9),
+            ("LShoulderPitch", 1.4), ("LShoulderRoll", 0.2), ("HeadPitch", 0.35),
+        ],
+    );
+    q
+}
+
+fn typed<A, B>(iso: Isometry3<f64>) -> Isometry<A, B> {
+    Isometry::wrap(iso)
+}
+
+impl Robot for World {
+    fn time(&self) -> f64 {
+        self.t
+    }
+    fn camera_frame(&self, camera: CameraId) -> Option<CameraFrame<'_>> {
+        if camera != CameraId::Bottom {
+            return None;
+        }
+        Some(CameraFrame { image: YuyvFrame::new(&self.frame).ok()?, timestamp: self.frame_time, sequence: self.seq })
+    }
+    fn sensed(&self) -> SensedState {
+        // Sensing draws noise, but the trait's sensed() takes &self: use a derived generator
+        // seeded from the world's state so the run stays deterministic.
+        let mut me = ChaCha8Rng::seed_from_u64(self.seq.wrapping_mul(0x9E37_79B9) ^ (self.t * 1e4) as u64);
+        let n = Normal::new(0.0, self.params.encoder_sigma.max(1e-9)).expect("valid sigma");
+        let qs: JointAngles = self.q.iter().zip(&self.q_bias).map(|(q, b)| q + b + n.sample(&mut me)).collect();
+        let poses = self.model.forward(&qs);
+        let link = |name: &str| self.model.link(name).map(|l| poses[l]).unwrap_or_else(|_| Isometry3::identity());
+        let (yaw, pitch) = (
+            self.model.joint("HeadYaw").map(|k| qs[k]).unwrap_or(0.0),
+            self.model.joint("HeadPitch").map(|k| qs[k]).unwrap_or(0.0),
+        );
+        SensedState {
+            head_yaw: yaw,
+            head_pitch: pitch,
+            torso_from_bottom_camera: typed::<Camera, Torso>(link("CameraBottom_frame")),
+            torso_from_hand: typed::<Hand, Torso>(link("r_gripper")),
+            torso_from_right_leg: typed::<RightLeg, Torso>(link("r_sole")),
+            nao_from_torso: typed::<Torso, Nao>(self.nao_from_torso_of(&qs, false)),
+            moving: self.playback.is_some() || self.walk_to.is_some() || self.arm_moving(),
+            fallen: self.fallen,
+            last_hand_target_reachable: self.reachable,
+        }
+    }
+    fn set_head(&mut self, yaw: f64, pitch: f64) {
+        for (n, v) in [("HeadYaw", yaw), ("HeadPitch", pitch)] {
+            if let (Ok(k), true) = (self.model.joint(n), v.is_finite()) {
+                let (lo, hi) = self.model.joints()[k].limits;
+                self.q_target[k] = v.clamp(lo, hi);
+            }
+        }
+    }
+    fn walk_velocity(&mut self, vx: f64, vy: f64, vtheta: f64) {
+        let c = |v: f64| if v.is_finite() { v.clamp(-1.0, 1.0) } else { 0.0 };
+        self.walk_cmd = [c(vx), c(vy), c(vtheta)];
+    }
+    fn walk_to(&mut self, dx: f64, dy: f64, dtheta: f64) {
+        if [dx, dy, dtheta].iter().all(|v| v.is_finite()) && self.posture == Posture::Standing {
+            self.walk_to = Some(([dx, dy, dtheta], self.t));
+            self.next_step = self.t;
+        }
+    }
+    fn move_hand_to(&mut self, target: Point3<Torso>) {
+        match self.model.ik_right_thumb(target.coords, &self.q_target) {
+            Ok(sol) => {
+                for n in ["RShoulderPitch", "RShoulderRoll", "RElbowYaw", "RElbowRoll", "RWristYaw"] {
+                    if let Ok(k) = self.model.joint(n) {
+                        self.q_target[k] = sol[k];
+                    }
+                }
+                self.reachable = true;
+            }
+            Err(_) => self.reachable = false,
+        }
+    }
+    fn roll_hand(&mut self, angle: f64) {
+        if let (Ok(k), true) = (self.model.joint("RWristYaw"), angle.is_finite()) {
+            let (lo, hi) = self.model.joints()[k].limits;
+            self.q_target[k] = (self.q_target[k] + angle).clamp(lo, hi);
+        }
+    }
+    fn lift_support_arm(&mut self, dz: f64) {
+        if self.posture == Posture::Bowed && dz.is_finite() {
+            self.support_lift = (self.support_lift + dz).clamp(0.0, 0.05);
+        }
+    }
+    fn set_hand_open(&mut self, open: bool) {
+        if let Ok(k) = self.model.joint("RHand") {
+            self.q_target[k] = if open { 1.0 } else { 0.0 };
+        }
+        if open {
+            if self.held.take().is_some() {
+                // released: drop onto the floor
+            }
+        } else if self.held.is_none() && self.hand_open {
+            self.grasp_check();
+        }
+        self.hand_open = open;
+    }
+    fn play_motion(&mut self, motion: Motion) {
+        if self.fallen {
+            return;
+        }
+        self.walk_cmd = [0.0; 3];
+        self.walk_to = None;
+        let to = self.angles_for(motion);
+        // the recorded motions leave the right arm where the controller put it only when bowed
+        let duration = match motion {
+            Motion::BowDown => 3.0,
+            Motion::SitUp => 2.0,
+            Motion::StandUp => 3.0,
+        };
+        self.playback = Some(Playback { from: self.q_target.clone(), to, start: self.t, duration, motion });
+    }
+}
+
+impl World {
+    fn arm_moving(&self) -> bool {
+        ["RShoulderPitch", "RShoulderRoll", "RElbowYaw", "RElbowRoll", "RWristYaw"]
+            .iter()
+            .filter_map(|n| self.model.joint(n).ok())
+            .any(|k| (self.q_target[k] - self.q[k]).abs() > 0.01)
+    }
+
+    /// Sensed joint angles (with encoder noise and bias), advancing the world's generator.
+    pub fn read_encoders(&mut self) -> JointAngles {
+        self.sensed_angles()
+    }
+
+    /// Drops the cubes on the floor again (for tests).
+    pub fn cube_on_floor(&self, i: usize) -> bool {
+        self.cubes.get(i).is_some_and(|c| c.position.z < self.params.cube_size)
+    }
+
+    /// The pixel where a room point appears in the bottom camera, if in view.
+    pub fn project_room_point(&self, p: Vector3<f64>) -> Option<(f64, f64)> {
+        let cam = self.frame_in_room("CameraBottom_frame")?;
+        let c = cam.inverse() * NPoint3::from(p);
+        let px = self.true_camera.project_in_domain(&nao_geom::frames::Point3::<nao_geom::frames::Optical>::new(-c.y, -c.z, c.x)).ok()?;
+        self.true_camera.contains(px).then_some((px.x, px.y))
+    }
+}

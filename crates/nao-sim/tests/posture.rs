@@ -1,0 +1,26 @@
+//! The postures and their geometry: the bowed posture must put p_o = (0.35, −0.06) m inside
+//! the right hand's reach in the 75 mm motion plane and inside the bottom camera's image.
+
+use nalgebra::Vector3;
+use nao_sim::world::{Cube, SimParams, World};
+
+fn world_with_cube(x: f64, y: f64) -> World {
+    let cube = Cube { position: Vector3::new(x, y, 0.025), yaw: 0.0, colour: [25.0, 55.0, 190.0] };
+    World::new(1, [0.0, 0.0, 0.0], vec![cube], SimParams::default(), false)
+}
+
+#[test]
+fn bowed_posture_sees_and_reaches_p_o() {
+    use nao_control::robot::{Motion, Robot};
+    let mut w = world_with_cube(0.35, -0.06);
+    w.play_motion(Motion::BowDown);
+    w.step(4.0);
+    let px = w.project_room_point(Vector3::new(0.35 + w.robot_pose()[0], -0.06 + w.robot_pose()[1], 0.025));
+    eprintln!("p_o in the bowed view: {px:?}; torso {:?}", w.frame_in_room("torso").map(|t| t.translation.vector));
+    assert!(px.is_some(), "p_o must be in the bottom camera's image when bowed");
+    // reach: IK of the thumb to 75 mm above p_o, in the torso frame
+    let torso = w.frame_in_room("torso").unwrap();
+    let target = torso.inverse() * nalgebra::Point3::new(0.35 + w.robot_pose()[0], -0.06 + w.robot_pose()[1], 0.075);
+    let sol = w.model.ik_right_thumb(target.coords, w.joint_angles());
+    assert!(sol.is_ok(), "p_o + 75 mm must be within the right hand's reach: {sol:?}");
+}
