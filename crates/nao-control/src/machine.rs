@@ -9,7 +9,7 @@ use crate::laws::{apply_head, head_control, walk_velocity, SearchPattern, Search
 use crate::params::ControlParams;
 use crate::robot::{CameraId, Motion, Robot, SensedState};
 use nao_geom::camera::{CameraModel, Pixel};
-use nao_geom::frames::{Hand, Point3, Torso};
+use nao_geom::frames::{Hand, Point3, RightLeg, Torso};
 use nao_geom::object::{arm_roll, object_position_in_nao};
 use nao_geom::plane::{desired_plane, Plane};
 use nao_geom::thumb::{virtual_thumb, virtual_thumb_pixel};
@@ -219,7 +219,7 @@ impl PickUp {
         match self.state {
             StateKind::Search => m.search_timeout_s,
             StateKind::Walk => m.walk_timeout_s + 1.0,
-            StateKind::FinePosition => m.motion_timeout_s * (self.params.fine.max_iterations as f64 + 1.0),
+            StateKind::FinePosition => 8.0 * (self.params.fine.max_iterations as f64 + 1.0),
             StateKind::Grasp => (g.max_steps as f64 + 4.0) * g.period_s + 6.0 * m.motion_timeout_s,
             _ => m.motion_timeout_s,
         }
@@ -487,13 +487,17 @@ impl PickUp {
         Some([px.x, px.y])
     }
 
-    /// Eq. 3.16: the point of the motion plane above (x, y).
-    fn on_plane(&self, xy: [f64; 2], plane: &Plane<Torso>) -> Option<Point3<Torso>> {
-        let c = plane.coeffs();
-        if c.z.abs() < 1e-6 {
+    /// Eq. 3.16, generalized: the point of the motion plane at in-plane coordinates (x, y).
+    /// The thesis takes (x, y) in the torso frame and solves the plane equation for z, which is
+    /// ill-posed once the torso leans far forward (the plane's normal then lies along the
+    /// torso's x axis). Here (x, y) are coordinates along the right sole's x and y axes, which
+    /// span planes parallel to the desired plane (§3.2); for an upright torso the two agree.
+    fn on_plane(&self, xy: [f64; 2], sensed: &SensedState) -> Option<Point3<Torso>> {
+        if !(xy[0].is_finite() && xy[1].is_finite()) {
             return None;
         }
-        Some(Point3::new(xy[0], xy[1], -(c.x * xy[0] + c.y * xy[1] + c.w) / c.z))
+        let p = Point3::<RightLeg>::new(xy[0], xy[1], self.params.grasp.motion_plane_height);
+        Some(sensed.torso_from_right_leg * p)
     }
 
     fn attempt_failed(&mut self, now: f64) -> Option<Transition> {
@@ -535,7 +539,7 @@ impl PickUp {
                 }
             }
             GraspPhase::Start => {
-                let Some(p) = self.on_plane(g.start_xy, &plane) else { return self.attempt_failed(now) };
+                let Some(p) = self.on_plane(g.start_xy, sensed) else { return self.attempt_failed(now) };
                 robot.move_hand_to(p);
                 self.start_motion(now);
                 self.grasp = GraspPhase::Explore(0);
@@ -550,7 +554,7 @@ impl PickUp {
                 self.explore_p[k] = [g.start_xy[0] + moves[k][0], g.start_xy[1] + moves[k][1]];
                 if k < 2 {
                     let next = [g.start_xy[0] + moves[k + 1][0], g.start_xy[1] + moves[k + 1][1]];
-                    let Some(p) = self.on_plane(next, &plane) else { return self.attempt_failed(now) };
+                    let Some(p) = self.on_plane(next, sensed) else { return self.attempt_failed(now) };
                     robot.move_hand_to(p);
                     self.start_motion(now);
                     self.grasp = GraspPhase::Explore(k as u8 + 1);
@@ -577,7 +581,10 @@ impl PickUp {
                 let Some(servo) = self.servo.as_mut() else { return self.attempt_failed(now) };
                 match servo.step(s, &l_inv, g.lambda, g.period_s, g.error_threshold_px, g.max_steps) {
                     ServoOutcome::Move(xy) => {
-                        let Some(p) = self.on_plane(xy, &plane) else { return self.attempt_failed(now) };
+                        if !sensed.last_hand_target_reachable {
+                            return self.attempt_failed(now);
+                        }
+                        let Some(p) = self.on_plane(xy, sensed) else { return self.attempt_failed(now) };
                         robot.move_hand_to(p);
                         None
                     }

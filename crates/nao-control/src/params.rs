@@ -115,7 +115,8 @@ pub struct GraspParams {
     pub approach: f64,
     /// The thumb tip in the hand frame, m (Table 2.3, mean of experiments 1–4).
     pub thumb_in_hand: [f64; 3],
-    /// Start of the servo in the torso frame (x, y), m (ours: over the expected cube position).
+    /// Start of the servo in the motion plane, as (x, y) along the right sole's axes from the
+    /// right sole, m (ours: (0.27, −0.01), 8 cm behind where p_o puts the cube).
     pub start_xy: [f64; 2],
 }
 
@@ -202,7 +203,7 @@ impl Default for ControlParams {
                 support_arm_lift: 0.025,
                 approach: 0.030,
                 thumb_in_hand: [0.00295, -0.00305, -0.04205],
-                start_xy: [0.20, -0.10],
+                start_xy: [0.27, -0.01],
             },
             hand_check: HandCheckParams { min_saturation: 120, min_area: 150, region_half_size: 60 },
             machine: MachineParams {

@@ -296,11 +296,19 @@ impl RobotModel {
     }
 
     /// Right-arm IK: joint angles (RShoulderPitch, RShoulderRoll, RElbowYaw, RElbowRoll,
-    /// RWristYaw) placing `r_thumb_tip` at `target` (torso frame), starting from `q0`,
-    /// within joint limits (damped least squares). Unreachable targets are an error carrying
-    /// the closest distance; the tolerance is 2 mm.
+    /// RWristYaw) placing `r_thumb_tip` at `target` (torso frame), starting from `q0`, within
+    /// joint limits (damped least squares). Unreachable targets are an error carrying the
+    /// closest distance; the tolerance is 2 mm.
     pub fn ik_right_thumb(&self, target: Vector3<f64>, q0: &[f64]) -> Result<JointAngles, ModelError> {
-        if !target.iter().all(|v| v.is_finite()) {
+        self.ik_right_thumb_oriented(target, None, q0)
+    }
+
+    /// As [`RobotModel::ik_right_thumb`], and with `hand_up` (a unit direction in the torso
+    /// frame) also turning the hand's z axis towards it as far as the five joints allow —
+    /// position first (weight 1 m), orientation second (weight 0.05 m per unit of axis error).
+    /// Used to keep the palm facing the floor while servoing (§5.5).
+    pub fn ik_right_thumb_oriented(&self, target: Vector3<f64>, hand_up: Option<Vector3<f64>>, q0: &[f64]) -> Result<JointAngles, ModelError> {
+        if !target.iter().all(|v| v.is_finite()) || hand_up.is_some_and(|u| !u.iter().all(|v| v.is_finite())) {
             return Err(ModelError::NonFinite("target"));
         }
         let arm: Vec<usize> = ["RShoulderPitch", "RShoulderRoll", "RElbowYaw", "RElbowRoll", "RWristYaw"]
@@ -308,31 +316,38 @@ impl RobotModel {
             .map(|n| self.joint(n))
             .collect::<Result<_, _>>()?;
         let tip = self.link("r_thumb_tip")?;
+        let hand = self.link("r_gripper")?;
         let mut q = q0.to_vec();
         q.resize(self.joints.len(), 0.0);
-        let pos = |q: &[f64]| self.forward(q)[tip].translation.vector;
+        let w_orient = 0.05;
+        let residual = |q: &[f64]| -> (nalgebra::SVector<f64, 6>, f64) {
+            let poses = self.forward(q);
+            let e = target - poses[tip].translation.vector;
+            let o = match hand_up {
+                Some(u) => (u.normalize() - poses[hand].rotation * Vector3::z()) * w_orient,
+                None => Vector3::zeros(),
+            };
+            (nalgebra::SVector::<f64, 6>::from_column_slice(&[e.x, e.y, e.z, o.x, o.y, o.z]), e.norm())
+        };
         let mut best = (f64::INFINITY, q.clone());
         for _ in 0..200 {
-            let p = pos(&q);
-            let e = target - p;
-            let err = e.norm();
-            if err < best.0 {
+            let (r, err) = residual(&q);
+            if err < best.0 - 1e-9 || (err < 2e-3 && best.0 < 2e-3) {
                 best = (err, q.clone());
             }
-            if err < 1e-4 {
+            if r.norm() < 1e-4 {
                 break;
             }
-            // numerical Jacobian 3 x 5
-            let mut jac = nalgebra::SMatrix::<f64, 3, 5>::zeros();
+            let mut jac = nalgebra::SMatrix::<f64, 6, 5>::zeros();
             for (c, &k) in arm.iter().enumerate() {
                 let mut qq = q.clone();
                 qq[k] += 1e-6;
-                jac.set_column(c, &((pos(&qq) - p) / 1e-6));
+                // the residual decreases as the tip approaches: J = −d r / d q
+                jac.set_column(c, &((r - residual(&qq).0) / 1e-6));
             }
-            let lambda2 = 1e-4;
-            let jjt = jac * jac.transpose() + nalgebra::Matrix3::identity() * lambda2;
-            let Some(inv) = jjt.try_inverse() else { break };
-            let dq = jac.transpose() * inv * e;
+            let jtj = jac.transpose() * jac + nalgebra::SMatrix::<f64, 5, 5>::identity() * 1e-5;
+            let Some(inv) = jtj.try_inverse() else { break };
+            let dq = inv * jac.transpose() * r;
             for (c, &k) in arm.iter().enumerate() {
                 let (lo, hi) = self.joints[k].limits;
                 q[k] = (q[k] + dq[c].clamp(-0.3, 0.3)).clamp(lo, hi);
@@ -340,6 +355,10 @@ impl RobotModel {
         }
         if best.0 <= 2e-3 {
             Ok(best.1)
+        } else if hand_up.is_some() {
+            // orientation and position compete: keep the oriented posture as the start and
+            // meet the position exactly
+            self.ik_right_thumb_oriented(target, None, &q)
         } else {
             Err(ModelError::Unreachable(best.0))
         }
@@ -394,6 +413,9 @@ mod tests {
             assert!(v >= lo && v <= hi);
         }
         assert!(matches!(m.ik_right_thumb(Vector3::new(0.6, -0.1, 0.1), &m.zero()), Err(ModelError::Unreachable(_))));
+        // with an orientation wish the position is still met
+        let sol = m.ik_right_thumb_oriented(target, Some(Vector3::z()), &m.zero()).unwrap();
+        assert!((m.frame("r_thumb_tip", &sol).unwrap().translation.vector - target).norm() < 2e-3);
     }
 
     #[test]

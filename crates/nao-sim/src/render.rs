@@ -211,6 +211,13 @@ pub fn render_rgb(table: &RayTable, room_from_camera: &Isometry3<f64>, room: &Ro
 /// a corner is behind the camera or outside the lens model's domain; `None` when the box is
 /// entirely behind the camera.
 fn projected_bounds(camera: &CameraModel, camera_from_box: &Isometry3<f64>, half: &Vector3<f64>) -> Option<(usize, usize, usize, usize)> {
+    // Cull by the bounding sphere against a frustum wider than the lens (±32° x ±26°).
+    let c = camera_from_box.translation.vector;
+    let r = half.norm();
+    let (th, tv) = (32f64.to_radians().tan(), 26f64.to_radians().tan());
+    if c.x < -r || c.y.abs() - c.x * th > r * (1.0 + th * th).sqrt() || c.z.abs() - c.x * tv > r * (1.0 + tv * tv).sqrt() {
+        return None;
+    }
     let (mut u0, mut v0, mut u1, mut v1) = (f64::INFINITY, f64::INFINITY, f64::NEG_INFINITY, f64::NEG_INFINITY);
     let mut behind = 0;
     let mut full = false;

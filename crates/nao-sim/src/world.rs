@@ -489,9 +489,26 @@ impl World {
         let half = self.params.cube_size / 2.0;
         for (i, c) in self.cubes.iter().enumerate() {
             let p = inv * NPoint3::from(c.position);
-            // between thumb (z ≈ −42 mm) and fingers (x 11..55 mm ahead of the hand frame), and
-            // a cube no wider than the opening
-            if (-0.005..=0.065).contains(&p.x) && p.y.abs() <= 0.03 && (-0.065..=0.005).contains(&p.z) && half * 2.0 <= 0.06 {
+            if std::env::var("NAOPICK_DEBUG").is_ok() {
+                eprintln!(
+                    "grasp check: cube in hand frame {:.3?}; hand at {:.3?} x {:.2?} z {:.2?}; thumb {:.3?}",
+                    p.coords,
+                    hand.translation.vector,
+                    hand.rotation * Vector3::x(),
+                    hand.rotation * Vector3::z(),
+                    self.frame_in_room("r_thumb_tip").map(|t| t.translation.vector)
+                );
+            }
+            // Caught by the closing hand: the centre must lie in the volume swept between the thumb
+            // tip (hand frame (3, −3, −42) mm, Table 2.3) and the open finger tips (finger base
+            // (11, 0, 9) mm + 3 phalanges of 14.36 mm along x, NAO_FACTS §5), widened by 60 % of
+            // the cube's half edge, and within the fingers' spread (±35 mm) sideways; and the
+            // cube must fit the opening.
+            let (thumb, tips) = (Vector3::new(0.003, -0.003, -0.042), Vector3::new(0.054, 0.0, 0.009));
+            let m = 0.6 * half;
+            let inside = p.x >= thumb.x - m && p.x <= tips.x + m && p.z >= thumb.z - m && p.z <= tips.z + m && p.y.abs() <= 0.035;
+            let opening = (tips - thumb).norm();
+            if inside && half * 2.0 <= opening {
                 self.held = Some(i);
                 return;
             }
@@ -555,7 +572,7 @@ pub fn sitting(model: &RobotModel) -> JointAngles {
             ("LHipPitch", -0.8), ("RHipPitch", -0.8), ("LKneePitch", 1.6), ("RKneePitch", 1.6),
             ("LAnklePitch", -0.8), ("RAnklePitch", -0.8),
             ("RShoulderPitch", 0.6), ("RShoulderRoll", -0.05), ("RElbowYaw", 1.5), ("RElbowRoll", 0.9),
-            ("LShoulderPitch", 1.4), ("LShoulderRoll", 0.2), ("HeadPitch", 0.35),
+            ("LShoulderPitch", 1.4), ("LShoulderRoll", 0.2), ("HeadPitch", -0.3), ("HeadYaw", -0.35),
         ],
     );
     q
@@ -618,7 +635,13 @@ impl Robot for World {
         }
     }
     fn move_hand_to(&mut self, target: Point3<Torso>) {
-        match self.model.ik_right_thumb(target.coords, &self.q_target) {
+        // keep the palm towards the floor: the hand's z axis along the room's up, in the torso frame
+        let up = self.room_from_torso().rotation.inverse() * Vector3::z();
+        let sol = self
+            .model
+            .ik_right_thumb_oriented(target.coords, Some(up), &self.q_target)
+            .or_else(|_| self.model.ik_right_thumb(target.coords, &self.q_target));
+        match sol {
             Ok(sol) => {
                 for n in ["RShoulderPitch", "RShoulderRoll", "RElbowYaw", "RElbowRoll", "RWristYaw"] {
                     if let Ok(k) = self.model.joint(n) {

@@ -24,3 +24,18 @@ fn bowed_posture_sees_and_reaches_p_o() {
     let sol = w.model.ik_right_thumb(target.coords, w.joint_angles());
     assert!(sol.is_ok(), "p_o + 75 mm must be within the right hand's reach: {sol:?}");
 }
+
+#[test]
+fn sitting_shows_the_hand_to_the_bottom_camera() {
+    use nao_control::robot::{Motion, Robot};
+    let mut w = world_with_cube(0.35, -0.06);
+    w.play_motion(Motion::BowDown);
+    w.step(4.0);
+    w.play_motion(Motion::SitUp);
+    w.step(3.0);
+    let hand = w.frame_in_room("r_gripper").unwrap();
+    let held_at = hand * nalgebra::Point3::new(0.03, 0.0, -0.025);
+    let px = w.project_room_point(held_at.coords);
+    eprintln!("held cube position in the sitting view: {px:?} (hand at {:?})", hand.translation.vector);
+    assert!(px.is_some(), "the hand must be in view after sitting up");
+}
