@@ -1,86 +1,118 @@
-//! `naopick`: the project's runnable entry point. Until the simulator exists it prints the
-//! thesis's camera geometry (Tables 2.1/2.2, eq. 2.8–2.10, eq. 5.1–5.2) and runs the tracker
-//! of §4.3 on a synthetic YUYV frame.
+//! `naopick`: the simulator's command line.
+//!
+//! - `naopick` / `naopick experiment`: the thesis's pick-up experiment (§5.7) in simulation,
+//!   seeded, with a progress bar, reported as Tables 5.1/5.2 (`--trials 50` for the full run).
+//! - `naopick render`: renders a scene from the bottom camera to PNG for a person to look at.
+//! - `naopick geometry`: the thesis's camera geometry.
 
-use clap::Parser;
-use nao_geom::camera::{CameraModel, Pixel, BOTTOM_CAMERA_V33, TOP_CAMERA_V33};
-use nao_geom::frames::{Camera, Isometry, Nao, Point3, Torso};
-use nao_geom::object::object_position_in_nao;
-use nao_geom::plane::Plane;
-use nao_vision::frame::YUYV_BYTES;
-use nao_vision::{find_saturated_blob, BBox, Labeller, Mode, ObjectModel, Tracker, TrackerParams, YuyvFrame};
+use clap::{Parser, Subcommand};
+use nao_control::ControlParams;
+use nao_geom::camera::{Pixel, BOTTOM_CAMERA_V33, TOP_CAMERA_V33};
+use nao_sim::trial::{run_experiment, table, world_of, RobotKind, TrialSetup};
 
 #[derive(Parser)]
-#[command(name = "naopick", about = "naopick: the thesis's camera geometry and tracker (simulator: not built yet)")]
+#[command(name = "naopick", about = "naopick: the simulated Nao V3.3 picking up foam cubes (thesis §5)")]
 struct Args {
-    /// Head pitch in radians for the floor-intersection example (positive looks down).
-    #[arg(long, default_value_t = 0.3)]
-    head_pitch: f64,
+    #[command(subcommand)]
+    command: Option<Command>,
 }
 
-fn describe(name: &str, cam: &CameraModel) {
-    let i = cam.intrinsics;
-    println!("{name}: fx {:.5} fy {:.5} px {:.5} py {:.5} dist (k1,k2,p1,p2,k3) {:?}", i.fx, i.fy, i.px, i.py, cam.distortion.to_opencv());
-    let (l, _) = cam.pixel_to_angles(Pixel::new(0.0, i.py)).unwrap_or((f64::NAN, 0.0));
-    let (r, _) = cam.pixel_to_angles(Pixel::new(319.0, i.py)).unwrap_or((f64::NAN, 0.0));
-    let (_, t) = cam.pixel_to_angles(Pixel::new(i.px, 0.0)).unwrap_or((0.0, f64::NAN));
-    let (_, b) = cam.pixel_to_angles(Pixel::new(i.px, 239.0)).unwrap_or((0.0, f64::NAN));
-    println!("  horizontal FOV {:.1}°, vertical FOV {:.1}° (through the lens model)", (l - r).to_degrees(), (b - t).to_degrees());
-    for corner in [Pixel::new(0.0, 0.0), Pixel::new(319.0, 239.0)] {
-        if let Ok(ideal) = cam.undistort(corner) {
-            println!("  corner ({}, {}) undistorts to ({:.2}, {:.2})", corner.x, corner.y, ideal.x, ideal.y);
-        }
-    }
+#[derive(Subcommand)]
+enum Command {
+    /// The pick-up experiment of §5.7 (default: 10 trials).
+    Experiment {
+        /// Number of trials (the thesis ran 50).
+        #[arg(long, default_value_t = 10)]
+        trials: usize,
+        /// Experiment seed; trial i uses seed * 1000003 + i.
+        #[arg(long, default_value_t = 2012)]
+        seed: u64,
+        /// "nominal" or "another" (§5.8).
+        #[arg(long, default_value = "nominal")]
+        robot: String,
+        /// Worker threads.
+        #[arg(long, default_value_t = 2)]
+        threads: usize,
+        /// Parameters (TOML), e.g. assets/params.toml.
+        #[arg(long)]
+        params: Option<std::path::PathBuf>,
+    },
+    /// Render the bottom camera's view of a seeded scene to a PNG.
+    Render {
+        /// Seed of the scene.
+        #[arg(long, default_value_t = 1)]
+        seed: u64,
+        /// Output file.
+        #[arg(long, default_value = "scene.png")]
+        out: std::path::PathBuf,
+    },
+    /// Print the camera geometry of Tables 2.1/2.2.
+    Geometry,
 }
 
 fn main() {
     let args = Args::parse();
-    println!("== Camera calibrations (Tables 2.1, 2.2) ==");
-    describe("bottom", &BOTTOM_CAMERA_V33);
-    describe("top", &TOP_CAMERA_V33);
-
-    println!("\n== Object on the floor (eq. 5.1-5.2), bottom camera, head pitch {:.2} rad ==", args.head_pitch);
-    // Bottom camera: 0.0488 m ahead, 0.02381 m above HeadPitch, tilted 40° (NAO_FACTS §3.1);
-    // HeadPitch 0.1265 m above the torso; torso 0.33 m above the floor, upright.
-    let head_from_camera = Isometry::<Camera, Torso>::from_xyz_rpy([0.0488, 0.0, 0.02381], [0.0, 0.6981, 0.0]);
-    let torso_from_head = Isometry::<Torso, Torso>::from_xyz_rpy([0.0, 0.0, 0.1265], [0.0, args.head_pitch, 0.0]);
-    let torso_from_camera = torso_from_head * head_from_camera;
-    let floor = Plane::<Torso>::new(0.0, 0.0, 1.0, 0.33).expect("valid plane");
-    let nao_from_torso = Isometry::<Torso, Nao>::from_translation(0.0, 0.0, 0.33);
-    for px in [Pixel::new(160.0, 120.0), Pixel::new(160.0, 80.0), Pixel::new(40.0, 200.0), Pixel::new(160.0, 0.0)] {
-        match object_position_in_nao(&BOTTOM_CAMERA_V33, px, &floor, &torso_from_camera, &nao_from_torso) {
-            Ok(p) => println!("  pixel ({:>5.1}, {:>5.1}) -> floor point ({:.3}, {:.3}) m in the Nao frame", px.x, px.y, p.x(), p.y()),
-            Err(e) => println!("  pixel ({:>5.1}, {:>5.1}) -> {e}", px.x, px.y),
-        }
-    }
-    let _ = Point3::<Nao>::origin();
-
-    println!("\n== Tracker (§4.2-4.3) on a synthetic frame ==");
-    let mut bytes = vec![0u8; YUYV_BYTES];
-    for y in 0..240usize {
-        for x in (0..320usize).step_by(2) {
-            let i = y * 640 + x * 2;
-            let cube = (180..220).contains(&x) && (130..165).contains(&y);
-            let floor_y = 118 + ((x * 7 + y * 13) % 9) as u8;
-            bytes[i..i + 4].copy_from_slice(&if cube { [62, 205, 64, 112] } else { [floor_y, 124, floor_y + 2, 133] });
-        }
-    }
-    let frame = YuyvFrame::new(&bytes).expect("frame size");
-    let mut labeller = Box::new(Labeller::new());
-    match find_saturated_blob(&frame, BBox::FULL, 120, 500, &mut labeller) {
-        Ok(Some(blob)) => {
-            println!("  specified object: bbox {:?}, area {}", blob.bbox, blob.area);
-            match ObjectModel::from_patch(&frame, blob.bbox, Mode::Separable) {
-                Ok(model) => {
-                    let mut tracker = Box::new(Tracker::new(model, TrackerParams::default()));
-                    println!("  ambiguous table cells: {:.2} %", 100.0 * tracker.ambiguous_cell_fraction());
-                    println!("  track(): {:?}", tracker.track(&frame));
+    match args.command.unwrap_or(Command::Experiment { trials: 10, seed: 2012, robot: "nominal".into(), threads: 2, params: None }) {
+        Command::Experiment { trials, seed, robot, threads, params } => {
+            let robot = match robot.as_str() {
+                "nominal" => RobotKind::Nominal,
+                "another" => RobotKind::Another,
+                other => {
+                    eprintln!("error: --robot must be 'nominal' or 'another', got {other:?}");
+                    std::process::exit(2);
                 }
-                Err(e) => println!("  model: {e}"),
+            };
+            let params = match params {
+                Some(p) => match ControlParams::load(&p) {
+                    Ok(p) => p,
+                    Err(e) => {
+                        eprintln!("error: {e}");
+                        std::process::exit(2);
+                    }
+                },
+                None => ControlParams::default(),
+            };
+            let bar = indicatif::ProgressBar::new(trials as u64);
+            bar.set_style(
+                indicatif::ProgressStyle::with_template("{bar:40} {pos}/{len} trials  {elapsed_precise} (eta {eta})")
+                    .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar()),
+            );
+            let t0 = std::time::Instant::now();
+            let results = run_experiment(trials, seed, robot, &params, threads, &|d, _| bar.set_position(d as u64));
+            bar.finish_and_clear();
+            println!("Pick-up experiment (§5.7) in simulation: {trials} trials, seed {seed}, robot {robot:?}\n");
+            println!("{}", table(&results));
+            let sim: f64 = results.iter().map(|r| r.duration_s).sum();
+            println!("simulated {sim:.0} s in {:.1} s wall time", t0.elapsed().as_secs_f64());
+            for (i, r) in results.iter().enumerate() {
+                println!(
+                    "trial {i:>3}: {:<8} attempts {} duration {:>6.1} s {}",
+                    if r.success { "success" } else { "failed" },
+                    r.attempts,
+                    r.duration_s,
+                    r.failure_reason.as_deref().unwrap_or("")
+                );
             }
         }
-        Ok(None) => println!("  no saturated blob"),
-        Err(e) => println!("  error: {e}"),
+        Command::Render { seed, out } => {
+            let world = world_of(&TrialSetup::random(seed, RobotKind::Nominal));
+            let rgb = nao_sim::render::yuyv_to_rgb8(world.frame());
+            match nao_sim::render::save_png(&out, &rgb) {
+                Ok(()) => println!("wrote {}", out.display()),
+                Err(e) => {
+                    eprintln!("error: {}: {e}", out.display());
+                    std::process::exit(1);
+                }
+            }
+        }
+        Command::Geometry => {
+            for (name, cam) in [("bottom", BOTTOM_CAMERA_V33), ("top", TOP_CAMERA_V33)] {
+                let i = cam.intrinsics;
+                println!("{name}: fx {} fy {} px {} py {} dist {:?}", i.fx, i.fy, i.px, i.py, cam.distortion.to_opencv());
+                if let Ok((y, p)) = cam.pixel_to_angles(Pixel::new(0.0, 0.0)) {
+                    println!("  pixel (0, 0): yaw {y:.4} rad, pitch {p:.4} rad");
+                }
+            }
+        }
     }
-    println!("\n(The simulator — rapier Nao, rendered frames, experiments — is not built yet.)");
 }

@@ -71,25 +71,36 @@ pub trait Observer {
     fn cycle(&mut self, world: &World, machine: &PickUp, transition: Option<&Transition>);
 }
 
-/// Runs one trial to its end (or its time limit).
-pub fn run_trial(setup: &TrialSetup, params: &ControlParams, observer: Option<&mut dyn Observer>) -> TrialResult {
+/// The world of a set-up.
+pub fn world_of(setup: &TrialSetup) -> World {
     let colour = colour_rgb(&setup.cube.2).unwrap_or([25.0, 55.0, 190.0]);
     let sim = SimParams::default();
     let cube = Cube { position: Vector3::new(setup.cube.0, setup.cube.1, sim.cube_size / 2.0), yaw: 0.3, colour };
-    let mut world = World::new(setup.seed, setup.robot_pose, vec![cube], sim, setup.robot == RobotKind::Another);
+    World::new(setup.seed, setup.robot_pose, vec![cube], sim, setup.robot == RobotKind::Another)
+}
+
+/// Runs one trial to its end (or its time limit).
+pub fn run_trial(setup: &TrialSetup, params: &ControlParams, observer: Option<&mut dyn Observer>) -> TrialResult {
+    let mut world = world_of(setup);
+    run_trial_in(&mut world, params, observer, setup.time_limit)
+}
+
+/// Runs the pick-up machine on an existing world until it ends or `time_limit` (simulated s).
+pub fn run_trial_in(world: &mut World, params: &ControlParams, observer: Option<&mut dyn Observer>, time_limit: f64) -> TrialResult {
     let mut hue = [0.0f32; BINS];
     hue[0] = 1.0;
     let placeholder = ObjectModel::from_counts(hue, hue, [[1.0; BINS]; BINS], Mode::Separable).expect("valid placeholder");
     let mut tracker = Box::new(Tracker::new(placeholder, TrackerParams::default()));
     let mut labeller = Box::new(Labeller::new());
-    let mut machine = PickUp::new(*params, BOTTOM_CAMERA_V33, Mode::Separable, 0.0);
+    let start = world.time();
+    let mut machine = PickUp::new(*params, BOTTOM_CAMERA_V33, Mode::Separable, start);
     let mut transitions = Vec::new();
     let mut observer = observer;
     let period = 1.0 / 15.0;
-    while world.time() < setup.time_limit && !machine.finished() {
-        let t = machine.cycle(&mut world, &mut tracker, &mut labeller);
+    while world.time() - start < time_limit && !machine.finished() {
+        let t = machine.cycle(world, &mut tracker, &mut labeller);
         if let Some(obs) = observer.as_deref_mut() {
-            obs.cycle(&world, &machine, t.as_ref());
+            obs.cycle(world, &machine, t.as_ref());
         }
         if let Some(t) = t {
             transitions.push(t);
@@ -104,7 +115,41 @@ pub fn run_trial(setup: &TrialSetup, params: &ControlParams, observer: Option<&m
         StateKind::Failed(r) => (false, Some(r.name().to_string())),
         _ => (false, Some("time limit".to_string())),
     };
-    TrialResult { success, attempts: machine.attempt(), failure_reason: reason, duration_s: world.time(), transitions }
+    TrialResult { success, attempts: machine.attempt(), failure_reason: reason, duration_s: world.time() - start, transitions }
+}
+
+/// Runs `trials` trials of an experiment in `threads` worker threads; trial `i` uses
+/// `TrialSetup::random(trial_seed(seed, i), robot)`. Results come back in trial order;
+/// `progress(done, total)` is called as trials finish.
+pub fn run_experiment(
+    trials: usize,
+    seed: u64,
+    robot: RobotKind,
+    params: &ControlParams,
+    threads: usize,
+    progress: &(dyn Fn(usize, usize) + Sync),
+) -> Vec<TrialResult> {
+    let next = std::sync::atomic::AtomicUsize::new(0);
+    let done = std::sync::atomic::AtomicUsize::new(0);
+    let results = std::sync::Mutex::new(vec![None; trials]);
+    std::thread::scope(|s| {
+        for _ in 0..threads.max(1).min(trials.max(1)) {
+            s.spawn(|| loop {
+                let i = next.fetch_add(1, std::sync::atomic::Ordering::SeqCst);
+                if i >= trials {
+                    break;
+                }
+                let setup = TrialSetup::random(trial_seed(seed, i as u64), robot);
+                let r = run_trial(&setup, params, None);
+                if let Ok(mut v) = results.lock() {
+                    v[i] = Some(r);
+                }
+                let d = done.fetch_add(1, std::sync::atomic::Ordering::SeqCst) + 1;
+                progress(d, trials);
+            });
+        }
+    });
+    results.into_inner().unwrap_or_default().into_iter().flatten().collect()
 }
 
 /// The seed of trial `i` of an experiment with seed `seed`: `seed * 1_000_003 + i`.
