@@ -4,6 +4,7 @@
 mod control;
 mod convert;
 mod geom;
+mod sim;
 mod vision;
 
 use pyo3::prelude::*;
@@ -20,5 +21,11 @@ fn _native(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(control::head_control, m)?)?;
     m.add_function(wrap_pyfunction!(control::estimate_interaction_inverse, m)?)?;
     m.add_function(wrap_pyfunction!(control::ibvs_step, m)?)?;
+    m.add_class::<sim::PyRobotModel>()?;
+    m.add_class::<sim::PySimulation>()?;
+    m.add_class::<sim::PyTrialResult>()?;
+    m.add_class::<sim::PyExperimentResult>()?;
+    m.add_function(wrap_pyfunction!(sim::run_experiment, m)?)?;
+    m.add_function(wrap_pyfunction!(sim::py_trial_seed, m)?)?;
     Ok(())
 }

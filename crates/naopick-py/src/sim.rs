@@ -1,0 +1,318 @@
+//! `naopick.RobotModel`, `Simulation`, `TrialResult`, `run_experiment`, `ExperimentResult`.
+
+use crate::convert::{f64_rows, finite, value_error};
+use crate::geom::rows_to_array;
+use nalgebra::Vector3;
+use nao_control::robot::{CameraId, Robot};
+use nao_control::ControlParams;
+use nao_sim::model::RobotModel;
+use nao_sim::trial::{run_experiment as run_exp, run_trial_in, table, trial_seed, RobotKind, TrialResult, TrialSetup};
+use nao_sim::world::{colour_rgb, Cube, SimParams, World};
+use numpy::{PyArray1, PyArray2, PyArrayMethods};
+use pyo3::prelude::*;
+use pyo3::types::PyDict;
+use std::collections::HashMap;
+
+fn model_err(e: nao_sim::model::ModelError) -> PyErr {
+    value_error(e.to_string())
+}
+
+/// The kinematic model of a robot (URDF), with forward kinematics and right-hand IK.
+#[pyclass(module = "naopick", name = "RobotModel", frozen)]
+pub struct PyRobotModel {
+    inner: RobotModel,
+}
+
+fn angles(model: &RobotModel, q: Option<&Bound<'_, PyDict>>) -> PyResult<Vec<f64>> {
+    let mut out = model.zero();
+    if let Some(d) = q {
+        for (k, v) in d.iter() {
+            let name: String = k.extract().map_err(|_| value_error("joint names must be strings"))?;
+            let v: f64 = v.extract().map_err(|_| value_error(format!("joint {name}: angle must be a number")))?;
+            let v = finite(v, &name)?;
+            out[model.joint(&name).map_err(model_err)?] = v;
+        }
+    }
+    Ok(out)
+}
+
+fn iso_to_array<'py>(py: Python<'py>, iso: &nalgebra::Isometry3<f64>) -> PyResult<Bound<'py, PyArray2<f64>>> {
+    let m = iso.to_homogeneous();
+    let rows: Vec<[f64; 4]> = (0..4).map(|r| [m[(r, 0)], m[(r, 1)], m[(r, 2)], m[(r, 3)]]).collect();
+    rows_to_array(py, &rows)
+}
+
+#[pymethods]
+impl PyRobotModel {
+    /// The bundled Nao V3.3 (assets/nao_v33.urdf).
+    #[staticmethod]
+    fn nao_v33() -> Self {
+        Self { inner: RobotModel::nao_v33() }
+    }
+    /// Loads a URDF file; ValueError naming the element when it is malformed.
+    #[staticmethod]
+    fn from_urdf(path: std::path::PathBuf) -> PyResult<Self> {
+        Ok(Self { inner: RobotModel::from_urdf_file(&path).map_err(model_err)? })
+    }
+    /// Names of the revolute joints.
+    #[getter]
+    fn joint_names(&self) -> Vec<String> {
+        self.inner.joint_names()
+    }
+    /// Names of all frames (links).
+    #[getter]
+    fn frame_names(&self) -> Vec<String> {
+        self.inner.links().iter().map(|l| l.name.clone()).collect()
+    }
+    /// (lower, upper) limits of a joint, rad.
+    fn limits(&self, joint: &str) -> PyResult<(f64, f64)> {
+        self.inner.limits(joint).map_err(model_err)
+    }
+    /// (4, 4) pose of frame `name` in `torso` at joint angles q (dict; missing = 0).
+    #[pyo3(signature = (name, q = None))]
+    fn frame<'py>(&self, py: Python<'py>, name: &str, q: Option<&Bound<'py, PyDict>>) -> PyResult<Bound<'py, PyArray2<f64>>> {
+        let q = angles(&self.inner, q)?;
+        iso_to_array(py, &self.inner.frame(name, &q).map_err(model_err)?)
+    }
+    /// Arm joint angles putting r_thumb_tip at `target` (torso frame, m); ValueError when unreachable.
+    #[pyo3(signature = (target, q0 = None))]
+    fn ik_right_hand(&self, target: &Bound<'_, PyAny>, q0: Option<&Bound<'_, PyDict>>) -> PyResult<HashMap<String, f64>> {
+        let t = f64_rows::<3>(target, "target")?;
+        if t.len() != 1 {
+            return Err(value_error("target must have shape (3,)"));
+        }
+        let q0 = angles(&self.inner, q0)?;
+        let sol = self.inner.ik_right_thumb(Vector3::new(t[0][0], t[0][1], t[0][2]), &q0).map_err(model_err)?;
+        Ok(["RShoulderPitch", "RShoulderRoll", "RElbowYaw", "RElbowRoll", "RWristYaw"]
+            .iter()
+            .filter_map(|n| self.inner.joint(n).ok().map(|k| (n.to_string(), sol[k])))
+            .collect())
+    }
+}
+
+/// The result of one simulated trial.
+#[pyclass(module = "naopick", name = "TrialResult", frozen)]
+#[derive(Clone)]
+pub struct PyTrialResult {
+    inner: TrialResult,
+}
+
+#[pymethods]
+impl PyTrialResult {
+    /// True when the robot said Done and the cube really is in its hand.
+    #[getter]
+    fn success(&self) -> bool {
+        self.inner.success
+    }
+    /// Grasp attempts.
+    #[getter]
+    fn attempts(&self) -> u32 {
+        self.inner.attempts
+    }
+    /// Table 5.2's reason, or None.
+    #[getter]
+    fn failure_reason(&self) -> Option<String> {
+        self.inner.failure_reason.clone()
+    }
+    /// Simulated duration, s.
+    #[getter]
+    fn duration_s(&self) -> f64 {
+        self.inner.duration_s
+    }
+    /// [(time, from, to, attempt)] of every state transition.
+    #[getter]
+    fn transitions(&self) -> Vec<(f64, String, String, u32)> {
+        self.inner.transitions.iter().map(|t| (t.time, format!("{:?}", t.from), format!("{:?}", t.to), t.attempt)).collect()
+    }
+    fn __repr__(&self) -> String {
+        format!("TrialResult(success={}, attempts={}, failure_reason={:?}, duration_s={:.1})", self.inner.success, self.inner.attempts, self.inner.failure_reason, self.inner.duration_s)
+    }
+}
+
+fn parse_robot(robot: &str) -> PyResult<RobotKind> {
+    match robot {
+        "nominal" => Ok(RobotKind::Nominal),
+        "another" => Ok(RobotKind::Another),
+        o => Err(value_error(format!("robot must be 'nominal' or 'another', got {o:?}"))),
+    }
+}
+
+/// A simulated Nao V3.3 in its 2 m x 2 m room.
+#[pyclass(module = "naopick", name = "Simulation", unsendable)]
+pub struct PySimulation {
+    world: World,
+}
+
+#[pymethods]
+impl PySimulation {
+    /// Simulation(seed, robot="nominal"|"another", robot_pose=None, cube=None):
+    /// robot_pose (x, y, theta) of the Nao frame in the room (centre = (0, 0)); cube (x, y) or
+    /// (x, y, colour) with colour blue|red|green|yellow; None = random (as TrialSetup.random).
+    #[new]
+    #[pyo3(signature = (seed, robot = "nominal", robot_pose = None, cube = None))]
+    fn new(seed: u64, robot: &str, robot_pose: Option<(f64, f64, f64)>, cube: Option<&Bound<'_, PyAny>>) -> PyResult<Self> {
+        let kind = parse_robot(robot)?;
+        let mut setup = TrialSetup::random(seed, kind);
+        if let Some((x, y, th)) = robot_pose {
+            for (v, n) in [(x, "robot_pose.x"), (y, "robot_pose.y"), (th, "robot_pose.theta")] {
+                finite(v, n)?;
+            }
+            if x.abs() > 0.9 || y.abs() > 0.9 {
+                return Err(value_error("robot_pose must lie inside the room (|x|, |y| <= 0.9 m)"));
+            }
+            setup.robot_pose = [x, y, th];
+        }
+        if let Some(c) = cube {
+            let (x, y, colour): (f64, f64, String) = if let Ok((x, y)) = c.extract::<(f64, f64)>() {
+                (x, y, "blue".into())
+            } else if let Ok(t) = c.extract::<(f64, f64, String)>() {
+                t
+            } else {
+                return Err(value_error("cube must be (x, y) or (x, y, colour)"));
+            };
+            finite(x, "cube.x")?;
+            finite(y, "cube.y")?;
+            if colour_rgb(&colour).is_none() {
+                return Err(value_error(format!("cube colour must be blue, red, green or yellow, got {colour:?}")));
+            }
+            if x.abs() > 0.7 || y.abs() > 0.7 {
+                return Err(value_error("cube must lie at least 0.30 m from the border (|x|, |y| <= 0.7 m)"));
+            }
+            setup.cube = (x, y, colour);
+        }
+        let sim = SimParams::default();
+        let cube = Cube {
+            position: Vector3::new(setup.cube.0, setup.cube.1, sim.cube_size / 2.0),
+            yaw: 0.3,
+            colour: colour_rgb(&setup.cube.2).unwrap_or([25.0, 55.0, 190.0]),
+        };
+        Ok(Self { world: World::new(seed, setup.robot_pose, vec![cube], sim, kind == RobotKind::Another) })
+    }
+    /// Command head angles, rad (clamped to the joint limits).
+    fn set_head(&mut self, yaw: f64, pitch: f64) -> PyResult<()> {
+        self.world.set_head(finite(yaw, "yaw")?, finite(pitch, "pitch")?);
+        Ok(())
+    }
+    /// Normalized walk velocity (vx, vy, vtheta), each clamped to [-1, 1].
+    fn walk_velocity(&mut self, vx: f64, vy: f64, vtheta: f64) -> PyResult<()> {
+        self.world.walk_velocity(finite(vx, "vx")?, finite(vy, "vy")?, finite(vtheta, "vtheta")?);
+        Ok(())
+    }
+    /// Advance the simulation by `seconds`.
+    fn step(&mut self, py: Python<'_>, seconds: f64) -> PyResult<()> {
+        let s = finite(seconds, "seconds")?;
+        if !(0.0..=3600.0).contains(&s) {
+            return Err(value_error("seconds must be in [0, 3600]"));
+        }
+        let world = &mut self.world;
+        py.detach(|| world.step(s));
+        Ok(())
+    }
+    /// Simulated time, s.
+    #[getter]
+    fn time(&self) -> f64 {
+        self.world.time()
+    }
+    /// The true pose (x, y, theta) of the Nao frame in the room.
+    #[getter]
+    fn robot_pose(&self) -> (f64, f64, f64) {
+        let p = self.world.robot_pose();
+        (p[0], p[1], p[2])
+    }
+    /// True joint angles, dict.
+    #[getter]
+    fn joint_angles(&self) -> HashMap<String, f64> {
+        let q = self.world.joint_angles();
+        self.world.model.joint_names().into_iter().filter_map(|n| self.world.model.joint(&n).ok().map(|k| (n, q[k]))).collect()
+    }
+    /// Sensed (head_yaw, head_pitch), as the robot's encoders report them.
+    #[getter]
+    fn sensed_head(&self) -> (f64, f64) {
+        let s = self.world.sensed();
+        (s.head_yaw, s.head_pitch)
+    }
+    /// Centres of the cubes in the room, (N, 3).
+    #[getter]
+    fn cubes<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyArray2<f64>>> {
+        let rows: Vec<[f64; 3]> = self.world.cubes.iter().map(|c| [c.position.x, c.position.y, c.position.z]).collect();
+        rows_to_array(py, &rows)
+    }
+    /// (4, 4) true pose of a frame in the room.
+    fn frame_in_room<'py>(&self, py: Python<'py>, name: &str) -> PyResult<Bound<'py, PyArray2<f64>>> {
+        let iso = self.world.frame_in_room(name).ok_or_else(|| value_error(format!("unknown frame {name:?}")))?;
+        iso_to_array(py, &iso)
+    }
+    /// The current frame, (240, 640) uint8 YUYV. Only the bottom camera is simulated.
+    #[pyo3(signature = (camera = "bottom"))]
+    fn camera_frame<'py>(&self, py: Python<'py>, camera: &str) -> PyResult<Bound<'py, PyArray2<u8>>> {
+        let id = match camera {
+            "bottom" => CameraId::Bottom,
+            "top" => return Err(value_error("the top camera is not simulated yet; use camera='bottom'")),
+            o => return Err(value_error(format!("camera must be 'bottom' or 'top', got {o:?}"))),
+        };
+        let f = self.world.camera_frame(id).ok_or_else(|| value_error("no frame"))?;
+        Ok(PyArray1::from_slice(py, f.image.bytes()).reshape([240, 640])?)
+    }
+    /// Save the current bottom frame as a PNG (via RGB).
+    fn save_frame_png(&self, path: std::path::PathBuf) -> PyResult<()> {
+        let rgb = nao_sim::render::yuyv_to_rgb8(self.world.frame());
+        nao_sim::render::save_png(&path, &rgb).map_err(|e| value_error(format!("{}: {e}", path.display())))
+    }
+    /// Run the pick-up state machine from the current state until it ends (or 400 s).
+    #[pyo3(signature = (mcap = None, time_limit = 400.0))]
+    fn run_trial(&mut self, py: Python<'_>, mcap: Option<std::path::PathBuf>, time_limit: f64) -> PyResult<PyTrialResult> {
+        if mcap.is_some() {
+            return Err(value_error("MCAP recording is not implemented yet"));
+        }
+        let limit = finite(time_limit, "time_limit")?;
+        let world = &mut self.world;
+        let r = py.detach(|| run_trial_in(world, &ControlParams::default(), None, limit));
+        Ok(PyTrialResult { inner: r })
+    }
+}
+
+/// The results of an experiment.
+#[pyclass(module = "naopick", name = "ExperimentResult", frozen)]
+pub struct PyExperimentResult {
+    results: Vec<TrialResult>,
+}
+
+#[pymethods]
+impl PyExperimentResult {
+    /// The trials, in order.
+    #[getter]
+    fn trials(&self) -> Vec<PyTrialResult> {
+        self.results.iter().map(|r| PyTrialResult { inner: r.clone() }).collect()
+    }
+    /// Share of successful trials.
+    #[getter]
+    fn success_rate(&self) -> f64 {
+        if self.results.is_empty() {
+            return 0.0;
+        }
+        self.results.iter().filter(|r| r.success).count() as f64 / self.results.len() as f64
+    }
+    /// The Table 5.1/5.2 form.
+    fn table(&self) -> String {
+        table(&self.results)
+    }
+}
+
+/// run_experiment(trials, seed, robot="nominal", threads=2) -> ExperimentResult.
+/// Trial i equals Simulation(seed=trial_seed(seed, i)).run_trial() with trial_seed(s, i) = s * 1000003 + i.
+#[pyfunction]
+#[pyo3(signature = (trials, seed, robot = "nominal", threads = 2))]
+pub fn run_experiment(py: Python<'_>, trials: usize, seed: u64, robot: &str, threads: usize) -> PyResult<PyExperimentResult> {
+    let kind = parse_robot(robot)?;
+    if trials > 10_000 {
+        return Err(value_error("trials must be <= 10000"));
+    }
+    let results = py.detach(|| run_exp(trials, seed, kind, &ControlParams::default(), threads, &|_, _| {}));
+    Ok(PyExperimentResult { results })
+}
+
+/// trial_seed(seed, i): the seed of trial i of an experiment.
+#[pyfunction(name = "trial_seed")]
+pub fn py_trial_seed(seed: u64, i: u64) -> u64 {
+    trial_seed(seed, i)
+}

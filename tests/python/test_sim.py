@@ -1,0 +1,82 @@
+"""The simulator and the robot model through naopick."""
+
+import numpy as np
+import pytest
+
+import naopick
+
+
+def test_robot_model_zero_pose_offsets():
+    m = naopick.RobotModel.nao_v33()
+    assert len(m.joint_names) == 26
+    for name in ("torso", "Head", "CameraTop_frame", "CameraBottom_frame", "r_wrist", "r_gripper", "r_thumb_tip", "l_sole", "r_sole"):
+        assert name in m.frame_names
+    np.testing.assert_allclose(m.frame("RShoulder")[:3, 3], [0, -0.098, 0.100], atol=1e-12)
+    np.testing.assert_allclose(m.frame("CameraBottom_frame")[:3, 3], [0.0488, 0, 0.1265 + 0.02381], atol=1e-12)
+    assert m.limits("HeadPitch") == pytest.approx((-0.6720, 0.5149))
+    T = m.frame("CameraBottom_frame", {"HeadYaw": 0.5})
+    assert T.shape == (4, 4) and T.dtype == np.float64
+    np.testing.assert_allclose(T[:3, :3] @ T[:3, :3].T, np.eye(3), atol=1e-12)
+    with pytest.raises(ValueError, match="unknown"):
+        m.frame("nope")
+    with pytest.raises(ValueError, match="unknown"):
+        m.frame("torso", {"NotAJoint": 0.1})
+
+
+def test_ik_round_trip_and_unreachable():
+    m = naopick.RobotModel.nao_v33()
+    q = {"RShoulderPitch": 0.5, "RShoulderRoll": -0.4, "RElbowYaw": 1.0, "RElbowRoll": 0.9}
+    target = m.frame("r_thumb_tip", q)[:3, 3]
+    sol = m.ik_right_hand(target)
+    np.testing.assert_allclose(m.frame("r_thumb_tip", sol)[:3, 3], target, atol=2e-3)
+    with pytest.raises(ValueError, match="unreachable"):
+        m.ik_right_hand(np.array([0.8, 0.0, 0.0]))
+
+
+def test_from_urdf_errors(tmp_path):
+    bad = tmp_path / "bad.urdf"
+    bad.write_text("<robot name='x'><link name='a'/><joint name='j' type='fixed'><parent link='a'/><child link='zz'/></joint></robot>")
+    with pytest.raises(ValueError, match="zz"):
+        naopick.RobotModel.from_urdf(bad)
+
+
+def test_simulation_renders_and_is_deterministic():
+    a = naopick.Simulation(7, robot_pose=(0.0, 0.0, 0.0), cube=(0.5, 0.0, "red"))
+    b = naopick.Simulation(7, robot_pose=(0.0, 0.0, 0.0), cube=(0.5, 0.0, "red"))
+    for s in (a, b):
+        s.set_head(0.0, 0.3)
+        s.step(1.0)
+    fa, fb = a.camera_frame(), b.camera_frame()
+    assert fa.shape == (240, 640) and fa.dtype == np.uint8
+    assert (fa == fb).all()
+    blob = naopick.find_saturated_blob(fa, 120, 50)
+    assert blob is not None, "the red cube 0.5 m ahead must be seen"
+    c = naopick.Simulation(8, robot_pose=(0.0, 0.0, 0.0), cube=(0.5, 0.0, "red"))
+    c.set_head(0.0, 0.3)
+    c.step(1.0)
+    assert (c.camera_frame() != fa).any(), "another seed, other sensor noise"
+    with pytest.raises(ValueError, match="colour"):
+        naopick.Simulation(1, cube=(0.1, 0.1, "purple"))
+    with pytest.raises(ValueError, match="border"):
+        naopick.Simulation(1, cube=(0.95, 0.0))
+    with pytest.raises(ValueError):
+        a.step(float("nan"))
+
+
+def test_walking_moves_the_robot():
+    s = naopick.Simulation(3, robot_pose=(0.0, 0.0, 0.0), cube=(0.6, 0.6))
+    s.walk_velocity(1.0, 0.0, 0.0)
+    s.step(5.0)
+    x, y, th = s.robot_pose
+    assert 0.3 < x < 0.65, "about 0.0952 m/s for 5 s, with slip"
+
+
+def test_trial_equals_experiment_trial():
+    exp = naopick.run_experiment(1, 5)
+    assert len(exp.trials) == 1
+    r = naopick.Simulation(naopick.trial_seed(5, 0)).run_trial()
+    t = exp.trials[0]
+    assert (r.success, r.attempts, r.failure_reason) == (t.success, t.attempts, t.failure_reason)
+    assert r.duration_s == pytest.approx(t.duration_s)
+    assert "Pick up was successful" in exp.table()
+    assert 0.0 <= exp.success_rate <= 1.0
