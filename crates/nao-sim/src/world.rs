@@ -72,6 +72,8 @@ pub struct SimParams {
     pub cube_size: f64,
     /// Joint temperature at the start, °C (§5.7 kept it below 40).
     pub start_temperature: f64,
+    /// Render camera frames (off only for tests of the mechanics).
+    pub render_frames: bool,
 }
 
 impl Default for SimParams {
@@ -91,6 +93,7 @@ impl Default for SimParams {
             pixel_noise: 2.0,
             cube_size: 0.05,
             start_temperature: 35.0,
+            render_frames: true,
         }
     }
 }
@@ -343,7 +346,7 @@ impl World {
         let n = (seconds / self.params.dt).round().max(1.0) as usize;
         for _ in 0..n {
             self.physics_step();
-            if self.t - self.frame_time >= self.params.camera_period - 1e-9 {
+            if self.params.render_frames && self.t - self.frame_time >= self.params.camera_period - 1e-9 {
                 self.render();
             }
         }

@@ -1,0 +1,173 @@
+//! The simulated world's physics-free models against what they promise: walking slip, turning
+//! drift, feet pushing cubes, grasping, the bow-down displacement, rendering of the hand and
+//! of cubes at all distances and colours.
+
+use nalgebra::Vector3;
+use nao_control::robot::{Motion, Robot};
+use nao_sim::world::{colour_rgb, Cube, SimParams, World};
+use nao_vision::{find_saturated_blob, BBox, Labeller, YuyvFrame};
+
+fn cube(x: f64, y: f64, colour: &str) -> Cube {
+    Cube { position: Vector3::new(x, y, 0.025), yaw: 0.0, colour: colour_rgb(colour).unwrap() }
+}
+
+fn stats(v: &[f64]) -> (f64, f64) {
+    let m = v.iter().sum::<f64>() / v.len() as f64;
+    let s = (v.iter().map(|x| (x - m) * (x - m)).sum::<f64>() / (v.len() - 1) as f64).sqrt();
+    (m, s)
+}
+
+#[test]
+fn walking_one_metre_lands_within_the_slip_distribution_and_turning_drifts_more() {
+    let mut straight = Vec::new();
+    let mut curved_err = Vec::new();
+    let mut straight_err = Vec::new();
+    for seed in 0..12u64 {
+        let mut w = World::new(seed, [-0.8, 0.0, 0.0], vec![cube(0.7, 0.7, "blue")], SimParams::default(), false);
+        // command 1 m forward at full speed: 1 / 0.0952 s
+        w.walk_velocity(1.0, 0.0, 0.0);
+        w.step(1.0 / 0.0952);
+        let p = w.robot_pose();
+        straight.push(p[0] + 0.8);
+        straight_err.push(((p[0] + 0.8) - 1.0).hypot(p[1]));
+        // the same time walking a curve
+        let mut c = World::new(seed, [-0.5, -0.5, 0.0], vec![cube(0.7, 0.7, "blue")], SimParams::default(), false);
+        c.walk_velocity(0.6, 0.0, 0.5);
+        c.step(6.0);
+        let ideal_th = 0.5 * 0.83 * 6.0;
+        curved_err.push((c.robot_pose()[2] - ideal_th).abs());
+    }
+    let (m, s) = stats(&straight);
+    eprintln!("walked {m:.3} ± {s:.3} m for 1 m commanded; heading error while turning {:?}", stats(&curved_err));
+    assert!((m - 0.96).abs() < 0.05, "mean distance walked ≠ commanded, near the configured 4 % shortfall");
+    assert!(s > 0.003 && s < 0.08, "spread from per-step slip");
+    // turning drifts more than walking straight (relative heading error vs relative distance error)
+    let (ce, _) = stats(&curved_err);
+    let (se, _) = stats(&straight_err);
+    assert!(ce / (0.5 * 0.83 * 6.0) > se / 1.0 * 0.5, "turning drift {ce} vs straight {se}");
+}
+
+#[test]
+fn a_cube_in_the_path_of_a_foot_is_pushed() {
+    let mut w = World::new(1, [0.0, 0.0, 0.0], vec![cube(0.16, -0.05, "blue")], SimParams::default(), false);
+    w.walk_velocity(1.0, 0.0, 0.0);
+    w.step(2.0);
+    let c = w.cubes[0].position;
+    assert!(c.x > 0.2, "the cube was pushed forward: {c:?}");
+    let mut w = World::new(1, [0.0, 0.0, 0.0], vec![cube(0.16, 0.4, "blue")], SimParams::default(), false);
+    w.walk_velocity(1.0, 0.0, 0.0);
+    w.step(2.0);
+    assert!((w.cubes[0].position - Vector3::new(0.16, 0.4, 0.025)).norm() < 1e-9, "a cube off the path stays");
+}
+
+fn bowed_world(cube_at: Vector3<f64>) -> World {
+    let mut w = World::new(2, [0.0, 0.0, 0.0], vec![Cube { position: cube_at, yaw: 0.0, colour: colour_rgb("blue").unwrap() }], SimParams { bow_sigma: [0.0, 0.0], ..SimParams::default() }, false);
+    w.play_motion(Motion::BowDown);
+    w.step(4.0);
+    w
+}
+
+#[test]
+fn enclosed_cube_is_lifted_and_one_beside_the_hand_is_not() {
+    // put the cube where the open hand's grasp volume is, then close and sit up
+    let w0 = bowed_world(Vector3::new(0.35, -0.06, 0.025));
+    let hand = w0.frame_in_room("r_gripper").unwrap();
+    let inside = hand * nalgebra::Point3::new(0.03, 0.0, -0.02);
+    let mut w = bowed_world(Vector3::new(inside.x, inside.y, inside.z));
+    w.set_hand_open(false);
+    w.play_motion(Motion::SitUp);
+    w.step(3.0);
+    assert!(w.held_cube().is_some(), "enclosed cube is held");
+    assert!(w.cubes[0].position.z > 0.1, "and lifted with the hand: {:?}", w.cubes[0].position);
+    let beside = hand * nalgebra::Point3::new(0.03, 0.09, -0.02);
+    let mut w = bowed_world(Vector3::new(beside.x, beside.y, beside.z));
+    w.set_hand_open(false);
+    w.play_motion(Motion::SitUp);
+    w.step(3.0);
+    assert!(w.held_cube().is_none(), "a cube beside the hand is not held");
+}
+
+#[test]
+fn bowing_200_times_matches_the_configured_displacement_spread() {
+    let p = SimParams { start_temperature: 30.0, render_frames: false, ..SimParams::default() };
+    let (mut dx, mut dy) = (Vec::new(), Vec::new());
+    for seed in 0..200u64 {
+        let mut w = World::new(seed, [0.0, 0.0, 0.0], vec![cube(0.7, 0.7, "blue")], p.clone(), false);
+        w.play_motion(Motion::BowDown);
+        w.step(3.2);
+        let q = w.robot_pose();
+        dx.push(q[0]);
+        dy.push(q[1]);
+    }
+    let (_, sx) = stats(&dx);
+    let (_, sy) = stats(&dy);
+    eprintln!("bow displacement σx {sx:.4} σy {sy:.4} (configured 0.0077, 0.0312)");
+    assert!((sx / 0.0077 - 1.0).abs() < 0.2 && (sy / 0.0312 - 1.0).abs() < 0.2);
+}
+
+#[test]
+fn the_hand_appears_in_view_and_occludes_the_cube() {
+    let mut labeller = Box::new(Labeller::new());
+    let w = bowed_world(Vector3::new(0.35, -0.06, 0.025));
+    let f = YuyvFrame::new(w.frame()).unwrap();
+    let area_free = find_saturated_blob(&f, BBox::FULL, 120, 20, &mut labeller).unwrap().expect("cube in view").area;
+    // the thumb right above the cube, between camera and cube
+    let mut w = bowed_world(Vector3::new(0.35, -0.06, 0.025));
+    let torso = w.frame_in_room("torso").unwrap();
+    let cam = w.frame_in_room("CameraBottom_frame").unwrap().translation.vector;
+    let mid = cam + (Vector3::new(0.35, -0.06, 0.025) - cam) * 0.6;
+    let target = torso.inverse() * nalgebra::Point3::from(mid);
+    w.move_hand_to(nao_geom::frames::Point3::new(target.x, target.y, target.z));
+    w.step(2.0);
+    let f = YuyvFrame::new(w.frame()).unwrap();
+    let area_occluded = find_saturated_blob(&f, BBox::FULL, 120, 1, &mut labeller).unwrap().map_or(0, |b| b.area);
+    eprintln!("cube area free {area_free}, with the hand in front {area_occluded}");
+    assert!(area_occluded < area_free, "the hand hides part of the cube");
+    // white/grey pixels of the hand appear where the floor was
+    let hand_px = w.project_room_point(w.frame_in_room("r_thumb_tip").unwrap().translation.vector);
+    assert!(hand_px.is_some(), "the hand is in the bottom camera's view");
+}
+
+#[test]
+fn cubes_of_every_colour_are_found_up_to_the_room_diagonal() {
+    let mut labeller = Box::new(Labeller::new());
+    for colour in ["blue", "red", "green", "yellow"] {
+        for d in [0.3, 0.6, 1.0, 1.5, 2.3] {
+            // robot in a corner looking along the diagonal
+            let start = [-0.85, -0.85, std::f64::consts::FRAC_PI_4];
+            let along = (d - 0.0f64).min(2.3) / 2f64.sqrt();
+            let c = Vector3::new(-0.85 + along, -0.85 + along, 0.025);
+            if c.x > 0.9 {
+                continue;
+            }
+            let mut w = World::new(3, start, vec![Cube { position: c, yaw: 0.0, colour: colour_rgb(colour).unwrap() }], SimParams::default(), false);
+            // look at it: pitch so that the cube is near the image centre
+            let h = 0.45;
+            let pitch = (h / d).atan() - 0.6981;
+            w.set_head(0.0, pitch.clamp(-0.67, 0.51));
+            w.step(1.0);
+            let f = YuyvFrame::new(w.frame()).unwrap();
+            let blob = find_saturated_blob(&f, BBox::FULL, 100, 4, &mut labeller).unwrap();
+            assert!(blob.is_some(), "{colour} cube at {d} m not found");
+            // IoU of the found bbox with the projected cube's bbox
+            let mut xs = vec![];
+            let mut ys = vec![];
+            for k in 0..8 {
+                let o = Vector3::new(if k & 1 == 0 { -0.025 } else { 0.025 }, if k & 2 == 0 { -0.025 } else { 0.025 }, if k & 4 == 0 { -0.025 } else { 0.025 });
+                if let Some((u, v)) = w.project_room_point(c + o) {
+                    xs.push(u);
+                    ys.push(v);
+                }
+            }
+            if xs.len() < 8 {
+                continue;
+            }
+            let (x0, x1) = (xs.iter().cloned().fold(f64::INFINITY, f64::min), xs.iter().cloned().fold(f64::NEG_INFINITY, f64::max));
+            let (y0, y1) = (ys.iter().cloned().fold(f64::INFINITY, f64::min), ys.iter().cloned().fold(f64::NEG_INFINITY, f64::max));
+            let truth = BBox::new(x0.round() as u16, y0.round() as u16, (x1 - x0).round().max(1.0) as u16, (y1 - y0).round().max(1.0) as u16);
+            let iou = blob.unwrap().bbox.iou(&truth);
+            eprintln!("{colour} at {d} m: IoU {iou:.2}");
+            assert!(iou >= 0.8, "{colour} at {d} m: IoU {iou}");
+        }
+    }
+}
