@@ -83,10 +83,12 @@ const AMBIENT: f32 = 0.55;
 const HEMISPHERE: f32 = 0.6;
 
 fn floor_texture(x: f64, y: f64) -> f32 {
-    // a little deterministic texture: smooth bands plus a fine hash
-    let h = ((x * 137.0).floor() as i64).wrapping_mul(73856093) ^ ((y * 137.0).floor() as i64).wrapping_mul(19349663);
-    let fine = ((h as u64 % 1000) as f32 / 1000.0 - 0.5) * 6.0;
-    fine + 4.0 * ((x * 9.0).sin() * (y * 7.0).cos()) as f32
+    // a little deterministic texture: a fine hash (7 mm cells) plus coarse tiles (12 cm)
+    // offset keeps the argument positive, so truncation is floor (no libm call)
+    let cell = |v: f64, s: f64| ((v + 64.0) * s) as u64;
+    let hash = |a: u64, b: u64| (a.wrapping_mul(0x9E37_79B9_7F4A_7C15) ^ b.wrapping_mul(0xC2B2_AE3D_27D4_EB4F)) >> 54;
+    let fine = (hash(cell(x, 137.0), cell(y, 137.0)) as f32 / 1024.0 - 0.5) * 6.0;
+    fine + (hash(cell(x, 8.0), cell(y, 8.0)) as f32 / 1024.0 - 0.5) * 8.0
 }
 
 fn shade(colour: [f32; 3], normal: Vector3<f32>) -> [f32; 3] {
@@ -235,14 +237,14 @@ fn projected_bounds(camera: &CameraModel, camera_from_box: &Isometry3<f64>, half
             full = true;
             continue;
         }
-        match camera.project_in_domain(&opt) {
-            Ok(px) => {
-                u0 = u0.min(px.x);
-                v0 = v0.min(px.y);
-                u1 = u1.max(px.x);
-                v1 = v1.max(px.y);
-            }
-            Err(_) => full = true,
+        // pinhole bounds, widened below for the lens's distortion (at most ~10 px at the border)
+        if let Ok(px) = camera.project_ideal(&opt) {
+            u0 = u0.min(px.x);
+            v0 = v0.min(px.y);
+            u1 = u1.max(px.x);
+            v1 = v1.max(px.y);
+        } else {
+            full = true;
         }
     }
     if behind == 8 {
@@ -252,22 +254,51 @@ fn projected_bounds(camera: &CameraModel, camera_from_box: &Isometry3<f64>, half
         return Some((0, 0, W, H));
     }
     let clamp = |v: f64, hi: usize| v.clamp(0.0, hi as f64) as usize;
-    let (a, b, c, d) = (clamp(u0 - 2.0, W), clamp(v0 - 2.0, H), clamp(u1 + 3.0, W), clamp(v1 + 3.0, H));
+    let (a, b, c, d) = (clamp(u0 - 14.0, W), clamp(v0 - 14.0, H), clamp(u1 + 15.0, W), clamp(v1 + 15.0, H));
     if a >= c || b >= d {
         return None;
     }
     Some((a, b, c, d))
 }
 
+/// Entries of the unit-Gaussian table the sensor noise is drawn from.
+const NOISE_TABLE: usize = 1 << 16;
+
+/// A table of unit Gaussian samples; each frame reads it from a random start with a random
+/// odd stride (so frames differ, and the same seed gives the same bytes).
+pub struct NoiseTable(Vec<f32>);
+
+impl NoiseTable {
+    /// Draws the table from a fixed generator.
+    pub fn new() -> Self {
+        let mut g = <rand_chacha::ChaCha8Rng as rand::SeedableRng>::seed_from_u64(0x5EED);
+        let n = Normal::new(0.0f32, 1.0).expect("unit normal");
+        Self((0..NOISE_TABLE).map(|_| n.sample(&mut g)).collect())
+    }
+}
+
+impl Default for NoiseTable {
+    fn default() -> Self {
+        Self::new()
+    }
+}
+
 /// RGB → YUYV as the camera delivers it (BT.601 limited range, chroma averaged over each
-/// pixel pair), with Gaussian noise of `noise_sigma` (RGB units) from `rng`.
+/// pixel pair), with Gaussian noise of `noise_sigma` (RGB units) drawn via `rng`.
 pub fn rgb_to_yuyv(rgb: &[f32], noise_sigma: f32, rng: &mut impl Rng, out: &mut [u8]) {
-    let normal = Normal::new(0.0f32, noise_sigma.max(1e-6)).unwrap_or_else(|_| Normal::new(0.0, 1e-6).expect("valid sigma"));
+    rgb_to_yuyv_with(rgb, noise_sigma, rng, &NoiseTable::new(), out)
+}
+
+/// As [`rgb_to_yuyv`] with a prepared noise table.
+pub fn rgb_to_yuyv_with(rgb: &[f32], noise_sigma: f32, rng: &mut impl Rng, table: &NoiseTable, out: &mut [u8]) {
     let q = |v: f32| v.round().clamp(0.0, 255.0) as u8;
+    let mut k: usize = rng.random::<u32>() as usize;
+    let stride: usize = (rng.random::<u32>() as usize) | 1;
     for (p, o) in rgb.chunks_exact(6).zip(out.chunks_exact_mut(4)) {
         let mut px = [0f32; 6];
         for (d, s) in px.iter_mut().zip(p) {
-            *d = s + if noise_sigma > 0.0 { normal.sample(rng) } else { 0.0 };
+            k = k.wrapping_add(stride);
+            *d = s + noise_sigma * table.0[k & (NOISE_TABLE - 1)];
         }
         let yuv = |r: f32, g: f32, b: f32| {
             (
@@ -307,6 +338,7 @@ pub fn save_png(path: &std::path::Path, rgb8: &[u8]) -> std::io::Result<()> {
 /// A renderer for one camera: its ray table and working buffers.
 pub struct Renderer {
     table: RayTable,
+    noise: NoiseTable,
     rgb: Vec<f32>,
     rgb_blur: Vec<f32>,
     depth: Vec<f32>,
@@ -315,7 +347,7 @@ pub struct Renderer {
 impl Renderer {
     /// A renderer for a calibrated camera.
     pub fn new(camera: &CameraModel) -> Self {
-        Self { table: RayTable::new(camera), rgb: vec![0.0; W * H * 3], rgb_blur: vec![0.0; W * H * 3], depth: vec![0.0; W * H] }
+        Self { table: RayTable::new(camera), noise: NoiseTable::new(), rgb: vec![0.0; W * H * 3], rgb_blur: vec![0.0; W * H * 3], depth: vec![0.0; W * H] }
     }
 
     /// Renders a YUYV frame into `out` (153,600 bytes). With `blur_from`, the frame is the mean
@@ -338,7 +370,7 @@ impl Renderer {
                 *a = 0.5 * (*a + *b);
             }
         }
-        rgb_to_yuyv(&self.rgb, noise_sigma, rng, out);
+        rgb_to_yuyv_with(&self.rgb, noise_sigma, rng, &self.noise, out);
     }
 }
 
