@@ -357,3 +357,17 @@ mod tests {
         assert!(ControlParams::from_toml(&bad).unwrap_err().contains("grasp.lambda"));
     }
 }
+
+#[cfg(all(test, feature = "std"))]
+mod asset_tests {
+    extern crate std;
+    use super::ControlParams;
+
+    /// `assets/params.toml` holds exactly the documented defaults (it cannot drift).
+    #[test]
+    fn assets_params_toml_equals_the_defaults() {
+        let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../../assets/params.toml");
+        let loaded = ControlParams::load(&path).unwrap();
+        assert_eq!(loaded, ControlParams::default());
+    }
+}

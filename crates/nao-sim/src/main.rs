@@ -48,6 +48,8 @@ enum Command {
     },
     /// Print the camera geometry of Tables 2.1/2.2.
     Geometry,
+    /// Print the default control parameters as TOML (the content of assets/params.toml).
+    Params,
 }
 
 fn main() {
@@ -105,6 +107,7 @@ fn main() {
                 }
             }
         }
+        Command::Params => print!("{}", ControlParams::default().to_toml()),
         Command::Geometry => {
             for (name, cam) in [("bottom", BOTTOM_CAMERA_V33), ("top", TOP_CAMERA_V33)] {
                 let i = cam.intrinsics;

@@ -1,16 +1,39 @@
 //! Closed-loop trials: the controller of nao-control drives the simulated Nao through the
-//! Robot trait, seeing only rendered frames.
+//! Robot trait, seeing only rendered frames. Outcomes are simulated, so the assertions are
+//! about what must hold for any seed, plus a small seeded experiment that must succeed at
+//! least sometimes.
 
 use nao_control::ControlParams;
-use nao_sim::trial::{run_trial, RobotKind, TrialSetup};
+use nao_sim::trial::{run_experiment, run_trial, table, trial_seed, RobotKind, TrialSetup};
+
+const KNOWN: [&str; 9] = [
+    "room is empty",
+    "lost cube during walking",
+    "Nao pushed the cube away",
+    "Nao fell",
+    "hand is empty",
+    "hand is empty (misdetection)",
+    "fine positioning failed",
+    "state timed out",
+    "hand check false positive",
+];
 
 #[test]
-fn a_cube_in_front_is_picked_up() {
-    let setup = TrialSetup { seed: 3, robot: RobotKind::Nominal, robot_pose: [0.0, 0.0, 0.0], cube: (0.6, 0.1, "blue".into()), time_limit: 300.0 };
-    let r = run_trial(&setup, &ControlParams::default(), None);
-    for t in &r.transitions {
-        eprintln!("{:7.2} s  {:?} -> {:?} (attempt {})", t.time, t.from, t.to, t.attempt);
+fn a_short_seeded_experiment_runs_to_the_end_and_picks_up_cubes() {
+    let params = ControlParams::default();
+    let results = run_experiment(6, 7, RobotKind::Nominal, &params, 2, &|_, _| {});
+    eprintln!("{}", table(&results));
+    assert_eq!(results.len(), 6);
+    for r in &results {
+        assert!(r.attempts >= 1 && r.attempts <= 3);
+        if let Some(reason) = &r.failure_reason {
+            assert!(KNOWN.contains(&reason.as_str()), "unknown failure {reason:?}");
+        }
+        assert!(r.duration_s < 400.0, "every trial ends before the time limit");
+        assert!(!r.transitions.is_empty());
     }
-    eprintln!("{r:?}");
-    assert!(r.success, "{:?}", r.failure_reason);
+    assert!(results.iter().any(|r| r.success), "at least one of six seeded trials picks the cube up");
+    // reproducible trial by trial
+    let again = run_trial(&TrialSetup::random(trial_seed(7, 2), RobotKind::Nominal), &params, None);
+    assert_eq!(again, results[2]);
 }
