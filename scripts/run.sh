@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
-# The main job. Until the simulator lands (issues 5, 6), this runs the geometry/vision demo:
-# the thesis's camera geometry and the tracker on a synthetic frame.
+# The main job: the simulated pick-up experiment (§5.7). Extra arguments go to `naopick`
+# (e.g. `experiment --trials 50 --robot another`, `render --out scene.png`, `params`).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 cargo run --release -p nao-sim --bin naopick -- "$@"
