@@ -55,6 +55,10 @@ def test_simulation_renders_and_is_deterministic():
     c.set_head(0.0, 0.3)
     c.step(1.0)
     assert (c.camera_frame() != fa).any(), "another seed, other sensor noise"
+    top = a.camera_frame("top")
+    assert top.shape == (240, 640) and (top != fa).any(), "the top camera sees another view"
+    with pytest.raises(ValueError, match="camera"):
+        a.camera_frame("left")
     with pytest.raises(ValueError, match="colour"):
         naopick.Simulation(1, cube=(0.1, 0.1, "purple"))
     with pytest.raises(ValueError, match="border"):

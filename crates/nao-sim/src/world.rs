@@ -158,6 +158,12 @@ pub struct World {
     /// The camera the renderer uses (the true calibration; perturbed for "another robot").
     pub true_camera: CameraModel,
     renderer: Renderer,
+    /// The top camera's true calibration and renderer (Table 2.2), rendered on demand.
+    pub true_top_camera: CameraModel,
+    top_renderer: Renderer,
+    top_frame: Vec<u8>,
+    top_time: f64,
+    top_seq: u64,
     frame: Vec<u8>,
     seq: u64,
     frame_time: f64,
@@ -202,6 +208,8 @@ impl World {
             true_camera = CameraModel::qvga(intr, dist).unwrap_or(BOTTOM_CAMERA_V33);
         }
         let renderer = Renderer::new(&true_camera);
+        let true_top_camera = nao_geom::camera::TOP_CAMERA_V33;
+        let top_renderer = Renderer::new(&true_top_camera);
         let temperature = params.start_temperature;
         let mut w = Self {
             model,
@@ -228,6 +236,11 @@ impl World {
             temperature,
             true_camera,
             renderer,
+            true_top_camera,
+            top_renderer,
+            top_frame: vec![0; crate::render::W * crate::render::H * 2],
+            top_time: -1.0,
+            top_seq: 0,
             frame: vec![0; crate::render::W * crate::render::H * 2],
             seq: 0,
             frame_time: 0.0,
@@ -590,8 +603,12 @@ impl Robot for World {
         self.t
     }
     fn camera_frame(&self, camera: CameraId) -> Option<CameraFrame<'_>> {
-        if camera != CameraId::Bottom {
-            return None;
+        if camera == CameraId::Top {
+            // rendered on demand by `render_top` (the controller uses the bottom camera only)
+            if self.top_time < 0.0 {
+                return None;
+            }
+            return Some(CameraFrame { image: YuyvFrame::new(&self.top_frame).ok()?, timestamp: self.top_time, sequence: self.top_seq });
         }
         Some(CameraFrame { image: YuyvFrame::new(&self.frame).ok()?, timestamp: self.frame_time, sequence: self.seq })
     }
@@ -708,6 +725,20 @@ impl World {
     /// Sensed joint angles (with encoder noise and bias), advancing the world's generator.
     pub fn read_encoders(&mut self) -> JointAngles {
         self.sensed_angles()
+    }
+
+    /// Renders the top camera's view now (the controller only streams the bottom camera, so
+    /// the top one is rendered on request) and returns the frame.
+    pub fn render_top(&mut self) -> &[u8] {
+        if let Some(cam) = self.frame_in_room("CameraTop_frame") {
+            let solids = self.solids();
+            let mut frame = std::mem::take(&mut self.top_frame);
+            self.top_renderer.render(&cam, None, &self.room, &solids, self.params.pixel_noise, &mut self.rng, &mut frame);
+            self.top_frame = frame;
+            self.top_time = self.t;
+            self.top_seq += 1;
+        }
+        &self.top_frame
     }
 
     /// Drops the cubes on the floor again (for tests).

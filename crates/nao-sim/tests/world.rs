@@ -171,3 +171,18 @@ fn cubes_of_every_colour_are_found_up_to_the_room_diagonal() {
         }
     }
 }
+
+#[test]
+fn the_top_camera_sees_far_cubes_the_bottom_one_misses() {
+    let mut labeller = Box::new(Labeller::new());
+    let mut w = World::new(4, [-0.6, 0.0, 0.0], vec![cube(0.6, 0.0, "yellow")], SimParams::default(), false);
+    w.set_head(0.0, 0.25);
+    w.step(1.0);
+    let bottom = YuyvFrame::new(w.frame()).unwrap();
+    let in_bottom = find_saturated_blob(&bottom, BBox::FULL, 100, 4, &mut labeller).unwrap();
+    let top_bytes = w.render_top().to_vec();
+    let top = YuyvFrame::new(&top_bytes).unwrap();
+    let in_top = find_saturated_blob(&top, BBox::FULL, 100, 4, &mut labeller).unwrap();
+    assert!(in_top.is_some(), "a cube 1.2 m ahead is in the top camera's view with the head slightly down");
+    assert!(in_bottom.is_none(), "and outside the bottom camera's (it looks 40° down)");
+}

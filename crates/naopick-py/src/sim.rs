@@ -242,16 +242,17 @@ impl PySimulation {
         let iso = self.world.frame_in_room(name).ok_or_else(|| value_error(format!("unknown frame {name:?}")))?;
         iso_to_array(py, &iso)
     }
-    /// The current frame, (240, 640) uint8 YUYV. Only the bottom camera is simulated.
+    /// The current frame of a camera, (240, 640) uint8 YUYV (the top camera is rendered now).
     #[pyo3(signature = (camera = "bottom"))]
-    fn camera_frame<'py>(&self, py: Python<'py>, camera: &str) -> PyResult<Bound<'py, PyArray2<u8>>> {
-        let id = match camera {
-            "bottom" => CameraId::Bottom,
-            "top" => return Err(value_error("the top camera is not simulated yet; use camera='bottom'")),
-            o => return Err(value_error(format!("camera must be 'bottom' or 'top', got {o:?}"))),
-        };
-        let f = self.world.camera_frame(id).ok_or_else(|| value_error("no frame"))?;
-        Ok(PyArray1::from_slice(py, f.image.bytes()).reshape([240, 640])?)
+    fn camera_frame<'py>(&mut self, py: Python<'py>, camera: &str) -> PyResult<Bound<'py, PyArray2<u8>>> {
+        match camera {
+            "bottom" => {
+                let f = self.world.camera_frame(CameraId::Bottom).ok_or_else(|| value_error("no frame"))?;
+                Ok(PyArray1::from_slice(py, f.image.bytes()).reshape([240, 640])?)
+            }
+            "top" => Ok(PyArray1::from_slice(py, self.world.render_top()).reshape([240, 640])?),
+            o => Err(value_error(format!("camera must be 'bottom' or 'top', got {o:?}"))),
+        }
     }
     /// Save the current bottom frame as a PNG (via RGB).
     fn save_frame_png(&self, path: std::path::PathBuf) -> PyResult<()> {
