@@ -84,3 +84,35 @@ def test_trial_equals_experiment_trial():
     assert r.duration_s == pytest.approx(t.duration_s)
     assert "Pick up was successful" in exp.table()
     assert 0.0 <= exp.success_rate <= 1.0
+
+
+def test_trial_recorded_to_mcap_is_readable(tmp_path):
+    from mcap.reader import make_reader
+    import base64
+    import json
+
+    path = tmp_path / "trial.mcap"
+    sim = naopick.Simulation(11, robot_pose=(0.0, 0.0, 0.0), cube=(0.5, 0.0))
+    r = sim.run_trial(mcap=str(path), time_limit=8.0)
+    assert r.duration_s == pytest.approx(8.0, abs=0.1)
+    with open(path, "rb") as f:
+        reader = make_reader(f)
+        summary = reader.get_summary()
+        topics = {c.topic: c for c in summary.channels.values()}
+        assert {"/camera/bottom", "/tf", "/state", "/events"} <= set(topics)
+        assert summary.schemas[topics["/camera/bottom"].schema_id].name == "foxglove.RawImage"
+        assert summary.schemas[topics["/tf"].schema_id].name == "foxglove.FrameTransforms"
+        n_images = 0
+        states = []
+        for schema, channel, message in reader.iter_messages():
+            msg = json.loads(message.data)
+            if channel.topic == "/camera/bottom":
+                n_images += 1
+                assert msg["encoding"] == "yuv422_yuy2" and msg["step"] == 640
+                assert len(base64.b64decode(msg["data"])) == 153600
+            elif channel.topic == "/state":
+                states.append(msg["state"])
+        assert n_images >= 30  # 5 Hz for 8 s
+        assert states[0] == "Search"
+    with pytest.raises(ValueError):
+        naopick.Simulation(1).run_trial(mcap=str(tmp_path / "no" / "such" / "dir.mcap"))

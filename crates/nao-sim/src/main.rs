@@ -37,6 +37,15 @@ enum Command {
         #[arg(long)]
         params: Option<std::path::PathBuf>,
     },
+    /// One seeded trial, optionally recorded to MCAP (open it in Foxglove).
+    Trial {
+        /// Trial seed (the set-up is TrialSetup::random(seed)).
+        #[arg(long, default_value_t = 1)]
+        seed: u64,
+        /// Record to this MCAP file.
+        #[arg(long)]
+        mcap: Option<std::path::PathBuf>,
+    },
     /// Render the bottom camera's view of a seeded scene to a PNG.
     Render {
         /// Seed of the scene.
@@ -106,6 +115,34 @@ fn main() {
                     std::process::exit(1);
                 }
             }
+        }
+        Command::Trial { seed, mcap } => {
+            let setup = TrialSetup::random(seed, RobotKind::Nominal);
+            let mut world = world_of(&setup);
+            let params = ControlParams::default();
+            let result = match &mcap {
+                Some(path) => {
+                    let mut rec = match nao_sim::record::McapRecorder::create(path) {
+                        Ok(r) => r,
+                        Err(e) => {
+                            eprintln!("error: {e}");
+                            std::process::exit(1);
+                        }
+                    };
+                    let r = nao_sim::trial::run_trial_in(&mut world, &params, Some(&mut rec), setup.time_limit);
+                    if let Err(e) = rec.finish() {
+                        eprintln!("error: {}: {e}", path.display());
+                        std::process::exit(1);
+                    }
+                    println!("recorded {}", path.display());
+                    r
+                }
+                None => nao_sim::trial::run_trial_in(&mut world, &params, None, setup.time_limit),
+            };
+            for t in &result.transitions {
+                println!("{:7.2} s  {:?} -> {:?} (attempt {})", t.time, t.from, t.to, t.attempt);
+            }
+            println!("success {} attempts {} reason {:?} duration {:.1} s", result.success, result.attempts, result.failure_reason, result.duration_s);
         }
         Command::Params => print!("{}", ControlParams::default().to_toml()),
         Command::Geometry => {

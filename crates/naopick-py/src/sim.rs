@@ -259,15 +259,21 @@ impl PySimulation {
         let rgb = nao_sim::render::yuyv_to_rgb8(self.world.frame());
         nao_sim::render::save_png(&path, &rgb).map_err(|e| value_error(format!("{}: {e}", path.display())))
     }
-    /// Run the pick-up state machine from the current state until it ends (or 400 s).
+    /// Run the pick-up state machine from the current state until it ends (or `time_limit`
+    /// simulated seconds); with `mcap`, record the trial there (Foxglove-readable).
     #[pyo3(signature = (mcap = None, time_limit = 400.0))]
     fn run_trial(&mut self, py: Python<'_>, mcap: Option<std::path::PathBuf>, time_limit: f64) -> PyResult<PyTrialResult> {
-        if mcap.is_some() {
-            return Err(value_error("MCAP recording is not implemented yet"));
-        }
         let limit = finite(time_limit, "time_limit")?;
         let world = &mut self.world;
-        let r = py.detach(|| run_trial_in(world, &ControlParams::default(), None, limit));
+        let r = match mcap {
+            None => py.detach(|| run_trial_in(world, &ControlParams::default(), None, limit)),
+            Some(path) => {
+                let mut rec = nao_sim::record::McapRecorder::create(&path).map_err(value_error)?;
+                let r = py.detach(|| run_trial_in(world, &ControlParams::default(), Some(&mut rec), limit));
+                rec.finish().map_err(|e| value_error(format!("{}: {e}", path.display())))?;
+                r
+            }
+        };
         Ok(PyTrialResult { inner: r })
     }
 }

@@ -1,0 +1,122 @@
+//! MCAP recording of a trial, readable by the `mcap` tools and Foxglove: camera frames as
+//! `foxglove.RawImage` (`yuv422_yuy2`, the Nao's YUYV byte order), the robot's frames as
+//! `foxglove.FrameTransforms`, and the controller's state and transitions as JSON whose numeric
+//! fields plot directly. Messages are JSON-encoded (bytes as base64, as Foxglove expects for
+//! JSON); the file is zstd-compressed. The recorder is an [`Observer`] of the trial loop —
+//! logging never lives in the core crates.
+
+use crate::trial::Observer;
+use crate::world::World;
+use base64::Engine;
+use nao_control::{PickUp, Transition};
+use serde_json::json;
+use std::collections::BTreeMap;
+use std::io::BufWriter;
+
+const RAW_IMAGE_SCHEMA: &str = r#"{"title":"foxglove.RawImage","type":"object","properties":{"timestamp":{"type":"object","properties":{"sec":{"type":"integer"},"nsec":{"type":"integer"}}},"frame_id":{"type":"string"},"width":{"type":"integer"},"height":{"type":"integer"},"encoding":{"type":"string"},"step":{"type":"integer"},"data":{"type":"string","contentEncoding":"base64"}}}"#;
+const FRAME_TRANSFORMS_SCHEMA: &str = r#"{"title":"foxglove.FrameTransforms","type":"object","properties":{"transforms":{"type":"array","items":{"type":"object","properties":{"timestamp":{"type":"object","properties":{"sec":{"type":"integer"},"nsec":{"type":"integer"}}},"parent_frame_id":{"type":"string"},"child_frame_id":{"type":"string"},"translation":{"type":"object","properties":{"x":{"type":"number"},"y":{"type":"number"},"z":{"type":"number"}}},"rotation":{"type":"object","properties":{"x":{"type":"number"},"y":{"type":"number"},"z":{"type":"number"},"w":{"type":"number"}}}}}}}}"#;
+const STATE_SCHEMA: &str = r#"{"title":"naopick.State","type":"object","properties":{"t":{"type":"number"},"state":{"type":"string"},"attempt":{"type":"integer"},"servo_error_px":{"type":"number"},"temperature_c":{"type":"number"},"cube_x":{"type":"number"},"cube_y":{"type":"number"},"cube_z":{"type":"number"}}}"#;
+const EVENT_SCHEMA: &str = r#"{"title":"naopick.Transition","type":"object","properties":{"t":{"type":"number"},"from":{"type":"string"},"to":{"type":"string"},"attempt":{"type":"integer"}}}"#;
+
+/// Records a trial to an MCAP file.
+pub struct McapRecorder {
+    writer: mcap::Writer<BufWriter<std::fs::File>>,
+    image: u16,
+    tf: u16,
+    state: u16,
+    events: u16,
+    seq: u32,
+    last_image: f64,
+    /// Seconds between recorded camera frames (default 0.2: 5 Hz keeps files small).
+    pub image_period: f64,
+    error: Option<String>,
+}
+
+fn stamp(t: f64) -> serde_json::Value {
+    let sec = t.max(0.0).floor();
+    json!({"sec": sec as u64, "nsec": ((t.max(0.0) - sec) * 1e9) as u64})
+}
+
+impl McapRecorder {
+    /// Creates the file and its channels.
+    pub fn create(path: &std::path::Path) -> Result<Self, String> {
+        let file = std::fs::File::create(path).map_err(|e| format!("{}: {e}", path.display()))?;
+        let mut writer = mcap::WriteOptions::new()
+            .compression(Some(mcap::Compression::Zstd))
+            .profile("")
+            .create(BufWriter::new(file))
+            .map_err(|e| e.to_string())?;
+        let meta = BTreeMap::new();
+        let mut channel = |schema: &str, name: &str, topic: &str| -> Result<u16, String> {
+            let id = writer.add_schema(name, "jsonschema", schema.as_bytes()).map_err(|e| e.to_string())?;
+            writer.add_channel(id, topic, "json", &meta).map_err(|e| e.to_string())
+        };
+        let image = channel(RAW_IMAGE_SCHEMA, "foxglove.RawImage", "/camera/bottom")?;
+        let tf = channel(FRAME_TRANSFORMS_SCHEMA, "foxglove.FrameTransforms", "/tf")?;
+        let state = channel(STATE_SCHEMA, "naopick.State", "/state")?;
+        let events = channel(EVENT_SCHEMA, "naopick.Transition", "/events")?;
+        Ok(Self { writer, image, tf, state, events, seq: 0, last_image: f64::NEG_INFINITY, image_period: 0.2, error: None })
+    }
+
+    fn write(&mut self, channel: u16, t: f64, value: &serde_json::Value) {
+        if self.error.is_some() {
+            return;
+        }
+        self.seq += 1;
+        let ns = (t.max(0.0) * 1e9) as u64;
+        let header = mcap::records::MessageHeader { channel_id: channel, sequence: self.seq, log_time: ns, publish_time: ns };
+        let data = value.to_string();
+        if let Err(e) = self.writer.write_to_known_channel(&header, data.as_bytes()) {
+            self.error = Some(e.to_string());
+        }
+    }
+
+    /// Writes the summary and closes the file; reports the first write error, if any.
+    pub fn finish(mut self) -> Result<(), String> {
+        if let Some(e) = self.error.take() {
+            return Err(e);
+        }
+        self.writer.finish().map(|_| ()).map_err(|e| e.to_string())
+    }
+}
+
+impl Observer for McapRecorder {
+    fn cycle(&mut self, world: &World, machine: &PickUp, transition: Option<&Transition>) {
+        let t = world.time();
+        if t - self.last_image >= self.image_period - 1e-9 {
+            self.last_image = t;
+            let data = base64::engine::general_purpose::STANDARD.encode(world.frame());
+            let msg = json!({"timestamp": stamp(t), "frame_id": "CameraBottom_frame", "width": 320, "height": 240,
+                             "encoding": "yuv422_yuy2", "step": 640, "data": data});
+            self.write(self.image, t, &msg);
+        }
+        let mut transforms = Vec::new();
+        let p = world.robot_pose();
+        let q = nalgebra::UnitQuaternion::from_euler_angles(0.0, 0.0, p[2]);
+        transforms.push(json!({"timestamp": stamp(t), "parent_frame_id": "room", "child_frame_id": "nao_floor",
+            "translation": {"x": p[0], "y": p[1], "z": 0.0}, "rotation": {"x": q.i, "y": q.j, "z": q.k, "w": q.w}}));
+        for name in ["torso", "CameraBottom_frame", "CameraTop_frame", "r_gripper", "r_thumb_tip", "l_sole", "r_sole"] {
+            if let Some(iso) = world.frame_in_room(name) {
+                let (v, r) = (iso.translation.vector, iso.rotation);
+                transforms.push(json!({"timestamp": stamp(t), "parent_frame_id": "room", "child_frame_id": name,
+                    "translation": {"x": v.x, "y": v.y, "z": v.z}, "rotation": {"x": r.i, "y": r.j, "z": r.k, "w": r.w}}));
+            }
+        }
+        for (i, c) in world.cubes.iter().enumerate() {
+            transforms.push(json!({"timestamp": stamp(t), "parent_frame_id": "room", "child_frame_id": format!("cube{i}"),
+                "translation": {"x": c.position.x, "y": c.position.y, "z": c.position.z}, "rotation": {"x": 0.0, "y": 0.0, "z": 0.0, "w": 1.0}}));
+        }
+        self.write(self.tf, t, &json!({ "transforms": transforms }));
+        let cube = world.cubes.first().map(|c| c.position).unwrap_or_default();
+        let err = machine.servo().map(|s| s.last_error).filter(|e| e.is_finite());
+        self.write(
+            self.state,
+            t,
+            &json!({"t": t, "state": machine.state().name(), "attempt": machine.attempt(), "servo_error_px": err,
+                    "temperature_c": world.temperature(), "cube_x": cube.x, "cube_y": cube.y, "cube_z": cube.z}),
+        );
+        if let Some(tr) = transition {
+            self.write(self.events, t, &json!({"t": tr.time, "from": format!("{:?}", tr.from), "to": format!("{:?}", tr.to), "attempt": tr.attempt}));
+        }
+    }
+}
