@@ -141,6 +141,8 @@ pub struct PickUp {
     last_seq: u64,
     search: SearchPattern,
     looking: bool,
+    look_at: (f64, f64),
+    specified_area: u32,
     stop: StopCriterion,
     lost: u32,
     fine_iterations: u32,
@@ -173,6 +175,8 @@ impl PickUp {
             last_seq: u64::MAX,
             search: SearchPattern::default(),
             looking: false,
+            look_at: (0.0, 0.0),
+            specified_area: 0,
             stop: StopCriterion::default(),
             lost: 0,
             fine_iterations: 0,
@@ -332,7 +336,9 @@ impl PickUp {
         let p = self.params.search;
         if self.looking {
             let Some(frame) = self.new_frame(robot) else { return None };
-            if frame.timestamp < self.wait_until {
+            // look only once the head has arrived (a long head move outlasts the settle time)
+            let arrived = (sensed.head_yaw - self.look_at.0).abs() < 0.03 && (sensed.head_pitch - self.look_at.1).abs() < 0.03;
+            if frame.timestamp < self.wait_until || !arrived {
                 return None;
             }
             self.looking = false;
@@ -343,6 +349,9 @@ impl PickUp {
         match self.search.next(&p) {
             SearchStep::Look { yaw, pitch } => {
                 robot.set_head(yaw, pitch);
+                let (lo_y, hi_y) = (self.params.head.yaw_limits[0], self.params.head.yaw_limits[1]);
+                let (lo_p, hi_p) = (self.params.head.pitch_limits[0], self.params.head.pitch_limits[1]);
+                self.look_at = (yaw.clamp(lo_y, hi_y), pitch.clamp(lo_p, hi_p));
                 self.looking = true;
                 self.busy = false;
                 self.wait_until = now + p.settle_s;
@@ -362,6 +371,7 @@ impl PickUp {
         let Some(frame) = self.new_frame(robot) else { return None };
         match find_saturated_blob(&frame.image, BBox::FULL, p.min_saturation, p.min_area, labeller) {
             Ok(Some(blob)) if tracker.specify(&frame.image, blob.bbox, self.mode).is_ok() => {
+                self.specified_area = blob.area;
                 self.stop.reset();
                 self.lost = 0;
                 self.go(StateKind::Walk, now)
@@ -369,6 +379,15 @@ impl PickUp {
             // The blob vanished between looking and specifying: search on.
             _ => self.go(StateKind::Search, now),
         }
+    }
+
+    /// The tracked blob, unless it is implausible for the specified object: a blob covering more
+    /// than a third of the image, or more than 12 times the specified area, is the background
+    /// winning the back projection (the thesis's "lost cube" failure, §5.7), not the cube.
+    fn plausible(&self, blob: Option<Blob>) -> Option<Blob> {
+        let b = blob?;
+        let too_big = b.area > 76_800 / 3 || (self.specified_area > 0 && b.area > 12 * self.specified_area.max(200));
+        (!too_big).then_some(b)
     }
 
     /// Head tracking (eq. 4.1) on a tracked blob; returns the new head angles.
@@ -382,7 +401,7 @@ impl PickUp {
 
     fn walk<R: Robot>(&mut self, robot: &mut R, tracker: &mut Tracker, now: f64, sensed: &SensedState) -> Option<Transition> {
         let Some(frame) = self.new_frame(robot) else { return None };
-        match tracker.track(&frame.image) {
+        match self.plausible(tracker.track(&frame.image)) {
             Some(blob) => {
                 self.lost = 0;
                 let (yaw, pitch) = self.track_head(robot, &blob, sensed);
@@ -429,7 +448,7 @@ impl PickUp {
         if frame.timestamp < self.wait_until {
             return None;
         }
-        let Some(blob) = tracker.track(&frame.image) else {
+        let Some(blob) = self.plausible(tracker.track(&frame.image)) else {
             self.lost += 1;
             if self.lost >= self.params.machine.lost_frames {
                 return self.go(StateKind::Failed(FailureReason::LostCubeWhileWalking), now);
@@ -440,7 +459,10 @@ impl PickUp {
         // Keep the cube in view; measure only once the head has settled on it.
         let center = Pixel::new(blob.center.0, blob.center.1);
         let delta = head_control(&self.camera, center, &self.params.head).unwrap_or((0.0, 0.0));
-        if libm::hypot(delta.0, delta.1) > 0.02 {
+        // what the head can still do: at a joint limit the remaining change is zero
+        let (yaw, pitch) = apply_head(sensed.head_yaw, sensed.head_pitch, delta, &self.params.head);
+        let possible = (yaw - sensed.head_yaw, pitch - sensed.head_pitch);
+        if libm::hypot(possible.0, possible.1) > 0.02 {
             self.track_head(robot, &blob, sensed);
             self.wait_until = now + 0.1;
             return None;

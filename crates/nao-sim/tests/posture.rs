@@ -39,3 +39,13 @@ fn sitting_shows_the_hand_to_the_bottom_camera() {
     eprintln!("held cube position in the sitting view: {px:?} (hand at {:?})", hand.translation.vector);
     assert!(px.is_some(), "the hand must be in view after sitting up");
 }
+
+#[test]
+fn simulator_parameters_differ_from_the_thesis_only_in_the_target_offset() {
+    let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../..");
+    let thesis = nao_control::ControlParams::load(&root.join("assets/params.toml")).unwrap();
+    let mut sim = nao_control::ControlParams::load(&root.join("assets/params_sim.toml")).unwrap();
+    assert_eq!(sim.grasp.target_offset_px, [3.0, 15.0]);
+    sim.grasp.target_offset_px = thesis.grasp.target_offset_px;
+    assert_eq!(sim, thesis);
+}
