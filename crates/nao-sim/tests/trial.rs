@@ -20,7 +20,8 @@ const KNOWN: [&str; 9] = [
 
 #[test]
 fn a_short_seeded_experiment_runs_to_the_end_and_picks_up_cubes() {
-    let params = ControlParams::default();
+    let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../..");
+    let params = ControlParams::load(&root.join("assets/params_sim.toml")).unwrap();
     let results = run_experiment(6, 7, RobotKind::Nominal, &params, 2, &|_, _| {});
     eprintln!("{}", table(&results));
     assert_eq!(results.len(), 6);
