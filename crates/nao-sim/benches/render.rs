@@ -12,7 +12,9 @@ fn bench(c: &mut Criterion) {
     let mut w = World::new(1, [0.0, 0.0, 0.0], vec![cube], SimParams::default(), false);
     w.play_motion(Motion::BowDown);
     w.step(4.0);
-    c.bench_function("render_bowed_view_with_arm_and_cube", |b| b.iter(|| black_box(&mut w).step(1.0 / 15.0)));
+    c.bench_function("step_1_15_s_bowed_render_and_physics", |b| b.iter(|| black_box(&mut w).step(1.0 / 15.0)));
+    // one frame alone: the top camera's view of the same scene (the arm and the cube in view)
+    c.bench_function("render_one_frame", |b| b.iter(|| black_box(black_box(&mut w).render_top().len())));
 }
 
 criterion_group!(benches, bench);

@@ -165,9 +165,22 @@ fn cubes_of_every_colour_are_found_up_to_the_room_diagonal() {
             let (x0, x1) = (xs.iter().cloned().fold(f64::INFINITY, f64::min), xs.iter().cloned().fold(f64::NEG_INFINITY, f64::max));
             let (y0, y1) = (ys.iter().cloned().fold(f64::INFINITY, f64::min), ys.iter().cloned().fold(f64::NEG_INFINITY, f64::max));
             let truth = BBox::new(x0.round() as u16, y0.round() as u16, (x1 - x0).round().max(1.0) as u16, (y1 - y0).round().max(1.0) as u16);
-            let iou = blob.unwrap().bbox.iou(&truth);
-            eprintln!("{colour} at {d} m: IoU {iou:.2}");
+            let blob = blob.unwrap();
+            let iou = blob.bbox.iou(&truth);
+            // the tracker, specified from this frame, on the next frame (new sensor noise)
+            let model = nao_vision::ObjectModel::from_patch(&f, blob.bbox, nao_vision::Mode::Separable).unwrap();
+            let mut tracker = Box::new(nao_vision::Tracker::new(model, nao_vision::TrackerParams { delta: 0, min_area: 1 }));
+            w.step(1.0 / 15.0);
+            let f2 = YuyvFrame::new(w.frame()).unwrap();
+            let tracked = tracker.track(&f2).expect("tracked");
+            // thresholding at the maximum keeps the best-matching part of the cube (§4.3.1):
+            // the tracked box lies inside the cube's and covers a good part of it
+            let inter = tracked.bbox.iou(&truth) * (tracked.bbox.area() as f64 + truth.area() as f64) / (1.0 + tracked.bbox.iou(&truth));
+            let inside = inter / tracked.bbox.area() as f64;
+            eprintln!("{colour} at {d} m: IoU {iou:.2}; tracker box {:?} {:.0} % inside the cube's", tracked.bbox, 100.0 * inside);
             assert!(iou >= 0.8, "{colour} at {d} m: IoU {iou}");
+            assert!(inside >= 0.8, "{colour} at {d} m: the tracked blob lies on the cube");
+            assert!(tracked.bbox.iou(&truth) >= 0.8, "{colour} at {d} m: tracker IoU {}", tracked.bbox.iou(&truth));
         }
     }
 }
