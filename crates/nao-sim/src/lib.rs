@@ -8,5 +8,6 @@
 pub mod model;
 pub mod render;
 pub mod world;
+pub mod physics;
 pub mod record;
 pub mod trial;
