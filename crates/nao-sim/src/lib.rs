@@ -8,6 +8,5 @@
 pub mod model;
 pub mod render;
 pub mod world;
-pub mod physics;
 pub mod record;
 pub mod trial;

@@ -6,9 +6,8 @@
 //!   0.05 m/s sideways, 0.83 rad/s), with per-step slip: the distance walked differs from the
 //!   command (σ 6 % along, more while turning), a lateral drift proportional to turning, and a
 //!   torso sway at the step frequency that shakes the camera (and blurs its frames).
-//! - **Contacts** (rapier3d, [`crate::physics`]): cubes are dynamic bodies; feet, forearm, wrist,
-//!   fingers and thumb are kinematic bodies following forward kinematics, so the robot pushes
-//!   cubes through real contacts; a held cube is carried kinematically by the hand.
+//! - **Feet push cubes**: a cube overlapping a foot's sole rectangle is pushed out of it along
+//!   the robot's motion (a kinematic contact, not a rapier solve — see the README).
 //! - **Recorded motions** as joint keyframe interpolation: bow down (left arm supporting,
 //!   §5.4) ending with a displacement of σ_x = 0.0077 m, σ_y = 0.0312 m (Fig. 5.3); sit up;
 //!   stand up (§5.6).
@@ -159,7 +158,6 @@ pub struct World {
     /// The camera the renderer uses (the true calibration; perturbed for "another robot").
     pub true_camera: CameraModel,
     renderer: Renderer,
-    physics: crate::physics::Physics,
     /// The top camera's true calibration and renderer (Table 2.2), rendered on demand.
     pub true_top_camera: CameraModel,
     top_renderer: Renderer,
@@ -210,26 +208,6 @@ impl World {
             true_camera = CameraModel::qvga(intr, dist).unwrap_or(BOTTOM_CAMERA_V33);
         }
         let renderer = Renderer::new(&true_camera);
-        let physics = {
-            let cube_poses: Vec<Isometry3<f64>> = cubes
-                .iter()
-                .map(|c| Isometry3::from_parts(Translation3::from(c.position), UnitQuaternion::from_euler_angles(0.0, 0.0, c.yaw)))
-                .collect();
-            let mut parts = Vec::new();
-            for name in ["l_ankle", "r_ankle", "r_wrist", "r_fingers", "r_thumb", "RForeArm"] {
-                if let Ok(l) = model.link(name) {
-                    for s in &model.links()[l].shapes {
-                        let half = match s.kind {
-                            crate::model::ShapeKind::Box(h) => h,
-                            crate::model::ShapeKind::Cylinder(r, hl) => Vector3::new(r * 0.89, r * 0.89, hl),
-                            crate::model::ShapeKind::Sphere(r) => Vector3::repeat(r * 0.8),
-                        };
-                        parts.push((l, s.link_from_shape, half));
-                    }
-                }
-            }
-            crate::physics::Physics::new(1.0, 0.3, params.dt, params.cube_size, &cube_poses, &parts)
-        };
         let true_top_camera = nao_geom::camera::TOP_CAMERA_V33;
         let top_renderer = Renderer::new(&true_top_camera);
         let temperature = params.start_temperature;
@@ -258,7 +236,6 @@ impl World {
             temperature,
             true_camera,
             renderer,
-            physics,
             true_top_camera,
             top_renderer,
             top_frame: vec![0; crate::render::W * crate::render::H * 2],
@@ -269,9 +246,6 @@ impl World {
             frame_time: 0.0,
             last_camera_pose: None,
         };
-        let room_from_torso = w.room_from_torso();
-        let links: Vec<Isometry3<f64>> = w.model.forward(&w.q).into_iter().map(|p| room_from_torso * p).collect();
-        w.physics.place(&links);
         w.render();
         w
     }
@@ -448,23 +422,42 @@ impl World {
                         self.walk_to = None;
                     }
                 }
+                self.push_cubes_with_feet([dx, dy]);
             }
         }
         // heat: bowing is heavy, rest cools
         let load = if self.posture == Posture::Bowed { 0.15 } else { 0.0 };
         self.temperature += (load - (self.temperature - 30.0) / 400.0) * dt;
-        // contacts: feet and hand push cubes; a held cube is carried by the hand
-        let room_from_torso = self.room_from_torso();
-        let links: Vec<Isometry3<f64>> = self.model.forward(&self.q).into_iter().map(|p| room_from_torso * p).collect();
-        let held = self.held.and_then(|i| {
-            let hand = links.get(self.model.link("r_gripper").ok()?)?;
-            Some((i, hand * Isometry3::translation(0.03, 0.0, -0.025)))
-        });
-        self.physics.step(&links, held);
-        for (i, c) in self.cubes.iter_mut().enumerate() {
-            if let Some(p) = self.physics.cube_pose(i) {
-                c.position = p.translation.vector;
-                c.yaw = p.rotation.euler_angles().2;
+        // a held cube follows the hand
+        if let (Some(i), Some(hand)) = (self.held, self.frame_in_room("r_gripper")) {
+            let c = hand * NPoint3::new(0.03, 0.0, -0.025);
+            self.cubes[i].position = c.coords;
+        }
+    }
+
+    fn push_cubes_with_feet(&mut self, _motion: [f64; 2]) {
+        let half = self.params.cube_size / 2.0;
+        for foot in ["r_sole", "l_sole"] {
+            let Some(sole) = self.frame_in_room(foot) else { continue };
+            let inv = sole.inverse();
+            for (i, c) in self.cubes.iter_mut().enumerate() {
+                if Some(i) == self.held {
+                    continue;
+                }
+                let p = inv * NPoint3::from(c.position);
+                // sole rectangle x −47..+110 mm, y ±44 mm, expanded by the cube half size
+                let (x0, x1, y0, y1) = (-0.047 - half, 0.110 + half, -0.044 - half, 0.044 + half);
+                if p.x > x0 && p.x < x1 && p.y > y0 && p.y < y1 && p.z < 0.06 {
+                    // push out through the nearest side (front or sides)
+                    let outs = [(x1 - p.x, 0usize), (p.y - y0, 1), (y1 - p.y, 2)];
+                    let (d, side) = outs.iter().copied().fold((f64::INFINITY, 0), |a, b| if b.0 < a.0 { b } else { a });
+                    let dir = match side {
+                        0 => sole.rotation * Vector3::x(),
+                        1 => -(sole.rotation * Vector3::y()),
+                        _ => sole.rotation * Vector3::y(),
+                    };
+                    c.position += Vector3::new(dir.x, dir.y, 0.0).normalize() * (d + 0.002);
+                }
             }
         }
     }

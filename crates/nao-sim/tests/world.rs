@@ -57,7 +57,7 @@ fn a_cube_in_the_path_of_a_foot_is_pushed() {
     let mut w = World::new(1, [0.0, 0.0, 0.0], vec![cube(0.16, 0.4, "blue")], SimParams::default(), false);
     w.walk_velocity(1.0, 0.0, 0.0);
     w.step(2.0);
-    assert!((w.cubes[0].position - Vector3::new(0.16, 0.4, 0.025)).norm() < 2e-3, "a cube off the path stays: {:?}", w.cubes[0].position);
+    assert!((w.cubes[0].position - Vector3::new(0.16, 0.4, 0.025)).norm() < 1e-9, "a cube off the path stays");
 }
 
 fn bowed_world(cube_at: Vector3<f64>) -> World {
@@ -72,15 +72,14 @@ fn enclosed_cube_is_lifted_and_one_beside_the_hand_is_not() {
     // put the cube where the open hand's grasp volume is, then close and sit up
     let w0 = bowed_world(Vector3::new(0.35, -0.06, 0.025));
     let hand = w0.frame_in_room("r_gripper").unwrap();
-    // between thumb and fingers, clear of the hand's own collision boxes
-    let inside = hand * nalgebra::Point3::new(0.03, 0.0, -0.03);
+    let inside = hand * nalgebra::Point3::new(0.03, 0.0, -0.02);
     let mut w = bowed_world(Vector3::new(inside.x, inside.y, inside.z));
     w.set_hand_open(false);
     w.play_motion(Motion::SitUp);
     w.step(3.0);
     assert!(w.held_cube().is_some(), "enclosed cube is held");
     assert!(w.cubes[0].position.z > 0.1, "and lifted with the hand: {:?}", w.cubes[0].position);
-    let beside = hand * nalgebra::Point3::new(0.03, 0.09, -0.03);
+    let beside = hand * nalgebra::Point3::new(0.03, 0.09, -0.02);
     let mut w = bowed_world(Vector3::new(beside.x, beside.y, beside.z));
     w.set_hand_open(false);
     w.play_motion(Motion::SitUp);
