@@ -98,8 +98,8 @@
   </link>
   <joint name="RHand" type="revolute">
     <parent link="r_wrist"/><child link="r_fingers"/>
-    <origin xyz="0.06907 0 -0.00304" rpy="0 0 0"/>
-    <axis xyz="0 1 0"/>
+    <origin xyz="0.06907 0 -0.00304" rpy="0 1.0 0"/>
+    <axis xyz="0 -1 0"/>
     <limit lower="0.0" upper="1.0" effort="0.292" velocity="8.33"/>
   </joint>
   <link name="r_fingers">
@@ -181,8 +181,8 @@
   </link>
   <joint name="LHand" type="revolute">
     <parent link="l_wrist"/><child link="l_fingers"/>
-    <origin xyz="0.06907 0 -0.00304" rpy="0 0 0"/>
-    <axis xyz="0 1 0"/>
+    <origin xyz="0.06907 0 -0.00304" rpy="0 1.0 0"/>
+    <axis xyz="0 -1 0"/>
     <limit lower="0.0" upper="1.0" effort="0.292" velocity="8.33"/>
   </joint>
   <link name="l_fingers">

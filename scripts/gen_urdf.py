@@ -69,8 +69,9 @@ for side, s in (("R", -1), ("L", 1)):
     link(f"{p}_wrist", 0.16653, (0.03, 0, -0.01), cyl=((0.029, 0, -0.006), (0, PI2, 0), 0.018, 0.058))
     joint(f"{side}Hand_frame_joint", f"{p}_wrist", f"{p}_gripper", (0.05775, 0, -0.01231))
     link(f"{p}_gripper")
-    # fingers open with {side}Hand (0 closed .. 1 open): one finger link sized like the two fingers
-    joint(f"{side}Hand", f"{p}_wrist", f"{p}_fingers", (0.06907, 0, -0.00304), axis=(0, 1, 0), limits=(0.0, 1.0), velocity=8.33, effort=0.292)
+    # fingers: one link sized like the two fingers, straight at {side}Hand = 1 (open) and curled
+    # 1 rad towards the palm at 0 (closed) [ROS33 nao_fingers.xacro]: rotY(1 - q)
+    joint(f"{side}Hand", f"{p}_wrist", f"{p}_fingers", (0.06907, 0, -0.00304), (0, 1.0, 0), axis=(0, -1, 0), limits=(0.0, 1.0), velocity=8.33, effort=0.292)
     link(f"{p}_fingers", 0.01, (0.02, 0, 0), box=((0.02, 0, -0.005), (0.043, 0.035, 0.012)))
     joint(f"{side}Thumb_joint", f"{p}_wrist", f"{p}_thumb", (0.04895, 0, -0.02638))
     link(f"{p}_thumb", 0.005, (0.0, 0, -0.01), box=((0.0, 0, -0.012), (0.012, 0.012, 0.029)))

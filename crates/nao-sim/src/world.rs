@@ -386,7 +386,9 @@ impl World {
                 continue;
             }
             let max = j.velocity.min(4.0) * dt;
-            let d = (self.q_target[k] - self.q[k]).clamp(-max, max);
+            // joint controllers servo the (offset) encoder reading to the command, so the true
+            // angle settles at command − offset ("another robot", §5.8)
+            let d = (self.q_target[k] - self.q_bias[k] - self.q[k]).clamp(-max, max);
             self.q[k] += d;
         }
         // walking
