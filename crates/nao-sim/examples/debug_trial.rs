@@ -38,7 +38,8 @@ impl Observer for P {
 }
 fn main() {
     let seed: u64 = std::env::args().nth(1).and_then(|s| s.parse().ok()).unwrap_or(1);
-    let setup = TrialSetup::random(seed, RobotKind::Nominal);
+    let kind = if std::env::args().nth(2).as_deref() == Some("another") { RobotKind::Another } else { RobotKind::Nominal };
+    let setup = TrialSetup::random(seed, kind);
     let mut w = world_of(&setup);
     let r = run_trial_in(&mut w, &ControlParams::default(), Some(&mut P(0.0, None)), 60.0);
     eprintln!("{:?}", r.failure_reason);

@@ -45,6 +45,9 @@ enum Command {
         /// Record to this MCAP file.
         #[arg(long)]
         mcap: Option<std::path::PathBuf>,
+        /// "nominal" or "another" (§5.8).
+        #[arg(long, default_value = "nominal")]
+        robot: String,
     },
     /// Render the bottom camera's view of a seeded scene to a PNG.
     Render {
@@ -116,8 +119,9 @@ fn main() {
                 }
             }
         }
-        Command::Trial { seed, mcap } => {
-            let setup = TrialSetup::random(seed, RobotKind::Nominal);
+        Command::Trial { seed, mcap, robot } => {
+            let kind = if robot == "another" { RobotKind::Another } else { RobotKind::Nominal };
+            let setup = TrialSetup::random(seed, kind);
             let mut world = world_of(&setup);
             let params = ControlParams::default();
             let result = match &mcap {

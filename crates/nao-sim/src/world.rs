@@ -721,7 +721,7 @@ impl World {
         ["RShoulderPitch", "RShoulderRoll", "RElbowYaw", "RElbowRoll", "RWristYaw"]
             .iter()
             .filter_map(|n| self.model.joint(n).ok())
-            .any(|k| (self.q_target[k] - self.q[k]).abs() > 0.01)
+            .any(|k| (self.q_target[k] - self.q_bias[k] - self.q[k]).abs() > 0.01)
     }
 
     /// Sensed joint angles (with encoder noise and bias), advancing the world's generator.
