@@ -235,6 +235,16 @@ impl PickUp {
         self.wait_until = now + COMMAND_LATENCY;
     }
 
+    /// Plays a recorded motion once on entering the state; true when it has finished.
+    fn motion_done<R: Robot>(&mut self, robot: &mut R, motion: Motion, now: f64, sensed: &SensedState) -> bool {
+        if !self.busy {
+            robot.play_motion(motion);
+            self.start_motion(now);
+            return false;
+        }
+        !self.waiting(now, sensed)
+    }
+
     /// True while a started motion is still running.
     fn waiting(&mut self, now: f64, sensed: &SensedState) -> bool {
         if now < self.wait_until {
@@ -269,12 +279,7 @@ impl PickUp {
             StateKind::Walk => self.walk(robot, tracker, now, &sensed),
             StateKind::FinePosition => self.fine_position(robot, tracker, now, &sensed),
             StateKind::BowDown => {
-                if !self.busy {
-                    robot.play_motion(Motion::BowDown);
-                    self.start_motion(now);
-                    return None;
-                }
-                if self.waiting(now, &sensed) {
+                if !self.motion_done(robot, Motion::BowDown, now, &sensed) {
                     return None;
                 }
                 self.grasp = GraspPhase::Target;
@@ -284,12 +289,7 @@ impl PickUp {
             }
             StateKind::Grasp => self.grasp(robot, tracker, now, &sensed),
             StateKind::SitUp => {
-                if !self.busy {
-                    robot.play_motion(Motion::SitUp);
-                    self.start_motion(now);
-                    return None;
-                }
-                if self.waiting(now, &sensed) {
+                if !self.motion_done(robot, Motion::SitUp, now, &sensed) {
                     return None;
                 }
                 self.go(StateKind::Check, now)
@@ -298,11 +298,8 @@ impl PickUp {
             StateKind::StandUp => {
                 if !self.busy {
                     robot.set_hand_open(true);
-                    robot.play_motion(Motion::StandUp);
-                    self.start_motion(now);
-                    return None;
                 }
-                if self.waiting(now, &sensed) {
+                if !self.motion_done(robot, Motion::StandUp, now, &sensed) {
                     return None;
                 }
                 // Look back at where the cube was measured last (the recorded motions move the head).

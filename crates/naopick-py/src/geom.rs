@@ -18,8 +18,20 @@ pub fn rows_to_array<'py, const C: usize>(py: Python<'py>, rows: &[[f64; C]]) ->
     Ok(PyArray1::from_vec(py, flat).reshape([rows.len(), C])?)
 }
 
-fn geom_err(e: nao_geom::GeomError, row: usize) -> PyErr {
-    value_error(format!("row {row}: {e}"))
+/// Reads (N, C) rows, maps each through `f` (errors name the row) and returns (N, 2).
+fn map_rows<'py, const C: usize>(
+    py: Python<'py>,
+    input: &Bound<'py, PyAny>,
+    name: &str,
+    f: impl Fn([f64; C]) -> Result<[f64; 2], nao_geom::GeomError>,
+) -> PyResult<Bound<'py, PyArray2<f64>>> {
+    let rows = f64_rows::<C>(input, name)?;
+    let out = rows
+        .iter()
+        .enumerate()
+        .map(|(i, r)| f(*r).map_err(|e| value_error(format!("row {i}: {e}"))))
+        .collect::<PyResult<Vec<_>>>()?;
+    rows_to_array(py, &out)
 }
 
 #[pymethods]
@@ -62,49 +74,25 @@ impl PyCamera {
     /// Projects (N, 3) optical-frame points to (N, 2) distorted pixels (= cv2.projectPoints
     /// with rvec = tvec = 0). A point with z <= 0 raises ValueError.
     fn project<'py>(&self, py: Python<'py>, points: &Bound<'py, PyAny>) -> PyResult<Bound<'py, PyArray2<f64>>> {
-        let pts = f64_rows::<3>(points, "points")?;
-        let out = pts
-            .iter()
-            .enumerate()
-            .map(|(i, p)| self.inner.project(&Point3::<Optical>::new(p[0], p[1], p[2])).map(|q| [q.x, q.y]).map_err(|e| geom_err(e, i)))
-            .collect::<PyResult<Vec<_>>>()?;
-        rows_to_array(py, &out)
+        map_rows::<3>(py, points, "points", |p| self.inner.project(&Point3::<Optical>::new(p[0], p[1], p[2])).map(|q| [q.x, q.y]))
     }
 
     /// Distorts (N, 2) ideal pinhole pixels into the (N, 2) pixels the camera measures.
     fn distort_points<'py>(&self, py: Python<'py>, ideal: &Bound<'py, PyAny>) -> PyResult<Bound<'py, PyArray2<f64>>> {
-        let pts = f64_rows::<2>(ideal, "ideal")?;
-        let out = pts
-            .iter()
-            .enumerate()
-            .map(|(i, p)| self.inner.distort(IdealPixel::new(p[0], p[1])).map(|q| [q.x, q.y]).map_err(|e| geom_err(e, i)))
-            .collect::<PyResult<Vec<_>>>()?;
-        rows_to_array(py, &out)
+        map_rows::<2>(py, ideal, "ideal", |p| self.inner.distort(IdealPixel::new(p[0], p[1])).map(|q| [q.x, q.y]))
     }
 
     /// Undistorts (N, 2) measured pixels to (N, 2) ideal pixels (= cv2.undistortPoints(..., P=K)
     /// run to convergence); raises ValueError where the iteration does not converge.
     fn undistort_points<'py>(&self, py: Python<'py>, pixels: &Bound<'py, PyAny>) -> PyResult<Bound<'py, PyArray2<f64>>> {
-        let pts = f64_rows::<2>(pixels, "pixels")?;
-        let out = pts
-            .iter()
-            .enumerate()
-            .map(|(i, p)| self.inner.undistort(Pixel::new(p[0], p[1])).map(|q| [q.x, q.y]).map_err(|e| geom_err(e, i)))
-            .collect::<PyResult<Vec<_>>>()?;
-        rows_to_array(py, &out)
+        map_rows::<2>(py, pixels, "pixels", |p| self.inner.undistort(Pixel::new(p[0], p[1])).map(|q| [q.x, q.y]))
     }
 
     /// (N, 2) pixels -> (N, 2) (yaw, pitch) of each pixel's ray: yaw > 0 left of the principal
     /// point, pitch > 0 below it; yaw = atan(-x), pitch = atan2(y, sqrt(1 + x^2)) for the
     /// undistorted normalized ray (x, y, 1).
     fn pixel_to_angles<'py>(&self, py: Python<'py>, pixels: &Bound<'py, PyAny>) -> PyResult<Bound<'py, PyArray2<f64>>> {
-        let pts = f64_rows::<2>(pixels, "pixels")?;
-        let out = pts
-            .iter()
-            .enumerate()
-            .map(|(i, p)| self.inner.pixel_to_angles(Pixel::new(p[0], p[1])).map(|(a, b)| [a, b]).map_err(|e| geom_err(e, i)))
-            .collect::<PyResult<Vec<_>>>()?;
-        rows_to_array(py, &out)
+        map_rows::<2>(py, pixels, "pixels", |p| self.inner.pixel_to_angles(Pixel::new(p[0], p[1])).map(|(a, b)| [a, b]))
     }
 
     fn __repr__(&self) -> String {
