@@ -5,15 +5,25 @@
 //!
 //! [`Tracker::track`] is what the robot runs. It never converts to RGB or HSV per pixel:
 //! when the model is set it fills a table from quantized (Y, U, V) — 5 bits of luma, 6 bits
-//! each of chroma, 128 KiB — to the back-projection value of the cell's centre, computed by
-//! the exact chain. A frame then costs one table look-up per pixel (pass 1, which keeps only
-//! the per-row maximum, no full-frame intermediate), and a second look-up only on the rows
-//! that reach the frame's maximum (pass 2, which emits runs straight into the labeller).
+//! each of chroma, 128 Ki entries of 16 bits — classifying every cell by the exact chain.
+//! An entry is `2v + 1` when every (Y, U, V) of the cell has back-projection value `v`, and
+//! `2 hi` when the cell is *ambiguous* (its pixels reach several values, at most `hi`); the
+//! pixels of ambiguous cells are evaluated exactly, so the fast path is **exact**.
+//!
+//! A frame costs:
+//! 1. one branch-free pass of one table look-up per pixel keeping each row's largest entry
+//!    (no full-frame intermediate). An odd row maximum `2v + 1` is the row's exact maximum
+//!    `v` (every ambiguous entry of the row is smaller, so bounded by `v`); an even one is an
+//!    upper bound, and the row is rescanned exactly only if that bound exceeds the frame's
+//!    best exact maximum so far — rare, because a cell of the object's core is exact;
+//! 2. a second look-up per pixel only on the rows whose bound reaches the threshold, emitting
+//!    runs straight into the labeller.
+//!
 //! A scene touches few cells of the table, so its working set stays in a Geode's 64 KiB L1.
 //!
-//! [`Tracker::track_reference`] runs the exact OpenCV-equal chain (HSY → back projection →
-//! threshold → labelling); the two are compared on many rendered and random scenes in the
-//! tests (same blob bbox within 1 px on ≥ 99 % of scene frames).
+//! [`Tracker::track_reference`] runs the OpenCV-equal chain (HSY → back projection →
+//! threshold → labelling); the tests compare the two on every YUV triple and on many
+//! rendered and random scenes (identical blobs).
 
 use crate::blob::{Blob, Labeller};
 use crate::color::{hue_saturation, Chroma};
@@ -27,8 +37,12 @@ pub const LUT_Y_BITS: u32 = 5;
 pub const LUT_UV_BITS: u32 = 6;
 /// Entries of the fast-path table.
 pub const LUT_LEN: usize = 1 << (LUT_Y_BITS + 2 * LUT_UV_BITS);
-/// Table entry of a cell whose pixels must be evaluated exactly.
-const AMBIGUOUS: u16 = 0x100;
+/// Low bit of a table entry: set when the cell's value is exact (`2v + 1`), clear when the
+/// cell is ambiguous (`2 hi`, `hi` bounding its pixels' values).
+const EXACT: u16 = 1;
+/// Levels of the pass-1 thermometer code: 0 (value 0), 1 (every other entry), and one
+/// level for each of the 14 largest distinct entries.
+const LEVELS: usize = 16;
 /// Base hue/saturation margin (8-bit units) added to the range seen at a cell's corners; it
 /// grows for dark and weakly coloured cells, where one unit of R, G or B moves H and S most
 /// (H by ≈ 30 / spread, S by ≈ 255 / V), to cover rounding and clipping inside the cell.
@@ -47,7 +61,10 @@ pub struct TrackerParams {
 
 impl Default for TrackerParams {
     fn default() -> Self {
-        Self { delta: 0, min_area: 1 }
+        Self {
+            delta: 0,
+            min_area: 1,
+        }
     }
 }
 
@@ -68,7 +85,12 @@ pub struct Tracker {
     model: ObjectModel,
     params: TrackerParams,
     lut: [u16; LUT_LEN],
-    row_max: [u8; HEIGHT],
+    /// Thermometer code `(1 << level) - 1` of every cell's entry (see [`Tracker::track`]).
+    levels: [u16; LUT_LEN],
+    /// The largest entry of each level (levels ≥ 2 hold exactly one entry).
+    level_entry: [u16; LEVELS],
+
+    row_bound: [u16; HEIGHT],
     labeller: Labeller,
     scratch: [u8; PIXELS],
 }
@@ -80,7 +102,9 @@ impl Tracker {
             model,
             params,
             lut: [0; LUT_LEN],
-            row_max: [0; HEIGHT],
+            levels: [0; LUT_LEN],
+            level_entry: [0; LEVELS],
+            row_bound: [0; HEIGHT],
             labeller: Labeller::new(),
             scratch: [0; PIXELS],
         };
@@ -95,7 +119,12 @@ impl Tracker {
     }
 
     /// Specifies the object from a patch of a frame (§4.2) and replaces the model.
-    pub fn specify(&mut self, frame: &YuyvFrame<'_>, bbox: BBox, mode: Mode) -> Result<(), VisionError> {
+    pub fn specify(
+        &mut self,
+        frame: &YuyvFrame<'_>,
+        bbox: BBox,
+        mode: Mode,
+    ) -> Result<(), VisionError> {
         let m = ObjectModel::from_patch(frame, bbox, mode)?;
         self.set_model(m);
         Ok(())
@@ -124,43 +153,92 @@ impl Tracker {
             for uq in 0..1i32 << LUT_UV_BITS {
                 for vq in 0..1i32 << LUT_UV_BITS {
                     let (y0, u0, v0) = (yq * y_step, uq * uv_step, vq * uv_step);
-                    let entry = self.classify_cell(y0, y0 + y_step - 1, u0, u0 + uv_step - 1, v0, v0 + uv_step - 1);
+                    let entry = self.classify_cell(
+                        y0,
+                        y0 + y_step - 1,
+                        u0,
+                        u0 + uv_step - 1,
+                        v0,
+                        v0 + uv_step - 1,
+                    );
                     self.lut[lut_index(y0 as u8, lut_uv(u0 as u8, v0 as u8))] = entry;
                 }
             }
         }
+        // Levels: the 14 largest distinct entries get levels 15..2 (largest first), every
+        // other entry but exact 0 level 1, exact 0 level 0.
+        let mut present = [false; 512];
+        for &e in self.lut.iter() {
+            present[e as usize & 511] = true;
+        }
+        let mut level_of = [1u8; 512];
+        level_of[EXACT as usize] = 0;
+        self.level_entry = [0; LEVELS];
+        self.level_entry[0] = EXACT;
+        let mut next = LEVELS - 1;
+        for e in (2..512).rev().filter(|&e| present[e]) {
+            if next >= 2 {
+                level_of[e] = next as u8;
+                self.level_entry[next] = e as u16;
+                next -= 1;
+            } else {
+                self.level_entry[1] = self.level_entry[1].max(e as u16);
+            }
+        }
+        for (code, &e) in self.levels.iter_mut().zip(self.lut.iter()) {
+            *code = (1u16 << level_of[e as usize & 511]) - 1;
+        }
     }
 
-    /// The exact maximum of one row. The inner loop has no branch: table entries of
-    /// ambiguous cells are ≥ 0x100, so they dominate the maximum and flag the row, which is
-    /// then rescanned with exact evaluation of its ambiguous pixels.
-    fn exact_row_max(&self, frame: &YuyvFrame<'_>, y: usize) -> u8 {
-        let lut = &self.lut;
-        let (mut m0, mut m1) = (0u32, 0u32);
-        let row: &[u8; 640] = match frame.row(y).try_into() {
-            Ok(r) => r,
-            Err(_) => return 0,
-        };
-        for c in row.as_chunks::<4>().0 {
-            let w = u32::from_le_bytes(*c);
-            let uv = (((w >> 4) & 0xFC0) | (w >> 26)) as usize;
-            m0 = m0.max(lut[(((w << 9) & 0x1F000) as usize | uv) & (LUT_LEN - 1)] as u32);
-            m1 = m1.max(lut[(((w >> 7) & 0x1F000) as usize | uv) & (LUT_LEN - 1)] as u32);
+    /// The OR of the thermometer codes of one row: its highest level. Branch-free.
+    #[inline(always)]
+    fn row_level(levels: &[u16; LUT_LEN], row: &[u8; 2 * WIDTH]) -> u16 {
+        let (mut m0, mut m1) = (0u16, 0u16);
+        let at = |i: u32| levels[i as usize & (LUT_LEN - 1)];
+        for quad in row.as_chunks::<4>().0.as_chunks::<2>().0 {
+            for c in quad {
+                let w = u32::from_le_bytes(*c);
+                let uv = ((w >> 4) & 0xFC0) | (w >> 26);
+                m0 |= at(((w << 9) & 0x1F000) | uv);
+                m1 |= at(((w >> 7) & 0x1F000) | uv);
+            }
         }
-        let m = m0.max(m1);
-        if m < AMBIGUOUS as u32 {
-            return m as u8;
+        16 - (m0 | m1).leading_zeros() as u16
+    }
+
+    /// The largest table entry of one row: `2v + 1` when `v` is the row's exact maximum,
+    /// `2 hi` when an ambiguous cell bounds it. Branch-free, two pixel pairs per step.
+    #[inline(never)]
+    fn row_bound(lut: &[u16; LUT_LEN], row: &[u8; 2 * WIDTH]) -> u16 {
+        let (mut m0, mut m1, mut m2, mut m3) = (0u32, 0u32, 0u32, 0u32);
+        let at = |i: u32| lut[i as usize & (LUT_LEN - 1)] as u32;
+        for c in row.as_chunks::<8>().0 {
+            let a = u32::from_le_bytes([c[0], c[1], c[2], c[3]]);
+            let b = u32::from_le_bytes([c[4], c[5], c[6], c[7]]);
+            let uva = ((a >> 4) & 0xFC0) | (a >> 26);
+            let uvb = ((b >> 4) & 0xFC0) | (b >> 26);
+            m0 = m0.max(at(((a << 9) & 0x1F000) | uva));
+            m1 = m1.max(at(((a >> 7) & 0x1F000) | uva));
+            m2 = m2.max(at(((b << 9) & 0x1F000) | uvb));
+            m3 = m3.max(at(((b >> 7) & 0x1F000) | uvb));
         }
+        m0.max(m1).max(m2.max(m3)) as u16
+    }
+
+    /// The exact maximum of one row, evaluating its ambiguous pixels exactly.
+    fn exact_row_max(&self, row: &[u8]) -> u8 {
         let mut row_max = 0u8;
-        for px in frame.row(y).chunks_exact(4) {
+        for px in row.chunks_exact(4) {
             let uv = lut_uv(px[1], px[3]);
-            row_max = row_max.max(self.pixel_value(px[0], px[1], px[3], uv)).max(self.pixel_value(px[2], px[1], px[3], uv));
+            row_max = row_max
+                .max(self.pixel_value(px[0], px[1], px[3], uv))
+                .max(self.pixel_value(px[2], px[1], px[3], uv));
         }
         row_max
     }
 
-    /// The common back-projection value of a cell, or [`AMBIGUOUS`] ORed with the largest
-    /// value its pixels can take.
+    /// The table entry of a cell: `2v + 1` for a common value `v`, or `2 hi` with `hi` the
+    /// largest value its pixels can take.
     fn classify_cell(&self, y0: i32, y1: i32, u0: i32, u1: i32, v0: i32, v1: i32) -> u16 {
         let (mut smin, mut smax) = (255i32, 0i32);
         let mut hues = [0i32; 8];
@@ -171,7 +249,8 @@ impl Tracker {
             for u in [u0, u1] {
                 for v in [v0, v1] {
                     let rgb = Chroma::new(u as u8, v as u8).rgb(y as u8);
-                    let spread = *rgb.iter().max().unwrap_or(&0) as i32 - *rgb.iter().min().unwrap_or(&0) as i32;
+                    let spread = *rgb.iter().max().unwrap_or(&0) as i32
+                        - *rgb.iter().min().unwrap_or(&0) as i32;
                     grey |= spread < GREY_SPREAD;
                     min_spread = min_spread.min(spread.max(1));
                     min_v = min_v.min((*rgb.iter().max().unwrap_or(&0) as i32).max(1));
@@ -213,9 +292,9 @@ impl Tracker {
             }
         }
         if lo == hi {
-            lo as u16
+            (lo as u16) << 1 | EXACT
         } else {
-            AMBIGUOUS | hi as u16
+            (hi as u16) << 1
         }
     }
 
@@ -223,8 +302,8 @@ impl Tracker {
     #[inline(always)]
     fn pixel_value(&self, luma: u8, u: u8, v: u8, uv: usize) -> u8 {
         let e = self.lut[lut_index(luma, uv)];
-        if e < AMBIGUOUS {
-            e as u8
+        if e & EXACT != 0 {
+            (e >> 1) as u8
         } else {
             let (h, s) = hue_saturation(luma, &Chroma::new(u, v));
             self.model.value(h, s)
@@ -236,15 +315,15 @@ impl Tracker {
         let mut n = 0;
         for px in frame.bytes().chunks_exact(4) {
             let uv = lut_uv(px[1], px[3]);
-            n += (self.lut[lut_index(px[0], uv)] >= AMBIGUOUS) as usize;
-            n += (self.lut[lut_index(px[2], uv)] >= AMBIGUOUS) as usize;
+            n += (self.lut[lut_index(px[0], uv)] & EXACT == 0) as usize;
+            n += (self.lut[lut_index(px[2], uv)] & EXACT == 0) as usize;
         }
         n
     }
 
     /// The share of table cells that are ambiguous (for measurements).
     pub fn ambiguous_cell_fraction(&self) -> f64 {
-        self.lut.iter().filter(|&&e| e >= AMBIGUOUS).count() as f64 / LUT_LEN as f64
+        self.lut.iter().filter(|&&e| e & EXACT == 0).count() as f64 / LUT_LEN as f64
     }
 
     /// The fast-path back-projection value of one (Y, U, V) (for measurements and tests).
@@ -255,44 +334,103 @@ impl Tracker {
     /// The per-frame path (§4.3.1): the largest blob of pixels at the frame's maximum back
     /// projection (≥ max − δ), or `None` when the maximum is 0 or no blob reaches `min_area`.
     pub fn track(&mut self, frame: &YuyvFrame<'_>) -> Option<Blob> {
-        // Pass 1: the exact maximum of every row (no full-frame intermediate).
+        // Pass 1: every row's highest level. A level ≥ 2 stands for one table entry, so an
+        // exact one gives the row's exact maximum.
         let mut global = 0u8;
         for y in 0..HEIGHT {
-            let m = self.exact_row_max(frame, y);
-            self.row_max[y] = m;
-            global = global.max(m);
+            let level = match frame.row(y).try_into() {
+                Ok(row) => Self::row_level(&self.levels, row),
+                Err(_) => 0,
+            } as usize;
+            let e = self.level_entry[level & (LEVELS - 1)];
+            // Level 1 mixes entries: only an upper bound (even) is known.
+            let b = if level == 1 { e & !EXACT } else { e };
+            self.row_bound[y] = b;
+            if b & EXACT != 0 {
+                global = global.max((b >> 1) as u8);
+            }
+        }
+        // Rows bounded only above that maximum (ambiguous cells, mixed level): evaluate them.
+        for y in 0..HEIGHT {
+            let b = self.row_bound[y];
+            if b & EXACT == 0 && (b >> 1) > global as u16 {
+                let m = match frame.row(y).try_into() {
+                    Ok(row) => Self::row_bound(&self.lut, row),
+                    Err(_) => EXACT,
+                };
+                let m = if m & EXACT != 0 {
+                    (m >> 1) as u8
+                } else {
+                    self.exact_row_max(frame.row(y))
+                };
+                global = global.max(m);
+                self.row_bound[y] = (m as u16) << 1 | EXACT;
+            }
         }
         if global == 0 {
             return None;
         }
         let threshold = global.saturating_sub(self.params.delta).max(1);
-        // Pass 2: runs of the rows that reach the threshold, straight into the labeller.
+        // Pass 2: runs of the rows that can reach the threshold, straight into the labeller.
+        // An entry e is on when odd and ≥ 2t + 1, off when below 2t, exact-evaluated otherwise.
+        let t2 = (threshold as u16) << 1;
         self.labeller.reset();
         for y in 0..HEIGHT {
-            if self.row_max[y] < threshold {
+            if self.row_bound[y] < t2 {
                 continue;
             }
-            self.labeller.begin_row(y as u16);
-            let mut start: i32 = -1;
-            for (pair, px) in frame.row(y).chunks_exact(4).enumerate() {
-                let uv = lut_uv(px[1], px[3]);
-                let x = 2 * pair as i32;
-                for (k, luma) in [px[0], px[2]].into_iter().enumerate() {
-                    let on = self.pixel_value(luma, px[1], px[3], uv) >= threshold;
-                    let xk = x + k as i32;
-                    if on && start < 0 {
-                        start = xk;
-                    } else if !on && start >= 0 {
-                        self.labeller.push_run(start as u16, (xk - 1) as u16);
-                        start = -1;
-                    }
-                }
-            }
-            if start >= 0 {
-                self.labeller.push_run(start as u16, (WIDTH - 1) as u16);
-            }
+            let row: &[u8; 2 * WIDTH] = match frame.row(y).try_into() {
+                Ok(r) => r,
+                Err(_) => continue,
+            };
+            self.scan_row(row, y as u16, threshold);
         }
         self.labeller.largest(self.params.min_area)
+    }
+
+    /// Pass 2 of one row: its runs of pixels at or above `threshold`, into the labeller.
+    #[inline(always)]
+    fn scan_row(&mut self, row: &[u8; 2 * WIDTH], y: u16, threshold: u8) {
+        let t2 = (threshold as u16) << 1;
+        self.labeller.begin_row(y);
+        let mut open = false;
+        let mut start = 0u16;
+        for (pair, c) in row.as_chunks::<4>().0.iter().enumerate() {
+            let w = u32::from_le_bytes(*c);
+            let uv = (((w >> 4) & 0xFC0) | (w >> 26)) as usize;
+            let e0 = self.lut[(((w << 9) & 0x1F000) as usize | uv) & (LUT_LEN - 1)];
+            let e1 = self.lut[(((w >> 7) & 0x1F000) as usize | uv) & (LUT_LEN - 1)];
+            // The common case: both off outside a run.
+            if !open && e0 < t2 && e1 < t2 {
+                continue;
+            }
+            let on = |e: u16, luma: u8| -> bool {
+                if e < t2 {
+                    false
+                } else if e & EXACT != 0 {
+                    true
+                } else {
+                    let (h, s) = hue_saturation(luma, &Chroma::new(c[1], c[3]));
+                    self.model.value(h, s) >= threshold
+                }
+            };
+            let x = 2 * pair as u16;
+            for (k, (e, luma)) in [(e0, c[0]), (e1, c[2])].into_iter().enumerate() {
+                let on = on(e, luma);
+                if on != open {
+                    let xk = x + k as u16;
+                    if on {
+                        start = xk;
+                    } else {
+                        self.labeller.push_run(start, xk - 1);
+                    }
+                    open = on;
+                }
+            }
+        }
+        if open {
+            self.labeller.push_run(start, (WIDTH - 1) as u16);
+        }
     }
 
     /// The exact reference path: OpenCV-equal back projection, threshold and labelling.
@@ -312,8 +450,11 @@ impl Tracker {
             return None;
         }
         let threshold = max.saturating_sub(self.params.delta).max(1);
-        self.labeller
-            .label_region(BBox::FULL, |x, y| bp[y * WIDTH + x] >= threshold, self.params.min_area)
+        self.labeller.label_region(
+            BBox::FULL,
+            |x, y| bp[y * WIDTH + x] >= threshold,
+            self.params.min_area,
+        )
     }
 
     /// The exact back projection of a frame into `out` (76,800 bytes).
@@ -322,9 +463,17 @@ impl Tracker {
     }
 
     /// The fast-path back projection (the table's values) of a frame into `out`.
-    pub fn back_project_fast(&self, frame: &YuyvFrame<'_>, out: &mut [u8]) -> Result<(), VisionError> {
+    pub fn back_project_fast(
+        &self,
+        frame: &YuyvFrame<'_>,
+        out: &mut [u8],
+    ) -> Result<(), VisionError> {
         if out.len() != PIXELS {
-            return Err(VisionError::BufferSize { what: "back projection", expected: PIXELS, got: out.len() });
+            return Err(VisionError::BufferSize {
+                what: "back projection",
+                expected: PIXELS,
+                got: out.len(),
+            });
         }
         for (px, o) in frame.bytes().chunks_exact(4).zip(out.chunks_exact_mut(2)) {
             let uv = lut_uv(px[1], px[3]);
@@ -375,5 +524,8 @@ pub fn hand_check(
     labeller: &mut Labeller,
 ) -> Result<HandCheck, VisionError> {
     let blob = find_saturated_blob(frame, hand_region, min_saturation, 1, labeller)?;
-    Ok(HandCheck { held: blob.is_some_and(|b| b.area >= min_area), blob })
+    Ok(HandCheck {
+        held: blob.is_some_and(|b| b.area >= min_area),
+        blob,
+    })
 }
