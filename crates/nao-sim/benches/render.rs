@@ -13,8 +13,14 @@ fn bench(c: &mut Criterion) {
     w.play_motion(Motion::BowDown);
     w.step(4.0);
     c.bench_function("step_1_15_s_bowed_render_and_physics", |b| b.iter(|| black_box(&mut w).step(1.0 / 15.0)));
-    // one frame alone: the top camera's view of the same scene (the arm and the cube in view)
-    c.bench_function("render_one_frame", |b| b.iter(|| black_box(black_box(&mut w).render_top().len())));
+    // one frame alone: the bottom camera's bowed view (the arm, the hand and the cube in view)
+    c.bench_function("render_one_frame", |b| b.iter(|| black_box(black_box(&mut w).render_bottom().len())));
+    // the same with the camera moving every frame (the room is re-rendered, no reuse)
+    w.set_render_reuse(false);
+    c.bench_function("render_one_frame_moving_camera", |b| b.iter(|| black_box(black_box(&mut w).render_bottom().len())));
+    w.set_render_reuse(true);
+    // and the top camera's view of the same scene
+    c.bench_function("render_top_frame", |b| b.iter(|| black_box(black_box(&mut w).render_top().len())));
 }
 
 criterion_group!(benches, bench);

@@ -18,7 +18,7 @@ pub const W: usize = 320;
 pub const H: usize = 240;
 
 /// Room geometry and colours.
-#[derive(Clone, Debug)]
+#[derive(Clone, Debug, PartialEq)]
 pub struct Room {
     /// Half the side of the square floor, m (1.0 for the thesis's 2 m room).
     pub half_size: f64,
@@ -82,13 +82,14 @@ const AMBIENT: f32 = 0.55;
 /// Share of the hemisphere (sky/ceiling) term in the diffuse light.
 const HEMISPHERE: f32 = 0.6;
 
-fn floor_texture(x: f64, y: f64) -> f32 {
-    // a little deterministic texture: a fine hash (7 mm cells) plus coarse tiles (12 cm)
-    // offset keeps the argument positive, so truncation is floor (no libm call)
-    let cell = |v: f64, s: f64| ((v + 64.0) * s) as u64;
+fn floor_texture(x: f32, y: f32) -> f32 {
+    // a little deterministic texture: a fine hash (7.3 mm cells) plus coarse tiles of 16x16
+    // fine cells (11.7 cm); the offset keeps the argument positive, so truncation is floor
+    let cell = |v: f32| ((v + 64.0) * 137.0) as i32 as u64;
     let hash = |a: u64, b: u64| (a.wrapping_mul(0x9E37_79B9_7F4A_7C15) ^ b.wrapping_mul(0xC2B2_AE3D_27D4_EB4F)) >> 54;
-    let fine = (hash(cell(x, 137.0), cell(y, 137.0)) as f32 / 1024.0 - 0.5) * 6.0;
-    fine + (hash(cell(x, 8.0), cell(y, 8.0)) as f32 / 1024.0 - 0.5) * 8.0
+    let (cx, cy) = (cell(x), cell(y));
+    let fine = (hash(cx, cy) as f32 / 1024.0 - 0.5) * 6.0;
+    fine + (hash(cx >> 4, cy >> 4) as f32 / 1024.0 - 0.5) * 8.0
 }
 
 fn shade(colour: [f32; 3], normal: Vector3<f32>) -> [f32; 3] {
@@ -99,107 +100,132 @@ fn shade(colour: [f32; 3], normal: Vector3<f32>) -> [f32; 3] {
     colour.map(|c| c * k)
 }
 
-/// Ray / box slab test in the box frame; returns (t, normal in box frame).
-fn ray_box(o: &Vector3<f32>, d: &Vector3<f32>, half: &Vector3<f32>) -> Option<(f32, Vector3<f32>)> {
+/// Ray / box slab test in the box frame: the entry distance, or `None` when the ray misses
+/// the box, starts inside it or meets it behind the origin. Branch-light: the caller asks
+/// [`box_normal`] for the face only when the hit is the nearest.
+#[inline(always)]
+fn ray_box(o: &Vector3<f32>, d: &Vector3<f32>, half: &Vector3<f32>) -> Option<f32> {
     let (mut t0, mut t1) = (f32::NEG_INFINITY, f32::INFINITY);
-    let mut axis = 0usize;
-    let mut sign = 1.0f32;
     for i in 0..3 {
-        if d[i].abs() < 1e-12 {
-            if o[i].abs() > half[i] {
-                return None;
-            }
-            continue;
-        }
-        let inv = 1.0 / d[i];
-        let (mut a, mut b) = ((-half[i] - o[i]) * inv, (half[i] - o[i]) * inv);
-        let mut s = -1.0;
-        if a > b {
-            core::mem::swap(&mut a, &mut b);
-            s = 1.0;
-        }
-        if a > t0 {
-            t0 = a;
-            axis = i;
-            sign = s;
-        }
-        t1 = t1.min(b);
-        if t0 > t1 {
-            return None;
-        }
+        // a zero component gets a huge inverse: the slab then holds all t or none
+        let inv = if d[i].abs() < 1e-12 { 1e30f32.copysign(d[i]) } else { 1.0 / d[i] };
+        let (a, b) = ((-half[i] - o[i]) * inv, (half[i] - o[i]) * inv);
+        t0 = t0.max(a.min(b));
+        t1 = t1.min(a.max(b));
     }
-    if t1 < 0.0 || t0 < 1e-4 {
-        return None;
+    (t0 <= t1 && t0 >= 1e-4).then_some(t0)
+}
+
+/// The outward normal (box frame) of the face a ray enters at distance `t`.
+fn box_normal(o: &Vector3<f32>, d: &Vector3<f32>, half: &Vector3<f32>, t: f32) -> Vector3<f32> {
+    let p = o + d * t;
+    // the face whose plane the entry point is nearest (relative to the half extent)
+    let mut axis = 0;
+    let mut best = f32::INFINITY;
+    for i in 0..3 {
+        let gap = (half[i] - p[i].abs()).abs() / half[i].max(1e-6);
+        if gap < best {
+            best = gap;
+            axis = i;
+        }
     }
     let mut n = Vector3::zeros();
-    n[axis] = sign;
-    Some((t0, n))
+    n[axis] = if p[axis] >= 0.0 { 1.0 } else { -1.0 };
+    n
 }
 
 /// Renders RGB (f32, 0..255) into `rgb` (W*H*3) for a camera whose Nao-oriented frame sits at
 /// `room_from_camera`.
 pub fn render_rgb(table: &RayTable, room_from_camera: &Isometry3<f64>, room: &Room, solids: &[Solid], rgb: &mut [f32], depth: &mut [f32]) {
+    render_room(table, room_from_camera, room, rgb, depth);
+    render_solids(table, room_from_camera, solids, rgb, depth);
+}
+
+/// The floor, the walls and beyond, hit analytically for every pixel.
+#[inline(never)]
+fn render_room(table: &RayTable, room_from_camera: &Isometry3<f64>, room: &Room, rgb: &mut [f32], depth: &mut [f32]) {
     let r_cam = room_from_camera.rotation.to_rotation_matrix().into_inner().cast::<f32>();
     // optical → camera (eq. 2.17 inverse): x_c = z_o, y_c = −x_o, z_c = −y_o
     let o = room_from_camera.translation.vector;
-    let (ox, oy, oz) = (o.x, o.y, o.z);
-    let hs = room.half_size;
-    for (i, ray) in table.rays.iter().enumerate() {
-        let dc = Vector3::new(ray.z, -ray.x, -ray.y);
-        let d = r_cam * dc;
-        let (dx, dy, dz) = (d.x as f64, d.y as f64, d.z as f64);
-        let mut best_t = f64::INFINITY;
+    let (ox, oy, oz) = (o.x as f32, o.y as f32, o.z as f32);
+    let hs = room.half_size as f32;
+    let wall_h = room.wall_height as f32;
+    // constant normals, constant shading: the floor and each wall's colour once per frame
+    let k_floor = shade([1.0; 3], Vector3::new(0.0, 0.0, 1.0))[0];
+    let floor = room.floor;
+    let wall_x = [shade(room.wall, Vector3::new(1.0, 0.0, 0.0)), shade(room.wall, Vector3::new(-1.0, 0.0, 0.0))];
+    let wall_y = [shade(room.wall, Vector3::new(0.0, 1.0, 0.0)), shade(room.wall, Vector3::new(0.0, -1.0, 0.0))];
+    for ((ray, px), dep) in table.rays.iter().zip(rgb.chunks_exact_mut(3)).zip(depth.iter_mut()) {
+        let d = r_cam * Vector3::new(ray.z, -ray.x, -ray.y);
+        let (dx, dy, dz) = (d.x, d.y, d.z);
+        let mut best_t = f32::INFINITY;
         let mut colour = room.outside;
         // floor
         if dz < -1e-9 {
             let t = -oz / dz;
             let (x, y) = (ox + t * dx, oy + t * dy);
             if x.abs() <= hs && y.abs() <= hs {
-                best_t = t;
+                // the room is convex: a ray from inside reaching the floor inside crosses no wall
                 let tex = floor_texture(x, y);
-                colour = shade(room.floor.map(|c| c + tex), Vector3::new(0.0, 0.0, 1.0));
-            }
-        }
-        // walls (inside faces of the square)
-        for (axis, dir, n) in [(0, dx, -1.0f64), (0, dx, 1.0), (1, dy, -1.0), (1, dy, 1.0)] {
-            // wall plane at coordinate = -n * hs, facing inward with normal n
-            let plane = -n * hs;
-            let origin = if axis == 0 { ox } else { oy };
-            if dir.abs() < 1e-12 {
+                px.copy_from_slice(&[(floor[0] + tex) * k_floor, (floor[1] + tex) * k_floor, (floor[2] + tex) * k_floor]);
+                *dep = t;
                 continue;
             }
-            let t = (plane - origin) / dir;
-            if t <= 0.0 || t >= best_t {
-                continue;
-            }
-            let z = oz + t * dz;
-            let other = if axis == 0 { oy + t * dy } else { ox + t * dx };
-            if (0.0..=room.wall_height).contains(&z) && other.abs() <= hs {
-                best_t = t;
-                let normal = if axis == 0 { Vector3::new(n as f32, 0.0, 0.0) } else { Vector3::new(0.0, n as f32, 0.0) };
-                colour = shade(room.wall, normal);
+        }
+        // walls: from inside the square only the wall the ray heads for on each axis
+        if dx.abs() > 1e-12 {
+            let (plane, side) = if dx > 0.0 { (hs, 1) } else { (-hs, 0) };
+            let t = (plane - ox) / dx;
+            if t > 0.0 && t < best_t {
+                let (z, other) = (oz + t * dz, oy + t * dy);
+                if (0.0..=wall_h).contains(&z) && other.abs() <= hs {
+                    best_t = t;
+                    colour = wall_x[side];
+                }
             }
         }
-        rgb[3 * i..3 * i + 3].copy_from_slice(&colour);
-        depth[i] = best_t as f32;
+        if dy.abs() > 1e-12 {
+            let (plane, side) = if dy > 0.0 { (hs, 1) } else { (-hs, 0) };
+            let t = (plane - oy) / dy;
+            if t > 0.0 && t < best_t {
+                let (z, other) = (oz + t * dz, ox + t * dx);
+                if (0.0..=wall_h).contains(&z) && other.abs() <= hs {
+                    best_t = t;
+                    colour = wall_y[side];
+                }
+            }
+        }
+        px.copy_from_slice(&colour);
+        *dep = best_t;
     }
-    // solids, each on the pixels its projected bounds cover
+}
+
+/// Draws the solids over the background, each on the pixels its projected bounds cover.
+#[inline(never)]
+fn render_solids(table: &RayTable, room_from_camera: &Isometry3<f64>, solids: &[Solid], rgb: &mut [f32], depth: &mut [f32]) {
+    let o = room_from_camera.translation.vector;
     let camera_from_room = room_from_camera.inverse();
+    let mut spans = [(0u16, 0u16); H];
     for s in solids {
-        let Some((u0, v0, u1, v1)) = projected_bounds(table.camera(), &(camera_from_room * s.pose), &s.half) else { continue };
+        let camera_from_box = camera_from_room * s.pose;
+        let Some((u0, v0, u1, v1)) = projected_bounds(table.camera(), &camera_from_box, &s.half) else { continue };
+        // per-row spans of the silhouette where the lens model allows, else the rectangle
+        let tight = silhouette_spans(table.camera(), &camera_from_box, &s.half, &mut spans);
         let box_from_room = s.pose.inverse();
         let oc = (box_from_room * Point3::from(o)).coords.cast::<f32>();
         let rot = (box_from_room.rotation.to_rotation_matrix().into_inner() * room_from_camera.rotation.to_rotation_matrix().into_inner()).cast::<f32>();
         let half = s.half.cast::<f32>();
         let rot_room = s.pose.rotation.to_rotation_matrix().into_inner().cast::<f32>();
         for v in v0..v1 {
-            for u in u0..u1 {
+            let (a, b) = if tight { (spans[v].0 as usize, spans[v].1 as usize) } else { (u0, u1) };
+            for u in a.max(u0)..b.min(u1) {
                 let i = v * W + u;
                 let ray = table.rays[i];
                 let d = rot * Vector3::new(ray.z, -ray.x, -ray.y);
-                if let Some((t, n)) = ray_box(&oc, &d, &half) {
+                if let Some(t) = ray_box(&oc, &d, &half) {
                     if t < depth[i] {
                         depth[i] = t;
+                        let n = box_normal(&oc, &d, &half, t);
                         let c = shade(s.colour, rot_room * n);
                         rgb[3 * i..3 * i + 3].copy_from_slice(&c);
                     }
@@ -207,6 +233,67 @@ pub fn render_rgb(table: &RayTable, room_from_camera: &Isometry3<f64>, room: &Ro
             }
         }
     }
+}
+
+/// Samples along each of a box's 12 edges (the silhouette's boundary is made of edges).
+const EDGE_SAMPLES: usize = 8;
+/// Pixels added on each side of a row's span (chords of the distorted edges, pixel centres).
+const SPAN_MARGIN: f64 = 1.5;
+
+/// Per-row pixel spans `[a, b)` covering a box's distorted silhouette: the box's edges are
+/// sampled, projected through the lens and every row takes the x-range of the edge pieces
+/// crossing it, widened by [`SPAN_MARGIN`]. Rows not crossed get an empty span. Returns
+/// `false` (spans unusable) when a sample lies behind the camera or outside the lens model's
+/// monotonic domain.
+fn silhouette_spans(camera: &CameraModel, camera_from_box: &Isometry3<f64>, half: &Vector3<f64>, spans: &mut [(u16, u16); H]) -> bool {
+    let mut lo = [f64::INFINITY; H];
+    let mut hi = [f64::NEG_INFINITY; H];
+    let corner = |k: usize| {
+        Vector3::new(
+            if k & 1 == 0 { -half.x } else { half.x },
+            if k & 2 == 0 { -half.y } else { half.y },
+            if k & 4 == 0 { -half.z } else { half.z },
+        )
+    };
+    for k in 0..8 {
+        for bit in [1usize, 2, 4] {
+            if k & bit != 0 {
+                continue;
+            }
+            let (a, b) = (corner(k), corner(k | bit));
+            let mut prev: Option<(f64, f64)> = None;
+            for j in 0..=EDGE_SAMPLES {
+                let p = camera_from_box * Point3::from(a + (b - a) * (j as f64 / EDGE_SAMPLES as f64));
+                let opt = nao_geom::frames::Point3::<nao_geom::frames::Optical>::new(-p.y, -p.z, p.x);
+                let Ok(px) = camera.project_in_domain(&opt) else { return false };
+                let cur = (px.x, px.y);
+                let (x0, y0) = prev.unwrap_or(cur);
+                let (ya, yb) = (y0.min(cur.1) - SPAN_MARGIN, y0.max(cur.1) + SPAN_MARGIN);
+                let (xa, xb) = (x0.min(cur.0) - SPAN_MARGIN, x0.max(cur.0) + SPAN_MARGIN);
+                // pixel row v covers y in [v - 0.5, v + 0.5) around its centre
+                let r0 = (ya + 0.5).floor().max(0.0) as usize;
+                let r1 = ((yb + 0.5).floor() as isize).min(H as isize - 1);
+                for r in r0..=(r1.max(-1) as usize).min(H - 1) {
+                    if r1 < 0 {
+                        break;
+                    }
+                    lo[r] = lo[r].min(xa);
+                    hi[r] = hi[r].max(xb);
+                }
+                prev = Some(cur);
+            }
+        }
+    }
+    for (r, span) in spans.iter_mut().enumerate() {
+        *span = if lo[r] <= hi[r] {
+            let a = (lo[r] + 0.5).floor().clamp(0.0, W as f64) as u16;
+            let b = ((hi[r] + 0.5).floor() + 1.0).clamp(0.0, W as f64) as u16;
+            (a, b)
+        } else {
+            (0, 0)
+        };
+    }
+    true
 }
 
 /// The pixel rectangle covering a box's projection (with a margin), or the whole image when
@@ -221,36 +308,52 @@ fn projected_bounds(camera: &CameraModel, camera_from_box: &Isometry3<f64>, half
         return None;
     }
     let (mut u0, mut v0, mut u1, mut v1) = (f64::INFINITY, f64::INFINITY, f64::NEG_INFINITY, f64::NEG_INFINITY);
-    let mut behind = 0;
-    let mut full = false;
-    for k in 0..8 {
+    // Corners in the Nao camera frame (x forward). Corners behind the near plane are replaced
+    // by the points where the box's edges cross it, so a link reaching behind the camera
+    // still gets the bounds of its visible part, not the whole image.
+    const NEAR: f64 = 1e-3;
+    let corners: [Vector3<f64>; 8] = core::array::from_fn(|k| {
         let c = Vector3::new(
             if k & 1 == 0 { -half.x } else { half.x },
             if k & 2 == 0 { -half.y } else { half.y },
             if k & 4 == 0 { -half.z } else { half.z },
         );
-        let p = camera_from_box * Point3::from(c);
-        // Nao camera → optical
-        let opt = nao_geom::frames::Point3::<nao_geom::frames::Optical>::new(-p.y, -p.z, p.x);
-        if p.x <= 1e-3 {
-            behind += 1;
-            full = true;
-            continue;
-        }
-        // pinhole bounds, widened below for the lens's distortion (at most ~10 px at the border)
-        if let Ok(px) = camera.project_ideal(&opt) {
-            u0 = u0.min(px.x);
-            v0 = v0.min(px.y);
-            u1 = u1.max(px.x);
-            v1 = v1.max(px.y);
-        } else {
-            full = true;
-        }
-    }
-    if behind == 8 {
+        (camera_from_box * Point3::from(c)).coords
+    });
+    let in_front = corners.iter().filter(|p| p.x > NEAR).count();
+    if in_front == 0 {
         return None;
     }
-    if full {
+    let mut add = |p: &Vector3<f64>| {
+        // Nao camera → optical
+        let opt = nao_geom::frames::Point3::<nao_geom::frames::Optical>::new(-p.y, -p.z, p.x);
+        match camera.project_ideal(&opt) {
+            Ok(px) => {
+                u0 = u0.min(px.x);
+                v0 = v0.min(px.y);
+                u1 = u1.max(px.x);
+                v1 = v1.max(px.y);
+                true
+            }
+            Err(_) => false,
+        }
+    };
+    let mut ok = true;
+    for (k, p) in corners.iter().enumerate() {
+        if p.x > NEAR {
+            ok &= add(p);
+            continue;
+        }
+        // the three edges from this corner to corners in front
+        for bit in [1, 2, 4] {
+            let q = &corners[k ^ bit];
+            if q.x > NEAR {
+                let s = (NEAR - p.x) / (q.x - p.x);
+                ok &= add(&(p + (q - p) * s));
+            }
+        }
+    }
+    if !ok {
         return Some((0, 0, W, H));
     }
     let clamp = |v: f64, hi: usize| v.clamp(0.0, hi as f64) as usize;
@@ -289,27 +392,30 @@ pub fn rgb_to_yuyv(rgb: &[f32], noise_sigma: f32, rng: &mut impl Rng, out: &mut 
     rgb_to_yuyv_with(rgb, noise_sigma, rng, &NoiseTable::new(), out)
 }
 
-/// As [`rgb_to_yuyv`] with a prepared noise table.
+/// As [`rgb_to_yuyv`] with a prepared noise table. The noise is independent per RGB channel
+/// (correlated in YUV, as a sensor's is).
 pub fn rgb_to_yuyv_with(rgb: &[f32], noise_sigma: f32, rng: &mut impl Rng, table: &NoiseTable, out: &mut [u8]) {
-    let q = |v: f32| v.round().clamp(0.0, 255.0) as u8;
-    let mut k: usize = rng.random::<u32>() as usize;
+    // clamped to 0..255 first, so adding ½ and truncating rounds half away from zero
+    let q = |v: f32| (v.clamp(0.0, 255.0) + 0.5) as u8;
+    let k0: usize = rng.random::<u32>() as usize;
     let stride: usize = (rng.random::<u32>() as usize) | 1;
-    for (p, o) in rgb.chunks_exact(6).zip(out.chunks_exact_mut(4)) {
-        let mut px = [0f32; 6];
-        for (d, s) in px.iter_mut().zip(p) {
-            k = k.wrapping_add(stride);
-            *d = s + noise_sigma * table.0[k & (NOISE_TABLE - 1)];
-        }
-        let yuv = |r: f32, g: f32, b: f32| {
-            (
-                16.0 + (65.481 * r + 128.553 * g + 24.966 * b) / 255.0,
-                128.0 + (-37.797 * r - 74.203 * g + 112.0 * b) / 255.0,
-                128.0 + (112.0 * r - 93.786 * g - 18.214 * b) / 255.0,
-            )
-        };
-        let (y0, u0, v0) = yuv(px[0], px[1], px[2]);
-        let (y1, u1, v1) = yuv(px[3], px[4], px[5]);
-        o.copy_from_slice(&[q(y0), q((u0 + u1) / 2.0), q(y1), q((v0 + v1) / 2.0)]);
+    const S: f32 = 1.0 / 255.0;
+    let (yr, yg, yb) = (65.481 * S, 128.553 * S, 24.966 * S);
+    // chroma of the pair's mean: half of each pixel's coefficient
+    let (ur, ug, ub) = (-37.797 * S / 2.0, -74.203 * S / 2.0, 112.0 * S / 2.0);
+    let (vr, vg, vb) = (112.0 * S / 2.0, -93.786 * S / 2.0, -18.214 * S / 2.0);
+    for (j, (p, o)) in rgb.chunks_exact(6).zip(out.chunks_exact_mut(4)).enumerate() {
+        // the j-th pair reads samples k0 + (6j + c + 1)·stride: independent of the others
+        let base = k0.wrapping_add((6 * j).wrapping_mul(stride));
+        let n = |c: usize| table.0[base.wrapping_add((c + 1).wrapping_mul(stride)) & (NOISE_TABLE - 1)];
+        let px: [f32; 6] = core::array::from_fn(|c| p[c] + noise_sigma * n(c));
+        let p = px;
+        let y0 = 16.0 + yr * p[0] + yg * p[1] + yb * p[2];
+        let y1 = 16.0 + yr * p[3] + yg * p[4] + yb * p[5];
+        let (r, g, b) = (p[0] + p[3], p[1] + p[4], p[2] + p[5]);
+        let u = 128.0 + ur * r + ug * g + ub * b;
+        let v = 128.0 + vr * r + vg * g + vb * b;
+        o.copy_from_slice(&[q(y0), q(u), q(y1), q(v)]);
     }
 }
 
@@ -342,12 +448,49 @@ pub struct Renderer {
     rgb: Vec<f32>,
     rgb_blur: Vec<f32>,
     depth: Vec<f32>,
+    /// The room alone (colour, depth) as last seen, and the camera pose and room it was
+    /// rendered for: a camera at rest (bowing, grasping) re-renders only the solids.
+    room_rgb: Vec<f32>,
+    room_depth: Vec<f32>,
+    room_key: Option<(Isometry3<f64>, Room)>,
+    reuse_room: bool,
 }
 
 impl Renderer {
     /// A renderer for a calibrated camera.
     pub fn new(camera: &CameraModel) -> Self {
-        Self { table: RayTable::new(camera), noise: NoiseTable::new(), rgb: vec![0.0; W * H * 3], rgb_blur: vec![0.0; W * H * 3], depth: vec![0.0; W * H] }
+        Self {
+            table: RayTable::new(camera),
+            noise: NoiseTable::new(),
+            rgb: vec![0.0; W * H * 3],
+            rgb_blur: vec![0.0; W * H * 3],
+            depth: vec![0.0; W * H],
+            room_rgb: vec![0.0; W * H * 3],
+            room_depth: vec![0.0; W * H],
+            room_key: None,
+            reuse_room: true,
+        }
+    }
+
+    /// Whether a camera at rest reuses the room's image (default on; off re-renders the room
+    /// every frame, as a moving camera must — for measurements).
+    pub fn set_room_reuse(&mut self, on: bool) {
+        self.reuse_room = on;
+        self.room_key = None;
+    }
+
+    /// The room and the solids as seen from `room_from_camera` into `rgb`/`depth`, reusing
+    /// the room's image when the camera has not moved (bit-equal pose, same room).
+    fn render_view(&mut self, room_from_camera: &Isometry3<f64>, room: &Room, solids: &[Solid], blur: bool) {
+        let hit = self.reuse_room && self.room_key.as_ref().is_some_and(|(pose, r)| pose == room_from_camera && r == room);
+        if !hit {
+            render_room(&self.table, room_from_camera, room, &mut self.room_rgb, &mut self.room_depth);
+            self.room_key = Some((*room_from_camera, room.clone()));
+        }
+        let rgb = if blur { &mut self.rgb_blur } else { &mut self.rgb };
+        rgb.copy_from_slice(&self.room_rgb);
+        self.depth.copy_from_slice(&self.room_depth);
+        render_solids(&self.table, room_from_camera, solids, rgb, &mut self.depth);
     }
 
     /// Renders a YUYV frame into `out` (153,600 bytes). With `blur_from`, the frame is the mean
@@ -363,9 +506,9 @@ impl Renderer {
         rng: &mut impl Rng,
         out: &mut [u8],
     ) {
-        render_rgb(&self.table, room_from_camera, room, solids, &mut self.rgb, &mut self.depth);
+        self.render_view(room_from_camera, room, solids, false);
         if let Some(prev) = blur_from {
-            render_rgb(&self.table, prev, room, solids, &mut self.rgb_blur, &mut self.depth);
+            self.render_view(prev, room, solids, true);
             for (a, b) in self.rgb.iter_mut().zip(&self.rgb_blur) {
                 *a = 0.5 * (*a + *b);
             }

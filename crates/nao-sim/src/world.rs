@@ -729,6 +729,20 @@ impl World {
         self.sensed_angles()
     }
 
+    /// Whether the renderers reuse the room's image while a camera is at rest (default on;
+    /// the frames are the same either way).
+    pub fn set_render_reuse(&mut self, on: bool) {
+        self.renderer.set_room_reuse(on);
+        self.top_renderer.set_room_reuse(on);
+    }
+
+    /// Renders the bottom camera's view now (between its 15 Hz frames) and returns it; it
+    /// becomes the latest frame.
+    pub fn render_bottom(&mut self) -> &[u8] {
+        self.render();
+        &self.frame
+    }
+
     /// Renders the top camera's view now (the controller only streams the bottom camera, so
     /// the top one is rendered on request) and returns the frame.
     pub fn render_top(&mut self) -> &[u8] {

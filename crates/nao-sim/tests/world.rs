@@ -199,3 +199,22 @@ fn the_top_camera_sees_far_cubes_the_bottom_one_misses() {
     assert!(in_top.is_some(), "a cube 1.2 m ahead is in the top camera's view with the head slightly down");
     assert!(in_bottom.is_none(), "and outside the bottom camera's (it looks 40° down)");
 }
+
+/// Reusing the room's image while the camera rests changes no byte of any frame.
+#[test]
+fn room_reuse_gives_identical_frames() {
+    let make = |reuse: bool| {
+        let mut w = World::new(9, [0.0, 0.0, 0.0], vec![cube(0.35, -0.06, "blue")], SimParams::default(), false);
+        w.set_render_reuse(reuse);
+        w
+    };
+    let (mut a, mut b) = (make(true), make(false));
+    a.play_motion(nao_control::robot::Motion::BowDown);
+    b.play_motion(nao_control::robot::Motion::BowDown);
+    for _ in 0..60 {
+        a.step(1.0 / 15.0);
+        b.step(1.0 / 15.0);
+        assert_eq!(a.frame(), b.frame());
+    }
+    assert_eq!(a.render_top(), b.render_top());
+}
