@@ -113,6 +113,25 @@ fn pose(p: &urdf_rs::Pose) -> Isometry3<f64> {
 /// Joint angles by joint index (missing = 0).
 pub type JointAngles = Vec<f64>;
 
+/// Which leg.
+#[derive(Copy, Clone, Debug, PartialEq, Eq)]
+pub enum LegSide {
+    /// The left leg (`L…` joints).
+    Left,
+    /// The right leg (`R…` joints).
+    Right,
+}
+
+impl LegSide {
+    /// The joint-name prefix.
+    pub fn prefix(self) -> &'static str {
+        match self {
+            LegSide::Left => "L",
+            LegSide::Right => "R",
+        }
+    }
+}
+
 impl RobotModel {
     /// The bundled Nao V3.3.
     pub fn nao_v33() -> Self {
@@ -295,6 +314,38 @@ impl RobotModel {
         Ok(self.forward(q)[l])
     }
 
+    /// Analytic leg IK with HipYawPitch at 0 and the sole kept parallel to the torso (flat
+    /// feet): HipRoll, HipPitch, KneePitch, AnklePitch, AnkleRoll placing the ankle at
+    /// `ankle_from_hip` (torso axes, metres, from the hip joint). Thigh and tibia lengths are
+    /// read from the model (knee and ankle joint offsets). Targets beyond the stretched leg or
+    /// closer than the folded one are [`ModelError::Unreachable`] with the excess distance.
+    pub fn ik_leg_flat(&self, side: LegSide, ankle_from_hip: Vector3<f64>) -> Result<[f64; 5], ModelError> {
+        if !ankle_from_hip.iter().all(|v| v.is_finite()) {
+            return Err(ModelError::NonFinite("ankle target"));
+        }
+        let p = side.prefix();
+        let l1 = self.joints[self.joint(&format!("{p}KneePitch"))?].origin.translation.vector.norm();
+        let l2 = self.joints[self.joint(&format!("{p}AnklePitch"))?].origin.translation.vector.norm();
+        let (ax, ay, az) = (ankle_from_hip.x, ankle_from_hip.y, ankle_from_hip.z);
+        // roll puts the leg's plane through the ankle; then a two-link chain in that plane
+        let roll = ay.atan2(-az);
+        let zp = (ay * ay + az * az).sqrt();
+        let d = (ax * ax + zp * zp).sqrt();
+        if d > l1 + l2 || d < (l1 - l2).abs() {
+            return Err(ModelError::Unreachable(if d > l1 + l2 { d - l1 - l2 } else { (l1 - l2).abs() - d }));
+        }
+        let knee = ((d * d - l1 * l1 - l2 * l2) / (2.0 * l1 * l2)).clamp(-1.0, 1.0).acos();
+        let hip_pitch = (-ax).atan2(zp) - (l2 * knee.sin()).atan2(l1 + l2 * knee.cos());
+        let q = [roll, hip_pitch, knee, -(hip_pitch + knee), -roll];
+        for (name, v) in ["HipRoll", "HipPitch", "KneePitch", "AnklePitch", "AnkleRoll"].iter().zip(q) {
+            let (lo, hi) = self.joints[self.joint(&format!("{p}{name}"))?].limits;
+            if v < lo - 1e-9 || v > hi + 1e-9 {
+                return Err(ModelError::Unreachable(if v < lo { lo - v } else { v - hi }));
+            }
+        }
+        Ok(q)
+    }
+
     /// Right-arm IK: joint angles (RShoulderPitch, RShoulderRoll, RElbowYaw, RElbowRoll,
     /// RWristYaw) placing `r_thumb_tip` at `target` (torso frame), starting from `q0`, within
     /// joint limits (damped least squares). Unreachable targets are an error carrying the
@@ -387,6 +438,26 @@ mod tests {
         let axis = bottom.rotation * Vector3::x();
         assert!((axis.z + 0.6981f64.sin()).abs() < 1e-9, "bottom camera 40° down");
         assert_eq!(m.joint_names().len(), 26);
+    }
+
+    #[test]
+    fn leg_ik_round_trips_with_flat_feet() {
+        let m = RobotModel::nao_v33();
+        for (side, hip_y) in [(LegSide::Right, -0.05), (LegSide::Left, 0.05)] {
+            let p = side.prefix();
+            for target in [Vector3::new(0.02, 0.0, -0.19), Vector3::new(-0.03, 0.01, -0.18), Vector3::new(0.04, -0.01, -0.17)] {
+                let q = m.ik_leg_flat(side, target).unwrap();
+                let mut angles = m.zero();
+                for (name, v) in ["HipRoll", "HipPitch", "KneePitch", "AnklePitch", "AnkleRoll"].iter().zip(q) {
+                    angles[m.joint(&format!("{p}{name}")).unwrap()] = v;
+                }
+                let ankle = m.frame(&format!("{}_ankle", p.to_lowercase()), &angles).unwrap();
+                let want = Vector3::new(0.0, hip_y, -0.085) + target;
+                assert!((ankle.translation.vector - want).norm() < 1e-9, "{side:?} {target:?}: {:?}", ankle.translation.vector);
+                assert!(ankle.rotation.angle() < 1e-9, "the sole stays flat");
+            }
+            assert!(matches!(m.ik_leg_flat(side, Vector3::new(0.0, 0.0, -0.25)), Err(ModelError::Unreachable(_))));
+        }
     }
 
     #[test]

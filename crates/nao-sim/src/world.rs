@@ -19,7 +19,7 @@
 //! - **Sensing**: joint encoders with noise (and, for "another robot", fixed offsets); the
 //!   transforms the controller gets are forward kinematics of the *sensed* angles.
 
-use crate::model::{JointAngles, RobotModel};
+use crate::model::{JointAngles, LegSide, RobotModel};
 use crate::render::{Renderer, Room, Solid};
 use nalgebra::{Isometry3, Point3 as NPoint3, Translation3, UnitQuaternion, Vector3};
 use nao_control::robot::{CameraFrame, CameraId, Motion, Robot, SensedState};
@@ -62,6 +62,8 @@ pub struct SimParams {
     pub turn_slip_sigma: f64,
     /// Torso sway amplitude while walking, rad (ours: 0.03).
     pub sway: f64,
+    /// Swing-foot lift while walking, m (ALMotion's default StepHeight: 0.02).
+    pub step_height: f64,
     /// Bow-down displacement σ_x, σ_y, m (Fig. 5.3: 0.0077, 0.0312).
     pub bow_sigma: [f64; 2],
     /// Encoder noise, rad.
@@ -88,6 +90,7 @@ impl Default for SimParams {
             slip_sigma: 0.06,
             turn_slip_sigma: 0.25,
             sway: 0.03,
+            step_height: 0.02,
             bow_sigma: [0.0077, 0.0312],
             encoder_sigma: 0.002,
             pixel_noise: 2.0,
@@ -149,6 +152,11 @@ pub struct World {
     walk_to: Option<([f64; 3], f64)>,
     step_slip: [f64; 2],
     next_step: f64,
+    /// The leg swinging in the current step (the other stands).
+    swing_left: bool,
+    /// Joint angles as the body really is: `q` with the walking legs animated by leg IK
+    /// (the stance sole stays put on the floor, the swing sole lifts and moves ahead).
+    q_shown: Option<JointAngles>,
     support_lift: f64,
     held: Option<usize>,
     hand_open: bool,
@@ -228,6 +236,8 @@ impl World {
             walk_to: None,
             step_slip: [1.0, 0.0],
             next_step: 0.0,
+            swing_left: false,
+            q_shown: None,
             support_lift: 0.0,
             held: None,
             hand_open: true,
@@ -279,6 +289,38 @@ impl World {
         &self.frame
     }
 
+    /// The body's true joint angles, walking legs included.
+    fn body_angles(&self) -> &[f64] {
+        self.q_shown.as_deref().unwrap_or(&self.q)
+    }
+
+    /// Animates the legs for walking at `stride` (m per step, Nao x and y): phase φ of the
+    /// step, the stance ankle moving from +stride/2 to −stride/2 relative to its standing
+    /// place (so its sole stays still on the floor while the body advances), the swing ankle
+    /// the other way and lifted by `step_height`·sin(πφ); both solved by analytic leg IK with
+    /// flat feet. Turning is not animated in the legs (HipYawPitch stays 0).
+    fn animate_legs(&mut self, stride: [f64; 2]) {
+        let phase = (1.0 - (self.next_step - self.t) * self.params.step_hz).clamp(0.0, 1.0);
+        let poses = self.model.forward(&self.q);
+        let mut shown = self.q.clone();
+        for side in [LegSide::Left, LegSide::Right] {
+            let p = side.prefix();
+            let (Ok(hip), Ok(ankle)) = (self.model.link(&format!("{p}Pelvis")), self.model.link(&format!("{}_ankle", p.to_lowercase()))) else { return };
+            let standing = poses[ankle].translation.vector - poses[hip].translation.vector;
+            let swinging = (side == LegSide::Left) == self.swing_left;
+            let k = if swinging { -(1.0 - 2.0 * phase) } else { 1.0 - 2.0 * phase };
+            let lift = if swinging { self.params.step_height * (std::f64::consts::PI * phase).sin() } else { 0.0 };
+            let target = standing + Vector3::new(0.5 * stride[0] * k, 0.5 * stride[1] * k, lift);
+            let Ok(q) = self.model.ik_leg_flat(side, target) else { return };
+            for (name, v) in ["HipRoll", "HipPitch", "KneePitch", "AnklePitch", "AnkleRoll"].iter().zip(q) {
+                if let Ok(j) = self.model.joint(&format!("{p}{name}")) {
+                    shown[j] = v;
+                }
+            }
+        }
+        self.q_shown = Some(shown);
+    }
+
     fn walking(&self) -> bool {
         self.walk_to.is_some() || self.walk_cmd.iter().any(|v| v.abs() > 1e-6)
     }
@@ -311,7 +353,7 @@ impl World {
     /// The true pose of a frame in the room.
     pub fn frame_in_room(&self, name: &str) -> Option<Isometry3<f64>> {
         let l = self.model.link(name).ok()?;
-        Some(self.room_from_torso() * self.model.forward(&self.q)[l])
+        Some(self.room_from_torso() * self.model.forward(self.body_angles())[l])
     }
 
     fn solids(&self) -> Vec<Solid> {
@@ -325,7 +367,7 @@ impl World {
             })
             .collect();
         let room_from_torso = self.room_from_torso();
-        let poses = self.model.forward(&self.q);
+        let poses = self.model.forward(self.body_angles());
         for (i, link) in self.model.links().iter().enumerate() {
             if link.name == "Head" || link.name == "torso" {
                 continue; // the camera sits inside these
@@ -404,6 +446,7 @@ impl World {
             if cmd.iter().any(|v| v.abs() > 1e-6) {
                 if self.t >= self.next_step {
                     self.next_step = self.t + 1.0 / self.params.step_hz;
+                    self.swing_left = !self.swing_left;
                     let n = Normal::new(0.0, 1.0).expect("unit normal");
                     let turn = cmd[2].abs();
                     let sigma = self.params.slip_sigma + self.params.turn_slip_sigma * turn;
@@ -424,8 +467,13 @@ impl World {
                         self.walk_to = None;
                     }
                 }
+                self.animate_legs([dx / dt / self.params.step_hz, dy / dt / self.params.step_hz]);
                 self.push_cubes_with_feet([dx, dy]);
+            } else {
+                self.q_shown = None;
             }
+        } else {
+            self.q_shown = None;
         }
         // heat: bowing is heavy, rest cools
         let load = if self.posture == Posture::Bowed { 0.15 } else { 0.0 };

@@ -218,3 +218,34 @@ fn room_reuse_gives_identical_frames() {
     }
     assert_eq!(a.render_top(), b.render_top());
 }
+
+/// Walking animates the legs: in each step the stance sole stays (nearly) still on the floor
+/// while the swing sole lifts by the step height and lands ahead. (Without the torso sway,
+/// which rocks the whole body, feet included.)
+#[test]
+fn walking_legs_step_stance_still_swing_lifts() {
+    let params = SimParams { render_frames: false, slip_sigma: 0.0, turn_slip_sigma: 0.0, sway: 0.0, ..SimParams::default() };
+    let mut w = World::new(2, [0.0, 0.0, 0.0], vec![], params, false);
+    w.walk_velocity(1.0, 0.0, 0.0);
+    w.step(1.0);
+    let (mut stance_drift, mut max_lift, mut swing_advance) = (0.0f64, 0.0f64, 0.0f64);
+    let (mut prev_r, mut prev_l) = (w.frame_in_room("r_sole").unwrap().translation.vector, w.frame_in_room("l_sole").unwrap().translation.vector);
+    for _ in 0..200 {
+        w.step(0.01);
+        let (r, l) = (w.frame_in_room("r_sole").unwrap().translation.vector, w.frame_in_room("l_sole").unwrap().translation.vector);
+        // the lower sole stands: it must not slide
+        let (stand, stand_prev, swing, swing_prev) = if r.z < l.z { (r, prev_r, l, prev_l) } else { (l, prev_l, r, prev_r) };
+        if (r.z - l.z).abs() > 0.003 {
+            stance_drift = stance_drift.max((stand.xy() - stand_prev.xy()).norm());
+            swing_advance = swing_advance.max(swing.x - swing_prev.x);
+        }
+        max_lift = max_lift.max(r.z.max(l.z) - r.z.min(l.z));
+        prev_r = r;
+        prev_l = l;
+    }
+    eprintln!("stance drift per 10 ms {stance_drift:.5} m, lift {max_lift:.4} m, swing advance per 10 ms {swing_advance:.5} m");
+    // the body moves 0.95 mm per 10 ms: the stance foot far less, the swing foot about twice
+    assert!(stance_drift < 0.0003, "stance sole slides {stance_drift} m per step of 10 ms");
+    assert!((max_lift - 0.02).abs() < 0.003, "swing lift {max_lift}");
+    assert!(swing_advance > 0.0015, "the swing sole moves ahead ({swing_advance} m per 10 ms)");
+}
