@@ -172,29 +172,20 @@ fn render_room(table: &RayTable, room_from_camera: &Isometry3<f64>, room: &Room,
                 continue;
             }
         }
-        // walls: from inside the square only the wall the ray heads for on each axis
-        if dx.abs() > 1e-12 {
-            let (plane, side) = if dx > 0.0 { (hs, 1) } else { (-hs, 0) };
-            let t = (plane - ox) / dx;
-            if t > 0.0 && t < best_t {
-                let (z, other) = (oz + t * dz, oy + t * dy);
-                if (0.0..=wall_h).contains(&z) && other.abs() <= hs {
+        // walls: from inside the square only the wall the ray heads for on each axis; `d` and
+        // `o` along the axis, `d2`/`o2` along the other one
+        let mut wall = |d: f32, o: f32, d2: f32, o2: f32, shades: &[[f32; 3]; 2]| {
+            if d.abs() > 1e-12 {
+                let (plane, side) = if d > 0.0 { (hs, 1) } else { (-hs, 0) };
+                let t = (plane - o) / d;
+                if t > 0.0 && t < best_t && (0.0..=wall_h).contains(&(oz + t * dz)) && (o2 + t * d2).abs() <= hs {
                     best_t = t;
-                    colour = wall_x[side];
+                    colour = shades[side];
                 }
             }
-        }
-        if dy.abs() > 1e-12 {
-            let (plane, side) = if dy > 0.0 { (hs, 1) } else { (-hs, 0) };
-            let t = (plane - oy) / dy;
-            if t > 0.0 && t < best_t {
-                let (z, other) = (oz + t * dz, ox + t * dx);
-                if (0.0..=wall_h).contains(&z) && other.abs() <= hs {
-                    best_t = t;
-                    colour = wall_y[side];
-                }
-            }
-        }
+        };
+        wall(dx, ox, dy, oy, &wall_x);
+        wall(dy, oy, dx, ox, &wall_y);
         px.copy_from_slice(&colour);
         *dep = best_t;
     }
