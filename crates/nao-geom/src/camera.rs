@@ -271,6 +271,14 @@ impl CameraModel {
     /// radius is [`GeomError::OutsideDistortionDomain`] instead of a folded-back pixel. Use
     /// this to decide whether a point is really seen (renderers, visibility checks).
     pub fn project_in_domain(&self, p: &Point3<Optical>) -> Result<Pixel, GeomError> {
+        self.project_within_radius(p, self.distortion.monotonic_radius())
+    }
+
+    /// [`CameraModel::project_in_domain`] with the domain's normalized radius given: pass
+    /// `self.distortion.monotonic_radius()`, computed once, when projecting many points (the
+    /// radius takes a bisection to find). A ray at or beyond `max_radius` is
+    /// [`GeomError::OutsideDistortionDomain`].
+    pub fn project_within_radius(&self, p: &Point3<Optical>, max_radius: f64) -> Result<Pixel, GeomError> {
         if !p.is_finite() {
             return Err(GeomError::NonFinite("point"));
         }
@@ -278,7 +286,7 @@ impl CameraModel {
             return Err(GeomError::BehindCamera);
         }
         let (x, y) = (p.x() / p.z(), p.y() / p.z());
-        if libm::hypot(x, y) >= self.distortion.monotonic_radius() {
+        if !(libm::hypot(x, y) < max_radius) {
             return Err(GeomError::OutsideDistortionDomain);
         }
         self.project(p)
@@ -431,6 +439,19 @@ mod tests {
             assert!(worst < 0.01, "worst residual {worst}");
             assert!(worst < 1e-6, "Newton should be far below spec, got {worst}");
         }
+    }
+
+    #[test]
+    fn project_within_radius_matches_project_in_domain() {
+        let cam = BOTTOM_CAMERA_V33;
+        let r = cam.distortion.monotonic_radius();
+        for (x, y) in [(0.0, 0.0), (0.3, -0.2), (0.5, 0.5), (1.0, 0.3), (-0.7, 0.1)] {
+            let p = Point3::<Optical>::new(x, y, 1.0);
+            assert_eq!(cam.project_within_radius(&p, r), cam.project_in_domain(&p));
+        }
+        let p = Point3::<Optical>::new(0.1, 0.0, 1.0);
+        assert_eq!(cam.project_within_radius(&p, 0.05), Err(GeomError::OutsideDistortionDomain));
+        assert_eq!(cam.project_within_radius(&p, f64::NAN), Err(GeomError::OutsideDistortionDomain));
     }
 
     #[test]

@@ -1,4 +1,5 @@
-//! Runs 30 frames of the bowed view (for profiling with callgrind).
+//! Renders 30 frames of the bowed view (for profiling with callgrind). With the argument
+//! `moving`, the room is re-rendered every frame as for a moving camera (no reuse).
 use nalgebra::Vector3;
 use nao_control::robot::{Motion, Robot};
 use nao_sim::world::{colour_rgb, Cube, SimParams, World};
@@ -7,6 +8,10 @@ fn main() {
     let mut w = World::new(1, [0.0, 0.0, 0.0], vec![cube], SimParams { render_frames: false, ..SimParams::default() }, false);
     w.play_motion(Motion::BowDown);
     w.step(4.0);
-    w.params.render_frames = true;
-    w.step(2.0);
+    if std::env::args().any(|a| a == "moving") {
+        w.set_render_reuse(false);
+    }
+    for _ in 0..30 {
+        w.render_bottom();
+    }
 }

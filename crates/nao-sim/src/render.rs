@@ -53,6 +53,8 @@ pub struct Solid {
 pub struct RayTable {
     rays: Vec<Vector3<f32>>,
     camera: CameraModel,
+    /// The lens model's monotonic normalized radius, found once (a bisection).
+    max_radius: f64,
 }
 
 impl RayTable {
@@ -68,7 +70,7 @@ impl RayTable {
                 rays.push(r.cast::<f32>());
             }
         }
-        Self { rays, camera: *camera }
+        Self { rays, camera: *camera, max_radius: camera.distortion.monotonic_radius() }
     }
     /// The camera this table was made for.
     pub fn camera(&self) -> &CameraModel {
@@ -82,14 +84,45 @@ const AMBIENT: f32 = 0.55;
 /// Share of the hemisphere (sky/ceiling) term in the diffuse light.
 const HEMISPHERE: f32 = 0.6;
 
+/// 2²³: adding it to a float in [0, 2²³) leaves the nearest integer in the mantissa bits.
+const ROUND_MAGIC: f32 = 8_388_608.0;
+
+/// The nearest integer to `v` for 0 ≤ v < 2²³ (a float add and a bit move; no saturating
+/// conversion).
+#[inline(always)]
+fn round_small(v: f32) -> u32 {
+    (v + ROUND_MAGIC).to_bits() & 0x7F_FFFF
+}
+
 fn floor_texture(x: f32, y: f32) -> f32 {
     // a little deterministic texture: a fine hash (7.3 mm cells) plus coarse tiles of 16x16
-    // fine cells (11.7 cm); the offset keeps the argument positive, so truncation is floor
-    let cell = |v: f32| ((v + 64.0) * 137.0) as i32 as u64;
-    let hash = |a: u64, b: u64| (a.wrapping_mul(0x9E37_79B9_7F4A_7C15) ^ b.wrapping_mul(0xC2B2_AE3D_27D4_EB4F)) >> 54;
+    // fine cells (11.7 cm); the offset keeps the argument positive (|x|, |y| ≤ the room)
+    let cell = |v: f32| round_small((v + 64.0) * 137.0);
+    // 10 bits of a multiplicative hash of the two cell indices
+    let hash = |a: u32, b: u32| ((a.wrapping_mul(0x9E37_79B9) ^ b.wrapping_mul(0x85EB_CA6B)) >> 22) as i32 as f32;
     let (cx, cy) = (cell(x), cell(y));
-    let fine = (hash(cx, cy) as f32 / 1024.0 - 0.5) * 6.0;
-    fine + (hash(cx >> 4, cy >> 4) as f32 / 1024.0 - 0.5) * 8.0
+    let fine = (hash(cx, cy) / 1024.0 - 0.5) * 6.0;
+    fine + (hash(cx >> 4, cy >> 4) / 1024.0 - 0.5) * 8.0
+}
+
+/// `a.min(b)` without the NaN handling (one `minss`): the callers' values are never NaN.
+#[inline(always)]
+fn fmin(a: f32, b: f32) -> f32 {
+    if a < b {
+        a
+    } else {
+        b
+    }
+}
+
+/// `a.max(b)` without the NaN handling (one `maxss`).
+#[inline(always)]
+fn fmax(a: f32, b: f32) -> f32 {
+    if a > b {
+        a
+    } else {
+        b
+    }
 }
 
 fn shade(colour: [f32; 3], normal: Vector3<f32>) -> [f32; 3] {
@@ -110,8 +143,8 @@ fn ray_box(o: &Vector3<f32>, d: &Vector3<f32>, half: &Vector3<f32>) -> Option<f3
         // a zero component gets a huge inverse: the slab then holds all t or none
         let inv = if d[i].abs() < 1e-12 { 1e30f32.copysign(d[i]) } else { 1.0 / d[i] };
         let (a, b) = ((-half[i] - o[i]) * inv, (half[i] - o[i]) * inv);
-        t0 = t0.max(a.min(b));
-        t1 = t1.min(a.max(b));
+        t0 = fmax(t0, fmin(a, b));
+        t1 = fmin(t1, fmax(a, b));
     }
     (t0 <= t1 && t0 >= 1e-4).then_some(t0)
 }
@@ -201,7 +234,7 @@ fn render_solids(table: &RayTable, room_from_camera: &Isometry3<f64>, solids: &[
         let camera_from_box = camera_from_room * s.pose;
         let Some((u0, v0, u1, v1)) = projected_bounds(table.camera(), &camera_from_box, &s.half) else { continue };
         // per-row spans of the silhouette where the lens model allows, else the rectangle
-        let tight = silhouette_spans(table.camera(), &camera_from_box, &s.half, &mut spans);
+        let tight = silhouette_spans(table.camera(), table.max_radius, &camera_from_box, &s.half, &mut spans);
         let box_from_room = s.pose.inverse();
         let oc = (box_from_room * Point3::from(o)).coords.cast::<f32>();
         let rot = (box_from_room.rotation.to_rotation_matrix().into_inner() * room_from_camera.rotation.to_rotation_matrix().into_inner()).cast::<f32>();
@@ -235,8 +268,8 @@ const SPAN_MARGIN: f64 = 1.5;
 /// sampled, projected through the lens and every row takes the x-range of the edge pieces
 /// crossing it, widened by [`SPAN_MARGIN`]. Rows not crossed get an empty span. Returns
 /// `false` (spans unusable) when a sample lies behind the camera or outside the lens model's
-/// monotonic domain.
-fn silhouette_spans(camera: &CameraModel, camera_from_box: &Isometry3<f64>, half: &Vector3<f64>, spans: &mut [(u16, u16); H]) -> bool {
+/// monotonic domain (`max_radius`, normalized).
+fn silhouette_spans(camera: &CameraModel, max_radius: f64, camera_from_box: &Isometry3<f64>, half: &Vector3<f64>, spans: &mut [(u16, u16); H]) -> bool {
     let mut lo = [f64::INFINITY; H];
     let mut hi = [f64::NEG_INFINITY; H];
     let corner = |k: usize| {
@@ -256,7 +289,7 @@ fn silhouette_spans(camera: &CameraModel, camera_from_box: &Isometry3<f64>, half
             for j in 0..=EDGE_SAMPLES {
                 let p = camera_from_box * Point3::from(a + (b - a) * (j as f64 / EDGE_SAMPLES as f64));
                 let opt = nao_geom::frames::Point3::<nao_geom::frames::Optical>::new(-p.y, -p.z, p.x);
-                let Ok(px) = camera.project_in_domain(&opt) else { return false };
+                let Ok(px) = camera.project_within_radius(&opt, max_radius) else { return false };
                 let cur = (px.x, px.y);
                 let (x0, y0) = prev.unwrap_or(cur);
                 let (ya, yb) = (y0.min(cur.1) - SPAN_MARGIN, y0.max(cur.1) + SPAN_MARGIN);
@@ -355,19 +388,28 @@ fn projected_bounds(camera: &CameraModel, camera_from_box: &Isometry3<f64>, half
     Some((a, b, c, d))
 }
 
-/// Entries of the unit-Gaussian table the sensor noise is drawn from.
-const NOISE_TABLE: usize = 1 << 16;
+/// Entries of the unit-Gaussian table the sensor noise is drawn from (1 MiB of f32: a frame
+/// reads 460,800 samples, so its noise pattern repeats less than twice).
+const NOISE_TABLE: usize = 1 << 18;
+/// Samples one pixel pair reads.
+const PAIR_SAMPLES: usize = 6;
 
-/// A table of unit Gaussian samples; each frame reads it from a random start with a random
-/// odd stride (so frames differ, and the same seed gives the same bytes).
-pub struct NoiseTable(Vec<f32>);
+/// A table of unit Gaussian samples; each frame reads it contiguously from a random start
+/// (so frames differ, and the same seed gives the same bytes). Built once per process.
+pub struct NoiseTable(&'static [f32]);
 
 impl NoiseTable {
-    /// Draws the table from a fixed generator.
+    /// The table, drawn from a fixed generator on first use; its last [`PAIR_SAMPLES`]
+    /// entries repeat its first ones so a pair's samples never wrap.
     pub fn new() -> Self {
-        let mut g = <rand_chacha::ChaCha8Rng as rand::SeedableRng>::seed_from_u64(0x5EED);
-        let n = Normal::new(0.0f32, 1.0).expect("unit normal");
-        Self((0..NOISE_TABLE).map(|_| n.sample(&mut g)).collect())
+        static TABLE: std::sync::OnceLock<Vec<f32>> = std::sync::OnceLock::new();
+        Self(TABLE.get_or_init(|| {
+            let mut g = <rand_chacha::ChaCha8Rng as rand::SeedableRng>::seed_from_u64(0x5EED);
+            let n = Normal::new(0.0f32, 1.0).expect("unit normal");
+            let mut t: Vec<f32> = (0..NOISE_TABLE).map(|_| n.sample(&mut g)).collect();
+            t.extend_from_within(..PAIR_SAMPLES);
+            t
+        }))
     }
 }
 
@@ -386,21 +428,19 @@ pub fn rgb_to_yuyv(rgb: &[f32], noise_sigma: f32, rng: &mut impl Rng, out: &mut 
 /// As [`rgb_to_yuyv`] with a prepared noise table. The noise is independent per RGB channel
 /// (correlated in YUV, as a sensor's is).
 pub fn rgb_to_yuyv_with(rgb: &[f32], noise_sigma: f32, rng: &mut impl Rng, table: &NoiseTable, out: &mut [u8]) {
-    // clamped to 0..255 first, so adding ½ and truncating rounds half away from zero
-    let q = |v: f32| (v.clamp(0.0, 255.0) + 0.5) as u8;
+    // clamped to 0..255, then rounded to the nearest integer (ties to even)
+    let q = |v: f32| round_small(fmax(0.0, fmin(v, 255.0))) as u8;
     let k0: usize = rng.random::<u32>() as usize;
-    let stride: usize = (rng.random::<u32>() as usize) | 1;
     const S: f32 = 1.0 / 255.0;
     let (yr, yg, yb) = (65.481 * S, 128.553 * S, 24.966 * S);
     // chroma of the pair's mean: half of each pixel's coefficient
     let (ur, ug, ub) = (-37.797 * S / 2.0, -74.203 * S / 2.0, 112.0 * S / 2.0);
     let (vr, vg, vb) = (112.0 * S / 2.0, -93.786 * S / 2.0, -18.214 * S / 2.0);
     for (j, (p, o)) in rgb.chunks_exact(6).zip(out.chunks_exact_mut(4)).enumerate() {
-        // the j-th pair reads samples k0 + (6j + c + 1)·stride: independent of the others
-        let base = k0.wrapping_add((6 * j).wrapping_mul(stride));
-        let n = |c: usize| table.0[base.wrapping_add((c + 1).wrapping_mul(stride)) & (NOISE_TABLE - 1)];
-        let px: [f32; 6] = core::array::from_fn(|c| p[c] + noise_sigma * n(c));
-        let p = px;
+        // the j-th pair reads the samples k0 + 6j .. k0 + 6j + 5 (mod the table's length)
+        let base = k0.wrapping_add(PAIR_SAMPLES * j) & (NOISE_TABLE - 1);
+        let n: &[f32; PAIR_SAMPLES] = table.0[base..base + PAIR_SAMPLES].try_into().expect("padded table");
+        let p: [f32; 6] = core::array::from_fn(|c| p[c] + noise_sigma * n[c]);
         let y0 = 16.0 + yr * p[0] + yg * p[1] + yb * p[2];
         let y1 = 16.0 + yr * p[3] + yg * p[4] + yb * p[5];
         let (r, g, b) = (p[0] + p[3], p[1] + p[4], p[2] + p[5]);
