@@ -1,4 +1,6 @@
-//! Prints a trial's state once a second (debugging aid): `debug_trial <seed>`.
+//! Prints a trial's state once a second (debugging aid): `debug_trial <seed> [another]`, or
+//! `debug_trial <experiment seed>:<trial index> [another]` for a trial of an experiment, with the
+//! parameters of `NAOPICK_PARAMS` (a TOML file) if set.
 use nao_control::robot::Robot;
 use nao_control::{ControlParams, PickUp, Transition};
 use nao_sim::trial::{run_trial_in, world_of, Observer, RobotKind, TrialSetup};
@@ -37,10 +39,15 @@ impl Observer for P {
     }
 }
 fn main() {
-    let seed: u64 = std::env::args().nth(1).and_then(|s| s.parse().ok()).unwrap_or(1);
+    let arg = std::env::args().nth(1).unwrap_or_else(|| "1".into());
+    let seed: u64 = match arg.split_once(':') {
+        Some((e, i)) => nao_sim::trial::trial_seed(e.parse().unwrap_or(2012), i.parse().unwrap_or(0)),
+        None => arg.parse().unwrap_or(1),
+    };
+    let params = std::env::var("NAOPICK_PARAMS").ok().map(|p| ControlParams::load(std::path::Path::new(&p)).expect("parameters")).unwrap_or_default();
     let kind = if std::env::args().nth(2).as_deref() == Some("another") { RobotKind::Another } else { RobotKind::Nominal };
     let setup = TrialSetup::random(seed, kind);
     let mut w = world_of(&setup);
-    let r = run_trial_in(&mut w, &ControlParams::default(), Some(&mut P(0.0, None)), 60.0);
+    let r = run_trial_in(&mut w, &params, Some(&mut P(0.0, None)), 60.0);
     eprintln!("{:?}", r.failure_reason);
 }

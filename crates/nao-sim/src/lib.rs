@@ -2,10 +2,12 @@
 //!
 //! The robot model (`assets/nao_v33.urdf`, loaded with urdf-rs; forward kinematics of every
 //! frame; right-arm IK), the camera renderer (YUYV frames through the calibrated lens), the
+//! rapier3d contacts (cubes dynamic, feet and hand kinematic), the
 //! simulated world implementing nao-control's `Robot` trait, and trials/experiments.
 //! See the README for what is simulated and what is still simplified.
 
 pub mod model;
+pub mod physics;
 pub mod render;
 pub mod world;
 pub mod record;

@@ -50,6 +50,19 @@ pub enum ShapeKind {
     Sphere(f64),
 }
 
+impl ShapeKind {
+    /// The half extents of the box the renderer and the contacts use for this shape: a box
+    /// itself; a cylinder's square of equal area (side √π·r/2 ≈ 0.89 r) along its length; a
+    /// sphere's box of equal-ish volume (0.8 r).
+    pub fn box_half_extents(&self) -> Vector3<f64> {
+        match *self {
+            ShapeKind::Box(h) => h,
+            ShapeKind::Cylinder(r, hl) => Vector3::new(r * 0.89, r * 0.89, hl),
+            ShapeKind::Sphere(r) => Vector3::repeat(r * 0.8),
+        }
+    }
+}
+
 /// A shape placed in its link.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Shape {

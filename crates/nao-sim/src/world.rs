@@ -6,10 +6,13 @@
 //!   0.05 m/s sideways, 0.83 rad/s), with per-step slip: the distance walked differs from the
 //!   command (σ 6 % along, more while turning), a lateral drift proportional to turning, and a
 //!   torso sway at the step frequency that shakes the camera (and blurs its frames).
-//! - **Feet push cubes**: a cube overlapping a foot's sole rectangle is pushed out of it along
-//!   the robot's motion (a kinematic contact, not a rapier solve — see the README).
+//! - **Contacts** (rapier3d, [`crate::physics`]): the cubes are dynamic bodies on the floor
+//!   between fixed walls; the feet and the right hand (forearm, wrist, fingers, thumb) are
+//!   kinematic bodies following forward kinematics of the animated body, so a stepping foot
+//!   or a lowering hand pushes a cube through real contacts; a held cube is carried by the
+//!   hand and falls when released.
 //! - **Recorded motions** as joint keyframe interpolation: bow down (left arm supporting,
-//!   §5.4) ending with a displacement of σ_x = 0.0077 m, σ_y = 0.0312 m (Fig. 5.3); sit up;
+//!   §5.4), the feet slipping during it by σ_x = 0.0077 m, σ_y = 0.0312 m (Fig. 5.3); sit up;
 //!   stand up (§5.6).
 //! - **Joint temperature** rising with load and cooling at rest; the fall probability of a
 //!   bow grows with it (§5.7).
@@ -126,6 +129,10 @@ struct Playback {
     start: f64,
     duration: f64,
     motion: Motion,
+    /// Displacement of the Nao frame over the motion (x, y in the Nao frame at its start, m):
+    /// the feet slip while bowing (Fig. 5.3). Applied along the motion's progress, so the
+    /// body's kinematic parts move continuously and push what they meet instead of jumping.
+    slip: [f64; 2],
 }
 
 /// The simulated robot and room.
@@ -159,6 +166,15 @@ pub struct World {
     q_shown: Option<JointAngles>,
     support_lift: f64,
     held: Option<usize>,
+    /// Hand-from-cube pose of the held cube, fixed when the hand closed on it.
+    hand_from_held: Isometry3<f64>,
+    /// Full orientation of each cube in the room (a pushed cube may tip over).
+    cube_rotation: Vec<UnitQuaternion<f64>>,
+    physics: crate::physics::Physics,
+    /// Link indices resolved once: hand frame, and per leg (left, right) the pelvis, the
+    /// ankle and the leg-IK joints HipRoll, HipPitch, KneePitch, AnklePitch, AnkleRoll.
+    hand_link: usize,
+    legs: [(usize, usize, [usize; 5]); 2],
     hand_open: bool,
     reachable: bool,
     fallen: bool,
@@ -219,6 +235,30 @@ impl World {
         let true_top_camera = nao_geom::camera::TOP_CAMERA_V33;
         let top_renderer = Renderer::new(&true_top_camera);
         let temperature = params.start_temperature;
+        let cube_rotation: Vec<UnitQuaternion<f64>> = cubes.iter().map(|c| UnitQuaternion::from_euler_angles(0.0, 0.0, c.yaw)).collect();
+        let physics = {
+            let room = Room::default();
+            let poses: Vec<Isometry3<f64>> = cubes.iter().zip(&cube_rotation).map(|(c, r)| Isometry3::from_parts(Translation3::from(c.position), *r)).collect();
+            let mut parts = Vec::new();
+            for name in ["l_ankle", "r_ankle", "RForeArm", "r_wrist", "r_thumb"] {
+                let Ok(l) = model.link(name) else { continue };
+                for s in &model.links()[l].shapes {
+                    parts.push((l, s.link_from_shape, s.kind.box_half_extents()));
+                }
+            }
+            crate::physics::Physics::new(room.half_size, room.wall_height, params.dt, params.cube_size, crate::physics::Materials::default(), &poses, &parts)
+        };
+        let link = |n: &str| model.link(n).unwrap_or(0);
+        let joint = |n: &str| model.joint(n).unwrap_or(0);
+        let legs = [LegSide::Left, LegSide::Right].map(|side| {
+            let p = side.prefix();
+            (
+                link(&format!("{p}Pelvis")),
+                link(&format!("{}_ankle", p.to_lowercase())),
+                ["HipRoll", "HipPitch", "KneePitch", "AnklePitch", "AnkleRoll"].map(|n| joint(&format!("{p}{n}"))),
+            )
+        });
+        let hand_link = link("r_gripper");
         let mut w = Self {
             model,
             params,
@@ -240,6 +280,11 @@ impl World {
             q_shown: None,
             support_lift: 0.0,
             held: None,
+            hand_from_held: Isometry3::identity(),
+            cube_rotation,
+            physics,
+            hand_link,
+            legs,
             hand_open: true,
             reachable: true,
             fallen: false,
@@ -256,8 +301,16 @@ impl World {
             frame_time: 0.0,
             last_camera_pose: None,
         };
+        let links = w.links_in_room();
+        w.physics.place(&links);
         w.render();
         w
+    }
+
+    /// Every link's true pose in the room (the animated body).
+    fn links_in_room(&self) -> Vec<Isometry3<f64>> {
+        let room_from_torso = self.room_from_torso();
+        self.model.forward(self.body_angles()).into_iter().map(|p| room_from_torso * p).collect()
     }
 
     /// Simulated time, s.
@@ -303,19 +356,15 @@ impl World {
         let phase = (1.0 - (self.next_step - self.t) * self.params.step_hz).clamp(0.0, 1.0);
         let poses = self.model.forward(&self.q);
         let mut shown = self.q.clone();
-        for side in [LegSide::Left, LegSide::Right] {
-            let p = side.prefix();
-            let (Ok(hip), Ok(ankle)) = (self.model.link(&format!("{p}Pelvis")), self.model.link(&format!("{}_ankle", p.to_lowercase()))) else { return };
+        for (side, (hip, ankle, joints)) in [LegSide::Left, LegSide::Right].into_iter().zip(self.legs) {
             let standing = poses[ankle].translation.vector - poses[hip].translation.vector;
             let swinging = (side == LegSide::Left) == self.swing_left;
             let k = if swinging { -(1.0 - 2.0 * phase) } else { 1.0 - 2.0 * phase };
             let lift = if swinging { self.params.step_height * (std::f64::consts::PI * phase).sin() } else { 0.0 };
             let target = standing + Vector3::new(0.5 * stride[0] * k, 0.5 * stride[1] * k, lift);
             let Ok(q) = self.model.ik_leg_flat(side, target) else { return };
-            for (name, v) in ["HipRoll", "HipPitch", "KneePitch", "AnklePitch", "AnkleRoll"].iter().zip(q) {
-                if let Ok(j) = self.model.joint(&format!("{p}{name}")) {
-                    shown[j] = v;
-                }
+            for (j, v) in joints.into_iter().zip(q) {
+                shown[j] = v;
             }
         }
         self.q_shown = Some(shown);
@@ -360,8 +409,9 @@ impl World {
         let mut out: Vec<Solid> = self
             .cubes
             .iter()
-            .map(|c| Solid {
-                pose: Isometry3::from_parts(Translation3::from(c.position), UnitQuaternion::from_euler_angles(0.0, 0.0, c.yaw)),
+            .zip(&self.cube_rotation)
+            .map(|(c, r)| Solid {
+                pose: Isometry3::from_parts(Translation3::from(c.position), *r),
                 half: Vector3::repeat(self.params.cube_size / 2.0),
                 colour: c.colour,
             })
@@ -373,12 +423,7 @@ impl World {
                 continue; // the camera sits inside these
             }
             for s in &link.shapes {
-                let half = match s.kind {
-                    crate::model::ShapeKind::Box(h) => h,
-                    crate::model::ShapeKind::Cylinder(r, hl) => Vector3::new(r * 0.89, r * 0.89, hl),
-                    crate::model::ShapeKind::Sphere(r) => Vector3::repeat(r * 0.8),
-                };
-                out.push(Solid { pose: room_from_torso * poses[i] * s.link_from_shape, half, colour: [215.0, 215.0, 212.0] });
+                out.push(Solid { pose: room_from_torso * poses[i] * s.link_from_shape, half: s.kind.box_half_extents(), colour: [215.0, 215.0, 212.0] });
             }
         }
         out
@@ -412,8 +457,16 @@ impl World {
         self.t += dt;
         // recorded motion playback
         if let Some(p) = self.playback.clone() {
+            let progress = |t: f64| {
+                let a = ((t - p.start) / p.duration).clamp(0.0, 1.0);
+                a * a * (3.0 - 2.0 * a)
+            };
             let a = ((self.t - p.start) / p.duration).clamp(0.0, 1.0);
-            let s = a * a * (3.0 - 2.0 * a);
+            let s = progress(self.t);
+            let ds = s - progress(self.t - dt);
+            let (sin, cos) = self.base[2].sin_cos();
+            self.base[0] += ds * (p.slip[0] * cos - p.slip[1] * sin);
+            self.base[1] += ds * (p.slip[0] * sin + p.slip[1] * cos);
             for k in 0..self.q_target.len() {
                 self.q_target[k] = p.from[k] + s * (p.to[k] - p.from[k]);
             }
@@ -468,7 +521,6 @@ impl World {
                     }
                 }
                 self.animate_legs([dx / dt / self.params.step_hz, dy / dt / self.params.step_hz]);
-                self.push_cubes_with_feet([dx, dy]);
             } else {
                 self.q_shown = None;
             }
@@ -478,36 +530,23 @@ impl World {
         // heat: bowing is heavy, rest cools
         let load = if self.posture == Posture::Bowed { 0.15 } else { 0.0 };
         self.temperature += (load - (self.temperature - 30.0) / 400.0) * dt;
-        // a held cube follows the hand
-        if let (Some(i), Some(hand)) = (self.held, self.frame_in_room("r_gripper")) {
-            let c = hand * NPoint3::new(0.03, 0.0, -0.025);
-            self.cubes[i].position = c.coords;
-        }
-    }
-
-    fn push_cubes_with_feet(&mut self, _motion: [f64; 2]) {
-        let half = self.params.cube_size / 2.0;
-        for foot in ["r_sole", "l_sole"] {
-            let Some(sole) = self.frame_in_room(foot) else { continue };
-            let inv = sole.inverse();
-            for (i, c) in self.cubes.iter_mut().enumerate() {
-                if Some(i) == self.held {
-                    continue;
+        // contacts: the feet and the hand push cubes; a held cube is carried by the hand
+        let links = self.links_in_room();
+        let held = self.held.and_then(|i| Some((i, links.get(self.hand_link)? * self.hand_from_held)));
+        self.physics.step(&links, held);
+        let debug = std::env::var_os("NAOPICK_DEBUG").is_some();
+        for (i, (c, r)) in self.cubes.iter_mut().zip(self.cube_rotation.iter_mut()).enumerate() {
+            if debug {
+                let touching = self.physics.links_touching(i);
+                if !touching.is_empty() {
+                    let names: Vec<&str> = touching.iter().map(|&l| self.model.links()[l].name.as_str()).collect();
+                    eprintln!("t {:.2}: cube {i} touched by {names:?}, velocity {:.3?}", self.t, self.physics.cube_velocity(i).unwrap_or_default().as_slice());
                 }
-                let p = inv * NPoint3::from(c.position);
-                // sole rectangle x −47..+110 mm, y ±44 mm, expanded by the cube half size
-                let (x0, x1, y0, y1) = (-0.047 - half, 0.110 + half, -0.044 - half, 0.044 + half);
-                if p.x > x0 && p.x < x1 && p.y > y0 && p.y < y1 && p.z < 0.06 {
-                    // push out through the nearest side (front or sides)
-                    let outs = [(x1 - p.x, 0usize), (p.y - y0, 1), (y1 - p.y, 2)];
-                    let (d, side) = outs.iter().copied().fold((f64::INFINITY, 0), |a, b| if b.0 < a.0 { b } else { a });
-                    let dir = match side {
-                        0 => sole.rotation * Vector3::x(),
-                        1 => -(sole.rotation * Vector3::y()),
-                        _ => sole.rotation * Vector3::y(),
-                    };
-                    c.position += Vector3::new(dir.x, dir.y, 0.0).normalize() * (d + 0.002);
-                }
+            }
+            if let Some(p) = self.physics.cube_pose(i) {
+                c.position = p.translation.vector;
+                c.yaw = p.rotation.euler_angles().2;
+                *r = p.rotation;
             }
         }
     }
@@ -516,11 +555,6 @@ impl World {
         match motion {
             Motion::BowDown => {
                 self.posture = Posture::Bowed;
-                let n = Normal::new(0.0, 1.0).expect("unit normal");
-                let (ex, ey) = (self.params.bow_sigma[0] * n.sample(&mut self.rng), self.params.bow_sigma[1] * n.sample(&mut self.rng));
-                let th = self.base[2];
-                self.base[0] += ex * th.cos() - ey * th.sin();
-                self.base[1] += ex * th.sin() + ey * th.cos();
                 self.temperature += 4.0;
                 // the hotter the joints, the likelier a fall while bowing (§5.7)
                 let p_fall = 0.003 + 0.5 / (1.0 + (-(self.temperature - 58.0) / 3.0).exp());
@@ -575,6 +609,9 @@ impl World {
             let inside = p.x >= thumb.x - m && p.x <= tips.x + m && p.z >= thumb.z - m && p.z <= tips.z + m && p.y.abs() <= 0.035;
             let opening = (tips - thumb).norm();
             if inside && half * 2.0 <= opening {
+                // the pincer centres the cube between thumb and fingers, keeping its turn
+                let rotation = hand.rotation.inverse() * self.cube_rotation.get(i).copied().unwrap_or_default();
+                self.hand_from_held = Isometry3::from_parts(Translation3::new(0.03, 0.0, -0.025), rotation);
                 self.held = Some(i);
                 return;
             }
@@ -760,7 +797,13 @@ impl Robot for World {
             Motion::SitUp => 2.0,
             Motion::StandUp => 3.0,
         };
-        self.playback = Some(Playback { from: self.q_target.clone(), to, start: self.t, duration, motion });
+        let slip = if motion == Motion::BowDown {
+            let n = Normal::new(0.0, 1.0).expect("unit normal");
+            [self.params.bow_sigma[0] * n.sample(&mut self.rng), self.params.bow_sigma[1] * n.sample(&mut self.rng)]
+        } else {
+            [0.0; 2]
+        };
+        self.playback = Some(Playback { from: self.q_target.clone(), to, start: self.t, duration, motion, slip });
     }
 }
 

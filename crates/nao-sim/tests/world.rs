@@ -57,7 +57,33 @@ fn a_cube_in_the_path_of_a_foot_is_pushed() {
     let mut w = World::new(1, [0.0, 0.0, 0.0], vec![cube(0.16, 0.4, "blue")], SimParams::default(), false);
     w.walk_velocity(1.0, 0.0, 0.0);
     w.step(2.0);
-    assert!((w.cubes[0].position - Vector3::new(0.16, 0.4, 0.025)).norm() < 1e-9, "a cube off the path stays");
+    // a dynamic body settling on the floor moves by far less than a millimetre
+    let stayed = (w.cubes[0].position - Vector3::new(0.16, 0.4, 0.025)).norm();
+    assert!(stayed < 1e-3, "a cube off the path stays: moved {stayed} m");
+}
+
+#[test]
+fn the_moving_hand_pushes_a_cube_it_does_not_enclose() {
+    // the bowed thumb tip sweeps 8 cm sideways through where a cube stands on the floor
+    let probe = bowed_world(Vector3::new(0.7, 0.7, 0.025));
+    let thumb = probe.frame_in_room("r_thumb_tip").unwrap().translation.vector;
+    let start = Vector3::new(thumb.x, thumb.y + 0.04, 0.025);
+    let mut w = bowed_world(start);
+    let torso = w.frame_in_room("torso").unwrap();
+    let target = torso.inverse() * nalgebra::Point3::from(thumb + Vector3::new(0.0, 0.08, 0.01));
+    w.move_hand_to(nao_geom::frames::Point3::new(target.x, target.y, target.z));
+    w.step(2.0);
+    let moved = (w.cubes[0].position - start).norm();
+    eprintln!("thumb tip {thumb:.3?}; cube moved {moved:.4} m to {:.3?}", w.cubes[0].position);
+    assert!(w.sensed().last_hand_target_reachable, "the sweep is inside the arm's reach");
+    assert!(moved > 0.01, "the hand pushed the cube");
+    assert!(w.held_cube().is_none() && w.cube_on_floor(0), "pushed, not held");
+    // the same sweep with no cube in its way leaves a cube 15 cm further out alone
+    let aside = Vector3::new(thumb.x, thumb.y + 0.25, 0.025);
+    let mut w = bowed_world(aside);
+    w.move_hand_to(nao_geom::frames::Point3::new(target.x, target.y, target.z));
+    w.step(2.0);
+    assert!((w.cubes[0].position - aside).norm() < 1e-3, "a cube out of the hand's way stays");
 }
 
 fn bowed_world(cube_at: Vector3<f64>) -> World {

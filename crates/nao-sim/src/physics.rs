@@ -1,0 +1,177 @@
+//! Rigid-body contacts with rapier3d: the floor and the walls are fixed bodies, the foam cubes
+//! dynamic ones, and the robot's feet and right hand (forearm, wrist, fingers, thumb) are
+//! kinematic position-based bodies that follow forward kinematics of the animated body every
+//! step — so a swinging foot or a lowering hand pushes a cube through real contacts, and
+//! "Nao pushed the cube away" happens by itself. A held cube is carried kinematically by the
+//! hand and falls as a dynamic body when released.
+//!
+//! rapier's API is f32 glam (`Pose`, `Vector`); the conversions from nalgebra's f64 poses
+//! happen only here.
+
+use nalgebra::{Isometry3, Quaternion, Translation3, UnitQuaternion, Vector3};
+use rapier3d::prelude::*;
+
+/// Material of the foam cubes and of the robot's parts.
+#[derive(Clone, Copy, Debug)]
+pub struct Materials {
+    /// Foam density, kg/m³ (ours: 100, a stiff packing foam: a 5 cm cube weighs 12.5 g).
+    pub cube_density: f64,
+    /// Cube–floor and cube–robot Coulomb friction (ours: 0.7, foam on a carpet-like floor).
+    pub friction: f64,
+}
+
+impl Default for Materials {
+    fn default() -> Self {
+        Self { cube_density: 100.0, friction: 0.7 }
+    }
+}
+
+/// One kinematic robot part: the link it belongs to, the link-from-box pose and the body.
+struct Part {
+    link: usize,
+    link_from_box: Isometry3<f64>,
+    body: RigidBodyHandle,
+    collider: ColliderHandle,
+}
+
+/// The physics of the room: rapier's world, the cubes and the robot's kinematic parts.
+pub struct Physics {
+    world: PhysicsWorld,
+    cubes: Vec<(RigidBodyHandle, ColliderHandle)>,
+    parts: Vec<Part>,
+}
+
+fn to_pose(iso: &Isometry3<f64>) -> Pose {
+    let t = iso.translation.vector.cast::<f32>();
+    let q = iso.rotation.coords.cast::<f32>();
+    Pose::from_parts(Vector::new(t.x, t.y, t.z), Rotation::from_xyzw(q.x, q.y, q.z, q.w).normalize())
+}
+
+fn to_iso(p: &Pose) -> Isometry3<f64> {
+    let (t, r) = (p.translation, p.rotation);
+    Isometry3::from_parts(
+        Translation3::new(t.x as f64, t.y as f64, t.z as f64),
+        UnitQuaternion::from_quaternion(Quaternion::new(r.w as f64, r.x as f64, r.y as f64, r.z as f64)),
+    )
+}
+
+impl Physics {
+    /// The room (`half_size`, `wall_height`, m), stepping at `dt` s with gravity along the
+    /// room's −z; cubes of edge `cube_size` at their room poses; kinematic boxes for the
+    /// robot's parts given as (link index, link-from-box pose, half extents).
+    pub fn new(
+        half_size: f64,
+        wall_height: f64,
+        dt: f64,
+        cube_size: f64,
+        materials: Materials,
+        cubes: &[Isometry3<f64>],
+        parts: &[(usize, Isometry3<f64>, Vector3<f64>)],
+    ) -> Self {
+        let mut world = PhysicsWorld::default();
+        world.integration_parameters.dt = dt as f32;
+        // rapier's default gravity is along −y; the room is z-up
+        world.gravity = Vector::new(0.0, 0.0, -9.81);
+        let (h, wh, mu) = (half_size as f32, wall_height as f32, materials.friction as f32);
+        // the floor: a slab whose top face is z = 0, wider than the room
+        world.insert(RigidBodyBuilder::fixed().translation(Vector::new(0.0, 0.0, -0.05)), ColliderBuilder::cuboid(h + 0.5, h + 0.5, 0.05).friction(mu));
+        // four walls, 10 cm thick, outside the square
+        for (x, y, hx, hy) in [(h + 0.05, 0.0, 0.05, h + 0.1), (-h - 0.05, 0.0, 0.05, h + 0.1), (0.0, h + 0.05, h + 0.1, 0.05), (0.0, -h - 0.05, h + 0.1, 0.05)] {
+            world.insert(RigidBodyBuilder::fixed().translation(Vector::new(x, y, wh / 2.0)), ColliderBuilder::cuboid(hx, hy, wh / 2.0).friction(mu));
+        }
+        let c = (cube_size / 2.0) as f32;
+        let cubes = cubes
+            .iter()
+            .map(|p| {
+                // never asleep: a kinematic part moving into a sleeping cube would not wake it
+                let body = RigidBodyBuilder::dynamic().pose(to_pose(p)).ccd_enabled(true).can_sleep(false);
+                world.insert(body, ColliderBuilder::cuboid(c, c, c).density(materials.cube_density as f32).friction(mu))
+            })
+            .collect();
+        let parts = parts
+            .iter()
+            .map(|(link, link_from_box, half)| {
+                let collider = ColliderBuilder::cuboid(half.x as f32, half.y as f32, half.z as f32).friction(mu);
+                let (body, collider) = world.insert(RigidBodyBuilder::kinematic_position_based(), collider);
+                Part { link: *link, link_from_box: *link_from_box, body, collider }
+            })
+            .collect();
+        Self { world, cubes, parts }
+    }
+
+    /// Moves the robot's parts to the links' room poses at once, without sweeping through
+    /// what lies between (the start of a run).
+    pub fn place(&mut self, room_from_link: &[Isometry3<f64>]) {
+        for part in &self.parts {
+            if let (Some(lp), Some(b)) = (room_from_link.get(part.link), self.world.bodies.get_mut(part.body)) {
+                let pose = to_pose(&(lp * part.link_from_box));
+                b.set_position(pose, true);
+                b.set_next_kinematic_position(pose);
+            }
+        }
+    }
+
+    /// One step: the robot's parts move to the links' room poses (their velocity is that
+    /// motion over the step, so they push what they meet), a held cube `(index, room pose)`
+    /// is carried kinematically, every other cube is dynamic.
+    pub fn step(&mut self, room_from_link: &[Isometry3<f64>], held: Option<(usize, Isometry3<f64>)>) {
+        for part in &self.parts {
+            if let (Some(lp), Some(b)) = (room_from_link.get(part.link), self.world.bodies.get_mut(part.body)) {
+                b.set_next_kinematic_position(to_pose(&(lp * part.link_from_box)));
+            }
+        }
+        for (i, (handle, _)) in self.cubes.iter().enumerate() {
+            let Some(b) = self.world.bodies.get_mut(*handle) else { continue };
+            match held {
+                Some((k, pose)) if k == i => {
+                    if !b.is_kinematic() {
+                        b.set_body_type(RigidBodyType::KinematicPositionBased, true);
+                    }
+                    b.set_next_kinematic_position(to_pose(&pose));
+                }
+                _ => {
+                    if b.is_kinematic() {
+                        b.set_body_type(RigidBodyType::Dynamic, true);
+                        b.set_linvel(Vector::ZERO, true);
+                        b.set_angvel(Vector::ZERO, true);
+                    }
+                }
+            }
+        }
+        self.world.step();
+    }
+
+    /// The room pose of cube `i`, if it exists.
+    pub fn cube_pose(&self, i: usize) -> Option<Isometry3<f64>> {
+        self.cubes.get(i).and_then(|(h, _)| self.world.bodies.get(*h)).map(|b| to_iso(b.position()))
+    }
+
+    /// The room velocity of cube `i` (m/s), if it exists.
+    pub fn cube_velocity(&self, i: usize) -> Option<Vector3<f64>> {
+        self.cubes.get(i).and_then(|(h, _)| self.world.bodies.get(*h)).map(|b| {
+            let v = b.linvel();
+            Vector3::new(v.x as f64, v.y as f64, v.z as f64)
+        })
+    }
+
+    /// The links of the robot parts in contact with cube `i` after the last step (each
+    /// link once, in part order).
+    pub fn links_touching(&self, i: usize) -> Vec<usize> {
+        let Some((_, cube)) = self.cubes.get(i) else { return Vec::new() };
+        let mut links = Vec::new();
+        for pair in self.world.contact_pairs_with(*cube).filter(|p| p.has_any_active_contact()) {
+            let other = if pair.collider1 == *cube { pair.collider2 } else { pair.collider1 };
+            if let Some(part) = self.parts.iter().find(|p| p.collider == other) {
+                if !links.contains(&part.link) {
+                    links.push(part.link);
+                }
+            }
+        }
+        links
+    }
+
+    /// Number of cubes.
+    pub fn cube_count(&self) -> usize {
+        self.cubes.len()
+    }
+}
