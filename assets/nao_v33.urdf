@@ -14,7 +14,7 @@
     <limit lower="-2.0857" upper="2.0857" effort="1.5" velocity="8.26797"/>
   </joint>
   <link name="Neck">
-    <inertial><origin xyz="0 0 0" rpy="0 0 0"/><mass value="0.0593"/><inertia ixx="5.930e-06" ixy="0" ixz="0" iyy="5.930e-06" iyz="0" izz="5.930e-06"/></inertial>
+    <inertial><origin xyz="0 0 0" rpy="0 0 0"/><mass value="0.0593"/><inertia ixx="9.488e-06" ixy="0" ixz="0" iyy="9.488e-06" iyz="0" izz="9.488e-06"/></inertial>
   </link>
   <joint name="HeadPitch" type="revolute">
     <parent link="Neck"/><child link="Head"/>
@@ -23,7 +23,7 @@
     <limit lower="-0.672" upper="0.5149" effort="1.5" velocity="7.19407"/>
   </joint>
   <link name="Head">
-    <inertial><origin xyz="0 0 0.05" rpy="0 0 0"/><mass value="0.52065"/><inertia ixx="5.206e-05" ixy="0" ixz="0" iyy="5.206e-05" iyz="0" izz="5.206e-05"/></inertial>
+    <inertial><origin xyz="0 0 0.05" rpy="0 0 0"/><mass value="0.52065"/><inertia ixx="1.307e-03" ixy="0" ixz="0" iyy="8.873e-04" iyz="0" izz="1.047e-03"/></inertial>
     <visual><origin xyz="0.0 0 0.055" rpy="0 0 0"/><geometry><box size="0.085 0.13 0.115"/></geometry><material name="white"/></visual>
     <collision><origin xyz="0.0 0 0.055" rpy="0 0 0"/><geometry><box size="0.085 0.13 0.115"/></geometry></collision>
   </link>
@@ -46,7 +46,7 @@
     <limit lower="-2.0857" upper="2.0857" effort="1.5" velocity="8.26797"/>
   </joint>
   <link name="RShoulder">
-    <inertial><origin xyz="0 0 0" rpy="0 0 0"/><mass value="0.06996"/><inertia ixx="6.996e-06" ixy="0" ixz="0" iyy="6.996e-06" iyz="0" izz="6.996e-06"/></inertial>
+    <inertial><origin xyz="0 0 0" rpy="0 0 0"/><mass value="0.06996"/><inertia ixx="1.119e-05" ixy="0" ixz="0" iyy="1.119e-05" iyz="0" izz="1.119e-05"/></inertial>
   </link>
   <joint name="RShoulderRoll" type="revolute">
     <parent link="RShoulder"/><child link="RBicep"/>
@@ -55,7 +55,7 @@
     <limit lower="-1.3265" upper="0.3142" effort="1.5" velocity="7.19407"/>
   </joint>
   <link name="RBicep">
-    <inertial><origin xyz="0.02 0 0" rpy="0 0 0"/><mass value="0.12309"/><inertia ixx="1.231e-05" ixy="0" ixz="0" iyy="1.231e-05" iyz="0" izz="1.231e-05"/></inertial>
+    <inertial><origin xyz="0.02 0 0" rpy="0 0 0"/><mass value="0.12309"/><inertia ixx="3.847e-05" ixy="0" ixz="0" iyy="1.023e-04" iyz="0" izz="1.023e-04"/></inertial>
     <visual><origin xyz="0.05 0 0" rpy="0 1.5707963267948966 0"/><geometry><cylinder radius="0.025" length="0.09"/></geometry><material name="white"/></visual>
     <collision><origin xyz="0.05 0 0" rpy="0 1.5707963267948966 0"/><geometry><cylinder radius="0.025" length="0.09"/></geometry></collision>
   </link>
@@ -66,7 +66,7 @@
     <limit lower="-2.0857" upper="2.0857" effort="1.5" velocity="8.26797"/>
   </joint>
   <link name="RElbow">
-    <inertial><origin xyz="0 0 0" rpy="0 0 0"/><mass value="0.05971"/><inertia ixx="5.971e-06" ixy="0" ixz="0" iyy="5.971e-06" iyz="0" izz="5.971e-06"/></inertial>
+    <inertial><origin xyz="0 0 0" rpy="0 0 0"/><mass value="0.05971"/><inertia ixx="9.554e-06" ixy="0" ixz="0" iyy="9.554e-06" iyz="0" izz="9.554e-06"/></inertial>
   </link>
   <joint name="RElbowRoll" type="revolute">
     <parent link="RElbow"/><child link="RForeArm"/>
@@ -75,7 +75,7 @@
     <limit lower="0.0349" upper="1.5446" effort="1.5" velocity="7.19407"/>
   </joint>
   <link name="RForeArm">
-    <inertial><origin xyz="0.025 0 0" rpy="0 0 0"/><mass value="0.07724"/><inertia ixx="7.724e-06" ixy="0" ixz="0" iyy="7.724e-06" iyz="0" izz="7.724e-06"/></inertial>
+    <inertial><origin xyz="0.025 0 0" rpy="0 0 0"/><mass value="0.07724"/><inertia ixx="1.869e-05" ixy="0" ixz="0" iyy="2.953e-05" iyz="0" izz="2.953e-05"/></inertial>
     <visual><origin xyz="0.028 0 0" rpy="0 1.5707963267948966 0"/><geometry><cylinder radius="0.022" length="0.056"/></geometry><material name="white"/></visual>
     <collision><origin xyz="0.028 0 0" rpy="0 1.5707963267948966 0"/><geometry><cylinder radius="0.022" length="0.056"/></geometry></collision>
   </link>
@@ -86,7 +86,7 @@
     <limit lower="-1.8238" upper="1.8238" effort="1.5" velocity="24.6229"/>
   </joint>
   <link name="r_wrist">
-    <inertial><origin xyz="0.03 0 -0.01" rpy="0 0 0"/><mass value="0.16653"/><inertia ixx="1.665e-05" ixy="0" ixz="0" iyy="1.665e-05" iyz="0" izz="1.665e-05"/></inertial>
+    <inertial><origin xyz="0.03 0 -0.01" rpy="0 0 0"/><mass value="0.16653"/><inertia ixx="2.698e-05" ixy="0" ixz="0" iyy="6.017e-05" iyz="0" izz="6.017e-05"/></inertial>
     <visual><origin xyz="0.029 0 -0.006" rpy="0 1.5707963267948966 0"/><geometry><cylinder radius="0.018" length="0.058"/></geometry><material name="white"/></visual>
     <collision><origin xyz="0.029 0 -0.006" rpy="0 1.5707963267948966 0"/><geometry><cylinder radius="0.018" length="0.058"/></geometry></collision>
   </link>
@@ -103,7 +103,7 @@
     <limit lower="0.0" upper="1.0" effort="0.292" velocity="8.33"/>
   </joint>
   <link name="r_fingers">
-    <inertial><origin xyz="0.02 0 0" rpy="0 0 0"/><mass value="0.01"/><inertia ixx="1.000e-06" ixy="0" ixz="0" iyy="1.000e-06" iyz="0" izz="1.000e-06"/></inertial>
+    <inertial><origin xyz="0.02 0 0" rpy="0 0 0"/><mass value="0.01"/><inertia ixx="1.141e-06" ixy="0" ixz="0" iyy="1.661e-06" iyz="0" izz="2.562e-06"/></inertial>
     <visual><origin xyz="0.02 0 -0.005" rpy="0 0 0"/><geometry><box size="0.043 0.035 0.012"/></geometry><material name="white"/></visual>
     <collision><origin xyz="0.02 0 -0.005" rpy="0 0 0"/><geometry><box size="0.043 0.035 0.012"/></geometry></collision>
   </link>
@@ -112,7 +112,7 @@
     <origin xyz="0.04895 0 -0.02638" rpy="0 0 0"/>
   </joint>
   <link name="r_thumb">
-    <inertial><origin xyz="0.0 0 -0.01" rpy="0 0 0"/><mass value="0.005"/><inertia ixx="5.000e-07" ixy="0" ixz="0" iyy="5.000e-07" iyz="0" izz="5.000e-07"/></inertial>
+    <inertial><origin xyz="0.0 0 -0.01" rpy="0 0 0"/><mass value="0.005"/><inertia ixx="4.104e-07" ixy="0" ixz="0" iyy="4.104e-07" iyz="0" izz="1.200e-07"/></inertial>
     <visual><origin xyz="0.0 0 -0.012" rpy="0 0 0"/><geometry><box size="0.012 0.012 0.029"/></geometry><material name="white"/></visual>
     <collision><origin xyz="0.0 0 -0.012" rpy="0 0 0"/><geometry><box size="0.012 0.012 0.029"/></geometry></collision>
   </link>
@@ -129,7 +129,7 @@
     <limit lower="-2.0857" upper="2.0857" effort="1.5" velocity="8.26797"/>
   </joint>
   <link name="LShoulder">
-    <inertial><origin xyz="0 0 0" rpy="0 0 0"/><mass value="0.06996"/><inertia ixx="6.996e-06" ixy="0" ixz="0" iyy="6.996e-06" iyz="0" izz="6.996e-06"/></inertial>
+    <inertial><origin xyz="0 0 0" rpy="0 0 0"/><mass value="0.06996"/><inertia ixx="1.119e-05" ixy="0" ixz="0" iyy="1.119e-05" iyz="0" izz="1.119e-05"/></inertial>
   </link>
   <joint name="LShoulderRoll" type="revolute">
     <parent link="LShoulder"/><child link="LBicep"/>
@@ -138,7 +138,7 @@
     <limit lower="-0.3142" upper="1.3265" effort="1.5" velocity="7.19407"/>
   </joint>
   <link name="LBicep">
-    <inertial><origin xyz="0.02 0 0" rpy="0 0 0"/><mass value="0.12309"/><inertia ixx="1.231e-05" ixy="0" ixz="0" iyy="1.231e-05" iyz="0" izz="1.231e-05"/></inertial>
+    <inertial><origin xyz="0.02 0 0" rpy="0 0 0"/><mass value="0.12309"/><inertia ixx="3.847e-05" ixy="0" ixz="0" iyy="1.023e-04" iyz="0" izz="1.023e-04"/></inertial>
     <visual><origin xyz="0.05 0 0" rpy="0 1.5707963267948966 0"/><geometry><cylinder radius="0.025" length="0.09"/></geometry><material name="white"/></visual>
     <collision><origin xyz="0.05 0 0" rpy="0 1.5707963267948966 0"/><geometry><cylinder radius="0.025" length="0.09"/></geometry></collision>
   </link>
@@ -149,7 +149,7 @@
     <limit lower="-2.0857" upper="2.0857" effort="1.5" velocity="8.26797"/>
   </joint>
   <link name="LElbow">
-    <inertial><origin xyz="0 0 0" rpy="0 0 0"/><mass value="0.05971"/><inertia ixx="5.971e-06" ixy="0" ixz="0" iyy="5.971e-06" iyz="0" izz="5.971e-06"/></inertial>
+    <inertial><origin xyz="0 0 0" rpy="0 0 0"/><mass value="0.05971"/><inertia ixx="9.554e-06" ixy="0" ixz="0" iyy="9.554e-06" iyz="0" izz="9.554e-06"/></inertial>
   </link>
   <joint name="LElbowRoll" type="revolute">
     <parent link="LElbow"/><child link="LForeArm"/>
@@ -158,7 +158,7 @@
     <limit lower="-1.5446" upper="-0.0349" effort="1.5" velocity="7.19407"/>
   </joint>
   <link name="LForeArm">
-    <inertial><origin xyz="0.025 0 0" rpy="0 0 0"/><mass value="0.07724"/><inertia ixx="7.724e-06" ixy="0" ixz="0" iyy="7.724e-06" iyz="0" izz="7.724e-06"/></inertial>
+    <inertial><origin xyz="0.025 0 0" rpy="0 0 0"/><mass value="0.07724"/><inertia ixx="1.869e-05" ixy="0" ixz="0" iyy="2.953e-05" iyz="0" izz="2.953e-05"/></inertial>
     <visual><origin xyz="0.028 0 0" rpy="0 1.5707963267948966 0"/><geometry><cylinder radius="0.022" length="0.056"/></geometry><material name="white"/></visual>
     <collision><origin xyz="0.028 0 0" rpy="0 1.5707963267948966 0"/><geometry><cylinder radius="0.022" length="0.056"/></geometry></collision>
   </link>
@@ -169,7 +169,7 @@
     <limit lower="-1.8238" upper="1.8238" effort="1.5" velocity="24.6229"/>
   </joint>
   <link name="l_wrist">
-    <inertial><origin xyz="0.03 0 -0.01" rpy="0 0 0"/><mass value="0.16653"/><inertia ixx="1.665e-05" ixy="0" ixz="0" iyy="1.665e-05" iyz="0" izz="1.665e-05"/></inertial>
+    <inertial><origin xyz="0.03 0 -0.01" rpy="0 0 0"/><mass value="0.16653"/><inertia ixx="2.698e-05" ixy="0" ixz="0" iyy="6.017e-05" iyz="0" izz="6.017e-05"/></inertial>
     <visual><origin xyz="0.029 0 -0.006" rpy="0 1.5707963267948966 0"/><geometry><cylinder radius="0.018" length="0.058"/></geometry><material name="white"/></visual>
     <collision><origin xyz="0.029 0 -0.006" rpy="0 1.5707963267948966 0"/><geometry><cylinder radius="0.018" length="0.058"/></geometry></collision>
   </link>
@@ -186,7 +186,7 @@
     <limit lower="0.0" upper="1.0" effort="0.292" velocity="8.33"/>
   </joint>
   <link name="l_fingers">
-    <inertial><origin xyz="0.02 0 0" rpy="0 0 0"/><mass value="0.01"/><inertia ixx="1.000e-06" ixy="0" ixz="0" iyy="1.000e-06" iyz="0" izz="1.000e-06"/></inertial>
+    <inertial><origin xyz="0.02 0 0" rpy="0 0 0"/><mass value="0.01"/><inertia ixx="1.141e-06" ixy="0" ixz="0" iyy="1.661e-06" iyz="0" izz="2.562e-06"/></inertial>
     <visual><origin xyz="0.02 0 -0.005" rpy="0 0 0"/><geometry><box size="0.043 0.035 0.012"/></geometry><material name="white"/></visual>
     <collision><origin xyz="0.02 0 -0.005" rpy="0 0 0"/><geometry><box size="0.043 0.035 0.012"/></geometry></collision>
   </link>
@@ -195,7 +195,7 @@
     <origin xyz="0.04895 0 -0.02638" rpy="0 0 0"/>
   </joint>
   <link name="l_thumb">
-    <inertial><origin xyz="0.0 0 -0.01" rpy="0 0 0"/><mass value="0.005"/><inertia ixx="5.000e-07" ixy="0" ixz="0" iyy="5.000e-07" iyz="0" izz="5.000e-07"/></inertial>
+    <inertial><origin xyz="0.0 0 -0.01" rpy="0 0 0"/><mass value="0.005"/><inertia ixx="4.104e-07" ixy="0" ixz="0" iyy="4.104e-07" iyz="0" izz="1.200e-07"/></inertial>
     <visual><origin xyz="0.0 0 -0.012" rpy="0 0 0"/><geometry><box size="0.012 0.012 0.029"/></geometry><material name="white"/></visual>
     <collision><origin xyz="0.0 0 -0.012" rpy="0 0 0"/><geometry><box size="0.012 0.012 0.029"/></geometry></collision>
   </link>
@@ -206,7 +206,7 @@
     <limit lower="-1.145303" upper="0.74081" effort="3.348" velocity="4.16174"/>
   </joint>
   <link name="LPelvis">
-    <inertial><origin xyz="0 0 0" rpy="0 0 0"/><mass value="0.07117"/><inertia ixx="7.117e-06" ixy="0" ixz="0" iyy="7.117e-06" iyz="0" izz="7.117e-06"/></inertial>
+    <inertial><origin xyz="0 0 0" rpy="0 0 0"/><mass value="0.07117"/><inertia ixx="1.139e-05" ixy="0" ixz="0" iyy="1.139e-05" iyz="0" izz="1.139e-05"/></inertial>
   </link>
   <joint name="LHipRoll" type="revolute">
     <parent link="LPelvis"/><child link="LHip"/>
@@ -215,7 +215,7 @@
     <limit lower="-0.379472" upper="0.790477" effort="3.348" velocity="4.16174"/>
   </joint>
   <link name="LHip">
-    <inertial><origin xyz="0 0 0" rpy="0 0 0"/><mass value="0.1353"/><inertia ixx="1.353e-05" ixy="0" ixz="0" iyy="1.353e-05" iyz="0" izz="1.353e-05"/></inertial>
+    <inertial><origin xyz="0 0 0" rpy="0 0 0"/><mass value="0.1353"/><inertia ixx="2.165e-05" ixy="0" ixz="0" iyy="2.165e-05" iyz="0" izz="2.165e-05"/></inertial>
   </link>
   <joint name="LHipPitch" type="revolute">
     <parent link="LHip"/><child link="LThigh"/>
@@ -224,7 +224,7 @@
     <limit lower="-1.535889" upper="0.48409" effort="3.023" velocity="6.40239"/>
   </joint>
   <link name="LThigh">
-    <inertial><origin xyz="0.00131 0.00201 -0.05386" rpy="0 0 0"/><mass value="0.39798"/><inertia ixx="3.980e-05" ixy="0" ixz="0" iyy="3.980e-05" iyz="0" izz="3.980e-05"/></inertial>
+    <inertial><origin xyz="0.00131 0.00201 -0.05386" rpy="0 0 0"/><mass value="0.39798"/><inertia ixx="4.805e-04" ixy="0" ixz="0" iyy="4.213e-04" iyz="0" izz="2.386e-04"/></inertial>
     <visual><origin xyz="0 0 -0.05" rpy="0 0 0"/><geometry><box size="0.052 0.067 0.1"/></geometry><material name="white"/></visual>
     <collision><origin xyz="0 0 -0.05" rpy="0 0 0"/><geometry><box size="0.052 0.067 0.1"/></geometry></collision>
   </link>
@@ -235,7 +235,7 @@
     <limit lower="-0.092346" upper="2.112528" effort="3.023" velocity="6.40239"/>
   </joint>
   <link name="LTibia">
-    <inertial><origin xyz="0.00422 0.00252 -0.04868" rpy="0 0 0"/><mass value="0.29159"/><inertia ixx="2.916e-05" ixy="0" ixz="0" iyy="2.916e-05" iyz="0" izz="2.916e-05"/></inertial>
+    <inertial><origin xyz="0.00422 0.00252 -0.04868" rpy="0 0 0"/><mass value="0.29159"/><inertia ixx="3.394e-04" ixy="0" ixz="0" iyy="3.985e-04" iyz="0" izz="2.520e-04"/></inertial>
     <visual><origin xyz="0 0 -0.05" rpy="0 0 0"/><geometry><box size="0.08 0.063 0.1"/></geometry><material name="white"/></visual>
     <collision><origin xyz="0 0 -0.05" rpy="0 0 0"/><geometry><box size="0.08 0.063 0.1"/></geometry></collision>
   </link>
@@ -246,7 +246,7 @@
     <limit lower="-1.189516" upper="0.922747" effort="3.023" velocity="6.40239"/>
   </joint>
   <link name="LAnklePitch_link">
-    <inertial><origin xyz="0 0 0" rpy="0 0 0"/><mass value="0.13892"/><inertia ixx="1.389e-05" ixy="0" ixz="0" iyy="1.389e-05" iyz="0" izz="1.389e-05"/></inertial>
+    <inertial><origin xyz="0 0 0" rpy="0 0 0"/><mass value="0.13892"/><inertia ixx="2.223e-05" ixy="0" ixz="0" iyy="2.223e-05" iyz="0" izz="2.223e-05"/></inertial>
   </link>
   <joint name="LAnkleRoll" type="revolute">
     <parent link="LAnklePitch_link"/><child link="l_ankle"/>
@@ -255,7 +255,7 @@
     <limit lower="-0.39788" upper="0.769001" effort="3.348" velocity="4.16174"/>
   </joint>
   <link name="l_ankle">
-    <inertial><origin xyz="0.02 0 -0.03" rpy="0 0 0"/><mass value="0.16175"/><inertia ixx="1.618e-05" ixy="0" ixz="0" iyy="1.618e-05" iyz="0" izz="1.618e-05"/></inertial>
+    <inertial><origin xyz="0.02 0 -0.03" rpy="0 0 0"/><mass value="0.16175"/><inertia ixx="1.165e-04" ixy="0" ixz="0" iyy="3.444e-04" iyz="0" izz="4.366e-04"/></inertial>
     <visual><origin xyz="0.0315 0.006 -0.03019" rpy="0 0 0"/><geometry><box size="0.157 0.088 0.03"/></geometry><material name="white"/></visual>
     <collision><origin xyz="0.0315 0.006 -0.03019" rpy="0 0 0"/><geometry><box size="0.157 0.088 0.03"/></geometry></collision>
   </link>
@@ -273,7 +273,7 @@
     <mimic joint="LHipYawPitch" multiplier="1" offset="0"/>
   </joint>
   <link name="RPelvis">
-    <inertial><origin xyz="0 0 0" rpy="0 0 0"/><mass value="0.07117"/><inertia ixx="7.117e-06" ixy="0" ixz="0" iyy="7.117e-06" iyz="0" izz="7.117e-06"/></inertial>
+    <inertial><origin xyz="0 0 0" rpy="0 0 0"/><mass value="0.07117"/><inertia ixx="1.139e-05" ixy="0" ixz="0" iyy="1.139e-05" iyz="0" izz="1.139e-05"/></inertial>
   </link>
   <joint name="RHipRoll" type="revolute">
     <parent link="RPelvis"/><child link="RHip"/>
@@ -282,7 +282,7 @@
     <limit lower="-0.790477" upper="0.379472" effort="3.348" velocity="4.16174"/>
   </joint>
   <link name="RHip">
-    <inertial><origin xyz="0 0 0" rpy="0 0 0"/><mass value="0.1353"/><inertia ixx="1.353e-05" ixy="0" ixz="0" iyy="1.353e-05" iyz="0" izz="1.353e-05"/></inertial>
+    <inertial><origin xyz="0 0 0" rpy="0 0 0"/><mass value="0.1353"/><inertia ixx="2.165e-05" ixy="0" ixz="0" iyy="2.165e-05" iyz="0" izz="2.165e-05"/></inertial>
   </link>
   <joint name="RHipPitch" type="revolute">
     <parent link="RHip"/><child link="RThigh"/>
@@ -291,7 +291,7 @@
     <limit lower="-1.535889" upper="0.48409" effort="3.023" velocity="6.40239"/>
   </joint>
   <link name="RThigh">
-    <inertial><origin xyz="0.00131 -0.00201 -0.05386" rpy="0 0 0"/><mass value="0.39798"/><inertia ixx="3.980e-05" ixy="0" ixz="0" iyy="3.980e-05" iyz="0" izz="3.980e-05"/></inertial>
+    <inertial><origin xyz="0.00131 -0.00201 -0.05386" rpy="0 0 0"/><mass value="0.39798"/><inertia ixx="4.805e-04" ixy="0" ixz="0" iyy="4.213e-04" iyz="0" izz="2.386e-04"/></inertial>
     <visual><origin xyz="0 0 -0.05" rpy="0 0 0"/><geometry><box size="0.052 0.067 0.1"/></geometry><material name="white"/></visual>
     <collision><origin xyz="0 0 -0.05" rpy="0 0 0"/><geometry><box size="0.052 0.067 0.1"/></geometry></collision>
   </link>
@@ -302,7 +302,7 @@
     <limit lower="-0.103083" upper="2.120198" effort="3.023" velocity="6.40239"/>
   </joint>
   <link name="RTibia">
-    <inertial><origin xyz="0.00422 -0.00252 -0.04868" rpy="0 0 0"/><mass value="0.29159"/><inertia ixx="2.916e-05" ixy="0" ixz="0" iyy="2.916e-05" iyz="0" izz="2.916e-05"/></inertial>
+    <inertial><origin xyz="0.00422 -0.00252 -0.04868" rpy="0 0 0"/><mass value="0.29159"/><inertia ixx="3.394e-04" ixy="0" ixz="0" iyy="3.985e-04" iyz="0" izz="2.520e-04"/></inertial>
     <visual><origin xyz="0 0 -0.05" rpy="0 0 0"/><geometry><box size="0.08 0.063 0.1"/></geometry><material name="white"/></visual>
     <collision><origin xyz="0 0 -0.05" rpy="0 0 0"/><geometry><box size="0.08 0.063 0.1"/></geometry></collision>
   </link>
@@ -313,7 +313,7 @@
     <limit lower="-1.186448" upper="0.932056" effort="3.023" velocity="6.40239"/>
   </joint>
   <link name="RAnklePitch_link">
-    <inertial><origin xyz="0 0 0" rpy="0 0 0"/><mass value="0.13892"/><inertia ixx="1.389e-05" ixy="0" ixz="0" iyy="1.389e-05" iyz="0" izz="1.389e-05"/></inertial>
+    <inertial><origin xyz="0 0 0" rpy="0 0 0"/><mass value="0.13892"/><inertia ixx="2.223e-05" ixy="0" ixz="0" iyy="2.223e-05" iyz="0" izz="2.223e-05"/></inertial>
   </link>
   <joint name="RAnkleRoll" type="revolute">
     <parent link="RAnklePitch_link"/><child link="r_ankle"/>
@@ -322,7 +322,7 @@
     <limit lower="-0.768992" upper="0.397935" effort="3.348" velocity="4.16174"/>
   </joint>
   <link name="r_ankle">
-    <inertial><origin xyz="0.02 0 -0.03" rpy="0 0 0"/><mass value="0.16175"/><inertia ixx="1.618e-05" ixy="0" ixz="0" iyy="1.618e-05" iyz="0" izz="1.618e-05"/></inertial>
+    <inertial><origin xyz="0.02 0 -0.03" rpy="0 0 0"/><mass value="0.16175"/><inertia ixx="1.165e-04" ixy="0" ixz="0" iyy="3.444e-04" iyz="0" izz="4.366e-04"/></inertial>
     <visual><origin xyz="0.0315 -0.006 -0.03019" rpy="0 0 0"/><geometry><box size="0.157 0.088 0.03"/></geometry><material name="white"/></visual>
     <collision><origin xyz="0.0315 -0.006 -0.03019" rpy="0 0 0"/><geometry><box size="0.157 0.088 0.03"/></geometry></collision>
   </link>

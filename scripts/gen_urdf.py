@@ -9,10 +9,26 @@ PI2 = 1.5707963267948966
 out = []
 
 
+def shape_inertia(mass, box=None, cyl=None):
+    """Principal moments (about the CoM, link axes) of a uniform solid filling the link's
+    collision shape: a box, a cylinder lying along the link's x axis (rpy 0, pi/2, 0), or, for
+    links without a shape (joint housings), a 20 mm-radius sphere. Used where [AL-M33]'s
+    tensors are not in NAO_FACTS.md."""
+    if box:
+        _, (a, b, c) = box
+        return (mass * (b * b + c * c) / 12, mass * (a * a + c * c) / 12, mass * (a * a + b * b) / 12)
+    if cyl:
+        _, rpy, r, l = cyl
+        assert abs(rpy[1] - PI2) < 1e-9 and rpy[0] == 0 and rpy[2] == 0, "cylinders lie along x"
+        across = mass * (3 * r * r + l * l) / 12
+        return (mass * r * r / 2, across, across)
+    return (0.4 * mass * 0.02 ** 2,) * 3
+
+
 def link(name, mass=None, com=(0, 0, 0), inertia=None, box=None, cyl=None, colour="white"):
     s = f'  <link name="{name}">\n'
     if mass:
-        ixx, iyy, izz = inertia or (mass * 1e-4,) * 3
+        ixx, iyy, izz = inertia or shape_inertia(mass, box, cyl)
         s += (f'    <inertial><origin xyz="{com[0]} {com[1]} {com[2]}" rpy="0 0 0"/><mass value="{mass}"/>'
               f'<inertia ixx="{ixx:.3e}" ixy="0" ixz="0" iyy="{iyy:.3e}" iyz="0" izz="{izz:.3e}"/></inertial>\n')
     for kind in ("visual", "collision"):
