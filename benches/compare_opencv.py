@@ -1,13 +1,19 @@
 """Times naopick's Tracker.track() against the equivalent single-threaded OpenCV chain
 (cvtColor x2 + calcBackProject + threshold + connectedComponentsWithStats) and against a copy
-of the frame (the memory floor), in one run. Prints medians and ratios.
+of the frame (the memory floor), in one run, interleaved round by round so the machine's
+noise hits all three alike. Prints medians and the median of the per-round ratios.
 
     .venv/bin/python benches/compare_opencv.py
 """
 
+import os
 import sys
 import time
 from pathlib import Path
+
+# single-threaded everything: no BLAS worker threads spinning on the other core
+os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
+os.environ.setdefault("OMP_NUM_THREADS", "1")
 
 import cv2
 import numpy as np
@@ -19,13 +25,20 @@ from scenes import scene  # noqa: E402
 cv2.setNumThreads(1)
 
 
-def median_time(fn, repeats=300):
-    times = []
-    for _ in range(repeats):
-        t = time.perf_counter()
-        fn()
-        times.append(time.perf_counter() - t)
-    return float(np.median(times))
+def interleaved_medians(fns, rounds=100, inner=5):
+    """Median seconds per call of each function, measured in interleaved rounds (each round
+    times every function for `inner` calls), so machine noise hits all of them alike; and,
+    for each function, the median over rounds of its time divided by the first one's."""
+    times = [[] for _ in fns]
+    for _ in range(rounds):
+        for k, fn in enumerate(fns):
+            t = time.perf_counter()
+            for _ in range(inner):
+                fn()
+            times[k].append((time.perf_counter() - t) / inner)
+    med = [float(np.median(t)) for t in times]
+    ratios = [float(np.median(np.array(times[0]) / np.array(t))) for t in times]
+    return med, ratios
 
 
 def main():
@@ -48,13 +61,13 @@ def main():
         return cv2.connectedComponentsWithStats(mask, connectivity=8)
 
     buf = np.empty_like(frame)
-    t_copy = median_time(lambda: np.copyto(buf, frame))
-    t_cv = median_time(opencv_chain)
-    t_track_py = median_time(lambda: tracker.track(frame))
+    (t_cv, t_track_py, t_copy), (_, r_py, r_copy) = interleaved_medians(
+        [opencv_chain, lambda: tracker.track(frame), lambda: np.copyto(buf, frame)]
+    )
     t_track = tracker.time_track(frame, 300)
     print(f"frame copy (memory floor)      {t_copy * 1e6:9.1f} us")
     print(f"OpenCV chain (1 thread)        {t_cv * 1e6:9.1f} us")
-    print(f"naopick track() via Python     {t_track_py * 1e6:9.1f} us   ({t_cv / t_track_py:5.1f}x faster than OpenCV)")
+    print(f"naopick track() via Python     {t_track_py * 1e6:9.1f} us   ({r_py:5.1f}x faster than OpenCV, median of per-round ratios)")
     print(f"naopick track() in Rust        {t_track * 1e6:9.1f} us   ({t_cv / t_track:5.1f}x faster than OpenCV, {t_track / t_copy:5.1f}x the copy)")
 
 

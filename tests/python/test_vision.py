@@ -151,3 +151,25 @@ def test_empty_frame_has_no_object():
     grey[:, 0::2] = 120
     assert tr.track(grey) is None or tr.back_project(grey).max() > 0
     assert naopick.find_saturated_blob(grey, 50, 1) is None
+
+
+def test_strided_and_readonly_frames_give_the_same_answers():
+    # a contiguous frame is borrowed, a strided or Fortran-ordered one copied: same results
+    frame, rects = scene(5, 2)
+    tracker = naopick.Tracker.from_patch(frame, rects[0])
+    expected = tracker.track(frame)
+    wide = np.zeros((240, 1280), np.uint8)
+    wide[:, ::2] = frame
+    strided = wide[:, ::2]
+    assert not strided.flags["C_CONTIGUOUS"]
+    fortran = np.asfortranarray(frame)
+    readonly = frame.copy()
+    readonly.flags.writeable = False
+    for f in (strided, fortran, readonly, frame.reshape(240, 320, 2)):
+        got = tracker.track(f)
+        assert (got.bbox, got.area) == (expected.bbox, expected.area)
+        assert np.array_equal(naopick.yuyv_to_hsy(f), naopick.yuyv_to_hsy(frame))
+    # the frame is not changed by being read
+    before = frame.copy()
+    tracker.track(frame)
+    assert np.array_equal(frame, before)

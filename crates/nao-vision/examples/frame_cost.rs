@@ -14,11 +14,26 @@ fn main() {
     let args: Vec<String> = std::env::args().collect();
     let stage = args.get(1).map(String::as_str).unwrap_or("track");
     let n: usize = args.get(2).and_then(|s| s.parse().ok()).unwrap_or(1);
-    let bytes = scene();
+    // NAOPICK_FRAMES="model.yuyv x y w h frame.yuyv": the model from a patch of one raw frame,
+    // tracked in another (e.g. the scenes of benches/compare_opencv.py)
+    let files = std::env::var("NAOPICK_FRAMES").ok();
+    let (model, bytes) = match files.as_deref().map(|s| s.split_whitespace().collect::<Vec<_>>()) {
+        Some(a) if a.len() == 6 => {
+            let m = std::fs::read(a[0]).expect("model frame");
+            let n = |i: usize| a[i].parse::<u16>().expect("bbox number");
+            let bbox = BBox::new(n(1), n(2), n(3), n(4)).validate().expect("bbox");
+            let model = ObjectModel::from_patch(&YuyvFrame::new(&m).expect("frame size"), bbox, Mode::Separable).expect("model");
+            (model, std::fs::read(a[5]).expect("frame"))
+        }
+        _ => {
+            let bytes = scene();
+            let frame = YuyvFrame::new(&bytes).unwrap();
+            let mut labeller = Box::new(Labeller::new());
+            let blob = find_saturated_blob(&frame, BBox::FULL, 120, 500, &mut labeller).unwrap().unwrap();
+            (ObjectModel::from_patch(&frame, blob.bbox, Mode::Separable).unwrap(), bytes)
+        }
+    };
     let frame = YuyvFrame::new(&bytes).unwrap();
-    let mut labeller = Box::new(Labeller::new());
-    let blob = find_saturated_blob(&frame, BBox::FULL, 120, 500, &mut labeller).unwrap().unwrap();
-    let model = ObjectModel::from_patch(&frame, blob.bbox, Mode::Separable).unwrap();
     let mut tracker = Box::new(Tracker::new(model.clone(), TrackerParams::default()));
     let mut hsy = vec![0u8; HSY_BYTES];
     let mut bp: Box<[u8; PIXELS]> = vec![0u8; PIXELS].into_boxed_slice().try_into().unwrap();

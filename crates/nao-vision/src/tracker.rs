@@ -190,18 +190,31 @@ impl Tracker {
         }
     }
 
-    /// The OR of the thermometer codes of one row: its highest level. Branch-free.
+    /// The OR of the thermometer codes of one row: its highest level. Branch-free, and
+    /// SWAR: the four table indices of two pixel pairs are computed side by side in the two
+    /// 32-bit halves of one 64-bit word (13 instead of 16 operations a pair on x86-64; a
+    /// 32-bit machine splits them back into two 32-bit halves at the same cost as before).
     #[inline(always)]
     fn row_level(levels: &[u16; LUT_LEN], row: &[u8; 2 * WIDTH]) -> u16 {
+        // per 32-bit half: U (bits 10..15) to 6..11, V (26..31) to 0..5, Y0 (3..7) and
+        // Y1 (19..23) to 12..16 — the index layout of `lut_index`
+        const U_MASK: u64 = 0x0000_0FC0_0000_0FC0;
+        const V_MASK: u64 = 0x0000_003F_0000_003F;
+        const Y_MASK: u64 = 0x0001_F000_0001_F000;
         let (mut m0, mut m1) = (0u16, 0u16);
-        let at = |i: u32| levels[i as usize & (LUT_LEN - 1)];
-        for quad in row.as_chunks::<4>().0.as_chunks::<2>().0 {
-            for c in quad {
-                let w = u32::from_le_bytes(*c);
-                let uv = ((w >> 4) & 0xFC0) | (w >> 26);
-                m0 |= at(((w << 9) & 0x1F000) | uv);
-                m1 |= at(((w >> 7) & 0x1F000) | uv);
-            }
+        let at = |i: u64| levels[i as usize & (LUT_LEN - 1)];
+        let indices = |c: &[u8; 8]| {
+            let w = u64::from_le_bytes(*c);
+            let uv = ((w >> 4) & U_MASK) | ((w >> 26) & V_MASK);
+            (((w << 9) & Y_MASK) | uv, ((w >> 7) & Y_MASK) | uv)
+        };
+        // four pixel pairs a step
+        for c in row.as_chunks::<16>().0 {
+            let (a0, a1) = c.split_at(8);
+            let (i0, i1) = indices(a0.try_into().unwrap_or(&[0; 8]));
+            let (j0, j1) = indices(a1.try_into().unwrap_or(&[0; 8]));
+            m0 |= at(i0 & 0xFFFF_FFFF) | at(i0 >> 32) | at(j0 & 0xFFFF_FFFF) | at(j0 >> 32);
+            m1 |= at(i1 & 0xFFFF_FFFF) | at(i1 >> 32) | at(j1 & 0xFFFF_FFFF) | at(j1 >> 32);
         }
         16 - (m0 | m1).leading_zeros() as u16
     }

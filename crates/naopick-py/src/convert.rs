@@ -1,6 +1,6 @@
 //! Checked conversions between numpy arrays and Rust values, with messages a user can act on.
 
-use numpy::{PyArrayDyn, PyArrayMethods, PyUntypedArray, PyUntypedArrayMethods};
+use numpy::{PyArrayDescrMethods, PyArrayDyn, PyArrayMethods, PyReadonlyArrayDyn, PyUntypedArray, PyUntypedArrayMethods};
 use pyo3::exceptions::{PyTypeError, PyValueError};
 use pyo3::prelude::*;
 
@@ -59,24 +59,45 @@ pub fn finite(v: f64, name: &str) -> PyResult<f64> {
     }
 }
 
-/// Reads a YUYV frame: uint8 of shape (240, 640) or (240, 320, 2), any strides.
-pub fn yuyv_bytes(obj: &Bound<'_, PyAny>, name: &str) -> PyResult<Vec<u8>> {
+/// A YUYV frame's bytes from numpy: borrowed (no copy) when the array is C-contiguous,
+/// copied in C order otherwise (strided views, Fortran order). Dereferences to the 153,600 bytes.
+pub enum YuyvBytes<'py> {
+    /// A read-only borrow of a contiguous array.
+    Borrowed(PyReadonlyArrayDyn<'py, u8>),
+    /// A copy of a strided array.
+    Owned(Vec<u8>),
+}
+
+impl std::ops::Deref for YuyvBytes<'_> {
+    type Target = [u8];
+    fn deref(&self) -> &[u8] {
+        match self {
+            // contiguity was checked when borrowing; an empty slice would fail the frame's
+            // length check downstream rather than panic
+            YuyvBytes::Borrowed(ro) => ro.as_slice().unwrap_or(&[]),
+            YuyvBytes::Owned(v) => v,
+        }
+    }
+}
+
+/// Reads a YUYV frame: uint8 of shape (240, 640) or (240, 320, 2), any strides (a
+/// contiguous array is borrowed, not copied).
+pub fn yuyv_bytes<'py>(obj: &Bound<'py, PyAny>, name: &str) -> PyResult<YuyvBytes<'py>> {
     let a = obj
         .cast::<PyUntypedArray>()
         .map_err(|_| type_error(format!("{name} must be a numpy uint8 array of shape (240, 640) or (240, 320, 2)")))?;
-    let dt = a.dtype();
-    let dts = dt.str()?.to_string();
-    if dts != "uint8" {
-        return Err(type_error(format!("{name} must have dtype uint8, got {dts}")));
+    if !a.dtype().is_equiv_to(&numpy::dtype::<u8>(obj.py())) {
+        return Err(type_error(format!("{name} must have dtype uint8, got {}", a.dtype().str()?)));
     }
-    let shape = a.shape().to_vec();
+    let shape = a.shape();
     if shape != [240, 640] && shape != [240, 320, 2] {
         return Err(value_error(format!("{name} must have shape (240, 640) or (240, 320, 2) (320x240 YUYV), got {shape:?}")));
     }
-    let arr = a.cast::<PyArrayDyn<u8>>().map_err(|_| type_error(format!("{name} must be uint8")))?;
-    let ro = arr.readonly();
-    if let Ok(slice) = ro.as_slice() {
-        return Ok(slice.to_vec());
+    let arr = obj.cast::<PyArrayDyn<u8>>().map_err(|_| type_error(format!("{name} must be uint8")))?;
+    let ro = arr.try_readonly().map_err(|e| value_error(format!("{name} cannot be read: {e}")))?;
+    // only C order is the frame's byte order (`as_slice` also accepts Fortran order)
+    if a.is_c_contiguous() && ro.as_slice().is_ok() {
+        return Ok(YuyvBytes::Borrowed(ro));
     }
-    Ok(ro.as_array().iter().copied().collect())
+    Ok(YuyvBytes::Owned(ro.as_array().iter().copied().collect()))
 }
