@@ -114,7 +114,13 @@ pub struct RobotModel {
     /// Joints in an order where every parent link is placed before its children.
     order: Vec<usize>,
     root: usize,
+    /// Per leg (left, right): the joints HipYawPitch, HipRoll, HipPitch, KneePitch,
+    /// AnklePitch, AnkleRoll, when the model has them (resolved once for the leg IK).
+    leg_joints: [Option<[usize; 6]>; 2],
 }
+
+/// The joints of a leg's chain, hip to ankle, after the side's prefix.
+const LEG_CHAIN: [&str; 6] = ["HipYawPitch", "HipRoll", "HipPitch", "KneePitch", "AnklePitch", "AnkleRoll"];
 
 fn pose(p: &urdf_rs::Pose) -> Isometry3<f64> {
     Isometry3::from_parts(
@@ -248,7 +254,14 @@ impl RobotModel {
         if order.len() != joints.len() {
             return Err(ModelError::Tree("joints not connected to the root".into()));
         }
-        Ok(Self { links, joints, link_index, joint_index, order, root })
+        let leg_joints = [LegSide::Left, LegSide::Right].map(|side| {
+            let mut chain = [0usize; 6];
+            for (slot, name) in chain.iter_mut().zip(LEG_CHAIN) {
+                *slot = *joint_index.get(&format!("{}{name}", side.prefix()))?;
+            }
+            Some(chain)
+        });
+        Ok(Self { links, joints, link_index, joint_index, order, root, leg_joints })
     }
 
     /// The root link's name (`torso` for the Nao).
@@ -333,13 +346,33 @@ impl RobotModel {
     /// read from the model (knee and ankle joint offsets). Targets beyond the stretched leg or
     /// closer than the folded one are [`ModelError::Unreachable`] with the excess distance.
     pub fn ik_leg_flat(&self, side: LegSide, ankle_from_hip: Vector3<f64>) -> Result<[f64; 5], ModelError> {
-        if !ankle_from_hip.iter().all(|v| v.is_finite()) {
+        self.ik_leg(side, ankle_from_hip, 0.0).map(|(q, _)| q)
+    }
+
+    /// Analytic leg IK for a given HipYawPitch `hip_yaw_pitch` (the joint both legs share,
+    /// turning the pelvis about its 45° axis): HipRoll, HipPitch, KneePitch, AnklePitch and
+    /// AnkleRoll placing the ankle at `ankle_from_hip` (torso axes, from the hip joint) with the
+    /// sole flat — parallel to the torso's xy plane — and the sole's yaw relative to the torso
+    /// that this HipYawPitch gives (returned second; 0 when `hip_yaw_pitch` is 0). The five
+    /// joints are a roll–pitch–pitch–pitch–roll chain, so a flat sole's yaw is fixed by the
+    /// pelvis: see [`RobotModel::hip_yaw_pitch_for_sole_yaw`] for the inverse.
+    pub fn ik_leg(&self, side: LegSide, ankle_from_hip: Vector3<f64>, hip_yaw_pitch: f64) -> Result<([f64; 5], f64), ModelError> {
+        if !ankle_from_hip.iter().all(|v| v.is_finite()) || !hip_yaw_pitch.is_finite() {
             return Err(ModelError::NonFinite("ankle target"));
         }
-        let p = side.prefix();
-        let l1 = self.joints[self.joint(&format!("{p}KneePitch"))?].origin.translation.vector.norm();
-        let l2 = self.joints[self.joint(&format!("{p}AnklePitch"))?].origin.translation.vector.norm();
-        let (ax, ay, az) = (ankle_from_hip.x, ankle_from_hip.y, ankle_from_hip.z);
+        let chain = self.leg_joints[side as usize].ok_or(ModelError::Unknown(format!("{}HipYawPitch (a leg)", side.prefix())))?;
+        let hyp = &self.joints[chain[0]];
+        let (lo, hi) = hyp.limits;
+        if hip_yaw_pitch < lo - 1e-9 || hip_yaw_pitch > hi + 1e-9 {
+            return Err(ModelError::Unreachable(if hip_yaw_pitch < lo { lo - hip_yaw_pitch } else { hip_yaw_pitch - hi }));
+        }
+        // the pelvis turned about the joint's axis (in torso axes: the joint has no rotation)
+        let axis = hyp.origin.rotation * hyp.axis.unwrap_or_else(Vector3::z);
+        let pelvis = nalgebra::Rotation3::from_axis_angle(&nalgebra::Unit::new_normalize(axis), hip_yaw_pitch);
+        let target = pelvis.inverse() * ankle_from_hip;
+        let l1 = self.joints[chain[3]].origin.translation.vector.norm();
+        let l2 = self.joints[chain[4]].origin.translation.vector.norm();
+        let (ax, ay, az) = (target.x, target.y, target.z);
         // roll puts the leg's plane through the ankle; then a two-link chain in that plane
         let roll = ay.atan2(-az);
         let zp = (ay * ay + az * az).sqrt();
@@ -349,14 +382,54 @@ impl RobotModel {
         }
         let knee = ((d * d - l1 * l1 - l2 * l2) / (2.0 * l1 * l2)).clamp(-1.0, 1.0).acos();
         let hip_pitch = (-ax).atan2(zp) - (l2 * knee.sin()).atan2(l1 + l2 * knee.cos());
-        let q = [roll, hip_pitch, knee, -(hip_pitch + knee), -roll];
-        for (name, v) in ["HipRoll", "HipPitch", "KneePitch", "AnklePitch", "AnkleRoll"].iter().zip(q) {
-            let (lo, hi) = self.joints[self.joint(&format!("{p}{name}"))?].limits;
+        // the chain's rotation is Rx(roll) Ry(Σ) Rx(ankle roll), Σ the three pitches; a flat
+        // sole of yaw ψ needs Ry(Σ) Rx(ankle roll) = Rx(−roll) Pᵀ Rz(ψ) =: M, whose (1, 0)
+        // entry must vanish: that fixes ψ, then M gives Σ and the ankle roll
+        let a = nalgebra::Rotation3::from_axis_angle(&Vector3::x_axis(), -roll) * pelvis.inverse();
+        let a = a.matrix();
+        let yaw = (-a[(1, 0)]).atan2(a[(1, 1)]);
+        let m = a * nalgebra::Rotation3::from_axis_angle(&Vector3::z_axis(), yaw).matrix();
+        let sum = (-m[(2, 0)]).atan2(m[(0, 0)]);
+        let ankle_roll = (-m[(1, 2)]).atan2(m[(1, 1)]);
+        let q = [roll, hip_pitch, knee, sum - hip_pitch - knee, ankle_roll];
+        for (&j, v) in chain[1..].iter().zip(q) {
+            let (lo, hi) = self.joints[j].limits;
             if v < lo - 1e-9 || v > hi + 1e-9 {
                 return Err(ModelError::Unreachable(if v < lo { lo - v } else { v - hi }));
             }
         }
-        Ok(q)
+        Ok((q, yaw))
+    }
+
+    /// The HipYawPitch that turns a flat sole of leg `side`, with its ankle at
+    /// `ankle_from_hip`, by `sole_yaw` (rad, about the torso's z) — the joint Nao turns with
+    /// while walking. Newton's method on [`RobotModel::ik_leg`]'s yaw (at most 20 steps, to
+    /// 1e-9 rad); a yaw beyond the joint's range is [`ModelError::Unreachable`].
+    pub fn hip_yaw_pitch_for_sole_yaw(&self, side: LegSide, ankle_from_hip: Vector3<f64>, sole_yaw: f64) -> Result<f64, ModelError> {
+        if !sole_yaw.is_finite() {
+            return Err(ModelError::NonFinite("sole yaw"));
+        }
+        let chain = self.leg_joints[side as usize].ok_or(ModelError::Unknown(format!("{}HipYawPitch (a leg)", side.prefix())))?;
+        let (lo, hi) = self.joints[chain[0]].limits;
+        let yaw_of = |h: f64| self.ik_leg(side, ankle_from_hip, h).map(|(_, y)| y);
+        let mut h = 0.0;
+        for _ in 0..20 {
+            let err = yaw_of(h)? - sole_yaw;
+            if err.abs() < 1e-9 {
+                return Ok(h);
+            }
+            let slope = (yaw_of((h + 1e-6).min(hi))? - yaw_of((h - 1e-6).max(lo))?) / ((h + 1e-6).min(hi) - (h - 1e-6).max(lo));
+            if slope.abs() < 1e-9 {
+                break;
+            }
+            h = (h - err / slope).clamp(lo, hi);
+        }
+        let err = yaw_of(h)? - sole_yaw;
+        if err.abs() < 1e-6 {
+            Ok(h)
+        } else {
+            Err(ModelError::Unreachable(err.abs()))
+        }
     }
 
     /// Right-arm IK: joint angles (RShoulderPitch, RShoulderRoll, RElbowYaw, RElbowRoll,
@@ -470,6 +543,39 @@ mod tests {
                 assert!(ankle.rotation.angle() < 1e-9, "the sole stays flat");
             }
             assert!(matches!(m.ik_leg_flat(side, Vector3::new(0.0, 0.0, -0.25)), Err(ModelError::Unreachable(_))));
+        }
+    }
+
+    #[test]
+    fn leg_ik_with_hip_yaw_pitch_turns_flat_soles() {
+        let m = RobotModel::nao_v33();
+        for (side, hip_y) in [(LegSide::Right, -0.05), (LegSide::Left, 0.05)] {
+            let p = side.prefix();
+            for yaw in [-0.2, -0.05, 0.1, 0.25] {
+                let target = Vector3::new(0.03, 0.005, -0.185);
+                let h = m.hip_yaw_pitch_for_sole_yaw(side, target, yaw).unwrap();
+                let (q, got) = m.ik_leg(side, target, h).unwrap();
+                assert!((got - yaw).abs() < 1e-6);
+                let mut angles = m.zero();
+                angles[m.joint("LHipYawPitch").unwrap()] = h;
+                angles[m.joint("RHipYawPitch").unwrap()] = h;
+                for (name, v) in ["HipRoll", "HipPitch", "KneePitch", "AnklePitch", "AnkleRoll"].iter().zip(q) {
+                    angles[m.joint(&format!("{p}{name}")).unwrap()] = v;
+                }
+                let ankle = m.frame(&format!("{}_ankle", p.to_lowercase()), &angles).unwrap();
+                let want = Vector3::new(0.0, hip_y, -0.085) + target;
+                assert!((ankle.translation.vector - want).norm() < 1e-9, "{side:?} yaw {yaw}: {:?}", ankle.translation.vector);
+                // flat (z up) and turned by the yaw
+                let r = ankle.rotation;
+                assert!((r * Vector3::z() - Vector3::z()).norm() < 1e-9, "the sole stays flat");
+                let x = r * Vector3::x();
+                assert!((x.y.atan2(x.x) - yaw).abs() < 1e-9, "{side:?}: sole yaw {} for {yaw}", x.y.atan2(x.x));
+            }
+            // the two legs share the joint: one HipYawPitch turns them in mirror image
+            let h = m.hip_yaw_pitch_for_sole_yaw(LegSide::Left, Vector3::new(0.0, 0.0, -0.185), 0.15).unwrap();
+            let (_, right_yaw) = m.ik_leg(LegSide::Right, Vector3::new(0.0, 0.0, -0.185), h).unwrap();
+            assert!((right_yaw + 0.15).abs() < 1e-9, "mirror yaw {right_yaw}");
+            assert!(matches!(m.hip_yaw_pitch_for_sole_yaw(side, Vector3::new(0.0, 0.0, -0.185), 1.5), Err(ModelError::Unreachable(_))));
         }
     }
 

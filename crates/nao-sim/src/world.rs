@@ -175,6 +175,8 @@ pub struct World {
     /// ankle and the leg-IK joints HipRoll, HipPitch, KneePitch, AnklePitch, AnkleRoll.
     hand_link: usize,
     legs: [(usize, usize, [usize; 5]); 2],
+    /// LHipYawPitch and RHipYawPitch (coupled: the right one mimics the left).
+    hip_yaw_pitch: [usize; 2],
     hand_open: bool,
     reachable: bool,
     fallen: bool,
@@ -259,6 +261,7 @@ impl World {
             )
         });
         let hand_link = link("r_gripper");
+        let hip_yaw_pitch = [joint("LHipYawPitch"), joint("RHipYawPitch")];
         let mut w = Self {
             model,
             params,
@@ -285,6 +288,7 @@ impl World {
             physics,
             hand_link,
             legs,
+            hip_yaw_pitch,
             hand_open: true,
             reachable: true,
             fallen: false,
@@ -347,25 +351,44 @@ impl World {
         self.q_shown.as_deref().unwrap_or(&self.q)
     }
 
-    /// Animates the legs for walking at `stride` (m per step, Nao x and y): phase φ of the
-    /// step, the stance ankle moving from +stride/2 to −stride/2 relative to its standing
-    /// place (so its sole stays still on the floor while the body advances), the swing ankle
-    /// the other way and lifted by `step_height`·sin(πφ); both solved by analytic leg IK with
-    /// flat feet. Turning is not animated in the legs (HipYawPitch stays 0).
-    fn animate_legs(&mut self, stride: [f64; 2]) {
+    /// Animates the legs for walking at `stride` (m per step, Nao x and y) and `turn` (rad
+    /// per step): phase φ of the step, the stance ankle moving from +stride/2 to −stride/2
+    /// and turning from +turn/2 to −turn/2 about the Nao frame's origin relative to its
+    /// standing place (so its sole stays still on the floor while the body advances and
+    /// turns), the swing ankle the other way and lifted by `step_height`·sin(πφ). The turn is
+    /// made by HipYawPitch, the joint both legs share (solved for the stance sole's yaw; the
+    /// swing sole turns in mirror image), the rest by analytic leg IK with flat feet.
+    fn animate_legs(&mut self, stride: [f64; 2], turn: f64) {
         let phase = (1.0 - (self.next_step - self.t) * self.params.step_hz).clamp(0.0, 1.0);
         let poses = self.model.forward(&self.q);
+        let Some(centre) = self.model.link("r_sole").ok().zip(self.model.link("l_sole").ok()).map(|(r, l)| (poses[r].translation.vector + poses[l].translation.vector) / 2.0) else { return };
         let mut shown = self.q.clone();
-        for (side, (hip, ankle, joints)) in [LegSide::Left, LegSide::Right].into_iter().zip(self.legs) {
-            let standing = poses[ankle].translation.vector - poses[hip].translation.vector;
-            let swinging = (side == LegSide::Left) == self.swing_left;
-            let k = if swinging { -(1.0 - 2.0 * phase) } else { 1.0 - 2.0 * phase };
-            let lift = if swinging { self.params.step_height * (std::f64::consts::PI * phase).sin() } else { 0.0 };
-            let target = standing + Vector3::new(0.5 * stride[0] * k, 0.5 * stride[1] * k, lift);
-            let Ok(q) = self.model.ik_leg_flat(side, target) else { return };
+        let sides = [LegSide::Left, LegSide::Right];
+        let targets: Vec<(Vector3<f64>, f64)> = sides
+            .iter()
+            .zip(self.legs)
+            .map(|(&side, (hip, ankle, _))| {
+                let swinging = (side == LegSide::Left) == self.swing_left;
+                let k = if swinging { -(1.0 - 2.0 * phase) } else { 1.0 - 2.0 * phase };
+                let lift = if swinging { self.params.step_height * (std::f64::consts::PI * phase).sin() } else { 0.0 };
+                let yaw = 0.5 * turn * k;
+                let standing = poses[ankle].translation.vector;
+                let mut from_centre = standing - centre;
+                from_centre.z = 0.0;
+                let turned = centre + nalgebra::Rotation3::from_axis_angle(&Vector3::z_axis(), yaw) * from_centre + Vector3::new(0.0, 0.0, standing.z - centre.z);
+                (turned + Vector3::new(0.5 * stride[0] * k, 0.5 * stride[1] * k, lift) - poses[hip].translation.vector, yaw)
+            })
+            .collect();
+        let stance = usize::from(self.swing_left); // index into `sides`: Left 0, Right 1
+        let Ok(h) = self.model.hip_yaw_pitch_for_sole_yaw(sides[stance], targets[stance].0, targets[stance].1) else { return };
+        for ((&side, (_, _, joints)), (target, _)) in sides.iter().zip(self.legs).zip(&targets) {
+            let Ok((q, _)) = self.model.ik_leg(side, *target, h) else { return };
             for (j, v) in joints.into_iter().zip(q) {
                 shown[j] = v;
             }
+        }
+        for j in self.hip_yaw_pitch {
+            shown[j] = h;
         }
         self.q_shown = Some(shown);
     }
@@ -520,7 +543,8 @@ impl World {
                         self.walk_to = None;
                     }
                 }
-                self.animate_legs([dx / dt / self.params.step_hz, dy / dt / self.params.step_hz]);
+                let per_step = 1.0 / (dt * self.params.step_hz);
+                self.animate_legs([dx * per_step, dy * per_step], dth * per_step);
             } else {
                 self.q_shown = None;
             }

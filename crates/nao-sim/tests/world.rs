@@ -275,3 +275,36 @@ fn walking_legs_step_stance_still_swing_lifts() {
     assert!((max_lift - 0.02).abs() < 0.003, "swing lift {max_lift}");
     assert!(swing_advance > 0.0015, "the swing sole moves ahead ({swing_advance} m per 10 ms)");
 }
+
+#[test]
+fn turning_in_place_the_stance_sole_stays_and_the_swing_sole_turns() {
+    let params = SimParams { render_frames: false, slip_sigma: 0.0, turn_slip_sigma: 0.0, sway: 0.0, ..SimParams::default() };
+    let mut w = World::new(3, [0.0, 0.0, 0.0], vec![], params, false);
+    w.walk_velocity(0.0, 0.0, 1.0);
+    w.step(1.0);
+    let yaw = |w: &World, f: &str| {
+        let x = w.frame_in_room(f).unwrap().rotation * Vector3::x();
+        x.y.atan2(x.x)
+    };
+    let (mut stance_turn, mut stance_slide, mut swing_turn) = (0.0f64, 0.0f64, 0.0f64);
+    let sole = |w: &World, f: &str| w.frame_in_room(f).unwrap().translation.vector;
+    let (mut prev, mut prev_yaw) = ([sole(&w, "r_sole"), sole(&w, "l_sole")], [yaw(&w, "r_sole"), yaw(&w, "l_sole")]);
+    for _ in 0..200 {
+        w.step(0.01);
+        let now = [sole(&w, "r_sole"), sole(&w, "l_sole")];
+        let now_yaw = [yaw(&w, "r_sole"), yaw(&w, "l_sole")];
+        if (now[0].z - now[1].z).abs() > 0.003 {
+            let (st, sw) = if now[0].z < now[1].z { (0, 1) } else { (1, 0) };
+            stance_turn = stance_turn.max((now_yaw[st] - prev_yaw[st]).abs());
+            stance_slide = stance_slide.max((now[st].xy() - prev[st].xy()).norm());
+            swing_turn = swing_turn.max((now_yaw[sw] - prev_yaw[sw]).abs());
+        }
+        prev = now;
+        prev_yaw = now_yaw;
+    }
+    // the body turns 0.83 rad/s = 8.3 mrad per 10 ms
+    eprintln!("per 10 ms: stance sole turns {stance_turn:.5} rad, slides {stance_slide:.5} m; swing sole turns {swing_turn:.5} rad");
+    assert!(stance_turn < 0.0005, "the stance sole turns with the body: {stance_turn} rad per 10 ms");
+    assert!(stance_slide < 0.0005, "the stance sole slides {stance_slide} m per 10 ms");
+    assert!(swing_turn > 0.012, "the swing sole turns ahead of the body: {swing_turn} rad per 10 ms");
+}
