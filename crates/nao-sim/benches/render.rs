@@ -21,6 +21,12 @@ fn bench(c: &mut Criterion) {
     w.set_render_reuse(true);
     // and the top camera's view of the same scene
     c.bench_function("render_top_frame", |b| b.iter(|| black_box(black_box(&mut w).render_top().len())));
+    // walking: 1/15 s of physics and one motion-blurred frame (the camera moves every frame)
+    let cube = Cube { position: Vector3::new(0.6, -0.1, 0.025), yaw: 0.0, colour: colour_rgb("red").unwrap() };
+    let mut walker = World::new(2, [-0.6, 0.0, 0.0], vec![cube], SimParams::default(), false);
+    walker.walk_velocity(0.6, 0.0, 0.1);
+    walker.step(1.0);
+    c.bench_function("step_1_15_s_walking_blurred_frame_and_physics", |b| b.iter(|| black_box(&mut walker).step(1.0 / 15.0)));
 }
 
 criterion_group!(benches, bench);

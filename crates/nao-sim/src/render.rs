@@ -428,6 +428,20 @@ pub fn rgb_to_yuyv(rgb: &[f32], noise_sigma: f32, rng: &mut impl Rng, out: &mut 
 /// As [`rgb_to_yuyv`] with a prepared noise table. The noise is independent per RGB channel
 /// (correlated in YUV, as a sensor's is).
 pub fn rgb_to_yuyv_with(rgb: &[f32], noise_sigma: f32, rng: &mut impl Rng, table: &NoiseTable, out: &mut [u8]) {
+    rgb_to_yuyv_blend(rgb, None, noise_sigma, rng, table, out)
+}
+
+/// As [`rgb_to_yuyv_with`] of the mean of `rgb` and `other` when given (a blurred exposure).
+fn rgb_to_yuyv_blend(rgb: &[f32], other: Option<&[f32]>, noise_sigma: f32, rng: &mut impl Rng, table: &NoiseTable, out: &mut [u8]) {
+    match other {
+        Some(other) => convert_pairs(rgb.chunks_exact(6).zip(other.chunks_exact(6)).map(|(a, b)| core::array::from_fn(|c| 0.5 * (a[c] + b[c]))), noise_sigma, rng, table, out),
+        None => convert_pairs(rgb.chunks_exact(6).map(|a| core::array::from_fn(|c| a[c])), noise_sigma, rng, table, out),
+    }
+}
+
+/// The YUYV conversion of a stream of RGB pixel pairs (see [`rgb_to_yuyv`]).
+#[inline(always)]
+fn convert_pairs(pairs: impl Iterator<Item = [f32; 6]>, noise_sigma: f32, rng: &mut impl Rng, table: &NoiseTable, out: &mut [u8]) {
     // clamped to 0..255, then rounded to the nearest integer (ties to even)
     let q = |v: f32| round_small(fmax(0.0, fmin(v, 255.0))) as u8;
     let k0: usize = rng.random::<u32>() as usize;
@@ -436,7 +450,7 @@ pub fn rgb_to_yuyv_with(rgb: &[f32], noise_sigma: f32, rng: &mut impl Rng, table
     // chroma of the pair's mean: half of each pixel's coefficient
     let (ur, ug, ub) = (-37.797 * S / 2.0, -74.203 * S / 2.0, 112.0 * S / 2.0);
     let (vr, vg, vb) = (112.0 * S / 2.0, -93.786 * S / 2.0, -18.214 * S / 2.0);
-    for (j, (p, o)) in rgb.chunks_exact(6).zip(out.chunks_exact_mut(4)).enumerate() {
+    for (j, (p, o)) in pairs.zip(out.chunks_exact_mut(4)).enumerate() {
         // the j-th pair reads the samples k0 + 6j .. k0 + 6j + 5 (mod the table's length)
         let base = k0.wrapping_add(PAIR_SAMPLES * j) & (NOISE_TABLE - 1);
         let n: &[f32; PAIR_SAMPLES] = table.0[base..base + PAIR_SAMPLES].try_into().expect("padded table");
@@ -478,6 +492,11 @@ pub struct Renderer {
     noise: NoiseTable,
     rgb: Vec<f32>,
     rgb_blur: Vec<f32>,
+    /// The previous frame's sharp view and the camera pose it was seen from: the start of
+    /// the next frame's exposure when the camera moves (motion blur), so it is not rendered
+    /// twice.
+    rgb_prev: Vec<f32>,
+    prev_pose: Option<Isometry3<f64>>,
     depth: Vec<f32>,
     /// The room alone (colour, depth) as last seen, and the camera pose and room it was
     /// rendered for: a camera at rest (bowing, grasping) re-renders only the solids.
@@ -495,6 +514,8 @@ impl Renderer {
             noise: NoiseTable::new(),
             rgb: vec![0.0; W * H * 3],
             rgb_blur: vec![0.0; W * H * 3],
+            rgb_prev: vec![0.0; W * H * 3],
+            prev_pose: None,
             depth: vec![0.0; W * H],
             room_rgb: vec![0.0; W * H * 3],
             room_depth: vec![0.0; W * H],
@@ -525,7 +546,9 @@ impl Renderer {
     }
 
     /// Renders a YUYV frame into `out` (153,600 bytes). With `blur_from`, the frame is the mean
-    /// of the views from `blur_from` and `room_from_camera` (motion during the exposure).
+    /// of the views from `blur_from` and `room_from_camera` (motion during the exposure). When
+    /// `blur_from` is the pose of the previous frame rendered here, that frame's sharp view is
+    /// the exposure's start (the world as it was then) and is not rendered again.
     #[allow(clippy::too_many_arguments)]
     pub fn render(
         &mut self,
@@ -538,13 +561,18 @@ impl Renderer {
         out: &mut [u8],
     ) {
         self.render_view(room_from_camera, room, solids, false);
-        if let Some(prev) = blur_from {
-            self.render_view(prev, room, solids, true);
-            for (a, b) in self.rgb.iter_mut().zip(&self.rgb_blur) {
-                *a = 0.5 * (*a + *b);
+        let start: Option<&[f32]> = match blur_from {
+            None => None,
+            Some(prev) if self.prev_pose.as_ref() == Some(prev) => Some(&self.rgb_prev),
+            Some(prev) => {
+                self.render_view(prev, room, solids, true);
+                Some(&self.rgb_blur)
             }
-        }
-        rgb_to_yuyv_with(&self.rgb, noise_sigma, rng, &self.noise, out);
+        };
+        rgb_to_yuyv_blend(&self.rgb, start, noise_sigma, rng, &self.noise, out);
+        // this frame's sharp view is the next one's exposure start
+        std::mem::swap(&mut self.rgb, &mut self.rgb_prev);
+        self.prev_pose = Some(*room_from_camera);
     }
 }
 
