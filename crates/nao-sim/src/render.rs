@@ -643,6 +643,30 @@ mod tests {
     }
 
     #[test]
+    fn motion_blur_is_the_mean_of_the_exposure_start_and_end() {
+        let (start, end) = (camera_pose(0.0, 0.0, 0.45, 0.7, 0.30), camera_pose(0.0, 0.0, 0.45, 0.7, 0.36));
+        let solids = [blue_cube(0.4, 0.1)];
+        let rng = || rand_chacha::ChaCha8Rng::seed_from_u64(9);
+        let frame = |r: &mut Renderer, pose: &Isometry3<f64>, blur: Option<&Isometry3<f64>>| {
+            let mut out = vec![0u8; W * H * 2];
+            r.render(pose, blur, &Room::default(), &solids, 0.0, &mut rng(), &mut out);
+            out
+        };
+        // the start view rendered for this frame, or kept from the previous frame: the same
+        let fresh = frame(&mut Renderer::new(&BOTTOM_CAMERA_V33), &end, Some(&start));
+        let mut r = Renderer::new(&BOTTOM_CAMERA_V33);
+        let sharp_start = frame(&mut r, &start, None);
+        let reused = frame(&mut r, &end, Some(&start));
+        assert_eq!(fresh, reused);
+        // and it lies between the two sharp views, differing from both at the cube's edges
+        let sharp_end = frame(&mut Renderer::new(&BOTTOM_CAMERA_V33), &end, None);
+        let between = fresh.iter().zip(&sharp_start).zip(&sharp_end).all(|((&m, &a), &b)| m as i32 >= a.min(b) as i32 - 1 && m as i32 <= a.max(b) as i32 + 1);
+        assert!(between, "a blurred byte outside its two views");
+        let differ = |a: &[u8], b: &[u8]| a.iter().zip(b).filter(|(x, y)| (**x as i32 - **y as i32).abs() > 8).count();
+        assert!(differ(&fresh, &sharp_end) > 100 && differ(&fresh, &sharp_start) > 100, "blur smears the cube");
+    }
+
+    #[test]
     fn floor_wall_boundary_where_geometry_says() {
         // camera level at 0.3 m... looking at the wall at x = 1 from x = 0: the wall top
         // (z = 0.3) is at the horizon; the wall foot at atan(0.3 / 1) below it.
