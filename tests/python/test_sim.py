@@ -116,3 +116,24 @@ def test_trial_recorded_to_mcap_is_readable(tmp_path):
         assert states[0] == "Search"
     with pytest.raises(ValueError):
         naopick.Simulation(1).run_trial(mcap=str(tmp_path / "no" / "such" / "dir.mcap"))
+
+
+def test_experiment_parameters_and_plot(tmp_path):
+    import importlib.util
+    from pathlib import Path
+
+    root = Path(__file__).resolve().parents[2]
+    sim = naopick.run_experiment(2, 11, params=str(root / "assets" / "params_sim.toml"))
+    thesis = naopick.run_experiment(2, 11)
+    assert len(sim.trials) == len(thesis.trials) == 2
+    with pytest.raises(ValueError, match="params"):
+        naopick.run_experiment(1, 11, params=str(tmp_path / "missing.toml"))
+    # the plotting script draws an experiment to a PNG
+    spec = importlib.util.spec_from_file_location("plot_experiment", root / "scripts" / "plot_experiment.py")
+    plot = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(plot)
+    out = tmp_path / "exp.png"
+    assert plot.main(["--trials", "2", "--seed", "11", "--out", str(out)]) == 0
+    assert out.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n" and out.stat().st_size > 20_000
+    with pytest.raises(SystemExit):
+        plot.main(["--trials", "0"])

@@ -305,16 +305,22 @@ impl PyExperimentResult {
     }
 }
 
-/// run_experiment(trials, seed, robot="nominal", threads=2) -> ExperimentResult.
+/// run_experiment(trials, seed, robot="nominal", threads=2, params=None) -> ExperimentResult.
 /// Trial i equals Simulation(seed=trial_seed(seed, i)).run_trial() with trial_seed(s, i) = s * 1000003 + i.
+/// `params` is a control-parameter TOML file (e.g. "assets/params_sim.toml"); None = the
+/// thesis's values (assets/params.toml).
 #[pyfunction]
-#[pyo3(signature = (trials, seed, robot = "nominal", threads = 2))]
-pub fn run_experiment(py: Python<'_>, trials: usize, seed: u64, robot: &str, threads: usize) -> PyResult<PyExperimentResult> {
+#[pyo3(signature = (trials, seed, robot = "nominal", threads = 2, params = None))]
+pub fn run_experiment(py: Python<'_>, trials: usize, seed: u64, robot: &str, threads: usize, params: Option<std::path::PathBuf>) -> PyResult<PyExperimentResult> {
     let kind = parse_robot(robot)?;
     if trials > 10_000 {
         return Err(value_error("trials must be <= 10000"));
     }
-    let results = py.detach(|| run_exp(trials, seed, kind, &ControlParams::default(), threads, &|_, _| {}));
+    let params = match params {
+        Some(path) => ControlParams::load(&path).map_err(|e| value_error(format!("params: {e}")))?,
+        None => ControlParams::default(),
+    };
+    let results = py.detach(|| run_exp(trials, seed, kind, &params, threads, &|_, _| {}));
     Ok(PyExperimentResult { results })
 }
 
