@@ -35,6 +35,9 @@ fn main() {
                 let (near, _) = palm(torso_from_nao * Point3::new(0.32, -0.03, 0.045));
                 let c = poses[m.link("CameraBottom_frame").unwrap()].inverse() * torso_from_nao * Point3::new(0.35, -0.06, 0.025);
                 let px = cam.project_in_domain(&nao_geom::frames::Point3::<nao_geom::frames::Optical>::new(-c.y, -c.z, c.x)).ok().filter(|p| cam.contains(*p));
+                if std::env::var_os("NAOPICK_TORSO").is_some() {
+                    println!("p_o + 75 mm in the torso frame {:.3?}", target.coords.as_slice());
+                }
                 println!("knee {knee:.2} ankle {ankle:.2} hip {hip:.2}: shoulder z {:.3} x {:.3}, torso tilt {:.2}, palm·up {dot:.2} (thumb err {err:.4}) lowered {low:.2} nearer {near:.2}, p_o px {:?}", shoulder.z, shoulder.x, tilt.z.acos(), px.map(|p| (p.x as i32, p.y as i32)));
             }
         }
