@@ -92,7 +92,9 @@ def main(argv=None):
     # durations
     ok = [t.duration_s for t in trials if t.success]
     bad = [t.duration_s for t in trials if not t.success]
-    bins = 15
+    every = ok + bad
+    lo, hi = min(every), max(every)
+    bins = [lo + (hi - lo + 1e-9) * k / 15 for k in range(16)]  # shared by both histograms
     if ok:
         ax_time.hist(ok, bins=bins, alpha=0.7, label="picked up", color="#1a9850")
     if bad:
