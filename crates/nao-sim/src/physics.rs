@@ -1,9 +1,9 @@
 //! Rigid-body contacts with rapier3d: the floor and the walls are fixed bodies, the foam cubes
-//! dynamic ones, and the robot's feet and right hand (forearm, wrist, fingers, thumb) are
-//! kinematic position-based bodies that follow forward kinematics of the animated body every
-//! step — so a swinging foot or a lowering hand pushes a cube through real contacts, and
-//! "Nao pushed the cube away" happens by itself. A held cube is carried kinematically by the
-//! hand and falls as a dynamic body when released.
+//! dynamic ones, and the robot's links (the world chooses which: all with a collision shape
+//! but the fingers) are kinematic position-based bodies that follow forward kinematics of the
+//! animated body every step — so a swinging foot or a lowering hand pushes a cube through real
+//! contacts, and "Nao pushed the cube away" happens by itself. A held cube is carried
+//! kinematically by the hand and falls as a dynamic body when released.
 //!
 //! rapier's API is f32 glam (`Pose`, `Vector`); the conversions from nalgebra's f64 poses
 //! happen only here.

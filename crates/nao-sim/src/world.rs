@@ -7,9 +7,9 @@
 //!   command (σ 6 % along, more while turning), a lateral drift proportional to turning, and a
 //!   torso sway at the step frequency that shakes the camera (and blurs its frames).
 //! - **Contacts** (rapier3d, [`crate::physics`]): the cubes are dynamic bodies on the floor
-//!   between fixed walls; the feet and the right hand (forearm, wrist, fingers, thumb) are
-//!   kinematic bodies following forward kinematics of the animated body, so a stepping foot
-//!   or a lowering hand pushes a cube through real contacts; a held cube is carried by the
+//!   between fixed walls; every link with a collision shape except the (compliant) fingers is
+//!   a kinematic body following forward kinematics of the animated body, so a stepping foot
+//!   or a moving hand pushes a cube through real contacts; a held cube is carried by the
 //!   hand and falls when released.
 //! - **Recorded motions** as joint keyframe interpolation: bow down (left arm supporting,
 //!   §5.4), the feet slipping during it by σ_x = 0.0077 m, σ_y = 0.0312 m (Fig. 5.3); sit up;
@@ -177,6 +177,8 @@ pub struct World {
     legs: [(usize, usize, [usize; 5]); 2],
     /// LHipYawPitch and RHipYawPitch (coupled: the right one mimics the left).
     hip_yaw_pitch: [usize; 2],
+    /// `NAOPICK_DEBUG` set: print contacts and grasp checks to stderr.
+    debug: bool,
     hand_open: bool,
     reachable: bool,
     fallen: bool,
@@ -241,10 +243,14 @@ impl World {
         let physics = {
             let room = Room::default();
             let poses: Vec<Isometry3<f64>> = cubes.iter().zip(&cube_rotation).map(|(c, r)| Isometry3::from_parts(Translation3::from(c.position), *r)).collect();
+            // every link with a collision shape is a kinematic body, except the fingers: they
+            // are under-actuated and spring-loaded on the real hand, and yield on a cube
             let mut parts = Vec::new();
-            for name in ["l_ankle", "r_ankle", "RForeArm", "r_wrist", "r_thumb"] {
-                let Ok(l) = model.link(name) else { continue };
-                for s in &model.links()[l].shapes {
+            for (l, link) in model.links().iter().enumerate() {
+                if COMPLIANT_LINKS.contains(&link.name.as_str()) {
+                    continue;
+                }
+                for s in &link.shapes {
                     parts.push((l, s.link_from_shape, s.kind.box_half_extents()));
                 }
             }
@@ -289,6 +295,7 @@ impl World {
             hand_link,
             legs,
             hip_yaw_pitch,
+            debug: std::env::var_os("NAOPICK_DEBUG").is_some(),
             hand_open: true,
             reachable: true,
             fallen: false,
@@ -558,7 +565,7 @@ impl World {
         let links = self.links_in_room();
         let held = self.held.and_then(|i| Some((i, links.get(self.hand_link)? * self.hand_from_held)));
         self.physics.step(&links, held);
-        let debug = std::env::var_os("NAOPICK_DEBUG").is_some();
+        let debug = self.debug;
         for (i, (c, r)) in self.cubes.iter_mut().zip(self.cube_rotation.iter_mut()).enumerate() {
             if debug {
                 let touching = self.physics.links_touching(i);
@@ -613,7 +620,7 @@ impl World {
         let half = self.params.cube_size / 2.0;
         for (i, c) in self.cubes.iter().enumerate() {
             let p = inv * NPoint3::from(c.position);
-            if std::env::var("NAOPICK_DEBUG").is_ok() {
+            if self.debug {
                 eprintln!(
                     "grasp check: cube in hand frame {:.3?}; hand at {:.3?} x {:.2?} z {:.2?}; thumb {:.3?}",
                     p.coords,
@@ -642,6 +649,9 @@ impl World {
         }
     }
 }
+
+/// Links that are not contact bodies: the fingers yield instead of pushing (see the README).
+const COMPLIANT_LINKS: [&str; 2] = ["r_fingers", "l_fingers"];
 
 fn set(model: &RobotModel, q: &mut JointAngles, values: &[(&str, f64)]) {
     for (n, v) in values {
