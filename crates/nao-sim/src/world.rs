@@ -611,7 +611,8 @@ impl World {
 
     fn sensed_angles(&mut self) -> JointAngles {
         let n = Normal::new(0.0, self.params.encoder_sigma.max(1e-9)).expect("valid sigma");
-        self.q.iter().zip(&self.q_bias).map(|(q, b)| q + b + n.sample(&mut self.rng)).collect()
+        let q = self.body_angles().to_vec();
+        q.iter().zip(&self.q_bias).map(|(q, b)| q + b + n.sample(&mut self.rng)).collect()
     }
 
     fn grasp_check(&mut self) {
@@ -738,7 +739,7 @@ impl Robot for World {
         // seeded from the world's state so the run stays deterministic.
         let mut me = ChaCha8Rng::seed_from_u64(self.seq.wrapping_mul(0x9E37_79B9) ^ (self.t * 1e4) as u64);
         let n = Normal::new(0.0, self.params.encoder_sigma.max(1e-9)).expect("valid sigma");
-        let qs: JointAngles = self.q.iter().zip(&self.q_bias).map(|(q, b)| q + b + n.sample(&mut me)).collect();
+        let qs: JointAngles = self.body_angles().iter().zip(&self.q_bias).map(|(q, b)| q + b + n.sample(&mut me)).collect();
         let poses = self.model.forward(&qs);
         let link = |name: &str| self.model.link(name).map(|l| poses[l]).unwrap_or_else(|_| Isometry3::identity());
         let (yaw, pitch) = (
