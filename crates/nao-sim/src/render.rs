@@ -399,7 +399,7 @@ const PAIR_SAMPLES: usize = 6;
 pub struct NoiseTable(&'static [f32]);
 
 impl NoiseTable {
-    /// The table, drawn from a fixed generator on first use; its last [`PAIR_SAMPLES`]
+    /// The table, drawn from a fixed generator on first use; its last six
     /// entries repeat its first ones so a pair's samples never wrap.
     pub fn new() -> Self {
         static TABLE: std::sync::OnceLock<Vec<f32>> = std::sync::OnceLock::new();
