@@ -78,6 +78,15 @@ fn lut_uv(u: u8, v: u8) -> usize {
     ((u >> (8 - LUT_UV_BITS)) as usize) << LUT_UV_BITS | (v >> (8 - LUT_UV_BITS)) as usize
 }
 
+/// The table indices of a pixel pair's two pixels from its little-endian word
+/// `Y0 | U << 8 | Y1 << 16 | V << 24`: the layout of [`lut_index`] (Y0's and Y1's top 5 bits at
+/// 12..16, U's top 6 at 6..11, V's top 6 at 0..5), in shifts and masks.
+#[inline(always)]
+fn pair_indices(w: u32) -> (usize, usize) {
+    let uv = ((w >> 4) & 0xFC0) | (w >> 26);
+    ((((w << 9) & 0x1F000) | uv) as usize, (((w >> 7) & 0x1F000) | uv) as usize)
+}
+
 /// The tracker: an object model, its fast-path table and the labelling workspace.
 ///
 /// About 620 KB; build it once (in a `Box` or a `static`) and reuse it every frame.
@@ -196,8 +205,8 @@ impl Tracker {
     /// 32-bit machine splits them back into two 32-bit halves at the same cost as before).
     #[inline(always)]
     fn row_level(levels: &[u16; LUT_LEN], row: &[u8; 2 * WIDTH]) -> u16 {
-        // per 32-bit half: U (bits 10..15) to 6..11, V (26..31) to 0..5, Y0 (3..7) and
-        // Y1 (19..23) to 12..16 — the index layout of `lut_index`
+        // `pair_indices` in each 32-bit half: U (bits 10..15) to 6..11, V (26..31) to 0..5,
+        // Y0 (3..7) and Y1 (19..23) to 12..16 (a unit test checks they agree)
         const U_MASK: u64 = 0x0000_0FC0_0000_0FC0;
         const V_MASK: u64 = 0x0000_003F_0000_003F;
         const Y_MASK: u64 = 0x0001_F000_0001_F000;
@@ -217,25 +226,6 @@ impl Tracker {
             m1 |= at(i1 & 0xFFFF_FFFF) | at(i1 >> 32) | at(j1 & 0xFFFF_FFFF) | at(j1 >> 32);
         }
         16 - (m0 | m1).leading_zeros() as u16
-    }
-
-    /// The largest table entry of one row: `2v + 1` when `v` is the row's exact maximum,
-    /// `2 hi` when an ambiguous cell bounds it. Branch-free, two pixel pairs per step.
-    #[inline(never)]
-    fn row_bound(lut: &[u16; LUT_LEN], row: &[u8; 2 * WIDTH]) -> u16 {
-        let (mut m0, mut m1, mut m2, mut m3) = (0u32, 0u32, 0u32, 0u32);
-        let at = |i: u32| lut[i as usize & (LUT_LEN - 1)] as u32;
-        for c in row.as_chunks::<8>().0 {
-            let a = u32::from_le_bytes([c[0], c[1], c[2], c[3]]);
-            let b = u32::from_le_bytes([c[4], c[5], c[6], c[7]]);
-            let uva = ((a >> 4) & 0xFC0) | (a >> 26);
-            let uvb = ((b >> 4) & 0xFC0) | (b >> 26);
-            m0 = m0.max(at(((a << 9) & 0x1F000) | uva));
-            m1 = m1.max(at(((a >> 7) & 0x1F000) | uva));
-            m2 = m2.max(at(((b << 9) & 0x1F000) | uvb));
-            m3 = m3.max(at(((b >> 7) & 0x1F000) | uvb));
-        }
-        m0.max(m1).max(m2.max(m3)) as u16
     }
 
     /// The exact maximum of one row, evaluating its ambiguous pixels exactly.
@@ -367,15 +357,7 @@ impl Tracker {
         for y in 0..HEIGHT {
             let b = self.row_bound[y];
             if b & EXACT == 0 && (b >> 1) > global as u16 {
-                let m = match frame.row(y).try_into() {
-                    Ok(row) => Self::row_bound(&self.lut, row),
-                    Err(_) => EXACT,
-                };
-                let m = if m & EXACT != 0 {
-                    (m >> 1) as u8
-                } else {
-                    self.exact_row_max(frame.row(y))
-                };
+                let m = self.exact_row_max(frame.row(y));
                 global = global.max(m);
                 self.row_bound[y] = (m as u16) << 1 | EXACT;
             }
@@ -409,10 +391,8 @@ impl Tracker {
         let mut open = false;
         let mut start = 0u16;
         for (pair, c) in row.as_chunks::<4>().0.iter().enumerate() {
-            let w = u32::from_le_bytes(*c);
-            let uv = (((w >> 4) & 0xFC0) | (w >> 26)) as usize;
-            let e0 = self.lut[(((w << 9) & 0x1F000) as usize | uv) & (LUT_LEN - 1)];
-            let e1 = self.lut[(((w >> 7) & 0x1F000) as usize | uv) & (LUT_LEN - 1)];
+            let (i0, i1) = pair_indices(u32::from_le_bytes(*c));
+            let (e0, e1) = (self.lut[i0 & (LUT_LEN - 1)], self.lut[i1 & (LUT_LEN - 1)]);
             // The common case: both off outside a run.
             if !open && e0 < t2 && e1 < t2 {
                 continue;
@@ -541,4 +521,57 @@ pub fn hand_check(
         held: blob.is_some_and(|b| b.area >= min_area),
         blob,
     })
+}
+
+#[cfg(test)]
+mod tests {
+    extern crate std;
+    use super::*;
+    use std::boxed::Box;
+    use std::vec;
+
+    /// A small deterministic generator (xorshift) for test words.
+    fn words(n: usize) -> impl Iterator<Item = u32> {
+        let mut x = 0x9E37_79B9u32;
+        (0..n).map(move |_| {
+            x ^= x << 13;
+            x ^= x >> 17;
+            x ^= x << 5;
+            x
+        })
+    }
+
+    #[test]
+    fn pair_indices_follow_lut_index() {
+        for w in words(100_000) {
+            let [y0, u, y1, v] = w.to_le_bytes();
+            let uv = lut_uv(u, v);
+            assert_eq!(pair_indices(w), (lut_index(y0, uv), lut_index(y1, uv)), "{w:#010x}");
+        }
+    }
+
+    #[test]
+    fn swar_row_level_equals_the_scalar_or() {
+        // a table whose codes single out bits of the index, so a wrong index shows
+        let levels: Box<[u16; LUT_LEN]> = vec![0u16; LUT_LEN].into_boxed_slice().try_into().unwrap();
+        let mut levels = levels;
+        for (i, code) in levels.iter_mut().enumerate() {
+            let level = (i.wrapping_mul(0x9E37_79B9) >> 7) % LEVELS;
+            *code = ((1u32 << level) - 1) as u16;
+        }
+        let mut row = [0u8; 2 * WIDTH];
+        let mut source = words(usize::MAX);
+        for _ in 0..2000 {
+            for c in row.chunks_exact_mut(4) {
+                // mostly low levels, now and then any word: the top level varies per row
+                let w = source.next().unwrap_or(0);
+                c.copy_from_slice(&(if w % 97 == 0 { w } else { w & 0x0303_0303 }).to_le_bytes());
+            }
+            let or = row.chunks_exact(4).fold(0u16, |m, c| {
+                let (i0, i1) = pair_indices(u32::from_le_bytes([c[0], c[1], c[2], c[3]]));
+                m | levels[i0] | levels[i1]
+            });
+            assert_eq!(Tracker::row_level(&levels, &row), 16 - or.leading_zeros() as u16);
+        }
+    }
 }
