@@ -120,7 +120,10 @@ pub struct RobotModel {
 }
 
 /// The joints of a leg's chain, hip to ankle, after the side's prefix.
-const LEG_CHAIN: [&str; 6] = ["HipYawPitch", "HipRoll", "HipPitch", "KneePitch", "AnklePitch", "AnkleRoll"];
+pub const LEG_CHAIN: [&str; 6] = ["HipYawPitch", "HipRoll", "HipPitch", "KneePitch", "AnklePitch", "AnkleRoll"];
+
+/// The right arm's joints, shoulder to wrist (the chain of the hand IK).
+pub const RIGHT_ARM: [&str; 5] = ["RShoulderPitch", "RShoulderRoll", "RElbowYaw", "RElbowRoll", "RWristYaw"];
 
 fn pose(p: &urdf_rs::Pose) -> Isometry3<f64> {
     Isometry3::from_parts(
@@ -349,6 +352,12 @@ impl RobotModel {
         self.ik_leg(side, ankle_from_hip, 0.0).map(|(q, _)| q)
     }
 
+    /// The joint indices of a leg's chain, in [`LEG_CHAIN`] order (HipYawPitch … AnkleRoll),
+    /// resolved when the model was loaded.
+    pub fn leg_joints(&self, side: LegSide) -> Result<[usize; 6], ModelError> {
+        self.leg_joints[side as usize].ok_or_else(|| ModelError::Unknown(format!("{}HipYawPitch (a leg)", side.prefix())))
+    }
+
     /// Analytic leg IK for a given HipYawPitch `hip_yaw_pitch` (the joint both legs share,
     /// turning the pelvis about its 45° axis): HipRoll, HipPitch, KneePitch, AnklePitch and
     /// AnkleRoll placing the ankle at `ankle_from_hip` (torso axes, from the hip joint) with the
@@ -360,7 +369,7 @@ impl RobotModel {
         if !ankle_from_hip.iter().all(|v| v.is_finite()) || !hip_yaw_pitch.is_finite() {
             return Err(ModelError::NonFinite("ankle target"));
         }
-        let chain = self.leg_joints[side as usize].ok_or(ModelError::Unknown(format!("{}HipYawPitch (a leg)", side.prefix())))?;
+        let chain = self.leg_joints(side)?;
         let hyp = &self.joints[chain[0]];
         let (lo, hi) = hyp.limits;
         if hip_yaw_pitch < lo - 1e-9 || hip_yaw_pitch > hi + 1e-9 {
@@ -409,7 +418,7 @@ impl RobotModel {
         if !sole_yaw.is_finite() {
             return Err(ModelError::NonFinite("sole yaw"));
         }
-        let chain = self.leg_joints[side as usize].ok_or(ModelError::Unknown(format!("{}HipYawPitch (a leg)", side.prefix())))?;
+        let chain = self.leg_joints(side)?;
         let (lo, hi) = self.joints[chain[0]].limits;
         let yaw_of = |h: f64| self.ik_leg(side, ankle_from_hip, h).map(|(_, y)| y);
         let mut h = 0.0;
@@ -448,7 +457,7 @@ impl RobotModel {
         if !target.iter().all(|v| v.is_finite()) || hand_up.is_some_and(|u| !u.iter().all(|v| v.is_finite())) {
             return Err(ModelError::NonFinite("target"));
         }
-        let arm: Vec<usize> = ["RShoulderPitch", "RShoulderRoll", "RElbowYaw", "RElbowRoll", "RWristYaw"]
+        let arm: Vec<usize> = RIGHT_ARM
             .iter()
             .map(|n| self.joint(n))
             .collect::<Result<_, _>>()?;
@@ -597,7 +606,7 @@ mod tests {
         let sol = m.ik_right_thumb(target, &m.zero()).unwrap();
         let got = m.frame("r_thumb_tip", &sol).unwrap().translation.vector;
         assert!((got - target).norm() < 2e-3);
-        for k in ["RShoulderPitch", "RShoulderRoll", "RElbowYaw", "RElbowRoll", "RWristYaw"] {
+        for k in RIGHT_ARM {
             let (lo, hi) = m.limits(k).unwrap();
             let v = sol[m.joint(k).unwrap()];
             assert!(v >= lo && v <= hi);

@@ -22,7 +22,7 @@
 //! - **Sensing**: joint encoders with noise (and, for "another robot", fixed offsets); the
 //!   transforms the controller gets are forward kinematics of the *sensed* angles.
 
-use crate::model::{JointAngles, LegSide, RobotModel};
+use crate::model::{JointAngles, LegSide, RobotModel, RIGHT_ARM};
 use crate::render::{Renderer, Room, Solid};
 use nalgebra::{Isometry3, Point3 as NPoint3, Translation3, UnitQuaternion, Vector3};
 use nao_control::robot::{CameraFrame, CameraId, Motion, Robot, SensedState};
@@ -171,12 +171,10 @@ pub struct World {
     /// Full orientation of each cube in the room (a pushed cube may tip over).
     cube_rotation: Vec<UnitQuaternion<f64>>,
     physics: crate::physics::Physics,
-    /// Link indices resolved once: hand frame, and per leg (left, right) the pelvis, the
-    /// ankle and the leg-IK joints HipRoll, HipPitch, KneePitch, AnklePitch, AnkleRoll.
+    /// Indices resolved once: the hand frame; per leg (left, right) the pelvis and ankle
+    /// links and the chain's joints (`RobotModel::leg_joints`, HipYawPitch … AnkleRoll).
     hand_link: usize,
-    legs: [(usize, usize, [usize; 5]); 2],
-    /// LHipYawPitch and RHipYawPitch (coupled: the right one mimics the left).
-    hip_yaw_pitch: [usize; 2],
+    legs: [(usize, usize, [usize; 6]); 2],
     /// `NAOPICK_DEBUG` set: print contacts and grasp checks to stderr.
     debug: bool,
     hand_open: bool,
@@ -257,17 +255,11 @@ impl World {
             crate::physics::Physics::new(room.half_size, room.wall_height, params.dt, params.cube_size, crate::physics::Materials::default(), &poses, &parts)
         };
         let link = |n: &str| model.link(n).unwrap_or(0);
-        let joint = |n: &str| model.joint(n).unwrap_or(0);
         let legs = [LegSide::Left, LegSide::Right].map(|side| {
             let p = side.prefix();
-            (
-                link(&format!("{p}Pelvis")),
-                link(&format!("{}_ankle", p.to_lowercase())),
-                ["HipRoll", "HipPitch", "KneePitch", "AnklePitch", "AnkleRoll"].map(|n| joint(&format!("{p}{n}"))),
-            )
+            (link(&format!("{p}Pelvis")), link(&format!("{}_ankle", p.to_lowercase())), model.leg_joints(side).unwrap_or([0; 6]))
         });
         let hand_link = link("r_gripper");
-        let hip_yaw_pitch = [joint("LHipYawPitch"), joint("RHipYawPitch")];
         let mut w = Self {
             model,
             params,
@@ -294,7 +286,6 @@ impl World {
             physics,
             hand_link,
             legs,
-            hip_yaw_pitch,
             debug: std::env::var_os("NAOPICK_DEBUG").is_some(),
             hand_open: true,
             reachable: true,
@@ -390,12 +381,11 @@ impl World {
         let Ok(h) = self.model.hip_yaw_pitch_for_sole_yaw(sides[stance], targets[stance].0, targets[stance].1) else { return };
         for ((&side, (_, _, joints)), (target, _)) in sides.iter().zip(self.legs).zip(&targets) {
             let Ok((q, _)) = self.model.ik_leg(side, *target, h) else { return };
-            for (j, v) in joints.into_iter().zip(q) {
+            // HipYawPitch is shared (the right one mimics the left); then the five IK joints
+            shown[joints[0]] = h;
+            for (&j, v) in joints[1..].iter().zip(q) {
                 shown[j] = v;
             }
-        }
-        for j in self.hip_yaw_pitch {
-            shown[j] = h;
         }
         self.q_shown = Some(shown);
     }
@@ -610,9 +600,8 @@ impl World {
     }
 
     fn sensed_angles(&mut self) -> JointAngles {
-        let n = Normal::new(0.0, self.params.encoder_sigma.max(1e-9)).expect("valid sigma");
-        let q = self.body_angles().to_vec();
-        q.iter().zip(&self.q_bias).map(|(q, b)| q + b + n.sample(&mut self.rng)).collect()
+        // `body_angles()` by field, so the generator can be borrowed mutably beside it
+        encoder_reading(self.q_shown.as_deref().unwrap_or(&self.q), &self.q_bias, self.params.encoder_sigma, &mut self.rng)
     }
 
     fn grasp_check(&mut self) {
@@ -649,6 +638,13 @@ impl World {
             }
         }
     }
+}
+
+/// What the joint encoders read for the true angles `q`: plus the fixed offsets `bias`
+/// ("another robot") and Gaussian noise of `sigma` rad drawn from `rng`.
+fn encoder_reading(q: &[f64], bias: &[f64], sigma: f64, rng: &mut impl Rng) -> JointAngles {
+    let n = Normal::new(0.0, sigma.max(1e-9)).expect("valid sigma");
+    q.iter().zip(bias).map(|(q, b)| q + b + n.sample(rng)).collect()
 }
 
 /// Links that are not contact bodies: the fingers yield instead of pushing (see the README).
@@ -738,8 +734,7 @@ impl Robot for World {
         // Sensing draws noise, but the trait's sensed() takes &self: use a derived generator
         // seeded from the world's state so the run stays deterministic.
         let mut me = ChaCha8Rng::seed_from_u64(self.seq.wrapping_mul(0x9E37_79B9) ^ (self.t * 1e4) as u64);
-        let n = Normal::new(0.0, self.params.encoder_sigma.max(1e-9)).expect("valid sigma");
-        let qs: JointAngles = self.body_angles().iter().zip(&self.q_bias).map(|(q, b)| q + b + n.sample(&mut me)).collect();
+        let qs = encoder_reading(self.body_angles(), &self.q_bias, self.params.encoder_sigma, &mut me);
         let poses = self.model.forward(&qs);
         let link = |name: &str| self.model.link(name).map(|l| poses[l]).unwrap_or_else(|_| Isometry3::identity());
         let (yaw, pitch) = (
@@ -785,7 +780,7 @@ impl Robot for World {
             .or_else(|_| self.model.ik_right_thumb(target.coords, &self.q_target));
         match sol {
             Ok(sol) => {
-                for n in ["RShoulderPitch", "RShoulderRoll", "RElbowYaw", "RElbowRoll", "RWristYaw"] {
+                for n in RIGHT_ARM {
                     if let Ok(k) = self.model.joint(n) {
                         self.q_target[k] = sol[k];
                     }
@@ -844,7 +839,7 @@ impl Robot for World {
 
 impl World {
     fn arm_moving(&self) -> bool {
-        ["RShoulderPitch", "RShoulderRoll", "RElbowYaw", "RElbowRoll", "RWristYaw"]
+        RIGHT_ARM
             .iter()
             .filter_map(|n| self.model.joint(n).ok())
             .any(|k| (self.q_target[k] - self.q_bias[k] - self.q[k]).abs() > 0.01)
