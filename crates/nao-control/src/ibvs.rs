@@ -17,8 +17,12 @@ pub enum IbvsError {
 impl core::fmt::Display for IbvsError {
     fn fmt(&self, f: &mut core::fmt::Formatter<'_>) -> core::fmt::Result {
         match self {
-            IbvsError::TooFewMoves => write!(f, "need at least 2 moves, with as many feature changes as hand moves"),
-            IbvsError::IllConditioned(r) => write!(f, "feature changes are singular or ill-conditioned (rcond {r:e})"),
+            IbvsError::TooFewMoves => {
+                write!(f, "need at least 2 moves, with as many feature changes as hand moves")
+            }
+            IbvsError::IllConditioned(r) => {
+                write!(f, "feature changes are singular or ill-conditioned (rcond {r:e})")
+            }
             IbvsError::NonFinite => write!(f, "non-finite input"),
         }
     }
@@ -62,10 +66,7 @@ pub fn estimate_interaction_inverse(dv: &[[f64; 2]], ds: &[[f64; 2]]) -> Result<
 /// Eq. 3.15: `v = −λ L̂⁻¹ (s − s*)`.
 pub fn ibvs_step(s: [f64; 2], s_star: [f64; 2], l_inv: &[[f64; 2]; 2], gain: f64) -> [f64; 2] {
     let e = [s[0] - s_star[0], s[1] - s_star[1]];
-    [
-        -gain * (l_inv[0][0] * e[0] + l_inv[0][1] * e[1]),
-        -gain * (l_inv[1][0] * e[0] + l_inv[1][1] * e[1]),
-    ]
+    [-gain * (l_inv[0][0] * e[0] + l_inv[0][1] * e[1]), -gain * (l_inv[1][0] * e[0] + l_inv[1][1] * e[1])]
 }
 
 /// The servo's state across its 300 ms steps (§5.5).
@@ -99,7 +100,15 @@ impl Servo {
     }
 
     /// One control step from the measured feature `s`: eq. 3.14, 3.15, 3.17.
-    pub fn step(&mut self, s: [f64; 2], l_inv: &[[f64; 2]; 2], gain: f64, dt: f64, threshold: f64, max_steps: u32) -> ServoOutcome {
+    pub fn step(
+        &mut self,
+        s: [f64; 2],
+        l_inv: &[[f64; 2]; 2],
+        gain: f64,
+        dt: f64,
+        threshold: f64,
+        max_steps: u32,
+    ) -> ServoOutcome {
         let e = [s[0] - self.target[0], s[1] - self.target[1]];
         self.last_error = libm::hypot(e[0], e[1]);
         if self.last_error <= threshold {
@@ -140,7 +149,10 @@ mod tests {
         // pick the plant offset so that s(p0) = start_px
         let s_of = |p: [f64; 2]| {
             let dp = [p[0] - p0[0], p[1] - p0[1]];
-            [start_px[0] + sign * (l[0][0] * dp[0] + l[0][1] * dp[1]), start_px[1] + sign * (l[1][0] * dp[0] + l[1][1] * dp[1])]
+            [
+                start_px[0] + sign * (l[0][0] * dp[0] + l[0][1] * dp[1]),
+                start_px[1] + sign * (l[1][0] * dp[0] + l[1][1] * dp[1]),
+            ]
         };
         let mut s = s_of(p0);
         loop {
@@ -174,7 +186,8 @@ mod tests {
     fn estimate_recovers_known_matrix() {
         let l = inverse(L_INV);
         let dv = [[0.01, 0.0], [0.0, 0.01]];
-        let ds: [[f64; 2]; 2] = dv.map(|v| [l[0][0] * v[0] + l[0][1] * v[1], l[1][0] * v[0] + l[1][1] * v[1]]);
+        let ds: [[f64; 2]; 2] =
+            dv.map(|v| [l[0][0] * v[0] + l[0][1] * v[1], l[1][0] * v[0] + l[1][1] * v[1]]);
         let est = estimate_interaction_inverse(&dv, &ds).unwrap();
         for i in 0..2 {
             for j in 0..2 {
@@ -194,6 +207,9 @@ mod tests {
         let ds = [[3.0, 1.0], [6.0, 2.0]];
         assert!(matches!(estimate_interaction_inverse(&dv, &ds), Err(IbvsError::IllConditioned(_))));
         assert_eq!(estimate_interaction_inverse(&dv[..1], &ds[..1]), Err(IbvsError::TooFewMoves));
-        assert_eq!(estimate_interaction_inverse(&[[f64::NAN, 0.0], [0.0, 1.0]], &ds), Err(IbvsError::NonFinite));
+        assert_eq!(
+            estimate_interaction_inverse(&[[f64::NAN, 0.0], [0.0, 1.0]], &ds),
+            Err(IbvsError::NonFinite)
+        );
     }
 }

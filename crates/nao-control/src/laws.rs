@@ -7,7 +7,11 @@ use nao_geom::GeomError;
 
 /// Eq. 4.1: `u = (o_a − t_a) ⊙ h_c`, the head angle change (d_yaw, d_pitch) that moves the
 /// object pixel towards the target pixel; angles from [`CameraModel::pixel_to_angles`].
-pub fn head_control(camera: &CameraModel, object_px: Pixel, params: &HeadParams) -> Result<(f64, f64), GeomError> {
+pub fn head_control(
+    camera: &CameraModel,
+    object_px: Pixel,
+    params: &HeadParams,
+) -> Result<(f64, f64), GeomError> {
     let (oy, op) = camera.pixel_to_angles(object_px)?;
     let (ty, tp) = camera.pixel_to_angles(Pixel::new(params.target_px[0], params.target_px[1]))?;
     Ok(((oy - ty) * params.gain_yaw, (op - tp) * params.gain_pitch))
@@ -28,7 +32,8 @@ pub fn walk_velocity(head_yaw: f64, head_pitch: f64, params: &WalkParams) -> (f6
         return (0.0, 0.0);
     }
     let vt = (params.c_theta * head_yaw * head_yaw * head_yaw).clamp(-1.0, 1.0);
-    let vx = ((1.0 - libm::exp(-params.c_x * (-head_pitch + params.c_md))) * (1.0 - vt.abs())).clamp(-1.0, 1.0);
+    let vx =
+        ((1.0 - libm::exp(-params.c_x * (-head_pitch + params.c_md))) * (1.0 - vt.abs())).clamp(-1.0, 1.0);
     (vx, vt)
 }
 

@@ -236,7 +236,13 @@ impl PickUp {
     }
 
     /// Plays a recorded motion once on entering the state; true when it has finished.
-    fn motion_done<R: Robot>(&mut self, robot: &mut R, motion: Motion, now: f64, sensed: &SensedState) -> bool {
+    fn motion_done<R: Robot>(
+        &mut self,
+        robot: &mut R,
+        motion: Motion,
+        now: f64,
+        sensed: &SensedState,
+    ) -> bool {
         if !self.busy {
             robot.play_motion(motion);
             self.start_motion(now);
@@ -258,7 +264,12 @@ impl PickUp {
     }
 
     /// One control cycle: read the robot, decide, command. Returns the transition taken, if any.
-    pub fn cycle<R: Robot>(&mut self, robot: &mut R, tracker: &mut Tracker, labeller: &mut Labeller) -> Option<Transition> {
+    pub fn cycle<R: Robot>(
+        &mut self,
+        robot: &mut R,
+        tracker: &mut Tracker,
+        labeller: &mut Labeller,
+    ) -> Option<Transition> {
         if self.finished() {
             return None;
         }
@@ -270,7 +281,11 @@ impl PickUp {
         }
         if now - self.entered > self.time_bound() {
             robot.walk_velocity(0.0, 0.0, 0.0);
-            let reason = if self.state == StateKind::Walk { FailureReason::PushedCubeAway } else { FailureReason::Timeout(self.state.name()) };
+            let reason = if self.state == StateKind::Walk {
+                FailureReason::PushedCubeAway
+            } else {
+                FailureReason::Timeout(self.state.name())
+            };
             return self.go(StateKind::Failed(reason), now);
         }
         match self.state {
@@ -326,7 +341,13 @@ impl PickUp {
         Some(f)
     }
 
-    fn search<R: Robot>(&mut self, robot: &mut R, labeller: &mut Labeller, now: f64, sensed: &SensedState) -> Option<Transition> {
+    fn search<R: Robot>(
+        &mut self,
+        robot: &mut R,
+        labeller: &mut Labeller,
+        now: f64,
+        sensed: &SensedState,
+    ) -> Option<Transition> {
         if self.waiting(now, sensed) {
             return None;
         }
@@ -334,12 +355,15 @@ impl PickUp {
         if self.looking {
             let Some(frame) = self.new_frame(robot) else { return None };
             // look only once the head has arrived (a long head move outlasts the settle time)
-            let arrived = (sensed.head_yaw - self.look_at.0).abs() < 0.03 && (sensed.head_pitch - self.look_at.1).abs() < 0.03;
+            let arrived = (sensed.head_yaw - self.look_at.0).abs() < 0.03
+                && (sensed.head_pitch - self.look_at.1).abs() < 0.03;
             if frame.timestamp < self.wait_until || !arrived {
                 return None;
             }
             self.looking = false;
-            if let Ok(Some(_)) = find_saturated_blob(&frame.image, BBox::FULL, p.min_saturation, p.min_area, labeller) {
+            if let Ok(Some(_)) =
+                find_saturated_blob(&frame.image, BBox::FULL, p.min_saturation, p.min_area, labeller)
+            {
                 return self.go(StateKind::Specify, now);
             }
         }
@@ -363,7 +387,13 @@ impl PickUp {
         }
     }
 
-    fn specify<R: Robot>(&mut self, robot: &mut R, tracker: &mut Tracker, labeller: &mut Labeller, now: f64) -> Option<Transition> {
+    fn specify<R: Robot>(
+        &mut self,
+        robot: &mut R,
+        tracker: &mut Tracker,
+        labeller: &mut Labeller,
+        now: f64,
+    ) -> Option<Transition> {
         let p = self.params.search;
         let Some(frame) = self.new_frame(robot) else { return None };
         match find_saturated_blob(&frame.image, BBox::FULL, p.min_saturation, p.min_area, labeller) {
@@ -383,7 +413,8 @@ impl PickUp {
     /// winning the back projection (the thesis's "lost cube" failure, §5.7), not the cube.
     fn plausible(&self, blob: Option<Blob>) -> Option<Blob> {
         let b = blob?;
-        let too_big = b.area > 76_800 / 3 || (self.specified_area > 0 && b.area > 12 * self.specified_area.max(200));
+        let too_big =
+            b.area > 76_800 / 3 || (self.specified_area > 0 && b.area > 12 * self.specified_area.max(200));
         (!too_big).then_some(b)
     }
 
@@ -396,7 +427,13 @@ impl PickUp {
         (yaw, pitch)
     }
 
-    fn walk<R: Robot>(&mut self, robot: &mut R, tracker: &mut Tracker, now: f64, sensed: &SensedState) -> Option<Transition> {
+    fn walk<R: Robot>(
+        &mut self,
+        robot: &mut R,
+        tracker: &mut Tracker,
+        now: f64,
+        sensed: &SensedState,
+    ) -> Option<Transition> {
         let Some(frame) = self.new_frame(robot) else { return None };
         match self.plausible(tracker.track(&frame.image)) {
             Some(blob) => {
@@ -437,7 +474,13 @@ impl PickUp {
         Some([p.x(), p.y()])
     }
 
-    fn fine_position<R: Robot>(&mut self, robot: &mut R, tracker: &mut Tracker, now: f64, sensed: &SensedState) -> Option<Transition> {
+    fn fine_position<R: Robot>(
+        &mut self,
+        robot: &mut R,
+        tracker: &mut Tracker,
+        now: f64,
+        sensed: &SensedState,
+    ) -> Option<Transition> {
         if self.waiting(now, sensed) {
             return None;
         }
@@ -527,7 +570,13 @@ impl PickUp {
         self.go(StateKind::StandUp, now)
     }
 
-    fn grasp<R: Robot>(&mut self, robot: &mut R, tracker: &mut Tracker, now: f64, sensed: &SensedState) -> Option<Transition> {
+    fn grasp<R: Robot>(
+        &mut self,
+        robot: &mut R,
+        tracker: &mut Tracker,
+        now: f64,
+        sensed: &SensedState,
+    ) -> Option<Transition> {
         if self.waiting(now, sensed) {
             return None;
         }
@@ -580,8 +629,15 @@ impl PickUp {
                     return None;
                 }
                 // Eq. 2.29 from the two moves, as velocities held for one period.
-                let dv = [1, 2].map(|i| [(self.explore_p[i][0] - self.explore_p[0][0]) / g.period_s, (self.explore_p[i][1] - self.explore_p[0][1]) / g.period_s]);
-                let ds = [1, 2].map(|i| [self.explore_s[i][0] - self.explore_s[0][0], self.explore_s[i][1] - self.explore_s[0][1]]);
+                let dv = [1, 2].map(|i| {
+                    [
+                        (self.explore_p[i][0] - self.explore_p[0][0]) / g.period_s,
+                        (self.explore_p[i][1] - self.explore_p[0][1]) / g.period_s,
+                    ]
+                });
+                let ds = [1, 2].map(|i| {
+                    [self.explore_s[i][0] - self.explore_s[0][0], self.explore_s[i][1] - self.explore_s[0][1]]
+                });
                 self.l_inv = estimate_interaction_inverse(&dv, &ds).unwrap_or(g.interaction_inverse);
                 if let Some(servo) = self.servo.as_mut() {
                     servo.position = self.explore_p[2];
@@ -641,7 +697,13 @@ impl PickUp {
         }
     }
 
-    fn check<R: Robot>(&mut self, robot: &mut R, labeller: &mut Labeller, now: f64, sensed: &SensedState) -> Option<Transition> {
+    fn check<R: Robot>(
+        &mut self,
+        robot: &mut R,
+        labeller: &mut Labeller,
+        now: f64,
+        sensed: &SensedState,
+    ) -> Option<Transition> {
         let Some(frame) = self.new_frame(robot) else { return None };
         let hc = self.params.hand_check;
         // The hand's image region: the projected thumb tip ± the configured half size.

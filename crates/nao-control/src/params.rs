@@ -182,7 +182,14 @@ impl Default for ControlParams {
                 yaw_limits: [-2.0857, 2.0857],
                 pitch_limits: [-0.6720, 0.5149],
             },
-            walk: WalkParams { c_theta: 0.8, c_x: 5.0, c_md: 0.43, stop_theta: 0.02, stop_x: 0.21, stop_steps: 10 },
+            walk: WalkParams {
+                c_theta: 0.8,
+                c_x: 5.0,
+                c_md: 0.43,
+                stop_theta: 0.02,
+                stop_x: 0.21,
+                stop_steps: 10,
+            },
             search: SearchParams {
                 pitches: [-0.4363, 0.0, 0.4363],
                 yaws: [-1.047, -0.524, 0.0, 0.524, 1.047],
@@ -191,7 +198,13 @@ impl Default for ControlParams {
                 min_saturation: 120,
                 settle_s: 0.3,
             },
-            fine: FinePositionParams { target: [0.35, -0.06], tolerance: 0.015, max_step: 0.06, max_iterations: 12, head_pitch: 0.5 },
+            fine: FinePositionParams {
+                target: [0.35, -0.06],
+                tolerance: 0.015,
+                max_step: 0.06,
+                max_iterations: 12,
+                head_pitch: 0.5,
+            },
             grasp: GraspParams {
                 lambda: 0.25,
                 period_s: 0.3,
@@ -238,7 +251,11 @@ impl ControlParams {
         check(h.gain_yaw > 0.0 && h.gain_yaw <= 2.0, "head.gain_yaw", "must be in (0, 2]")?;
         check(h.gain_pitch > 0.0 && h.gain_pitch <= 2.0, "head.gain_pitch", "must be in (0, 2]")?;
         finite(&h.target_px, "head.target_px")?;
-        check((0.0..320.0).contains(&h.target_px[0]) && (0.0..240.0).contains(&h.target_px[1]), "head.target_px", "must lie in the 320x240 image")?;
+        check(
+            (0.0..320.0).contains(&h.target_px[0]) && (0.0..240.0).contains(&h.target_px[1]),
+            "head.target_px",
+            "must lie in the 320x240 image",
+        )?;
         finite(&h.yaw_limits, "head.yaw_limits")?;
         check(h.yaw_limits[0] < h.yaw_limits[1], "head.yaw_limits", "lower must be < upper")?;
         finite(&h.pitch_limits, "head.pitch_limits")?;
@@ -262,21 +279,41 @@ impl ControlParams {
         check(f.max_iterations >= 1, "fine.max_iterations", "must be >= 1")?;
         check(f.head_pitch.is_finite(), "fine.head_pitch", "must be finite")?;
         let g = &self.grasp;
-        check(g.lambda.is_finite() && g.lambda > 0.0 && g.lambda <= 1.0, "grasp.lambda", "must be in (0, 1]")?;
+        check(
+            g.lambda.is_finite() && g.lambda > 0.0 && g.lambda <= 1.0,
+            "grasp.lambda",
+            "must be in (0, 1]",
+        )?;
         check(g.period_s.is_finite() && g.period_s > 0.0, "grasp.period_s", "must be > 0")?;
-        check(g.error_threshold_px.is_finite() && g.error_threshold_px > 0.0, "grasp.error_threshold_px", "must be > 0")?;
+        check(
+            g.error_threshold_px.is_finite() && g.error_threshold_px > 0.0,
+            "grasp.error_threshold_px",
+            "must be > 0",
+        )?;
         check(g.max_steps >= 1, "grasp.max_steps", "must be >= 1")?;
-        check(g.motion_plane_height.is_finite() && g.motion_plane_height >= 0.0, "grasp.motion_plane_height", "must be >= 0")?;
+        check(
+            g.motion_plane_height.is_finite() && g.motion_plane_height >= 0.0,
+            "grasp.motion_plane_height",
+            "must be >= 0",
+        )?;
         finite(&g.target_offset_px, "grasp.target_offset_px")?;
         finite(g.interaction_inverse.as_flattened(), "grasp.interaction_inverse")?;
         let l = g.interaction_inverse;
-        check((l[0][0] * l[1][1] - l[0][1] * l[1][0]).abs() > 1e-12, "grasp.interaction_inverse", "must be invertible")?;
+        check(
+            (l[0][0] * l[1][1] - l[0][1] * l[1][0]).abs() > 1e-12,
+            "grasp.interaction_inverse",
+            "must be invertible",
+        )?;
         finite(&[g.support_arm_lift, g.approach], "grasp.support_arm_lift/approach")?;
         finite(&g.thumb_in_hand, "grasp.thumb_in_hand")?;
         finite(&g.start_xy, "grasp.start_xy")?;
         let c = &self.hand_check;
         check(c.min_area >= 1, "hand_check.min_area", "must be >= 1")?;
-        check(c.region_half_size >= 1 && c.region_half_size <= 160, "hand_check.region_half_size", "must be in 1..=160")?;
+        check(
+            c.region_half_size >= 1 && c.region_half_size <= 160,
+            "hand_check.region_half_size",
+            "must be in 1..=160",
+        )?;
         let m = &self.machine;
         check(m.max_attempts >= 1 && m.max_attempts <= 10, "machine.max_attempts", "must be in 1..=10")?;
         check(m.lost_frames >= 1, "machine.lost_frames", "must be >= 1")?;

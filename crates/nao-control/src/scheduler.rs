@@ -104,7 +104,10 @@ impl<const N: usize> Schedule<N> {
     }
     /// Total utilization (sum of budget / period).
     pub fn utilization(&self) -> f64 {
-        self.tasks.iter().map(|t| t.budget_cycles as f64 / (t.period_ticks as f64 * self.tick_cycles as f64)).sum()
+        self.tasks
+            .iter()
+            .map(|t| t.budget_cycles as f64 / (t.period_ticks as f64 * self.tick_cycles as f64))
+            .sum()
     }
 }
 
@@ -220,9 +223,15 @@ mod tests {
     #[test]
     fn infeasible_schedules_are_rejected() {
         let t = |p, b| TaskSpec { name: "t", period_ticks: p, offset_ticks: 0, budget_cycles: b };
-        assert!(matches!(Schedule::new([t(1, 900), t(2, 300)], 1e-6, 1e9), Err(ScheduleError::Overloaded(_))));
+        assert!(matches!(
+            Schedule::new([t(1, 900), t(2, 300)], 1e-6, 1e9),
+            Err(ScheduleError::Overloaded(_))
+        ));
         // Utilization 0.75 but both released at tick 0 need 1.5 ticks.
-        assert!(matches!(Schedule::new([t(2, 1000), t(4, 1000)], 1e-6, 1e9), Err(ScheduleError::TickOverrun { tick: 0, .. })));
+        assert!(matches!(
+            Schedule::new([t(2, 1000), t(4, 1000)], 1e-6, 1e9),
+            Err(ScheduleError::TickOverrun { tick: 0, .. })
+        ));
         assert!(Schedule::new([t(0, 1)], 1e-6, 1e9).is_err());
     }
 

@@ -104,7 +104,9 @@ impl Fake {
         }
         let blob = |cx: f64, cy: f64, half: f64, frame: &mut Vec<u8>| {
             for y in (cy - half).max(0.0) as usize..((cy + half).min(240.0).max(0.0)) as usize {
-                for x in ((cx - half).max(0.0) as usize & !1..((cx + half).min(320.0).max(0.0)) as usize).step_by(2) {
+                for x in ((cx - half).max(0.0) as usize & !1..((cx + half).min(320.0).max(0.0)) as usize)
+                    .step_by(2)
+                {
                     let i = y * 640 + x * 2;
                     frame[i..i + 4].copy_from_slice(&[60, 210, 62, 110]);
                 }
@@ -227,7 +229,16 @@ fn run(cube: [f64; 2], script: Script) -> (StateKind, u32, Fake) {
         if std::env::var("FAKE_DEBUG").is_ok() && robot.seq % 15 == 0 {
             let proj = robot.cube.and_then(|c| robot.project(Point3::new(c[0], c[1], 0.03)));
             let tr = YuyvFrame::new(&robot.frame).ok().and_then(|f| tracker.track(&f));
-            eprintln!("t {:.1} {:?} cube {:?} head {:?} walk {:?} proj {:?} track {:?}", robot.t, machine.state(), robot.cube, robot.head, robot.walk_cmd, proj, tr.map(|b| b.center));
+            eprintln!(
+                "t {:.1} {:?} cube {:?} head {:?} walk {:?} proj {:?} track {:?}",
+                robot.t,
+                machine.state(),
+                robot.cube,
+                robot.head,
+                robot.walk_cmd,
+                proj,
+                tr.map(|b| b.center)
+            );
         }
         if let Some(t) = machine.cycle(&mut robot, &mut tracker, &mut labeller) {
             robot.transitions.push((t.from, t.to, t.attempt));
@@ -250,7 +261,15 @@ fn success_first_time() {
     let (state, attempt, robot) = run([0.9, 0.25], Script { hold_on_close: Some(1), ..Script::default() });
     assert_eq!(state, StateKind::Done, "{:?}", robot.transitions);
     assert_eq!(attempt, 1);
-    for s in [StateKind::Specify, StateKind::Walk, StateKind::FinePosition, StateKind::BowDown, StateKind::Grasp, StateKind::SitUp, StateKind::Check] {
+    for s in [
+        StateKind::Specify,
+        StateKind::Walk,
+        StateKind::FinePosition,
+        StateKind::BowDown,
+        StateKind::Grasp,
+        StateKind::SitUp,
+        StateKind::Check,
+    ] {
         assert!(visited(&robot, s), "never entered {s:?}: {:?}", robot.transitions);
     }
     // the hand closed near the cube: within 6 cm in the fake's criterion
@@ -260,7 +279,8 @@ fn success_first_time() {
 #[test]
 fn success_on_second_and_third_attempt() {
     for n in [2u32, 3] {
-        let (state, attempt, robot) = run([0.8, -0.2], Script { hold_on_close: Some(n), ..Script::default() });
+        let (state, attempt, robot) =
+            run([0.8, -0.2], Script { hold_on_close: Some(n), ..Script::default() });
         assert_eq!(state, StateKind::Done, "attempt {n}: {:?}", robot.transitions);
         assert_eq!(attempt, n);
         assert!(visited(&robot, StateKind::StandUp));
@@ -271,7 +291,10 @@ fn success_on_second_and_third_attempt() {
 fn each_failure_reason() {
     let cases = [
         (Script { empty_room: true, ..Script::default() }, FailureReason::RoomEmpty),
-        (Script { vanish_at: Some(4.0), hold_on_close: Some(1), ..Script::default() }, FailureReason::LostCubeWhileWalking),
+        (
+            Script { vanish_at: Some(4.0), hold_on_close: Some(1), ..Script::default() },
+            FailureReason::LostCubeWhileWalking,
+        ),
         (Script { pushed: true, hold_on_close: Some(1), ..Script::default() }, FailureReason::PushedCubeAway),
         (Script { fall_on_bow: true, hold_on_close: Some(1), ..Script::default() }, FailureReason::Fell),
         (Script { hold_on_close: None, ..Script::default() }, FailureReason::HandCheckFailed),

@@ -1,7 +1,7 @@
 //! The pinhole camera with Bouguet/OpenCV lens distortion (§2.1, eq. 2.1–2.10).
 
 use crate::error::{check_finite, GeomError};
-use crate::frames::{Isometry, Point3, Vector3, Optical};
+use crate::frames::{Isometry, Optical, Point3, Vector3};
 use nalgebra as na;
 
 /// A pixel as the camera measures it (distorted), origin at the top-left pixel, x right, y down.
@@ -135,8 +135,14 @@ impl Distortion {
         let fx = x * a + 2.0 * self.p1 * x * y + self.p2 * (r2 + 2.0 * x * x);
         let fy = y * a + self.p1 * (r2 + 2.0 * y * y) + 2.0 * self.p2 * x * y;
         let j = [
-            [a + g * x * x + 2.0 * self.p1 * y + 6.0 * self.p2 * x, g * x * y + 2.0 * self.p1 * x + 2.0 * self.p2 * y],
-            [g * x * y + 2.0 * self.p1 * x + 2.0 * self.p2 * y, a + g * y * y + 6.0 * self.p1 * y + 2.0 * self.p2 * x],
+            [
+                a + g * x * x + 2.0 * self.p1 * y + 6.0 * self.p2 * x,
+                g * x * y + 2.0 * self.p1 * x + 2.0 * self.p2 * y,
+            ],
+            [
+                g * x * y + 2.0 * self.p1 * x + 2.0 * self.p2 * y,
+                a + g * y * y + 6.0 * self.p1 * y + 2.0 * self.p2 * x,
+            ],
         ];
         ((fx, fy), j)
     }
@@ -210,7 +216,12 @@ pub const ROBOT_TO_ROBOT_SIGMA: CalibrationSigma = CalibrationSigma {
 
 impl CameraModel {
     /// A validated camera model: focal lengths must be positive and every number finite.
-    pub fn new(intrinsics: Intrinsics, distortion: Distortion, width: u32, height: u32) -> Result<Self, GeomError> {
+    pub fn new(
+        intrinsics: Intrinsics,
+        distortion: Distortion,
+        width: u32,
+        height: u32,
+    ) -> Result<Self, GeomError> {
         check_finite(&[intrinsics.fx, intrinsics.fy, intrinsics.px, intrinsics.py], "intrinsics")?;
         check_finite(&distortion.to_opencv(), "distortion")?;
         if intrinsics.fx <= 0.0 {
@@ -376,7 +387,10 @@ impl CameraModel {
         Pixel::new(self.intrinsics.fx * x + self.intrinsics.px, self.intrinsics.fy * y + self.intrinsics.py)
     }
     fn from_normalized_ideal(&self, x: f64, y: f64) -> IdealPixel {
-        IdealPixel::new(self.intrinsics.fx * x + self.intrinsics.px, self.intrinsics.fy * y + self.intrinsics.py)
+        IdealPixel::new(
+            self.intrinsics.fx * x + self.intrinsics.px,
+            self.intrinsics.fy * y + self.intrinsics.py,
+        )
     }
 }
 
@@ -505,8 +519,8 @@ mod tests {
     fn projection_matrix_matches_project_ideal() {
         use crate::frames::Camera;
         let cam = TOP_CAMERA_V33;
-        let optical_from_world: Isometry<Camera, Optical> =
-            crate::frames::optical_from_camera() * Isometry::<Camera, Camera>::from_xyz_rpy([0.1, -0.2, 0.05], [0.05, 0.1, -0.2]);
+        let optical_from_world: Isometry<Camera, Optical> = crate::frames::optical_from_camera()
+            * Isometry::<Camera, Camera>::from_xyz_rpy([0.1, -0.2, 0.05], [0.05, 0.1, -0.2]);
         let p = cam.projection_matrix(&optical_from_world);
         let world = Point3::<Camera>::new(1.0, 0.2, -0.3);
         let h = p * world.homogeneous();

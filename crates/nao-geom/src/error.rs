@@ -44,14 +44,18 @@ impl fmt::Display for GeomError {
             GeomError::NonFinite(what) => write!(f, "non-finite input: {what}"),
             GeomError::InvalidCamera(why) => write!(f, "invalid camera parameters: {why}"),
             GeomError::BehindCamera => write!(f, "point is on or behind the camera plane (z <= 0)"),
-            GeomError::OutsideDistortionDomain => write!(f, "ray lies outside the lens model's valid (monotonic) radius"),
+            GeomError::OutsideDistortionDomain => {
+                write!(f, "ray lies outside the lens model's valid (monotonic) radius")
+            }
             GeomError::NotConverged { iterations, residual } => {
                 write!(f, "did not converge after {iterations} iterations (residual {residual:e})")
             }
             GeomError::DegeneratePoints => write!(f, "points are collinear or coincident"),
             GeomError::DegeneratePlane => write!(f, "plane has a zero normal"),
             GeomError::NoIntersection => write!(f, "ray is parallel to the plane or points away from it"),
-            GeomError::IllConditioned(rc) => write!(f, "system is singular or ill-conditioned (rcond {rc:e})"),
+            GeomError::IllConditioned(rc) => {
+                write!(f, "system is singular or ill-conditioned (rcond {rc:e})")
+            }
             GeomError::TooFewMeasurements(n) => write!(f, "too few measurements: at least {n} needed"),
             GeomError::LengthMismatch => write!(f, "input slices differ in length"),
         }

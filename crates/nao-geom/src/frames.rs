@@ -396,7 +396,8 @@ mod tests {
 
     #[test]
     fn from_parts_rejects_non_rotation() {
-        assert!(Isometry::<Hand, Torso>::from_parts(na::Vector3::zeros(), na::Matrix3::identity() * 2.0).is_none());
+        assert!(Isometry::<Hand, Torso>::from_parts(na::Vector3::zeros(), na::Matrix3::identity() * 2.0)
+            .is_none());
         let reflect = na::Matrix3::new(1.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, -1.0);
         assert!(Isometry::<Hand, Torso>::from_parts(na::Vector3::zeros(), reflect).is_none());
     }

@@ -25,7 +25,10 @@ pub fn object_position_in_nao(
 /// the plane, from the plane pulled back into the hand frame (`π^H = T_T^Hᵀ π^T`).
 /// Rotating the arm by `−Φ` levels the hand. A plane normal along the hand's x axis leaves
 /// Φ undefined: [`GeomError::DegeneratePlane`].
-pub fn arm_roll(plane_in_torso: &Plane<Torso>, torso_from_hand: &Isometry<Hand, Torso>) -> Result<f64, GeomError> {
+pub fn arm_roll(
+    plane_in_torso: &Plane<Torso>,
+    torso_from_hand: &Isometry<Hand, Torso>,
+) -> Result<f64, GeomError> {
     if !torso_from_hand.is_finite() {
         return Err(GeomError::NonFinite("torso_from_hand"));
     }
@@ -45,7 +48,8 @@ mod tests {
 
     fn level_camera() -> (Isometry<Camera, Torso>, Plane<Torso>, Isometry<Torso, Nao>) {
         // Camera 0.45 m above the floor, pitched 40° down, torso 0.33 m above the floor.
-        let torso_from_camera = Isometry::<Camera, Torso>::from_xyz_rpy([0.05, 0.0, 0.12], [0.0, 0.6981, 0.0]);
+        let torso_from_camera =
+            Isometry::<Camera, Torso>::from_xyz_rpy([0.05, 0.0, 0.12], [0.0, 0.6981, 0.0]);
         let floor = Plane::<Torso>::new(0.0, 0.0, 1.0, 0.33).unwrap();
         let nao_from_torso = Isometry::<Torso, Nao>::from_translation(0.0, 0.0, 0.33);
         (torso_from_camera, floor, nao_from_torso)

@@ -75,9 +75,10 @@ impl<F> Plane<F> {
         for (row, p) in [p1, p2, p3].iter().enumerate() {
             a.set_row(row, &p.homogeneous().transpose());
         }
-        let svd = a
-            .try_svd(false, true, 1e-15, PLANE_SVD_MAX_ITERATIONS)
-            .ok_or(GeomError::NotConverged { iterations: PLANE_SVD_MAX_ITERATIONS as u32, residual: f64::NAN })?;
+        let svd = a.try_svd(false, true, 1e-15, PLANE_SVD_MAX_ITERATIONS).ok_or(GeomError::NotConverged {
+            iterations: PLANE_SVD_MAX_ITERATIONS as u32,
+            residual: f64::NAN,
+        })?;
         let v_t = svd.v_t.ok_or(GeomError::DegeneratePoints)?;
         // Sort singular values: the null vector belongs to the smallest; the system must have rank 3.
         let mut idx = [0usize, 1, 2, 3];
@@ -163,7 +164,10 @@ impl<F> Plane<F> {
 /// Eq. 3.1–3.3: the desired plane in the torso frame, parallel to the right sole at height
 /// `offset` above it (0 for the floor, the table height for a table), from the three points
 /// (0.1, 0, o), (0, 0.1, o), (0, 0, o) of the right-leg frame.
-pub fn desired_plane(torso_from_right_leg: &Isometry<RightLeg, Torso>, offset: f64) -> Result<Plane<Torso>, GeomError> {
+pub fn desired_plane(
+    torso_from_right_leg: &Isometry<RightLeg, Torso>,
+    offset: f64,
+) -> Result<Plane<Torso>, GeomError> {
     check_finite(&[offset], "offset")?;
     if !torso_from_right_leg.is_finite() {
         return Err(GeomError::NonFinite("torso_from_right_leg"));

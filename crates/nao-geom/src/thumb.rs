@@ -159,7 +159,12 @@ pub fn estimate_thumb(
                 sum += (l * q - measurement(v)?).norm_squared();
             }
             let rms = libm::sqrt(sum / (3 * views.len()) as f64);
-            return Ok(ThumbEstimate { thumb_in_hand: Point3::wrap(d), iterations: iteration, rms_residual: rms, rcond });
+            return Ok(ThumbEstimate {
+                thumb_in_hand: Point3::wrap(d),
+                iterations: iteration,
+                rms_residual: rms,
+                rcond,
+            });
         }
     }
     let _ = rcond;
@@ -233,10 +238,12 @@ mod tests {
         let mut rng = TestRng::new(7);
         let mut errs = [[0.0f64; 3]; 40];
         for e in errs.iter_mut() {
-            let mut views = [ThumbView { pixel: Pixel::default(), camera_from_hand: Isometry::identity() }; 8];
+            let mut views =
+                [ThumbView { pixel: Pixel::default(), camera_from_hand: Isometry::identity() }; 8];
             synthetic_views(&mut rng, 8, 1.0, &mut views);
             let mut l = [0.0; 8];
-            let est = estimate_thumb(&BOTTOM_CAMERA_V33, &views, &mut l, GaussNewtonOptions::default()).unwrap();
+            let est =
+                estimate_thumb(&BOTTOM_CAMERA_V33, &views, &mut l, GaussNewtonOptions::default()).unwrap();
             let diff: Vector3<Hand> = est.thumb_in_hand - THUMB_IN_HAND_TABLE_2_3;
             *e = [diff.x(), diff.y(), diff.z()];
         }
@@ -252,14 +259,26 @@ mod tests {
     #[test]
     fn degenerate_inputs_are_errors() {
         let cam = BOTTOM_CAMERA_V33;
-        let v = ThumbView { pixel: Pixel::new(160.0, 120.0), camera_from_hand: Isometry::from_translation(0.2, 0.0, 0.0) };
+        let v = ThumbView {
+            pixel: Pixel::new(160.0, 120.0),
+            camera_from_hand: Isometry::from_translation(0.2, 0.0, 0.0),
+        };
         let mut l = [0.0; 1];
-        assert_eq!(estimate_thumb(&cam, &[v], &mut l, GaussNewtonOptions::default()).unwrap_err(), GeomError::TooFewMeasurements(2));
+        assert_eq!(
+            estimate_thumb(&cam, &[v], &mut l, GaussNewtonOptions::default()).unwrap_err(),
+            GeomError::TooFewMeasurements(2)
+        );
         let mut l2 = [0.0; 3];
-        assert_eq!(estimate_thumb(&cam, &[v, v], &mut l2, GaussNewtonOptions::default()).unwrap_err(), GeomError::LengthMismatch);
+        assert_eq!(
+            estimate_thumb(&cam, &[v, v], &mut l2, GaussNewtonOptions::default()).unwrap_err(),
+            GeomError::LengthMismatch
+        );
         // Two identical views: D is unobservable along the ray.
         let mut l = [0.0; 2];
-        assert!(matches!(estimate_thumb(&cam, &[v, v], &mut l, GaussNewtonOptions::default()), Err(GeomError::IllConditioned(_))));
+        assert!(matches!(
+            estimate_thumb(&cam, &[v, v], &mut l, GaussNewtonOptions::default()),
+            Err(GeomError::IllConditioned(_))
+        ));
     }
 
     #[test]

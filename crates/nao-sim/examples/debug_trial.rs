@@ -9,7 +9,10 @@ struct P(f64, Option<Box<nao_vision::Tracker>>);
 impl Observer for P {
     fn cycle(&mut self, w: &World, m: &PickUp, _t: Option<&Transition>) {
         if (w.time() - 5.0).abs() < 0.034 {
-            let _ = nao_sim::render::save_png(std::path::Path::new("/tmp/walk5.png"), &nao_sim::render::yuyv_to_rgb8(w.frame()));
+            let _ = nao_sim::render::save_png(
+                std::path::Path::new("/tmp/walk5.png"),
+                &nao_sim::render::yuyv_to_rgb8(w.frame()),
+            );
         }
         let f = nao_vision::YuyvFrame::new(w.frame()).unwrap();
         if m.state().name() == "Specify" && self.1.is_none() {
@@ -17,7 +20,8 @@ impl Observer for P {
             let b = nao_vision::find_saturated_blob(&f, nao_vision::BBox::FULL, 120, 500, &mut l).unwrap();
             eprintln!("specify blob {b:?}");
             if let Some(b) = b {
-                let model = nao_vision::ObjectModel::from_patch(&f, b.bbox, nao_vision::Mode::Separable).unwrap();
+                let model =
+                    nao_vision::ObjectModel::from_patch(&f, b.bbox, nao_vision::Mode::Separable).unwrap();
                 self.1 = Some(Box::new(nao_vision::Tracker::new(model, Default::default())));
             }
         }
@@ -34,7 +38,15 @@ impl Observer for P {
             let (s, co) = p[2].sin_cos();
             let rel = (co * dx + s * dy, -s * dx + co * dy);
             let sensed = w.sensed();
-            eprintln!("t {:6.1} {:<13} cube in Nao frame ({:.3}, {:.3}) head ({:.2}, {:.2})", w.time(), m.state().name(), rel.0, rel.1, sensed.head_yaw, sensed.head_pitch);
+            eprintln!(
+                "t {:6.1} {:<13} cube in Nao frame ({:.3}, {:.3}) head ({:.2}, {:.2})",
+                w.time(),
+                m.state().name(),
+                rel.0,
+                rel.1,
+                sensed.head_yaw,
+                sensed.head_pitch
+            );
         }
     }
 }
@@ -44,8 +56,15 @@ fn main() {
         Some((e, i)) => nao_sim::trial::trial_seed(e.parse().unwrap_or(2012), i.parse().unwrap_or(0)),
         None => arg.parse().unwrap_or(1),
     };
-    let params = std::env::var("NAOPICK_PARAMS").ok().map(|p| ControlParams::load(std::path::Path::new(&p)).expect("parameters")).unwrap_or_default();
-    let kind = if std::env::args().nth(2).as_deref() == Some("another") { RobotKind::Another } else { RobotKind::Nominal };
+    let params = std::env::var("NAOPICK_PARAMS")
+        .ok()
+        .map(|p| ControlParams::load(std::path::Path::new(&p)).expect("parameters"))
+        .unwrap_or_default();
+    let kind = if std::env::args().nth(2).as_deref() == Some("another") {
+        RobotKind::Another
+    } else {
+        RobotKind::Nominal
+    };
     let setup = TrialSetup::random(seed, kind);
     let mut w = world_of(&setup);
     let r = run_trial_in(&mut w, &params, Some(&mut P(0.0, None)), 60.0);

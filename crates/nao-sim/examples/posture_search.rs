@@ -11,7 +11,14 @@ fn main() {
         for ankle in [-0.7, -0.9, -1.07, -1.18] {
             for hip in [-1.53, -1.3, -1.1] {
                 let mut q = bowed(&m);
-                for (n, v) in [("LKneePitch", knee), ("RKneePitch", knee), ("LAnklePitch", ankle), ("RAnklePitch", ankle), ("LHipPitch", hip), ("RHipPitch", hip)] {
+                for (n, v) in [
+                    ("LKneePitch", knee),
+                    ("RKneePitch", knee),
+                    ("LAnklePitch", ankle),
+                    ("RAnklePitch", ankle),
+                    ("LHipPitch", hip),
+                    ("RHipPitch", hip),
+                ] {
                     q[m.joint(n).unwrap()] = v;
                 }
                 let poses = m.forward(&q);
@@ -20,21 +27,33 @@ fn main() {
                 let torso_from_nao = Isometry3::from_parts(Translation3::from(mid), poses[r].rotation);
                 let target = torso_from_nao * Point3::new(0.35, -0.06, 0.075);
                 let up = torso_from_nao.rotation * Vector3::z();
-                let shoulder = torso_from_nao.inverse() * Point3::from(poses[m.link("RBicep").unwrap()].translation.vector);
+                let shoulder = torso_from_nao.inverse()
+                    * Point3::from(poses[m.link("RBicep").unwrap()].translation.vector);
                 let tilt = torso_from_nao.inverse() * poses[m.link("torso").unwrap()].rotation * Vector3::z();
-                let palm = |target: Point3<f64>| match m.ik_right_thumb_oriented(target.coords, Some(up), &q) {
+                let palm = |target: Point3<f64>| match m.ik_right_thumb_oriented(target.coords, Some(up), &q)
+                {
                     Ok(s) => {
                         let p = m.forward(&s);
                         let hz = p[m.link("r_gripper").unwrap()].rotation * Vector3::z();
-                        (hz.dot(&up), (p[m.link("r_thumb_tip").unwrap()].translation.vector - target.coords).norm())
+                        (
+                            hz.dot(&up),
+                            (p[m.link("r_thumb_tip").unwrap()].translation.vector - target.coords).norm(),
+                        )
                     }
                     Err(_) => (f64::NAN, f64::NAN),
                 };
                 let (dot, err) = palm(target);
                 let (low, _) = palm(torso_from_nao * Point3::new(0.35, -0.06, 0.045));
                 let (near, _) = palm(torso_from_nao * Point3::new(0.32, -0.03, 0.045));
-                let c = poses[m.link("CameraBottom_frame").unwrap()].inverse() * torso_from_nao * Point3::new(0.35, -0.06, 0.025);
-                let px = cam.project_in_domain(&nao_geom::frames::Point3::<nao_geom::frames::Optical>::new(-c.y, -c.z, c.x)).ok().filter(|p| cam.contains(*p));
+                let c = poses[m.link("CameraBottom_frame").unwrap()].inverse()
+                    * torso_from_nao
+                    * Point3::new(0.35, -0.06, 0.025);
+                let px = cam
+                    .project_in_domain(&nao_geom::frames::Point3::<nao_geom::frames::Optical>::new(
+                        -c.y, -c.z, c.x,
+                    ))
+                    .ok()
+                    .filter(|p| cam.contains(*p));
                 if std::env::var_os("NAOPICK_TORSO").is_some() {
                     println!("p_o + 75 mm in the torso frame {:.3?}", target.coords.as_slice());
                 }

@@ -4,8 +4,15 @@ use nalgebra::Vector3;
 use nao_control::robot::{Motion, Robot};
 use nao_sim::world::{colour_rgb, Cube, SimParams, World};
 fn main() {
-    let cube = Cube { position: Vector3::new(0.35, -0.06, 0.025), yaw: 0.0, colour: colour_rgb("blue").unwrap() };
-    let mut w = World::new(1, [0.0, 0.0, 0.0], vec![cube], SimParams { render_frames: false, ..SimParams::default() }, false);
+    let cube =
+        Cube { position: Vector3::new(0.35, -0.06, 0.025), yaw: 0.0, colour: colour_rgb("blue").unwrap() };
+    let mut w = World::new(
+        1,
+        [0.0, 0.0, 0.0],
+        vec![cube],
+        SimParams { render_frames: false, ..SimParams::default() },
+        false,
+    );
     w.play_motion(Motion::BowDown);
     w.step(4.0);
     if std::env::args().any(|a| a == "moving") {

@@ -8,7 +8,7 @@
 
 pub mod model;
 pub mod physics;
-pub mod render;
-pub mod world;
 pub mod record;
+pub mod render;
 pub mod trial;
+pub mod world;

@@ -66,7 +66,13 @@ enum Command {
 
 fn main() {
     let args = Args::parse();
-    match args.command.unwrap_or(Command::Experiment { trials: 10, seed: 2012, robot: "nominal".into(), threads: 2, params: None }) {
+    match args.command.unwrap_or(Command::Experiment {
+        trials: 10,
+        seed: 2012,
+        robot: "nominal".into(),
+        threads: 2,
+        params: None,
+    }) {
         Command::Experiment { trials, seed, robot, threads, params } => {
             let robot = match robot.as_str() {
                 "nominal" => RobotKind::Nominal,
@@ -88,13 +94,18 @@ fn main() {
             };
             let bar = indicatif::ProgressBar::new(trials as u64);
             bar.set_style(
-                indicatif::ProgressStyle::with_template("{bar:40} {pos}/{len} trials  {elapsed_precise} (eta {eta})")
-                    .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar()),
+                indicatif::ProgressStyle::with_template(
+                    "{bar:40} {pos}/{len} trials  {elapsed_precise} (eta {eta})",
+                )
+                .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar()),
             );
             let t0 = std::time::Instant::now();
-            let results = run_experiment(trials, seed, robot, &params, threads, &|d, _| bar.set_position(d as u64));
+            let results =
+                run_experiment(trials, seed, robot, &params, threads, &|d, _| bar.set_position(d as u64));
             bar.finish_and_clear();
-            println!("Pick-up experiment (§5.7) in simulation: {trials} trials, seed {seed}, robot {robot:?}\n");
+            println!(
+                "Pick-up experiment (§5.7) in simulation: {trials} trials, seed {seed}, robot {robot:?}\n"
+            );
             println!("{}", table(&results));
             let sim: f64 = results.iter().map(|r| r.duration_s).sum();
             println!("simulated {sim:.0} s in {:.1} s wall time", t0.elapsed().as_secs_f64());
@@ -133,7 +144,8 @@ fn main() {
                             std::process::exit(1);
                         }
                     };
-                    let r = nao_sim::trial::run_trial_in(&mut world, &params, Some(&mut rec), setup.time_limit);
+                    let r =
+                        nao_sim::trial::run_trial_in(&mut world, &params, Some(&mut rec), setup.time_limit);
                     if let Err(e) = rec.finish() {
                         eprintln!("error: {}: {e}", path.display());
                         std::process::exit(1);
@@ -146,13 +158,23 @@ fn main() {
             for t in &result.transitions {
                 println!("{:7.2} s  {:?} -> {:?} (attempt {})", t.time, t.from, t.to, t.attempt);
             }
-            println!("success {} attempts {} reason {:?} duration {:.1} s", result.success, result.attempts, result.failure_reason, result.duration_s);
+            println!(
+                "success {} attempts {} reason {:?} duration {:.1} s",
+                result.success, result.attempts, result.failure_reason, result.duration_s
+            );
         }
         Command::Params => print!("{}", ControlParams::default().to_toml()),
         Command::Geometry => {
             for (name, cam) in [("bottom", BOTTOM_CAMERA_V33), ("top", TOP_CAMERA_V33)] {
                 let i = cam.intrinsics;
-                println!("{name}: fx {} fy {} px {} py {} dist {:?}", i.fx, i.fy, i.px, i.py, cam.distortion.to_opencv());
+                println!(
+                    "{name}: fx {} fy {} px {} py {} dist {:?}",
+                    i.fx,
+                    i.fy,
+                    i.px,
+                    i.py,
+                    cam.distortion.to_opencv()
+                );
                 if let Ok((y, p)) = cam.pixel_to_angles(Pixel::new(0.0, 0.0)) {
                     println!("  pixel (0, 0): yaw {y:.4} rad, pitch {p:.4} rad");
                 }

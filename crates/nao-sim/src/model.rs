@@ -120,7 +120,8 @@ pub struct RobotModel {
 }
 
 /// The joints of a leg's chain, hip to ankle, after the side's prefix.
-pub const LEG_CHAIN: [&str; 6] = ["HipYawPitch", "HipRoll", "HipPitch", "KneePitch", "AnklePitch", "AnkleRoll"];
+pub const LEG_CHAIN: [&str; 6] =
+    ["HipYawPitch", "HipRoll", "HipPitch", "KneePitch", "AnklePitch", "AnkleRoll"];
 
 /// The right arm's joints, shoulder to wrist (the chain of the hand IK).
 pub const RIGHT_ARM: [&str; 5] = ["RShoulderPitch", "RShoulderRoll", "RElbowYaw", "RElbowRoll", "RWristYaw"];
@@ -163,7 +164,8 @@ impl RobotModel {
 
     /// Loads a URDF file.
     pub fn from_urdf_file(path: &std::path::Path) -> Result<Self, ModelError> {
-        let text = std::fs::read_to_string(path).map_err(|e| ModelError::Parse(format!("{}: {e}", path.display())))?;
+        let text = std::fs::read_to_string(path)
+            .map_err(|e| ModelError::Parse(format!("{}: {e}", path.display())))?;
         Self::from_urdf_str(&text)
     }
 
@@ -178,8 +180,12 @@ impl RobotModel {
                 .iter()
                 .filter_map(|c| {
                     let kind = match &c.geometry {
-                        urdf_rs::Geometry::Box { size } => ShapeKind::Box(Vector3::new(size[0], size[1], size[2]) / 2.0),
-                        urdf_rs::Geometry::Cylinder { radius, length } => ShapeKind::Cylinder(*radius, length / 2.0),
+                        urdf_rs::Geometry::Box { size } => {
+                            ShapeKind::Box(Vector3::new(size[0], size[1], size[2]) / 2.0)
+                        }
+                        urdf_rs::Geometry::Cylinder { radius, length } => {
+                            ShapeKind::Cylinder(*radius, length / 2.0)
+                        }
                         urdf_rs::Geometry::Sphere { radius } => ShapeKind::Sphere(*radius),
                         _ => return None,
                     };
@@ -196,7 +202,11 @@ impl RobotModel {
         let mut has_parent = vec![false; links.len()];
         for j in &robot.joints {
             let find = |name: &str, role| {
-                link_index.get(name).copied().ok_or_else(|| ModelError::UnknownLink { joint: j.name.clone(), role, link: name.to_string() })
+                link_index.get(name).copied().ok_or_else(|| ModelError::UnknownLink {
+                    joint: j.name.clone(),
+                    role,
+                    link: name.to_string(),
+                })
             };
             let parent = find(&j.parent.link, "parent")?;
             let child = find(&j.child.link, "child")?;
@@ -212,7 +222,10 @@ impl RobotModel {
                         return Err(ModelError::BadJoint { joint: j.name.clone(), why: "zero axis" });
                     }
                     if !(j.limit.lower <= j.limit.upper) {
-                        return Err(ModelError::BadJoint { joint: j.name.clone(), why: "lower limit above upper" });
+                        return Err(ModelError::BadJoint {
+                            joint: j.name.clone(),
+                            why: "lower limit above upper",
+                        });
                     }
                     Some(a.normalize())
                 }
@@ -232,9 +245,10 @@ impl RobotModel {
         }
         for (k, j) in robot.joints.iter().enumerate() {
             if let Some(m) = &j.mimic {
-                let target = *joint_index
-                    .get(&m.joint)
-                    .ok_or_else(|| ModelError::UnknownMimic { joint: j.name.clone(), target: m.joint.clone() })?;
+                let target = *joint_index.get(&m.joint).ok_or_else(|| ModelError::UnknownMimic {
+                    joint: j.name.clone(),
+                    target: m.joint.clone(),
+                })?;
                 joints[k].mimic = Some((target, m.multiplier.unwrap_or(1.0), m.offset.unwrap_or(0.0)));
             }
         }
@@ -304,7 +318,10 @@ impl RobotModel {
         vec![0.0; self.joints.len()]
     }
     /// Joint angles from (name, value) pairs; unknown names are an error.
-    pub fn angles<'a>(&self, values: impl IntoIterator<Item = (&'a str, f64)>) -> Result<JointAngles, ModelError> {
+    pub fn angles<'a>(
+        &self,
+        values: impl IntoIterator<Item = (&'a str, f64)>,
+    ) -> Result<JointAngles, ModelError> {
         let mut q = self.zero();
         for (n, v) in values {
             if !v.is_finite() {
@@ -329,10 +346,13 @@ impl RobotModel {
         for &k in &self.order {
             let j = &self.joints[k];
             let rot = match j.axis {
-                Some(a) => UnitQuaternion::from_axis_angle(&nalgebra::Unit::new_unchecked(a), self.angle(q, k)),
+                Some(a) => {
+                    UnitQuaternion::from_axis_angle(&nalgebra::Unit::new_unchecked(a), self.angle(q, k))
+                }
                 None => UnitQuaternion::identity(),
             };
-            poses[j.child] = poses[j.parent] * j.origin * Isometry3::from_parts(Translation3::identity(), rot);
+            poses[j.child] =
+                poses[j.parent] * j.origin * Isometry3::from_parts(Translation3::identity(), rot);
         }
         poses
     }
@@ -355,7 +375,8 @@ impl RobotModel {
     /// The joint indices of a leg's chain, in [`LEG_CHAIN`] order (HipYawPitch … AnkleRoll),
     /// resolved when the model was loaded.
     pub fn leg_joints(&self, side: LegSide) -> Result<[usize; 6], ModelError> {
-        self.leg_joints[side as usize].ok_or_else(|| ModelError::Unknown(format!("{}HipYawPitch (a leg)", side.prefix())))
+        self.leg_joints[side as usize]
+            .ok_or_else(|| ModelError::Unknown(format!("{}HipYawPitch (a leg)", side.prefix())))
     }
 
     /// Analytic leg IK for a given HipYawPitch `hip_yaw_pitch` (the joint both legs share,
@@ -365,7 +386,12 @@ impl RobotModel {
     /// that this HipYawPitch gives (returned second; 0 when `hip_yaw_pitch` is 0). The five
     /// joints are a roll–pitch–pitch–pitch–roll chain, so a flat sole's yaw is fixed by the
     /// pelvis: see [`RobotModel::hip_yaw_pitch_for_sole_yaw`] for the inverse.
-    pub fn ik_leg(&self, side: LegSide, ankle_from_hip: Vector3<f64>, hip_yaw_pitch: f64) -> Result<([f64; 5], f64), ModelError> {
+    pub fn ik_leg(
+        &self,
+        side: LegSide,
+        ankle_from_hip: Vector3<f64>,
+        hip_yaw_pitch: f64,
+    ) -> Result<([f64; 5], f64), ModelError> {
         if !ankle_from_hip.iter().all(|v| v.is_finite()) || !hip_yaw_pitch.is_finite() {
             return Err(ModelError::NonFinite("ankle target"));
         }
@@ -373,11 +399,16 @@ impl RobotModel {
         let hyp = &self.joints[chain[0]];
         let (lo, hi) = hyp.limits;
         if hip_yaw_pitch < lo - 1e-9 || hip_yaw_pitch > hi + 1e-9 {
-            return Err(ModelError::Unreachable(if hip_yaw_pitch < lo { lo - hip_yaw_pitch } else { hip_yaw_pitch - hi }));
+            return Err(ModelError::Unreachable(if hip_yaw_pitch < lo {
+                lo - hip_yaw_pitch
+            } else {
+                hip_yaw_pitch - hi
+            }));
         }
         // the pelvis turned about the joint's axis (in torso axes: the joint has no rotation)
         let axis = hyp.origin.rotation * hyp.axis.unwrap_or_else(Vector3::z);
-        let pelvis = nalgebra::Rotation3::from_axis_angle(&nalgebra::Unit::new_normalize(axis), hip_yaw_pitch);
+        let pelvis =
+            nalgebra::Rotation3::from_axis_angle(&nalgebra::Unit::new_normalize(axis), hip_yaw_pitch);
         let target = pelvis.inverse() * ankle_from_hip;
         let l1 = self.joints[chain[3]].origin.translation.vector.norm();
         let l2 = self.joints[chain[4]].origin.translation.vector.norm();
@@ -414,7 +445,12 @@ impl RobotModel {
     /// `ankle_from_hip`, by `sole_yaw` (rad, about the torso's z) — the joint Nao turns with
     /// while walking. Newton's method on [`RobotModel::ik_leg`]'s yaw (at most 20 steps, to
     /// 1e-9 rad); a yaw beyond the joint's range is [`ModelError::Unreachable`].
-    pub fn hip_yaw_pitch_for_sole_yaw(&self, side: LegSide, ankle_from_hip: Vector3<f64>, sole_yaw: f64) -> Result<f64, ModelError> {
+    pub fn hip_yaw_pitch_for_sole_yaw(
+        &self,
+        side: LegSide,
+        ankle_from_hip: Vector3<f64>,
+        sole_yaw: f64,
+    ) -> Result<f64, ModelError> {
         if !sole_yaw.is_finite() {
             return Err(ModelError::NonFinite("sole yaw"));
         }
@@ -427,7 +463,8 @@ impl RobotModel {
             if err.abs() < 1e-9 {
                 return Ok(h);
             }
-            let slope = (yaw_of((h + 1e-6).min(hi))? - yaw_of((h - 1e-6).max(lo))?) / ((h + 1e-6).min(hi) - (h - 1e-6).max(lo));
+            let slope = (yaw_of((h + 1e-6).min(hi))? - yaw_of((h - 1e-6).max(lo))?)
+                / ((h + 1e-6).min(hi) - (h - 1e-6).max(lo));
             if slope.abs() < 1e-9 {
                 break;
             }
@@ -453,14 +490,17 @@ impl RobotModel {
     /// frame) also turning the hand's z axis towards it as far as the five joints allow —
     /// position first (weight 1 m), orientation second (weight 0.05 m per unit of axis error).
     /// Used to keep the palm facing the floor while servoing (§5.5).
-    pub fn ik_right_thumb_oriented(&self, target: Vector3<f64>, hand_up: Option<Vector3<f64>>, q0: &[f64]) -> Result<JointAngles, ModelError> {
-        if !target.iter().all(|v| v.is_finite()) || hand_up.is_some_and(|u| !u.iter().all(|v| v.is_finite())) {
+    pub fn ik_right_thumb_oriented(
+        &self,
+        target: Vector3<f64>,
+        hand_up: Option<Vector3<f64>>,
+        q0: &[f64],
+    ) -> Result<JointAngles, ModelError> {
+        if !target.iter().all(|v| v.is_finite()) || hand_up.is_some_and(|u| !u.iter().all(|v| v.is_finite()))
+        {
             return Err(ModelError::NonFinite("target"));
         }
-        let arm: Vec<usize> = RIGHT_ARM
-            .iter()
-            .map(|n| self.joint(n))
-            .collect::<Result<_, _>>()?;
+        let arm: Vec<usize> = RIGHT_ARM.iter().map(|n| self.joint(n)).collect::<Result<_, _>>()?;
         let tip = self.link("r_thumb_tip")?;
         let hand = self.link("r_gripper")?;
         let mut q = q0.to_vec();
@@ -540,18 +580,30 @@ mod tests {
         let m = RobotModel::nao_v33();
         for (side, hip_y) in [(LegSide::Right, -0.05), (LegSide::Left, 0.05)] {
             let p = side.prefix();
-            for target in [Vector3::new(0.02, 0.0, -0.19), Vector3::new(-0.03, 0.01, -0.18), Vector3::new(0.04, -0.01, -0.17)] {
+            for target in [
+                Vector3::new(0.02, 0.0, -0.19),
+                Vector3::new(-0.03, 0.01, -0.18),
+                Vector3::new(0.04, -0.01, -0.17),
+            ] {
                 let q = m.ik_leg_flat(side, target).unwrap();
                 let mut angles = m.zero();
-                for (name, v) in ["HipRoll", "HipPitch", "KneePitch", "AnklePitch", "AnkleRoll"].iter().zip(q) {
+                for (name, v) in ["HipRoll", "HipPitch", "KneePitch", "AnklePitch", "AnkleRoll"].iter().zip(q)
+                {
                     angles[m.joint(&format!("{p}{name}")).unwrap()] = v;
                 }
                 let ankle = m.frame(&format!("{}_ankle", p.to_lowercase()), &angles).unwrap();
                 let want = Vector3::new(0.0, hip_y, -0.085) + target;
-                assert!((ankle.translation.vector - want).norm() < 1e-9, "{side:?} {target:?}: {:?}", ankle.translation.vector);
+                assert!(
+                    (ankle.translation.vector - want).norm() < 1e-9,
+                    "{side:?} {target:?}: {:?}",
+                    ankle.translation.vector
+                );
                 assert!(ankle.rotation.angle() < 1e-9, "the sole stays flat");
             }
-            assert!(matches!(m.ik_leg_flat(side, Vector3::new(0.0, 0.0, -0.25)), Err(ModelError::Unreachable(_))));
+            assert!(matches!(
+                m.ik_leg_flat(side, Vector3::new(0.0, 0.0, -0.25)),
+                Err(ModelError::Unreachable(_))
+            ));
         }
     }
 
@@ -568,23 +620,36 @@ mod tests {
                 let mut angles = m.zero();
                 angles[m.joint("LHipYawPitch").unwrap()] = h;
                 angles[m.joint("RHipYawPitch").unwrap()] = h;
-                for (name, v) in ["HipRoll", "HipPitch", "KneePitch", "AnklePitch", "AnkleRoll"].iter().zip(q) {
+                for (name, v) in ["HipRoll", "HipPitch", "KneePitch", "AnklePitch", "AnkleRoll"].iter().zip(q)
+                {
                     angles[m.joint(&format!("{p}{name}")).unwrap()] = v;
                 }
                 let ankle = m.frame(&format!("{}_ankle", p.to_lowercase()), &angles).unwrap();
                 let want = Vector3::new(0.0, hip_y, -0.085) + target;
-                assert!((ankle.translation.vector - want).norm() < 1e-9, "{side:?} yaw {yaw}: {:?}", ankle.translation.vector);
+                assert!(
+                    (ankle.translation.vector - want).norm() < 1e-9,
+                    "{side:?} yaw {yaw}: {:?}",
+                    ankle.translation.vector
+                );
                 // flat (z up) and turned by the yaw
                 let r = ankle.rotation;
                 assert!((r * Vector3::z() - Vector3::z()).norm() < 1e-9, "the sole stays flat");
                 let x = r * Vector3::x();
-                assert!((x.y.atan2(x.x) - yaw).abs() < 1e-9, "{side:?}: sole yaw {} for {yaw}", x.y.atan2(x.x));
+                assert!(
+                    (x.y.atan2(x.x) - yaw).abs() < 1e-9,
+                    "{side:?}: sole yaw {} for {yaw}",
+                    x.y.atan2(x.x)
+                );
             }
             // the two legs share the joint: one HipYawPitch turns them in mirror image
-            let h = m.hip_yaw_pitch_for_sole_yaw(LegSide::Left, Vector3::new(0.0, 0.0, -0.185), 0.15).unwrap();
+            let h =
+                m.hip_yaw_pitch_for_sole_yaw(LegSide::Left, Vector3::new(0.0, 0.0, -0.185), 0.15).unwrap();
             let (_, right_yaw) = m.ik_leg(LegSide::Right, Vector3::new(0.0, 0.0, -0.185), h).unwrap();
             assert!((right_yaw + 0.15).abs() < 1e-9, "mirror yaw {right_yaw}");
-            assert!(matches!(m.hip_yaw_pitch_for_sole_yaw(side, Vector3::new(0.0, 0.0, -0.185), 1.5), Err(ModelError::Unreachable(_))));
+            assert!(matches!(
+                m.hip_yaw_pitch_for_sole_yaw(side, Vector3::new(0.0, 0.0, -0.185), 1.5),
+                Err(ModelError::Unreachable(_))
+            ));
         }
     }
 
@@ -601,7 +666,14 @@ mod tests {
     #[test]
     fn ik_round_trips_and_refuses_far_targets() {
         let m = RobotModel::nao_v33();
-        let q = m.angles([("RShoulderPitch", 0.6), ("RShoulderRoll", -0.3), ("RElbowYaw", 1.0), ("RElbowRoll", 0.8)]).unwrap();
+        let q = m
+            .angles([
+                ("RShoulderPitch", 0.6),
+                ("RShoulderRoll", -0.3),
+                ("RElbowYaw", 1.0),
+                ("RElbowRoll", 0.8),
+            ])
+            .unwrap();
         let target = m.frame("r_thumb_tip", &q).unwrap().translation.vector;
         let sol = m.ik_right_thumb(target, &m.zero()).unwrap();
         let got = m.frame("r_thumb_tip", &sol).unwrap().translation.vector;
@@ -611,7 +683,10 @@ mod tests {
             let v = sol[m.joint(k).unwrap()];
             assert!(v >= lo && v <= hi);
         }
-        assert!(matches!(m.ik_right_thumb(Vector3::new(0.6, -0.1, 0.1), &m.zero()), Err(ModelError::Unreachable(_))));
+        assert!(matches!(
+            m.ik_right_thumb(Vector3::new(0.6, -0.1, 0.1), &m.zero()),
+            Err(ModelError::Unreachable(_))
+        ));
         // with an orientation wish the position is still met
         let sol = m.ik_right_thumb_oriented(target, Some(Vector3::z()), &m.zero()).unwrap();
         assert!((m.frame("r_thumb_tip", &sol).unwrap().translation.vector - target).norm() < 2e-3);

@@ -74,10 +74,21 @@ impl Physics {
         world.gravity = Vector::new(0.0, 0.0, -9.81);
         let (h, wh, mu) = (half_size as f32, wall_height as f32, materials.friction as f32);
         // the floor: a slab whose top face is z = 0, wider than the room
-        world.insert(RigidBodyBuilder::fixed().translation(Vector::new(0.0, 0.0, -0.05)), ColliderBuilder::cuboid(h + 0.5, h + 0.5, 0.05).friction(mu));
+        world.insert(
+            RigidBodyBuilder::fixed().translation(Vector::new(0.0, 0.0, -0.05)),
+            ColliderBuilder::cuboid(h + 0.5, h + 0.5, 0.05).friction(mu),
+        );
         // four walls, 10 cm thick, outside the square
-        for (x, y, hx, hy) in [(h + 0.05, 0.0, 0.05, h + 0.1), (-h - 0.05, 0.0, 0.05, h + 0.1), (0.0, h + 0.05, h + 0.1, 0.05), (0.0, -h - 0.05, h + 0.1, 0.05)] {
-            world.insert(RigidBodyBuilder::fixed().translation(Vector::new(x, y, wh / 2.0)), ColliderBuilder::cuboid(hx, hy, wh / 2.0).friction(mu));
+        for (x, y, hx, hy) in [
+            (h + 0.05, 0.0, 0.05, h + 0.1),
+            (-h - 0.05, 0.0, 0.05, h + 0.1),
+            (0.0, h + 0.05, h + 0.1, 0.05),
+            (0.0, -h - 0.05, h + 0.1, 0.05),
+        ] {
+            world.insert(
+                RigidBodyBuilder::fixed().translation(Vector::new(x, y, wh / 2.0)),
+                ColliderBuilder::cuboid(hx, hy, wh / 2.0).friction(mu),
+            );
         }
         let c = (cube_size / 2.0) as f32;
         let cubes = cubes
@@ -85,13 +96,17 @@ impl Physics {
             .map(|p| {
                 // never asleep: a kinematic part moving into a sleeping cube would not wake it
                 let body = RigidBodyBuilder::dynamic().pose(to_pose(p)).ccd_enabled(true).can_sleep(false);
-                world.insert(body, ColliderBuilder::cuboid(c, c, c).density(materials.cube_density as f32).friction(mu))
+                world.insert(
+                    body,
+                    ColliderBuilder::cuboid(c, c, c).density(materials.cube_density as f32).friction(mu),
+                )
             })
             .collect();
         let parts = parts
             .iter()
             .map(|(link, link_from_box, half)| {
-                let collider = ColliderBuilder::cuboid(half.x as f32, half.y as f32, half.z as f32).friction(mu);
+                let collider =
+                    ColliderBuilder::cuboid(half.x as f32, half.y as f32, half.z as f32).friction(mu);
                 let (body, collider) = world.insert(RigidBodyBuilder::kinematic_position_based(), collider);
                 Part { link: *link, link_from_box: *link_from_box, body, collider }
             })
@@ -103,7 +118,8 @@ impl Physics {
     /// what lies between (the start of a run).
     pub fn place(&mut self, room_from_link: &[Isometry3<f64>]) {
         for part in &self.parts {
-            if let (Some(lp), Some(b)) = (room_from_link.get(part.link), self.world.bodies.get_mut(part.body)) {
+            if let (Some(lp), Some(b)) = (room_from_link.get(part.link), self.world.bodies.get_mut(part.body))
+            {
                 let pose = to_pose(&(lp * part.link_from_box));
                 b.set_position(pose, true);
                 b.set_next_kinematic_position(pose);
@@ -116,7 +132,8 @@ impl Physics {
     /// is carried kinematically, every other cube is dynamic.
     pub fn step(&mut self, room_from_link: &[Isometry3<f64>], held: Option<(usize, Isometry3<f64>)>) {
         for part in &self.parts {
-            if let (Some(lp), Some(b)) = (room_from_link.get(part.link), self.world.bodies.get_mut(part.body)) {
+            if let (Some(lp), Some(b)) = (room_from_link.get(part.link), self.world.bodies.get_mut(part.body))
+            {
                 b.set_next_kinematic_position(to_pose(&(lp * part.link_from_box)));
             }
         }

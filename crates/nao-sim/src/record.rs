@@ -55,7 +55,17 @@ impl McapRecorder {
         let tf = channel(FRAME_TRANSFORMS_SCHEMA, "foxglove.FrameTransforms", "/tf")?;
         let state = channel(STATE_SCHEMA, "naopick.State", "/state")?;
         let events = channel(EVENT_SCHEMA, "naopick.Transition", "/events")?;
-        Ok(Self { writer, image, tf, state, events, seq: 0, last_image: f64::NEG_INFINITY, image_period: 0.2, error: None })
+        Ok(Self {
+            writer,
+            image,
+            tf,
+            state,
+            events,
+            seq: 0,
+            last_image: f64::NEG_INFINITY,
+            image_period: 0.2,
+            error: None,
+        })
     }
 
     fn write(&mut self, channel: u16, t: f64, value: &serde_json::Value) {
@@ -64,7 +74,12 @@ impl McapRecorder {
         }
         self.seq += 1;
         let ns = (t.max(0.0) * 1e9) as u64;
-        let header = mcap::records::MessageHeader { channel_id: channel, sequence: self.seq, log_time: ns, publish_time: ns };
+        let header = mcap::records::MessageHeader {
+            channel_id: channel,
+            sequence: self.seq,
+            log_time: ns,
+            publish_time: ns,
+        };
         let data = value.to_string();
         if let Err(e) = self.writer.write_to_known_channel(&header, data.as_bytes()) {
             self.error = Some(e.to_string());
@@ -95,7 +110,9 @@ impl Observer for McapRecorder {
         let q = nalgebra::UnitQuaternion::from_euler_angles(0.0, 0.0, p[2]);
         transforms.push(json!({"timestamp": stamp(t), "parent_frame_id": "room", "child_frame_id": "nao_floor",
             "translation": {"x": p[0], "y": p[1], "z": 0.0}, "rotation": {"x": q.i, "y": q.j, "z": q.k, "w": q.w}}));
-        for name in ["torso", "CameraBottom_frame", "CameraTop_frame", "r_gripper", "r_thumb_tip", "l_sole", "r_sole"] {
+        for name in
+            ["torso", "CameraBottom_frame", "CameraTop_frame", "r_gripper", "r_thumb_tip", "l_sole", "r_sole"]
+        {
             if let Some(iso) = world.frame_in_room(name) {
                 let (v, r) = (iso.translation.vector, iso.rotation);
                 transforms.push(json!({"timestamp": stamp(t), "parent_frame_id": "room", "child_frame_id": name,

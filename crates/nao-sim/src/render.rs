@@ -34,7 +34,13 @@ pub struct Room {
 
 impl Default for Room {
     fn default() -> Self {
-        Self { half_size: 1.0, wall_height: 0.3, floor: [150.0, 128.0, 112.0], wall: [238.0, 238.0, 234.0], outside: [120.0, 120.0, 118.0] }
+        Self {
+            half_size: 1.0,
+            wall_height: 0.3,
+            floor: [150.0, 128.0, 112.0],
+            wall: [238.0, 238.0, 234.0],
+            outside: [120.0, 120.0, 118.0],
+        }
     }
 }
 
@@ -99,7 +105,8 @@ fn floor_texture(x: f32, y: f32) -> f32 {
     // fine cells (11.7 cm); the offset keeps the argument positive (|x|, |y| ≤ the room)
     let cell = |v: f32| round_small((v + 64.0) * 137.0);
     // 10 bits of a multiplicative hash of the two cell indices
-    let hash = |a: u32, b: u32| ((a.wrapping_mul(0x9E37_79B9) ^ b.wrapping_mul(0x85EB_CA6B)) >> 22) as i32 as f32;
+    let hash =
+        |a: u32, b: u32| ((a.wrapping_mul(0x9E37_79B9) ^ b.wrapping_mul(0x85EB_CA6B)) >> 22) as i32 as f32;
     let (cx, cy) = (cell(x), cell(y));
     let fine = (hash(cx, cy) / 1024.0 - 0.5) * 6.0;
     fine + (hash(cx >> 4, cy >> 4) / 1024.0 - 0.5) * 8.0
@@ -169,14 +176,27 @@ fn box_normal(o: &Vector3<f32>, d: &Vector3<f32>, half: &Vector3<f32>, t: f32) -
 
 /// Renders RGB (f32, 0..255) into `rgb` (W*H*3) for a camera whose Nao-oriented frame sits at
 /// `room_from_camera`.
-pub fn render_rgb(table: &RayTable, room_from_camera: &Isometry3<f64>, room: &Room, solids: &[Solid], rgb: &mut [f32], depth: &mut [f32]) {
+pub fn render_rgb(
+    table: &RayTable,
+    room_from_camera: &Isometry3<f64>,
+    room: &Room,
+    solids: &[Solid],
+    rgb: &mut [f32],
+    depth: &mut [f32],
+) {
     render_room(table, room_from_camera, room, rgb, depth);
     render_solids(table, room_from_camera, solids, rgb, depth);
 }
 
 /// The floor, the walls and beyond, hit analytically for every pixel.
 #[inline(never)]
-fn render_room(table: &RayTable, room_from_camera: &Isometry3<f64>, room: &Room, rgb: &mut [f32], depth: &mut [f32]) {
+fn render_room(
+    table: &RayTable,
+    room_from_camera: &Isometry3<f64>,
+    room: &Room,
+    rgb: &mut [f32],
+    depth: &mut [f32],
+) {
     let r_cam = room_from_camera.rotation.to_rotation_matrix().into_inner().cast::<f32>();
     // optical → camera (eq. 2.17 inverse): x_c = z_o, y_c = −x_o, z_c = −y_o
     let o = room_from_camera.translation.vector;
@@ -186,8 +206,10 @@ fn render_room(table: &RayTable, room_from_camera: &Isometry3<f64>, room: &Room,
     // constant normals, constant shading: the floor and each wall's colour once per frame
     let k_floor = shade([1.0; 3], Vector3::new(0.0, 0.0, 1.0))[0];
     let floor = room.floor;
-    let wall_x = [shade(room.wall, Vector3::new(1.0, 0.0, 0.0)), shade(room.wall, Vector3::new(-1.0, 0.0, 0.0))];
-    let wall_y = [shade(room.wall, Vector3::new(0.0, 1.0, 0.0)), shade(room.wall, Vector3::new(0.0, -1.0, 0.0))];
+    let wall_x =
+        [shade(room.wall, Vector3::new(1.0, 0.0, 0.0)), shade(room.wall, Vector3::new(-1.0, 0.0, 0.0))];
+    let wall_y =
+        [shade(room.wall, Vector3::new(0.0, 1.0, 0.0)), shade(room.wall, Vector3::new(0.0, -1.0, 0.0))];
     for ((ray, px), dep) in table.rays.iter().zip(rgb.chunks_exact_mut(3)).zip(depth.iter_mut()) {
         let d = r_cam * Vector3::new(ray.z, -ray.x, -ray.y);
         let (dx, dy, dz) = (d.x, d.y, d.z);
@@ -200,7 +222,11 @@ fn render_room(table: &RayTable, room_from_camera: &Isometry3<f64>, room: &Room,
             if x.abs() <= hs && y.abs() <= hs {
                 // the room is convex: a ray from inside reaching the floor inside crosses no wall
                 let tex = floor_texture(x, y);
-                px.copy_from_slice(&[(floor[0] + tex) * k_floor, (floor[1] + tex) * k_floor, (floor[2] + tex) * k_floor]);
+                px.copy_from_slice(&[
+                    (floor[0] + tex) * k_floor,
+                    (floor[1] + tex) * k_floor,
+                    (floor[2] + tex) * k_floor,
+                ]);
                 *dep = t;
                 continue;
             }
@@ -211,7 +237,11 @@ fn render_room(table: &RayTable, room_from_camera: &Isometry3<f64>, room: &Room,
             if d.abs() > 1e-12 {
                 let (plane, side) = if d > 0.0 { (hs, 1) } else { (-hs, 0) };
                 let t = (plane - o) / d;
-                if t > 0.0 && t < best_t && (0.0..=wall_h).contains(&(oz + t * dz)) && (o2 + t * d2).abs() <= hs {
+                if t > 0.0
+                    && t < best_t
+                    && (0.0..=wall_h).contains(&(oz + t * dz))
+                    && (o2 + t * d2).abs() <= hs
+                {
                     best_t = t;
                     colour = shades[side];
                 }
@@ -226,18 +256,28 @@ fn render_room(table: &RayTable, room_from_camera: &Isometry3<f64>, room: &Room,
 
 /// Draws the solids over the background, each on the pixels its projected bounds cover.
 #[inline(never)]
-fn render_solids(table: &RayTable, room_from_camera: &Isometry3<f64>, solids: &[Solid], rgb: &mut [f32], depth: &mut [f32]) {
+fn render_solids(
+    table: &RayTable,
+    room_from_camera: &Isometry3<f64>,
+    solids: &[Solid],
+    rgb: &mut [f32],
+    depth: &mut [f32],
+) {
     let o = room_from_camera.translation.vector;
     let camera_from_room = room_from_camera.inverse();
     let mut spans = [(0u16, 0u16); H];
     for s in solids {
         let camera_from_box = camera_from_room * s.pose;
-        let Some((u0, v0, u1, v1)) = projected_bounds(table.camera(), &camera_from_box, &s.half) else { continue };
+        let Some((u0, v0, u1, v1)) = projected_bounds(table.camera(), &camera_from_box, &s.half) else {
+            continue;
+        };
         // per-row spans of the silhouette where the lens model allows, else the rectangle
         let tight = silhouette_spans(table.camera(), table.max_radius, &camera_from_box, &s.half, &mut spans);
         let box_from_room = s.pose.inverse();
         let oc = (box_from_room * Point3::from(o)).coords.cast::<f32>();
-        let rot = (box_from_room.rotation.to_rotation_matrix().into_inner() * room_from_camera.rotation.to_rotation_matrix().into_inner()).cast::<f32>();
+        let rot = (box_from_room.rotation.to_rotation_matrix().into_inner()
+            * room_from_camera.rotation.to_rotation_matrix().into_inner())
+        .cast::<f32>();
         let half = s.half.cast::<f32>();
         let rot_room = s.pose.rotation.to_rotation_matrix().into_inner().cast::<f32>();
         for v in v0..v1 {
@@ -269,7 +309,13 @@ const SPAN_MARGIN: f64 = 1.5;
 /// crossing it, widened by [`SPAN_MARGIN`]. Rows not crossed get an empty span. Returns
 /// `false` (spans unusable) when a sample lies behind the camera or outside the lens model's
 /// monotonic domain (`max_radius`, normalized).
-fn silhouette_spans(camera: &CameraModel, max_radius: f64, camera_from_box: &Isometry3<f64>, half: &Vector3<f64>, spans: &mut [(u16, u16); H]) -> bool {
+fn silhouette_spans(
+    camera: &CameraModel,
+    max_radius: f64,
+    camera_from_box: &Isometry3<f64>,
+    half: &Vector3<f64>,
+    spans: &mut [(u16, u16); H],
+) -> bool {
     let mut lo = [f64::INFINITY; H];
     let mut hi = [f64::NEG_INFINITY; H];
     let corner = |k: usize| {
@@ -323,15 +369,23 @@ fn silhouette_spans(camera: &CameraModel, max_radius: f64, camera_from_box: &Iso
 /// The pixel rectangle covering a box's projection (with a margin), or the whole image when
 /// a corner is behind the camera or outside the lens model's domain; `None` when the box is
 /// entirely behind the camera.
-fn projected_bounds(camera: &CameraModel, camera_from_box: &Isometry3<f64>, half: &Vector3<f64>) -> Option<(usize, usize, usize, usize)> {
+fn projected_bounds(
+    camera: &CameraModel,
+    camera_from_box: &Isometry3<f64>,
+    half: &Vector3<f64>,
+) -> Option<(usize, usize, usize, usize)> {
     // Cull by the bounding sphere against a frustum wider than the lens (±32° x ±26°).
     let c = camera_from_box.translation.vector;
     let r = half.norm();
     let (th, tv) = (32f64.to_radians().tan(), 26f64.to_radians().tan());
-    if c.x < -r || c.y.abs() - c.x * th > r * (1.0 + th * th).sqrt() || c.z.abs() - c.x * tv > r * (1.0 + tv * tv).sqrt() {
+    if c.x < -r
+        || c.y.abs() - c.x * th > r * (1.0 + th * th).sqrt()
+        || c.z.abs() - c.x * tv > r * (1.0 + tv * tv).sqrt()
+    {
         return None;
     }
-    let (mut u0, mut v0, mut u1, mut v1) = (f64::INFINITY, f64::INFINITY, f64::NEG_INFINITY, f64::NEG_INFINITY);
+    let (mut u0, mut v0, mut u1, mut v1) =
+        (f64::INFINITY, f64::INFINITY, f64::NEG_INFINITY, f64::NEG_INFINITY);
     // Corners in the Nao camera frame (x forward). Corners behind the near plane are replaced
     // by the points where the box's edges cross it, so a link reaching behind the camera
     // still gets the bounds of its visible part, not the whole image.
@@ -427,21 +481,54 @@ pub fn rgb_to_yuyv(rgb: &[f32], noise_sigma: f32, rng: &mut impl Rng, out: &mut 
 
 /// As [`rgb_to_yuyv`] with a prepared noise table. The noise is independent per RGB channel
 /// (correlated in YUV, as a sensor's is).
-pub fn rgb_to_yuyv_with(rgb: &[f32], noise_sigma: f32, rng: &mut impl Rng, table: &NoiseTable, out: &mut [u8]) {
+pub fn rgb_to_yuyv_with(
+    rgb: &[f32],
+    noise_sigma: f32,
+    rng: &mut impl Rng,
+    table: &NoiseTable,
+    out: &mut [u8],
+) {
     rgb_to_yuyv_blend(rgb, None, noise_sigma, rng, table, out)
 }
 
 /// As [`rgb_to_yuyv_with`] of the mean of `rgb` and `other` when given (a blurred exposure).
-fn rgb_to_yuyv_blend(rgb: &[f32], other: Option<&[f32]>, noise_sigma: f32, rng: &mut impl Rng, table: &NoiseTable, out: &mut [u8]) {
+fn rgb_to_yuyv_blend(
+    rgb: &[f32],
+    other: Option<&[f32]>,
+    noise_sigma: f32,
+    rng: &mut impl Rng,
+    table: &NoiseTable,
+    out: &mut [u8],
+) {
     match other {
-        Some(other) => convert_pairs(rgb.chunks_exact(6).zip(other.chunks_exact(6)).map(|(a, b)| core::array::from_fn(|c| 0.5 * (a[c] + b[c]))), noise_sigma, rng, table, out),
-        None => convert_pairs(rgb.chunks_exact(6).map(|a| core::array::from_fn(|c| a[c])), noise_sigma, rng, table, out),
+        Some(other) => convert_pairs(
+            rgb.chunks_exact(6)
+                .zip(other.chunks_exact(6))
+                .map(|(a, b)| core::array::from_fn(|c| 0.5 * (a[c] + b[c]))),
+            noise_sigma,
+            rng,
+            table,
+            out,
+        ),
+        None => convert_pairs(
+            rgb.chunks_exact(6).map(|a| core::array::from_fn(|c| a[c])),
+            noise_sigma,
+            rng,
+            table,
+            out,
+        ),
     }
 }
 
 /// The YUYV conversion of a stream of RGB pixel pairs (see [`rgb_to_yuyv`]).
 #[inline(always)]
-fn convert_pairs(pairs: impl Iterator<Item = [f32; 6]>, noise_sigma: f32, rng: &mut impl Rng, table: &NoiseTable, out: &mut [u8]) {
+fn convert_pairs(
+    pairs: impl Iterator<Item = [f32; 6]>,
+    noise_sigma: f32,
+    rng: &mut impl Rng,
+    table: &NoiseTable,
+    out: &mut [u8],
+) {
     // clamped to 0..255, then rounded to the nearest integer (ties to even)
     let q = |v: f32| round_small(fmax(0.0, fmin(v, 255.0))) as u8;
     let k0: usize = rng.random::<u32>() as usize;
@@ -534,7 +621,8 @@ impl Renderer {
     /// The room and the solids as seen from `room_from_camera` into `rgb`/`depth`, reusing
     /// the room's image when the camera has not moved (bit-equal pose, same room).
     fn render_view(&mut self, room_from_camera: &Isometry3<f64>, room: &Room, solids: &[Solid], blur: bool) {
-        let hit = self.reuse_room && self.room_key.as_ref().is_some_and(|(pose, r)| pose == room_from_camera && r == room);
+        let hit = self.reuse_room
+            && self.room_key.as_ref().is_some_and(|(pose, r)| pose == room_from_camera && r == room);
         if !hit {
             render_room(&self.table, room_from_camera, room, &mut self.room_rgb, &mut self.room_depth);
             self.room_key = Some((*room_from_camera, room.clone()));
@@ -599,7 +687,11 @@ mod tests {
     /// A thin 5 cm tile: its silhouette's centroid is its projected centre (a cube's is not:
     /// its top and side faces bias the centroid).
     fn blue_tile(x: f64, y: f64) -> Solid {
-        Solid { pose: Isometry3::translation(x, y, 0.001), half: Vector3::new(0.025, 0.025, 0.001), colour: [30.0, 60.0, 200.0] }
+        Solid {
+            pose: Isometry3::translation(x, y, 0.001),
+            half: Vector3::new(0.025, 0.025, 0.001),
+            colour: [30.0, 60.0, 200.0],
+        }
     }
 
     #[test]
@@ -616,14 +708,26 @@ mod tests {
             let mut out = vec![0u8; W * H * 2];
             r.render(&pose, None, &Room::default(), &solids, 0.0, &mut rng, &mut out);
             let f = YuyvFrame::new(&out).unwrap();
-            let blob = find_saturated_blob(&f, BBox::FULL, 100, 20, &mut labeller).unwrap().expect("cube visible");
+            let blob =
+                find_saturated_blob(&f, BBox::FULL, 100, 20, &mut labeller).unwrap().expect("cube visible");
             let b = blob.bbox;
-            assert!(b.x > 0 && b.y > 0 && b.x + b.w < 320 && b.y + b.h < 240, "test tile must not touch the border: {b:?}");
+            assert!(
+                b.x > 0 && b.y > 0 && b.x + b.w < 320 && b.y + b.h < 240,
+                "test tile must not touch the border: {b:?}"
+            );
             // the cube's visible centre: project its centre (the top face biases the blob slightly)
             let p = pose.inverse() * Point3::from(target);
-            let px = cam.project(&nao_geom::frames::Point3::<nao_geom::frames::Optical>::new(-p.y, -p.z, p.x)).unwrap();
+            let px = cam
+                .project(&nao_geom::frames::Point3::<nao_geom::frames::Optical>::new(-p.y, -p.z, p.x))
+                .unwrap();
             let d = ((blob.centroid.0 - px.x).powi(2) + (blob.centroid.1 - px.y).powi(2)).sqrt();
-            assert!(d < 1.0, "cube at {cx},{cy}: blob {:?} vs projected ({:.1},{:.1})", blob.centroid, px.x, px.y);
+            assert!(
+                d < 1.0,
+                "cube at {cx},{cy}: blob {:?} vs projected ({:.1},{:.1})",
+                blob.centroid,
+                px.x,
+                px.y
+            );
         }
     }
 
@@ -635,9 +739,33 @@ mod tests {
         let mut a = vec![0u8; W * H * 2];
         let mut b = vec![0u8; W * H * 2];
         let mut c = vec![0u8; W * H * 2];
-        r.render(&pose, None, &Room::default(), &solids, 2.0, &mut rand_chacha::ChaCha8Rng::seed_from_u64(5), &mut a);
-        r.render(&pose, None, &Room::default(), &solids, 2.0, &mut rand_chacha::ChaCha8Rng::seed_from_u64(5), &mut b);
-        r.render(&pose, None, &Room::default(), &solids, 2.0, &mut rand_chacha::ChaCha8Rng::seed_from_u64(6), &mut c);
+        r.render(
+            &pose,
+            None,
+            &Room::default(),
+            &solids,
+            2.0,
+            &mut rand_chacha::ChaCha8Rng::seed_from_u64(5),
+            &mut a,
+        );
+        r.render(
+            &pose,
+            None,
+            &Room::default(),
+            &solids,
+            2.0,
+            &mut rand_chacha::ChaCha8Rng::seed_from_u64(5),
+            &mut b,
+        );
+        r.render(
+            &pose,
+            None,
+            &Room::default(),
+            &solids,
+            2.0,
+            &mut rand_chacha::ChaCha8Rng::seed_from_u64(6),
+            &mut c,
+        );
         assert_eq!(a, b);
         assert_ne!(a, c);
     }
@@ -660,10 +788,18 @@ mod tests {
         assert_eq!(fresh, reused);
         // and it lies between the two sharp views, differing from both at the cube's edges
         let sharp_end = frame(&mut Renderer::new(&BOTTOM_CAMERA_V33), &end, None);
-        let between = fresh.iter().zip(&sharp_start).zip(&sharp_end).all(|((&m, &a), &b)| m as i32 >= a.min(b) as i32 - 1 && m as i32 <= a.max(b) as i32 + 1);
+        let between = fresh
+            .iter()
+            .zip(&sharp_start)
+            .zip(&sharp_end)
+            .all(|((&m, &a), &b)| m as i32 >= a.min(b) as i32 - 1 && m as i32 <= a.max(b) as i32 + 1);
         assert!(between, "a blurred byte outside its two views");
-        let differ = |a: &[u8], b: &[u8]| a.iter().zip(b).filter(|(x, y)| (**x as i32 - **y as i32).abs() > 8).count();
-        assert!(differ(&fresh, &sharp_end) > 100 && differ(&fresh, &sharp_start) > 100, "blur smears the cube");
+        let differ =
+            |a: &[u8], b: &[u8]| a.iter().zip(b).filter(|(x, y)| (**x as i32 - **y as i32).abs() > 8).count();
+        assert!(
+            differ(&fresh, &sharp_end) > 100 && differ(&fresh, &sharp_start) > 100,
+            "blur smears the cube"
+        );
     }
 
     #[test]
@@ -674,15 +810,30 @@ mod tests {
         let mut r = Renderer::new(&cam);
         let pose = camera_pose(0.0, 0.0, 0.3, 0.35, 0.0);
         let mut out = vec![0u8; W * H * 2];
-        r.render(&pose, None, &Room::default(), &[], 0.0, &mut rand_chacha::ChaCha8Rng::seed_from_u64(1), &mut out);
+        r.render(
+            &pose,
+            None,
+            &Room::default(),
+            &[],
+            0.0,
+            &mut rand_chacha::ChaCha8Rng::seed_from_u64(1),
+            &mut out,
+        );
         // predicted row of the wall foot in the image column of the principal point
         let foot = pose.inverse() * Point3::new(1.0, 0.0, 0.0);
-        let px = cam.project(&nao_geom::frames::Point3::<nao_geom::frames::Optical>::new(-foot.y, -foot.z, foot.x)).unwrap();
+        let px = cam
+            .project(&nao_geom::frames::Point3::<nao_geom::frames::Optical>::new(-foot.y, -foot.z, foot.x))
+            .unwrap();
         let col = px.x.round() as usize;
         let luma = |v: usize| out[v * 640 + (col & !1) * 2] as f64;
         // white wall above the foot, darker floor below
         let row = px.y.round() as usize;
-        assert!(luma(row - 2) > 145.0 && luma(row + 2) < 140.0, "wall {} floor {}", luma(row - 2), luma(row + 2));
+        assert!(
+            luma(row - 2) > 145.0 && luma(row + 2) < 140.0,
+            "wall {} floor {}",
+            luma(row - 2),
+            luma(row + 2)
+        );
         // and the boundary is within a pixel of the prediction
         let edge = (row - 4..row + 4).find(|&v| luma(v) > 145.0 && luma(v + 1) < 140.0).expect("an edge");
         assert!((edge as f64 + 0.5 - px.y).abs() <= 1.0, "edge {edge} vs {:.2}", px.y);

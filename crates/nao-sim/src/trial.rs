@@ -39,7 +39,8 @@ impl TrialSetup {
     /// heading, one blue cube ≥ 0.30 m from the border and ≥ 0.25 m from the robot.
     pub fn random(seed: u64, robot: RobotKind) -> Self {
         let mut rng = ChaCha8Rng::seed_from_u64(seed ^ 0xC0FFEE);
-        let robot_pose: [f64; 3] = [rng.random_range(-0.2..0.2), rng.random_range(-0.2..0.2), rng.random_range(-3.14159..3.14159)];
+        let robot_pose: [f64; 3] =
+            [rng.random_range(-0.2..0.2), rng.random_range(-0.2..0.2), rng.random_range(-3.14159..3.14159)];
         let cube = loop {
             let (x, y): (f64, f64) = (rng.random_range(-0.7..0.7), rng.random_range(-0.7..0.7));
             if (x - robot_pose[0]).hypot(y - robot_pose[1]) > 0.25 {
@@ -75,21 +76,32 @@ pub trait Observer {
 pub fn world_of(setup: &TrialSetup) -> World {
     let colour = colour_rgb(&setup.cube.2).unwrap_or([25.0, 55.0, 190.0]);
     let sim = SimParams::default();
-    let cube = Cube { position: Vector3::new(setup.cube.0, setup.cube.1, sim.cube_size / 2.0), yaw: 0.3, colour };
+    let cube =
+        Cube { position: Vector3::new(setup.cube.0, setup.cube.1, sim.cube_size / 2.0), yaw: 0.3, colour };
     World::new(setup.seed, setup.robot_pose, vec![cube], sim, setup.robot == RobotKind::Another)
 }
 
 /// Runs one trial to its end (or its time limit).
-pub fn run_trial(setup: &TrialSetup, params: &ControlParams, observer: Option<&mut dyn Observer>) -> TrialResult {
+pub fn run_trial(
+    setup: &TrialSetup,
+    params: &ControlParams,
+    observer: Option<&mut dyn Observer>,
+) -> TrialResult {
     let mut world = world_of(setup);
     run_trial_in(&mut world, params, observer, setup.time_limit)
 }
 
 /// Runs the pick-up machine on an existing world until it ends or `time_limit` (simulated s).
-pub fn run_trial_in(world: &mut World, params: &ControlParams, observer: Option<&mut dyn Observer>, time_limit: f64) -> TrialResult {
+pub fn run_trial_in(
+    world: &mut World,
+    params: &ControlParams,
+    observer: Option<&mut dyn Observer>,
+    time_limit: f64,
+) -> TrialResult {
     let mut hue = [0.0f32; BINS];
     hue[0] = 1.0;
-    let placeholder = ObjectModel::from_counts(hue, hue, [[1.0; BINS]; BINS], Mode::Separable).expect("valid placeholder");
+    let placeholder =
+        ObjectModel::from_counts(hue, hue, [[1.0; BINS]; BINS], Mode::Separable).expect("valid placeholder");
     let mut tracker = Box::new(Tracker::new(placeholder, TrackerParams::default()));
     let mut labeller = Box::new(Labeller::new());
     let start = world.time();
@@ -111,11 +123,19 @@ pub fn run_trial_in(world: &mut World, params: &ControlParams, observer: Option<
     let (success, reason) = match machine.state() {
         StateKind::Done if held => (true, None),
         StateKind::Done => (false, Some("hand check false positive".to_string())),
-        StateKind::Failed(FailureReason::HandCheckFailed) if held => (false, Some("hand is empty (misdetection)".to_string())),
+        StateKind::Failed(FailureReason::HandCheckFailed) if held => {
+            (false, Some("hand is empty (misdetection)".to_string()))
+        }
         StateKind::Failed(r) => (false, Some(r.name().to_string())),
         _ => (false, Some("time limit".to_string())),
     };
-    TrialResult { success, attempts: machine.attempt(), failure_reason: reason, duration_s: world.time() - start, transitions }
+    TrialResult {
+        success,
+        attempts: machine.attempt(),
+        failure_reason: reason,
+        duration_s: world.time() - start,
+        transitions,
+    }
 }
 
 /// Runs `trials` trials of an experiment in `threads` worker threads; trial `i` uses
@@ -165,12 +185,24 @@ pub fn table(results: &[TrialResult]) -> String {
     let by = |k: u32| ok.iter().filter(|r| r.attempts == k).count();
     let mut s = String::new();
     s.push_str("Outcome of the experiment                 Number  Percent\n");
-    s.push_str(&format!("Pick up was successful                    {:>6}  {:>6.1}\n", ok.len(), pct(ok.len(), n)));
-    for (k, name) in [(1, "Nao grasped the cube the first time"), (2, "Nao needed two trials"), (3, "Nao needed three trials")] {
+    s.push_str(&format!(
+        "Pick up was successful                    {:>6}  {:>6.1}\n",
+        ok.len(),
+        pct(ok.len(), n)
+    ));
+    for (k, name) in [
+        (1, "Nao grasped the cube the first time"),
+        (2, "Nao needed two trials"),
+        (3, "Nao needed three trials"),
+    ] {
         s.push_str(&format!("  {:<39} {:>6}  {:>6.1}\n", name, by(k), pct(by(k), ok.len())));
     }
     let failed = results.len() - ok.len();
-    s.push_str(&format!("Pick up failed                            {:>6}  {:>6.1}\n\n", failed, pct(failed, n)));
+    s.push_str(&format!(
+        "Pick up failed                            {:>6}  {:>6.1}\n\n",
+        failed,
+        pct(failed, n)
+    ));
     s.push_str("Reasons for failing                       Number\n");
     let mut reasons: Vec<(String, usize)> = Vec::new();
     for r in results.iter().filter(|r| !r.success) {

@@ -204,7 +204,13 @@ impl World {
     /// A world: the robot's Nao frame at `robot_pose` (x, y, θ) in the room, and the cubes.
     /// `another_robot` perturbs the camera calibration (Table 5.5 spread) and the joint
     /// encoders (fixed offsets, σ 0.01 rad) (§5.8).
-    pub fn new(seed: u64, robot_pose: [f64; 3], cubes: Vec<Cube>, params: SimParams, another_robot: bool) -> Self {
+    pub fn new(
+        seed: u64,
+        robot_pose: [f64; 3],
+        cubes: Vec<Cube>,
+        params: SimParams,
+        another_robot: bool,
+    ) -> Self {
         let model = RobotModel::nao_v33();
         let mut rng = ChaCha8Rng::seed_from_u64(seed);
         let q = standing(&model);
@@ -237,10 +243,15 @@ impl World {
         let true_top_camera = nao_geom::camera::TOP_CAMERA_V33;
         let top_renderer = Renderer::new(&true_top_camera);
         let temperature = params.start_temperature;
-        let cube_rotation: Vec<UnitQuaternion<f64>> = cubes.iter().map(|c| UnitQuaternion::from_euler_angles(0.0, 0.0, c.yaw)).collect();
+        let cube_rotation: Vec<UnitQuaternion<f64>> =
+            cubes.iter().map(|c| UnitQuaternion::from_euler_angles(0.0, 0.0, c.yaw)).collect();
         let physics = {
             let room = Room::default();
-            let poses: Vec<Isometry3<f64>> = cubes.iter().zip(&cube_rotation).map(|(c, r)| Isometry3::from_parts(Translation3::from(c.position), *r)).collect();
+            let poses: Vec<Isometry3<f64>> = cubes
+                .iter()
+                .zip(&cube_rotation)
+                .map(|(c, r)| Isometry3::from_parts(Translation3::from(c.position), *r))
+                .collect();
             // every link with a collision shape is a kinematic body, except the fingers: they
             // are under-actuated and spring-loaded on the real hand, and yield on a cube
             let mut parts = Vec::new();
@@ -252,12 +263,24 @@ impl World {
                     parts.push((l, s.link_from_shape, s.kind.box_half_extents()));
                 }
             }
-            crate::physics::Physics::new(room.half_size, room.wall_height, params.dt, params.cube_size, crate::physics::Materials::default(), &poses, &parts)
+            crate::physics::Physics::new(
+                room.half_size,
+                room.wall_height,
+                params.dt,
+                params.cube_size,
+                crate::physics::Materials::default(),
+                &poses,
+                &parts,
+            )
         };
         let link = |n: &str| model.link(n).unwrap_or(0);
         let legs = [LegSide::Left, LegSide::Right].map(|side| {
             let p = side.prefix();
-            (link(&format!("{p}Pelvis")), link(&format!("{}_ankle", p.to_lowercase())), model.leg_joints(side).unwrap_or([0; 6]))
+            (
+                link(&format!("{p}Pelvis")),
+                link(&format!("{}_ankle", p.to_lowercase())),
+                model.leg_joints(side).unwrap_or([0; 6]),
+            )
         });
         let hand_link = link("r_gripper");
         let mut w = Self {
@@ -359,7 +382,15 @@ impl World {
     fn animate_legs(&mut self, stride: [f64; 2], turn: f64) {
         let phase = (1.0 - (self.next_step - self.t) * self.params.step_hz).clamp(0.0, 1.0);
         let poses = self.model.forward(&self.q);
-        let Some(centre) = self.model.link("r_sole").ok().zip(self.model.link("l_sole").ok()).map(|(r, l)| (poses[r].translation.vector + poses[l].translation.vector) / 2.0) else { return };
+        let Some(centre) = self
+            .model
+            .link("r_sole")
+            .ok()
+            .zip(self.model.link("l_sole").ok())
+            .map(|(r, l)| (poses[r].translation.vector + poses[l].translation.vector) / 2.0)
+        else {
+            return;
+        };
         let mut shown = self.q.clone();
         let sides = [LegSide::Left, LegSide::Right];
         let targets: Vec<(Vector3<f64>, f64)> = sides
@@ -368,17 +399,31 @@ impl World {
             .map(|(&side, (hip, ankle, _))| {
                 let swinging = (side == LegSide::Left) == self.swing_left;
                 let k = if swinging { -(1.0 - 2.0 * phase) } else { 1.0 - 2.0 * phase };
-                let lift = if swinging { self.params.step_height * (std::f64::consts::PI * phase).sin() } else { 0.0 };
+                let lift = if swinging {
+                    self.params.step_height * (std::f64::consts::PI * phase).sin()
+                } else {
+                    0.0
+                };
                 let yaw = 0.5 * turn * k;
                 let standing = poses[ankle].translation.vector;
                 let mut from_centre = standing - centre;
                 from_centre.z = 0.0;
-                let turned = centre + nalgebra::Rotation3::from_axis_angle(&Vector3::z_axis(), yaw) * from_centre + Vector3::new(0.0, 0.0, standing.z - centre.z);
-                (turned + Vector3::new(0.5 * stride[0] * k, 0.5 * stride[1] * k, lift) - poses[hip].translation.vector, yaw)
+                let turned = centre
+                    + nalgebra::Rotation3::from_axis_angle(&Vector3::z_axis(), yaw) * from_centre
+                    + Vector3::new(0.0, 0.0, standing.z - centre.z);
+                (
+                    turned + Vector3::new(0.5 * stride[0] * k, 0.5 * stride[1] * k, lift)
+                        - poses[hip].translation.vector,
+                    yaw,
+                )
             })
             .collect();
         let stance = usize::from(self.swing_left); // index into `sides`: Left 0, Right 1
-        let Ok(h) = self.model.hip_yaw_pitch_for_sole_yaw(sides[stance], targets[stance].0, targets[stance].1) else { return };
+        let Ok(h) =
+            self.model.hip_yaw_pitch_for_sole_yaw(sides[stance], targets[stance].0, targets[stance].1)
+        else {
+            return;
+        };
         for ((&side, (_, _, joints)), (target, _)) in sides.iter().zip(self.legs).zip(&targets) {
             let Ok((q, _)) = self.model.ik_leg(side, *target, h) else { return };
             // HipYawPitch is shared (the right one mimics the left); then the five IK joints
@@ -398,7 +443,9 @@ impl World {
     /// floor, oriented like the right sole (feet flat). Plus the walking sway.
     fn nao_from_torso_of(&self, q: &[f64], with_sway: bool) -> Isometry3<f64> {
         let poses = self.model.forward(q);
-        let (Ok(r), Ok(l)) = (self.model.link("r_sole"), self.model.link("l_sole")) else { return Isometry3::identity() };
+        let (Ok(r), Ok(l)) = (self.model.link("r_sole"), self.model.link("l_sole")) else {
+            return Isometry3::identity();
+        };
         let mid = (poses[r].translation.vector + poses[l].translation.vector) / 2.0;
         let torso_from_nao = Isometry3::from_parts(Translation3::from(mid), poses[r].rotation);
         let mut iso = torso_from_nao.inverse();
@@ -443,7 +490,11 @@ impl World {
                 continue; // the camera sits inside these
             }
             for s in &link.shapes {
-                out.push(Solid { pose: room_from_torso * poses[i] * s.link_from_shape, half: s.kind.box_half_extents(), colour: [215.0, 215.0, 212.0] });
+                out.push(Solid {
+                    pose: room_from_torso * poses[i] * s.link_from_shape,
+                    half: s.kind.box_half_extents(),
+                    colour: [215.0, 215.0, 212.0],
+                });
             }
         }
         out
@@ -454,7 +505,15 @@ impl World {
         let solids = self.solids();
         let blur = if self.walking() { self.last_camera_pose } else { None };
         let mut frame = std::mem::take(&mut self.frame);
-        self.renderer.render(&cam, blur.as_ref(), &self.room, &solids, self.params.pixel_noise, &mut self.rng, &mut frame);
+        self.renderer.render(
+            &cam,
+            blur.as_ref(),
+            &self.room,
+            &solids,
+            self.params.pixel_noise,
+            &mut self.rng,
+            &mut frame,
+        );
         self.frame = frame;
         self.last_camera_pose = Some(cam);
         self.seq += 1;
@@ -523,10 +582,19 @@ impl World {
                     let n = Normal::new(0.0, 1.0).expect("unit normal");
                     let turn = cmd[2].abs();
                     let sigma = self.params.slip_sigma + self.params.turn_slip_sigma * turn;
-                    self.step_slip = [1.0 - 0.04 + sigma * n.sample(&mut self.rng), 0.02 * turn * n.sample(&mut self.rng)];
+                    self.step_slip =
+                        [1.0 - 0.04 + sigma * n.sample(&mut self.rng), 0.02 * turn * n.sample(&mut self.rng)];
                 }
-                let v = [cmd[0] * self.params.max_vx, cmd[1] * self.params.max_vy, cmd[2] * self.params.max_vtheta];
-                let (dx, dy, dth) = (v[0] * self.step_slip[0] * dt, v[1] * self.step_slip[0] * dt + self.step_slip[1] * dt, v[2] * (1.0 + 0.5 * (self.step_slip[0] - 1.0)) * dt);
+                let v = [
+                    cmd[0] * self.params.max_vx,
+                    cmd[1] * self.params.max_vy,
+                    cmd[2] * self.params.max_vtheta,
+                ];
+                let (dx, dy, dth) = (
+                    v[0] * self.step_slip[0] * dt,
+                    v[1] * self.step_slip[0] * dt + self.step_slip[1] * dt,
+                    v[2] * (1.0 + 0.5 * (self.step_slip[0] - 1.0)) * dt,
+                );
                 let th = self.base[2];
                 self.base[0] += dx * th.cos() - dy * th.sin();
                 self.base[1] += dx * th.sin() + dy * th.cos();
@@ -560,8 +628,13 @@ impl World {
             if debug {
                 let touching = self.physics.links_touching(i);
                 if !touching.is_empty() {
-                    let names: Vec<&str> = touching.iter().map(|&l| self.model.links()[l].name.as_str()).collect();
-                    eprintln!("t {:.2}: cube {i} touched by {names:?}, velocity {:.3?}", self.t, self.physics.cube_velocity(i).unwrap_or_default().as_slice());
+                    let names: Vec<&str> =
+                        touching.iter().map(|&l| self.model.links()[l].name.as_str()).collect();
+                    eprintln!(
+                        "t {:.2}: cube {i} touched by {names:?}, velocity {:.3?}",
+                        self.t,
+                        self.physics.cube_velocity(i).unwrap_or_default().as_slice()
+                    );
                 }
             }
             if let Some(p) = self.physics.cube_pose(i) {
@@ -601,7 +674,12 @@ impl World {
 
     fn sensed_angles(&mut self) -> JointAngles {
         // `body_angles()` by field, so the generator can be borrowed mutably beside it
-        encoder_reading(self.q_shown.as_deref().unwrap_or(&self.q), &self.q_bias, self.params.encoder_sigma, &mut self.rng)
+        encoder_reading(
+            self.q_shown.as_deref().unwrap_or(&self.q),
+            &self.q_bias,
+            self.params.encoder_sigma,
+            &mut self.rng,
+        )
     }
 
     fn grasp_check(&mut self) {
@@ -627,11 +705,16 @@ impl World {
             // cube must fit the opening.
             let (thumb, tips) = (Vector3::new(0.003, -0.003, -0.042), Vector3::new(0.054, 0.0, 0.009));
             let m = 0.6 * half;
-            let inside = p.x >= thumb.x - m && p.x <= tips.x + m && p.z >= thumb.z - m && p.z <= tips.z + m && p.y.abs() <= 0.035;
+            let inside = p.x >= thumb.x - m
+                && p.x <= tips.x + m
+                && p.z >= thumb.z - m
+                && p.z <= tips.z + m
+                && p.y.abs() <= 0.035;
             let opening = (tips - thumb).norm();
             if inside && half * 2.0 <= opening {
                 // the pincer centres the cube between thumb and fingers, keeping its turn
-                let rotation = hand.rotation.inverse() * self.cube_rotation.get(i).copied().unwrap_or_default();
+                let rotation =
+                    hand.rotation.inverse() * self.cube_rotation.get(i).copied().unwrap_or_default();
                 self.hand_from_held = Isometry3::from_parts(Translation3::new(0.03, 0.0, -0.025), rotation);
                 self.held = Some(i);
                 return;
@@ -665,10 +748,21 @@ pub fn standing(model: &RobotModel) -> JointAngles {
         model,
         &mut q,
         &[
-            ("LHipPitch", -0.45), ("RHipPitch", -0.45), ("LKneePitch", 0.7), ("RKneePitch", 0.7),
-            ("LAnklePitch", -0.25), ("RAnklePitch", -0.25),
-            ("LShoulderPitch", 1.45), ("RShoulderPitch", 1.45), ("LShoulderRoll", 0.2), ("RShoulderRoll", -0.2),
-            ("LElbowRoll", -0.4), ("RElbowRoll", 0.4), ("LElbowYaw", -1.2), ("RElbowYaw", 1.2), ("RHand", 1.0),
+            ("LHipPitch", -0.45),
+            ("RHipPitch", -0.45),
+            ("LKneePitch", 0.7),
+            ("RKneePitch", 0.7),
+            ("LAnklePitch", -0.25),
+            ("RAnklePitch", -0.25),
+            ("LShoulderPitch", 1.45),
+            ("RShoulderPitch", 1.45),
+            ("LShoulderRoll", 0.2),
+            ("RShoulderRoll", -0.2),
+            ("LElbowRoll", -0.4),
+            ("RElbowRoll", 0.4),
+            ("LElbowYaw", -1.2),
+            ("RElbowYaw", 1.2),
+            ("RHand", 1.0),
         ],
     );
     q
@@ -685,11 +779,22 @@ pub fn bowed(model: &RobotModel) -> JointAngles {
         model,
         &mut q,
         &[
-            ("LHipPitch", -1.53), ("RHipPitch", -1.53), ("LKneePitch", 1.2), ("RKneePitch", 1.2),
-            ("LAnklePitch", -1.07), ("RAnklePitch", -1.07),
-            ("LShoulderPitch", 0.35), ("LShoulderRoll", 0.25), ("LElbowRoll", -0.1),
-            ("RShoulderPitch", 0.2), ("RShoulderRoll", -0.25), ("RElbowYaw", 1.5), ("RElbowRoll", 0.6), ("RHand", 1.0),
-            ("HeadPitch", -0.55), ("HeadYaw", -0.25),
+            ("LHipPitch", -1.53),
+            ("RHipPitch", -1.53),
+            ("LKneePitch", 1.2),
+            ("RKneePitch", 1.2),
+            ("LAnklePitch", -1.07),
+            ("RAnklePitch", -1.07),
+            ("LShoulderPitch", 0.35),
+            ("LShoulderRoll", 0.25),
+            ("LElbowRoll", -0.1),
+            ("RShoulderPitch", 0.2),
+            ("RShoulderRoll", -0.25),
+            ("RElbowYaw", 1.5),
+            ("RElbowRoll", 0.6),
+            ("RHand", 1.0),
+            ("HeadPitch", -0.55),
+            ("HeadYaw", -0.25),
         ],
     );
     q
@@ -703,10 +808,20 @@ pub fn sitting(model: &RobotModel) -> JointAngles {
         model,
         &mut q,
         &[
-            ("LHipPitch", -0.8), ("RHipPitch", -0.8), ("LKneePitch", 1.6), ("RKneePitch", 1.6),
-            ("LAnklePitch", -0.8), ("RAnklePitch", -0.8),
-            ("RShoulderPitch", 0.6), ("RShoulderRoll", -0.05), ("RElbowYaw", 1.5), ("RElbowRoll", 0.9),
-            ("LShoulderPitch", 1.4), ("LShoulderRoll", 0.2), ("HeadPitch", -0.3), ("HeadYaw", -0.35),
+            ("LHipPitch", -0.8),
+            ("RHipPitch", -0.8),
+            ("LKneePitch", 1.6),
+            ("RKneePitch", 1.6),
+            ("LAnklePitch", -0.8),
+            ("RAnklePitch", -0.8),
+            ("RShoulderPitch", 0.6),
+            ("RShoulderRoll", -0.05),
+            ("RElbowYaw", 1.5),
+            ("RElbowRoll", 0.9),
+            ("LShoulderPitch", 1.4),
+            ("LShoulderRoll", 0.2),
+            ("HeadPitch", -0.3),
+            ("HeadYaw", -0.35),
         ],
     );
     q
@@ -726,9 +841,17 @@ impl Robot for World {
             if self.top_time < 0.0 {
                 return None;
             }
-            return Some(CameraFrame { image: YuyvFrame::new(&self.top_frame).ok()?, timestamp: self.top_time, sequence: self.top_seq });
+            return Some(CameraFrame {
+                image: YuyvFrame::new(&self.top_frame).ok()?,
+                timestamp: self.top_time,
+                sequence: self.top_seq,
+            });
         }
-        Some(CameraFrame { image: YuyvFrame::new(&self.frame).ok()?, timestamp: self.frame_time, sequence: self.seq })
+        Some(CameraFrame {
+            image: YuyvFrame::new(&self.frame).ok()?,
+            timestamp: self.frame_time,
+            sequence: self.seq,
+        })
     }
     fn sensed(&self) -> SensedState {
         // Sensing draws noise, but the trait's sensed() takes &self: use a derived generator
@@ -736,7 +859,8 @@ impl Robot for World {
         let mut me = ChaCha8Rng::seed_from_u64(self.seq.wrapping_mul(0x9E37_79B9) ^ (self.t * 1e4) as u64);
         let qs = encoder_reading(self.body_angles(), &self.q_bias, self.params.encoder_sigma, &mut me);
         let poses = self.model.forward(&qs);
-        let link = |name: &str| self.model.link(name).map(|l| poses[l]).unwrap_or_else(|_| Isometry3::identity());
+        let link =
+            |name: &str| self.model.link(name).map(|l| poses[l]).unwrap_or_else(|_| Isometry3::identity());
         let (yaw, pitch) = (
             self.model.joint("HeadYaw").map(|k| qs[k]).unwrap_or(0.0),
             self.model.joint("HeadPitch").map(|k| qs[k]).unwrap_or(0.0),
@@ -829,11 +953,15 @@ impl Robot for World {
         };
         let slip = if motion == Motion::BowDown {
             let n = Normal::new(0.0, 1.0).expect("unit normal");
-            [self.params.bow_sigma[0] * n.sample(&mut self.rng), self.params.bow_sigma[1] * n.sample(&mut self.rng)]
+            [
+                self.params.bow_sigma[0] * n.sample(&mut self.rng),
+                self.params.bow_sigma[1] * n.sample(&mut self.rng),
+            ]
         } else {
             [0.0; 2]
         };
-        self.playback = Some(Playback { from: self.q_target.clone(), to, start: self.t, duration, motion, slip });
+        self.playback =
+            Some(Playback { from: self.q_target.clone(), to, start: self.t, duration, motion, slip });
     }
 }
 
@@ -870,7 +998,15 @@ impl World {
         if let Some(cam) = self.frame_in_room("CameraTop_frame") {
             let solids = self.solids();
             let mut frame = std::mem::take(&mut self.top_frame);
-            self.top_renderer.render(&cam, None, &self.room, &solids, self.params.pixel_noise, &mut self.rng, &mut frame);
+            self.top_renderer.render(
+                &cam,
+                None,
+                &self.room,
+                &solids,
+                self.params.pixel_noise,
+                &mut self.rng,
+                &mut frame,
+            );
             self.top_frame = frame;
             self.top_time = self.t;
             self.top_seq += 1;
@@ -887,7 +1023,10 @@ impl World {
     pub fn project_room_point(&self, p: Vector3<f64>) -> Option<(f64, f64)> {
         let cam = self.frame_in_room("CameraBottom_frame")?;
         let c = cam.inverse() * NPoint3::from(p);
-        let px = self.true_camera.project_in_domain(&nao_geom::frames::Point3::<nao_geom::frames::Optical>::new(-c.y, -c.z, c.x)).ok()?;
+        let px = self
+            .true_camera
+            .project_in_domain(&nao_geom::frames::Point3::<nao_geom::frames::Optical>::new(-c.y, -c.z, c.x))
+            .ok()?;
         self.true_camera.contains(px).then_some((px.x, px.y))
     }
 }

@@ -16,11 +16,15 @@ fn bowed_posture_sees_and_reaches_p_o() {
     w.play_motion(Motion::BowDown);
     w.step(4.0);
     let px = w.project_room_point(Vector3::new(0.35 + w.robot_pose()[0], -0.06 + w.robot_pose()[1], 0.025));
-    eprintln!("p_o in the bowed view: {px:?}; torso {:?}", w.frame_in_room("torso").map(|t| t.translation.vector));
+    eprintln!(
+        "p_o in the bowed view: {px:?}; torso {:?}",
+        w.frame_in_room("torso").map(|t| t.translation.vector)
+    );
     assert!(px.is_some(), "p_o must be in the bottom camera's image when bowed");
     // reach: IK of the thumb to 75 mm above p_o, in the torso frame
     let torso = w.frame_in_room("torso").unwrap();
-    let target = torso.inverse() * nalgebra::Point3::new(0.35 + w.robot_pose()[0], -0.06 + w.robot_pose()[1], 0.075);
+    let target =
+        torso.inverse() * nalgebra::Point3::new(0.35 + w.robot_pose()[0], -0.06 + w.robot_pose()[1], 0.075);
     let sol = w.model.ik_right_thumb(target.coords, w.joint_angles());
     assert!(sol.is_ok(), "p_o + 75 mm must be within the right hand's reach: {sol:?}");
 }

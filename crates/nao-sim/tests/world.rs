@@ -23,7 +23,8 @@ fn walking_one_metre_lands_within_the_slip_distribution_and_turning_drifts_more(
     let mut curved_err = Vec::new();
     let mut straight_err = Vec::new();
     for seed in 0..12u64 {
-        let mut w = World::new(seed, [-0.8, 0.0, 0.0], vec![cube(0.7, 0.7, "blue")], SimParams::default(), false);
+        let mut w =
+            World::new(seed, [-0.8, 0.0, 0.0], vec![cube(0.7, 0.7, "blue")], SimParams::default(), false);
         // command 1 m forward at full speed: 1 / 0.0952 s
         w.walk_velocity(1.0, 0.0, 0.0);
         w.step(1.0 / 0.0952);
@@ -31,14 +32,18 @@ fn walking_one_metre_lands_within_the_slip_distribution_and_turning_drifts_more(
         straight.push(p[0] + 0.8);
         straight_err.push(((p[0] + 0.8) - 1.0).hypot(p[1]));
         // the same time walking a curve
-        let mut c = World::new(seed, [-0.5, -0.5, 0.0], vec![cube(0.7, 0.7, "blue")], SimParams::default(), false);
+        let mut c =
+            World::new(seed, [-0.5, -0.5, 0.0], vec![cube(0.7, 0.7, "blue")], SimParams::default(), false);
         c.walk_velocity(0.6, 0.0, 0.5);
         c.step(6.0);
         let ideal_th = 0.5 * 0.83 * 6.0;
         curved_err.push((c.robot_pose()[2] - ideal_th).abs());
     }
     let (m, s) = stats(&straight);
-    eprintln!("walked {m:.3} ± {s:.3} m for 1 m commanded; heading error while turning {:?}", stats(&curved_err));
+    eprintln!(
+        "walked {m:.3} ± {s:.3} m for 1 m commanded; heading error while turning {:?}",
+        stats(&curved_err)
+    );
     assert!((m - 0.96).abs() < 0.05, "mean distance walked ≠ commanded, near the configured 4 % shortfall");
     assert!(s > 0.003 && s < 0.08, "spread from per-step slip");
     // turning drifts more than walking straight (relative heading error vs relative distance error)
@@ -87,7 +92,13 @@ fn the_moving_hand_pushes_a_cube_it_does_not_enclose() {
 }
 
 fn bowed_world(cube_at: Vector3<f64>) -> World {
-    let mut w = World::new(2, [0.0, 0.0, 0.0], vec![Cube { position: cube_at, yaw: 0.0, colour: colour_rgb("blue").unwrap() }], SimParams { bow_sigma: [0.0, 0.0], ..SimParams::default() }, false);
+    let mut w = World::new(
+        2,
+        [0.0, 0.0, 0.0],
+        vec![Cube { position: cube_at, yaw: 0.0, colour: colour_rgb("blue").unwrap() }],
+        SimParams { bow_sigma: [0.0, 0.0], ..SimParams::default() },
+        false,
+    );
     w.play_motion(Motion::BowDown);
     w.step(4.0);
     w
@@ -136,7 +147,8 @@ fn the_hand_appears_in_view_and_occludes_the_cube() {
     let mut labeller = Box::new(Labeller::new());
     let w = bowed_world(Vector3::new(0.35, -0.06, 0.025));
     let f = YuyvFrame::new(w.frame()).unwrap();
-    let area_free = find_saturated_blob(&f, BBox::FULL, 120, 20, &mut labeller).unwrap().expect("cube in view").area;
+    let area_free =
+        find_saturated_blob(&f, BBox::FULL, 120, 20, &mut labeller).unwrap().expect("cube in view").area;
     // the thumb right above the cube, between camera and cube
     let mut w = bowed_world(Vector3::new(0.35, -0.06, 0.025));
     let torso = w.frame_in_room("torso").unwrap();
@@ -146,7 +158,8 @@ fn the_hand_appears_in_view_and_occludes_the_cube() {
     w.move_hand_to(nao_geom::frames::Point3::new(target.x, target.y, target.z));
     w.step(2.0);
     let f = YuyvFrame::new(w.frame()).unwrap();
-    let area_occluded = find_saturated_blob(&f, BBox::FULL, 120, 1, &mut labeller).unwrap().map_or(0, |b| b.area);
+    let area_occluded =
+        find_saturated_blob(&f, BBox::FULL, 120, 1, &mut labeller).unwrap().map_or(0, |b| b.area);
     eprintln!("cube area free {area_free}, with the hand in front {area_occluded}");
     assert!(area_occluded < area_free, "the hand hides part of the cube");
     // white/grey pixels of the hand appear where the floor was
@@ -166,7 +179,13 @@ fn cubes_of_every_colour_are_found_up_to_the_room_diagonal() {
             if c.x > 0.9 {
                 continue;
             }
-            let mut w = World::new(3, start, vec![Cube { position: c, yaw: 0.0, colour: colour_rgb(colour).unwrap() }], SimParams::default(), false);
+            let mut w = World::new(
+                3,
+                start,
+                vec![Cube { position: c, yaw: 0.0, colour: colour_rgb(colour).unwrap() }],
+                SimParams::default(),
+                false,
+            );
             // look at it: pitch so that the cube is near the image centre
             let h = 0.45;
             let pitch = (h / d).atan() - 0.6981;
@@ -179,7 +198,11 @@ fn cubes_of_every_colour_are_found_up_to_the_room_diagonal() {
             let mut xs = vec![];
             let mut ys = vec![];
             for k in 0..8 {
-                let o = Vector3::new(if k & 1 == 0 { -0.025 } else { 0.025 }, if k & 2 == 0 { -0.025 } else { 0.025 }, if k & 4 == 0 { -0.025 } else { 0.025 });
+                let o = Vector3::new(
+                    if k & 1 == 0 { -0.025 } else { 0.025 },
+                    if k & 2 == 0 { -0.025 } else { 0.025 },
+                    if k & 4 == 0 { -0.025 } else { 0.025 },
+                );
                 if let Some((u, v)) = w.project_room_point(c + o) {
                     xs.push(u);
                     ys.push(v);
@@ -188,25 +211,49 @@ fn cubes_of_every_colour_are_found_up_to_the_room_diagonal() {
             if xs.len() < 8 {
                 continue;
             }
-            let (x0, x1) = (xs.iter().cloned().fold(f64::INFINITY, f64::min), xs.iter().cloned().fold(f64::NEG_INFINITY, f64::max));
-            let (y0, y1) = (ys.iter().cloned().fold(f64::INFINITY, f64::min), ys.iter().cloned().fold(f64::NEG_INFINITY, f64::max));
-            let truth = BBox::new(x0.round() as u16, y0.round() as u16, (x1 - x0).round().max(1.0) as u16, (y1 - y0).round().max(1.0) as u16);
+            let (x0, x1) = (
+                xs.iter().cloned().fold(f64::INFINITY, f64::min),
+                xs.iter().cloned().fold(f64::NEG_INFINITY, f64::max),
+            );
+            let (y0, y1) = (
+                ys.iter().cloned().fold(f64::INFINITY, f64::min),
+                ys.iter().cloned().fold(f64::NEG_INFINITY, f64::max),
+            );
+            let truth = BBox::new(
+                x0.round() as u16,
+                y0.round() as u16,
+                (x1 - x0).round().max(1.0) as u16,
+                (y1 - y0).round().max(1.0) as u16,
+            );
             let blob = blob.unwrap();
             let iou = blob.bbox.iou(&truth);
             // the tracker, specified from this frame, on the next frame (new sensor noise)
-            let model = nao_vision::ObjectModel::from_patch(&f, blob.bbox, nao_vision::Mode::Separable).unwrap();
-            let mut tracker = Box::new(nao_vision::Tracker::new(model, nao_vision::TrackerParams { delta: 0, min_area: 1 }));
+            let model =
+                nao_vision::ObjectModel::from_patch(&f, blob.bbox, nao_vision::Mode::Separable).unwrap();
+            let mut tracker = Box::new(nao_vision::Tracker::new(
+                model,
+                nao_vision::TrackerParams { delta: 0, min_area: 1 },
+            ));
             w.step(1.0 / 15.0);
             let f2 = YuyvFrame::new(w.frame()).unwrap();
             let tracked = tracker.track(&f2).expect("tracked");
             // thresholding at the maximum keeps the best-matching part of the cube (§4.3.1):
             // the tracked box lies inside the cube's and covers a good part of it
-            let inter = tracked.bbox.iou(&truth) * (tracked.bbox.area() as f64 + truth.area() as f64) / (1.0 + tracked.bbox.iou(&truth));
+            let inter = tracked.bbox.iou(&truth) * (tracked.bbox.area() as f64 + truth.area() as f64)
+                / (1.0 + tracked.bbox.iou(&truth));
             let inside = inter / tracked.bbox.area() as f64;
-            eprintln!("{colour} at {d} m: IoU {iou:.2}; tracker box {:?} {:.0} % inside the cube's", tracked.bbox, 100.0 * inside);
+            eprintln!(
+                "{colour} at {d} m: IoU {iou:.2}; tracker box {:?} {:.0} % inside the cube's",
+                tracked.bbox,
+                100.0 * inside
+            );
             assert!(iou >= 0.8, "{colour} at {d} m: IoU {iou}");
             assert!(inside >= 0.8, "{colour} at {d} m: the tracked blob lies on the cube");
-            assert!(tracked.bbox.iou(&truth) >= 0.8, "{colour} at {d} m: tracker IoU {}", tracked.bbox.iou(&truth));
+            assert!(
+                tracked.bbox.iou(&truth) >= 0.8,
+                "{colour} at {d} m: tracker IoU {}",
+                tracked.bbox.iou(&truth)
+            );
         }
     }
 }
@@ -230,7 +277,8 @@ fn the_top_camera_sees_far_cubes_the_bottom_one_misses() {
 #[test]
 fn room_reuse_gives_identical_frames() {
     let make = |reuse: bool| {
-        let mut w = World::new(9, [0.0, 0.0, 0.0], vec![cube(0.35, -0.06, "blue")], SimParams::default(), false);
+        let mut w =
+            World::new(9, [0.0, 0.0, 0.0], vec![cube(0.35, -0.06, "blue")], SimParams::default(), false);
         w.set_render_reuse(reuse);
         w
     };
@@ -250,17 +298,30 @@ fn room_reuse_gives_identical_frames() {
 /// which rocks the whole body, feet included.)
 #[test]
 fn walking_legs_step_stance_still_swing_lifts() {
-    let params = SimParams { render_frames: false, slip_sigma: 0.0, turn_slip_sigma: 0.0, sway: 0.0, ..SimParams::default() };
+    let params = SimParams {
+        render_frames: false,
+        slip_sigma: 0.0,
+        turn_slip_sigma: 0.0,
+        sway: 0.0,
+        ..SimParams::default()
+    };
     let mut w = World::new(2, [0.0, 0.0, 0.0], vec![], params, false);
     w.walk_velocity(1.0, 0.0, 0.0);
     w.step(1.0);
     let (mut stance_drift, mut max_lift, mut swing_advance) = (0.0f64, 0.0f64, 0.0f64);
-    let (mut prev_r, mut prev_l) = (w.frame_in_room("r_sole").unwrap().translation.vector, w.frame_in_room("l_sole").unwrap().translation.vector);
+    let (mut prev_r, mut prev_l) = (
+        w.frame_in_room("r_sole").unwrap().translation.vector,
+        w.frame_in_room("l_sole").unwrap().translation.vector,
+    );
     for _ in 0..200 {
         w.step(0.01);
-        let (r, l) = (w.frame_in_room("r_sole").unwrap().translation.vector, w.frame_in_room("l_sole").unwrap().translation.vector);
+        let (r, l) = (
+            w.frame_in_room("r_sole").unwrap().translation.vector,
+            w.frame_in_room("l_sole").unwrap().translation.vector,
+        );
         // the lower sole stands: it must not slide
-        let (stand, stand_prev, swing, swing_prev) = if r.z < l.z { (r, prev_r, l, prev_l) } else { (l, prev_l, r, prev_r) };
+        let (stand, stand_prev, swing, swing_prev) =
+            if r.z < l.z { (r, prev_r, l, prev_l) } else { (l, prev_l, r, prev_r) };
         if (r.z - l.z).abs() > 0.003 {
             stance_drift = stance_drift.max((stand.xy() - stand_prev.xy()).norm());
             swing_advance = swing_advance.max(swing.x - swing_prev.x);
@@ -278,7 +339,13 @@ fn walking_legs_step_stance_still_swing_lifts() {
 
 #[test]
 fn turning_in_place_the_stance_sole_stays_and_the_swing_sole_turns() {
-    let params = SimParams { render_frames: false, slip_sigma: 0.0, turn_slip_sigma: 0.0, sway: 0.0, ..SimParams::default() };
+    let params = SimParams {
+        render_frames: false,
+        slip_sigma: 0.0,
+        turn_slip_sigma: 0.0,
+        sway: 0.0,
+        ..SimParams::default()
+    };
     let mut w = World::new(3, [0.0, 0.0, 0.0], vec![], params, false);
     w.walk_velocity(0.0, 0.0, 1.0);
     w.step(1.0);
@@ -288,7 +355,8 @@ fn turning_in_place_the_stance_sole_stays_and_the_swing_sole_turns() {
     };
     let (mut stance_turn, mut stance_slide, mut swing_turn) = (0.0f64, 0.0f64, 0.0f64);
     let sole = |w: &World, f: &str| w.frame_in_room(f).unwrap().translation.vector;
-    let (mut prev, mut prev_yaw) = ([sole(&w, "r_sole"), sole(&w, "l_sole")], [yaw(&w, "r_sole"), yaw(&w, "l_sole")]);
+    let (mut prev, mut prev_yaw) =
+        ([sole(&w, "r_sole"), sole(&w, "l_sole")], [yaw(&w, "r_sole"), yaw(&w, "l_sole")]);
     for _ in 0..200 {
         w.step(0.01);
         let now = [sole(&w, "r_sole"), sole(&w, "l_sole")];

@@ -23,4 +23,3 @@ pub fn scene() -> Vec<u8> {
     }
     b
 }
-

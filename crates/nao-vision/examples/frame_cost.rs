@@ -22,7 +22,9 @@ fn main() {
             let m = std::fs::read(a[0]).expect("model frame");
             let n = |i: usize| a[i].parse::<u16>().expect("bbox number");
             let bbox = BBox::new(n(1), n(2), n(3), n(4)).validate().expect("bbox");
-            let model = ObjectModel::from_patch(&YuyvFrame::new(&m).expect("frame size"), bbox, Mode::Separable).expect("model");
+            let model =
+                ObjectModel::from_patch(&YuyvFrame::new(&m).expect("frame size"), bbox, Mode::Separable)
+                    .expect("model");
             (model, std::fs::read(a[5]).expect("frame"))
         }
         _ => {
@@ -49,7 +51,9 @@ fn main() {
             "back_project" => model.back_project(black_box(&frame), &mut bp[..]).unwrap(),
             "label" => sink += tracker.label_back_projection(black_box(&bp)).map_or(0, |b| b.area as usize),
             "track" => sink += tracker.track(black_box(&frame)).map_or(0, |b| b.area as usize),
-            "track_reference" => sink += tracker.track_reference(black_box(&frame)).map_or(0, |b| b.area as usize),
+            "track_reference" => {
+                sink += tracker.track_reference(black_box(&frame)).map_or(0, |b| b.area as usize)
+            }
             _ => {}
         }
     }

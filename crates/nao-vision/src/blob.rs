@@ -182,7 +182,12 @@ impl Labeller {
 
     /// Labels a row-major boolean predicate over a region: convenience for small images and
     /// tests; the per-frame paths push runs directly.
-    pub fn label_region(&mut self, region: BBox, mut is_foreground: impl FnMut(usize, usize) -> bool, min_area: u32) -> Option<Blob> {
+    pub fn label_region(
+        &mut self,
+        region: BBox,
+        mut is_foreground: impl FnMut(usize, usize) -> bool,
+        min_area: u32,
+    ) -> Option<Blob> {
         self.reset();
         for y in region.y..region.y + region.h {
             self.begin_row(y);

@@ -24,9 +24,11 @@ pub struct YuyvFrame<'a> {
 impl<'a> YuyvFrame<'a> {
     /// Checks the length: any size but 153,600 bytes is [`VisionError::BufferSize`].
     pub fn new(bytes: &'a [u8]) -> Result<Self, VisionError> {
-        let bytes: &[u8; YUYV_BYTES] = bytes
-            .try_into()
-            .map_err(|_| VisionError::BufferSize { what: "YUYV frame", expected: YUYV_BYTES, got: bytes.len() })?;
+        let bytes: &[u8; YUYV_BYTES] = bytes.try_into().map_err(|_| VisionError::BufferSize {
+            what: "YUYV frame",
+            expected: YUYV_BYTES,
+            got: bytes.len(),
+        })?;
         Ok(Self { bytes })
     }
     /// From an array reference (cannot fail).
@@ -74,7 +76,11 @@ impl BBox {
     pub const FULL: BBox = BBox::new(0, 0, WIDTH as u16, HEIGHT as u16);
     /// Checks that the box is non-empty and inside the 320x240 image.
     pub fn validate(&self) -> Result<Self, VisionError> {
-        if self.w == 0 || self.h == 0 || self.x as usize + self.w as usize > WIDTH || self.y as usize + self.h as usize > HEIGHT {
+        if self.w == 0
+            || self.h == 0
+            || self.x as usize + self.w as usize > WIDTH
+            || self.y as usize + self.h as usize > HEIGHT
+        {
             return Err(VisionError::InvalidBbox);
         }
         Ok(*self)

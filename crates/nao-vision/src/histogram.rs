@@ -197,7 +197,11 @@ impl ObjectModel {
             return Err(VisionError::BufferSize { what: "HSY image", expected: HSY_BYTES, got: hsy.len() });
         }
         if out.len() != PIXELS {
-            return Err(VisionError::BufferSize { what: "back projection", expected: PIXELS, got: out.len() });
+            return Err(VisionError::BufferSize {
+                what: "back projection",
+                expected: PIXELS,
+                got: out.len(),
+            });
         }
         for (px, o) in hsy.chunks_exact(3).zip(out.iter_mut()) {
             *o = self.value(px[0], px[1]);
@@ -208,7 +212,11 @@ impl ObjectModel {
     /// The exact back projection of a YUYV frame (the reference chain, no approximation).
     pub fn back_project(&self, frame: &YuyvFrame<'_>, out: &mut [u8]) -> Result<(), VisionError> {
         if out.len() != PIXELS {
-            return Err(VisionError::BufferSize { what: "back projection", expected: PIXELS, got: out.len() });
+            return Err(VisionError::BufferSize {
+                what: "back projection",
+                expected: PIXELS,
+                got: out.len(),
+            });
         }
         for (src, dst) in frame.bytes().chunks_exact(4).zip(out.chunks_exact_mut(2)) {
             let c = Chroma::new(src[1], src[3]);
@@ -235,7 +243,11 @@ mod tests {
 
     fn libm_floor(v: f64) -> f64 {
         let t = v as i64 as f64;
-        if t > v { t - 1.0 } else { t }
+        if t > v {
+            t - 1.0
+        } else {
+            t
+        }
     }
 
     #[test]

@@ -61,10 +61,7 @@ pub struct TrackerParams {
 
 impl Default for TrackerParams {
     fn default() -> Self {
-        Self {
-            delta: 0,
-            min_area: 1,
-        }
+        Self { delta: 0, min_area: 1 }
     }
 }
 
@@ -128,12 +125,7 @@ impl Tracker {
     }
 
     /// Specifies the object from a patch of a frame (§4.2) and replaces the model.
-    pub fn specify(
-        &mut self,
-        frame: &YuyvFrame<'_>,
-        bbox: BBox,
-        mode: Mode,
-    ) -> Result<(), VisionError> {
+    pub fn specify(&mut self, frame: &YuyvFrame<'_>, bbox: BBox, mode: Mode) -> Result<(), VisionError> {
         let m = ObjectModel::from_patch(frame, bbox, mode)?;
         self.set_model(m);
         Ok(())
@@ -162,14 +154,8 @@ impl Tracker {
             for uq in 0..1i32 << LUT_UV_BITS {
                 for vq in 0..1i32 << LUT_UV_BITS {
                     let (y0, u0, v0) = (yq * y_step, uq * uv_step, vq * uv_step);
-                    let entry = self.classify_cell(
-                        y0,
-                        y0 + y_step - 1,
-                        u0,
-                        u0 + uv_step - 1,
-                        v0,
-                        v0 + uv_step - 1,
-                    );
+                    let entry =
+                        self.classify_cell(y0, y0 + y_step - 1, u0, u0 + uv_step - 1, v0, v0 + uv_step - 1);
                     self.lut[lut_index(y0 as u8, lut_uv(u0 as u8, v0 as u8))] = entry;
                 }
             }
@@ -252,8 +238,8 @@ impl Tracker {
             for u in [u0, u1] {
                 for v in [v0, v1] {
                     let rgb = Chroma::new(u as u8, v as u8).rgb(y as u8);
-                    let spread = *rgb.iter().max().unwrap_or(&0) as i32
-                        - *rgb.iter().min().unwrap_or(&0) as i32;
+                    let spread =
+                        *rgb.iter().max().unwrap_or(&0) as i32 - *rgb.iter().min().unwrap_or(&0) as i32;
                     grey |= spread < GREY_SPREAD;
                     min_spread = min_spread.min(spread.max(1));
                     min_v = min_v.min((*rgb.iter().max().unwrap_or(&0) as i32).max(1));
@@ -443,11 +429,7 @@ impl Tracker {
             return None;
         }
         let threshold = max.saturating_sub(self.params.delta).max(1);
-        self.labeller.label_region(
-            BBox::FULL,
-            |x, y| bp[y * WIDTH + x] >= threshold,
-            self.params.min_area,
-        )
+        self.labeller.label_region(BBox::FULL, |x, y| bp[y * WIDTH + x] >= threshold, self.params.min_area)
     }
 
     /// The exact back projection of a frame into `out` (76,800 bytes).
@@ -456,11 +438,7 @@ impl Tracker {
     }
 
     /// The fast-path back projection (the table's values) of a frame into `out`.
-    pub fn back_project_fast(
-        &self,
-        frame: &YuyvFrame<'_>,
-        out: &mut [u8],
-    ) -> Result<(), VisionError> {
+    pub fn back_project_fast(&self, frame: &YuyvFrame<'_>, out: &mut [u8]) -> Result<(), VisionError> {
         if out.len() != PIXELS {
             return Err(VisionError::BufferSize {
                 what: "back projection",
@@ -517,10 +495,7 @@ pub fn hand_check(
     labeller: &mut Labeller,
 ) -> Result<HandCheck, VisionError> {
     let blob = find_saturated_blob(frame, hand_region, min_saturation, 1, labeller)?;
-    Ok(HandCheck {
-        held: blob.is_some_and(|b| b.area >= min_area),
-        blob,
-    })
+    Ok(HandCheck { held: blob.is_some_and(|b| b.area >= min_area), blob })
 }
 
 #[cfg(test)]

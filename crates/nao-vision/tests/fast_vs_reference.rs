@@ -5,9 +5,7 @@
 
 mod scenes;
 
-use nao_vision::{
-    find_saturated_blob, BBox, Labeller, Mode, ObjectModel, Tracker, TrackerParams, YuyvFrame,
-};
+use nao_vision::{find_saturated_blob, BBox, Labeller, Mode, ObjectModel, Tracker, TrackerParams, YuyvFrame};
 
 fn agreement(mode: Mode) -> (usize, usize, usize) {
     let mut labeller = Box::new(Labeller::new());
@@ -16,8 +14,7 @@ fn agreement(mode: Mode) -> (usize, usize, usize) {
     for seed in 0..150u64 {
         let first = scenes::scene(seed, 0);
         let f0 = YuyvFrame::new(&first.yuyv).unwrap();
-        let Some(blob) = find_saturated_blob(&f0, BBox::FULL, 120, 100, &mut labeller).unwrap()
-        else {
+        let Some(blob) = find_saturated_blob(&f0, BBox::FULL, 120, 100, &mut labeller).unwrap() else {
             continue;
         };
         found += 1;
@@ -27,13 +24,7 @@ fn agreement(mode: Mode) -> (usize, usize, usize) {
                 t.set_model(model);
                 t
             }
-            None => tracker.insert(Box::new(Tracker::new(
-                model,
-                TrackerParams {
-                    delta: 0,
-                    min_area: 1,
-                },
-            ))),
+            None => tracker.insert(Box::new(Tracker::new(model, TrackerParams { delta: 0, min_area: 1 }))),
         };
         for noise in 1..3u64 {
             let s = scenes::scene(seed, noise);
@@ -71,14 +62,8 @@ fn fast_path_matches_reference_on_99_percent_of_frames() {
     for mode in [Mode::Separable, Mode::Joint] {
         let (frames, agree, found) = agreement(mode);
         eprintln!("{mode:?}: {agree}/{frames} frames agree (cube specified in {found}/150 scenes)");
-        assert!(
-            found >= 140,
-            "the saturated cube should be found in nearly every scene"
-        );
-        assert!(
-            agree as f64 >= 0.99 * frames as f64,
-            "{mode:?}: only {agree}/{frames} frames agree"
-        );
+        assert!(found >= 140, "the saturated cube should be found in nearly every scene");
+        assert!(agree as f64 >= 0.99 * frames as f64, "{mode:?}: only {agree}/{frames} frames agree");
     }
 }
 
@@ -87,23 +72,13 @@ fn fast_path_matches_reference_on_99_percent_of_frames() {
 #[test]
 fn fast_values_equal_reference_for_every_yuv() {
     let mut labeller = Box::new(Labeller::new());
-    for (seed, mode) in [
-        (3u64, Mode::Separable),
-        (4, Mode::Joint),
-        (9, Mode::Separable),
-        (17, Mode::Joint),
-    ] {
+    for (seed, mode) in [(3u64, Mode::Separable), (4, Mode::Joint), (9, Mode::Separable), (17, Mode::Joint)] {
         let sc = scenes::scene(seed, 0);
         let f = YuyvFrame::new(&sc.yuyv).unwrap();
-        let blob = find_saturated_blob(&f, BBox::FULL, 120, 100, &mut labeller)
-            .unwrap()
-            .unwrap();
+        let blob = find_saturated_blob(&f, BBox::FULL, 120, 100, &mut labeller).unwrap().unwrap();
         let model = ObjectModel::from_patch(&f, blob.bbox, mode).unwrap();
         let t = Box::new(Tracker::new(model.clone(), TrackerParams::default()));
-        eprintln!(
-            "seed {seed} {mode:?}: ambiguous cells {:.1} %",
-            100.0 * t.ambiguous_cell_fraction()
-        );
+        eprintln!("seed {seed} {mode:?}: ambiguous cells {:.1} %", 100.0 * t.ambiguous_cell_fraction());
         let mut bad = 0u64;
         for y in 0..=255u8 {
             for u in 0..=255u8 {
@@ -157,10 +132,7 @@ fn faint_frame(t: &Tracker, seed: u64) -> Vec<u8> {
     for _ in 0..20 {
         let (y, u, v) = faint[(rng.next() % faint.len() as u64) as usize];
         let (x0, y0) = ((rng.next() % 150) as usize * 2, (rng.next() % 220) as usize);
-        let (w, h) = (
-            2 + (rng.next() % 10) as usize * 2,
-            1 + (rng.next() % 20) as usize,
-        );
+        let (w, h) = (2 + (rng.next() % 10) as usize * 2, 1 + (rng.next() % 20) as usize);
         for yy in y0..(y0 + h).min(240) {
             for xx in (x0..(x0 + w).min(320)).step_by(2) {
                 let i = yy * 640 + xx * 2;
@@ -182,15 +154,10 @@ fn fast_path_is_identical_to_reference_on_every_frame() {
     for seed in 0..40u64 {
         let first = scenes::scene(seed, 0);
         let f0 = YuyvFrame::new(&first.yuyv).unwrap();
-        let Some(blob) = find_saturated_blob(&f0, BBox::FULL, 120, 100, &mut labeller).unwrap()
-        else {
+        let Some(blob) = find_saturated_blob(&f0, BBox::FULL, 120, 100, &mut labeller).unwrap() else {
             continue;
         };
-        let mode = if seed % 2 == 0 {
-            Mode::Separable
-        } else {
-            Mode::Joint
-        };
+        let mode = if seed % 2 == 0 { Mode::Separable } else { Mode::Joint };
         let model = ObjectModel::from_patch(&f0, blob.bbox, mode).unwrap();
         let t = match tracker.as_mut() {
             Some(t) => {
@@ -200,9 +167,7 @@ fn fast_path_is_identical_to_reference_on_every_frame() {
             None => tracker.insert(Box::new(Tracker::new(model, TrackerParams::default()))),
         };
         let mut rng = scenes::Rng::new(seed + 1000);
-        let random: Vec<u8> = (0..nao_vision::frame::YUYV_BYTES)
-            .map(|_| rng.next() as u8)
-            .collect();
+        let random: Vec<u8> = (0..nao_vision::frame::YUYV_BYTES).map(|_| rng.next() as u8).collect();
         let grey = vec![128u8; nao_vision::frame::YUYV_BYTES];
         let inputs = [
             scenes::scene(seed, 7).yuyv,
@@ -217,10 +182,7 @@ fn fast_path_is_identical_to_reference_on_every_frame() {
                 t.set_params(TrackerParams { delta, min_area: 1 });
                 let fast = t.track(&f);
                 let exact = t.track_reference(&f);
-                assert_eq!(
-                    fast, exact,
-                    "seed {seed} δ {delta}: fast {fast:?} reference {exact:?}"
-                );
+                assert_eq!(fast, exact, "seed {seed} δ {delta}: fast {fast:?} reference {exact:?}");
                 frames += 1;
             }
         }
@@ -247,11 +209,7 @@ fn fast_path_is_identical_for_rich_models() {
                 joint[b][c] = (rng.next() % 1000) as f32;
             }
         }
-        let mode = if seed % 2 == 0 {
-            Mode::Separable
-        } else {
-            Mode::Joint
-        };
+        let mode = if seed % 2 == 0 { Mode::Separable } else { Mode::Joint };
         let model = ObjectModel::from_counts(hue, sat, joint, mode).unwrap();
         let t = match tracker.as_mut() {
             Some(t) => {
@@ -260,9 +218,7 @@ fn fast_path_is_identical_for_rich_models() {
             }
             None => tracker.insert(Box::new(Tracker::new(model, TrackerParams::default()))),
         };
-        let random: Vec<u8> = (0..nao_vision::frame::YUYV_BYTES)
-            .map(|_| rng.next() as u8)
-            .collect();
+        let random: Vec<u8> = (0..nao_vision::frame::YUYV_BYTES).map(|_| rng.next() as u8).collect();
         let inputs = [scenes::scene(seed, 3).yuyv, faint_frame(t, seed), random];
         for bytes in inputs.iter() {
             let f = YuyvFrame::new(bytes).unwrap();

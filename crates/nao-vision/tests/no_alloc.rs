@@ -4,7 +4,9 @@
 
 mod scenes;
 
-use nao_vision::{find_saturated_blob, hand_check, BBox, Labeller, Mode, ObjectModel, Tracker, TrackerParams, YuyvFrame};
+use nao_vision::{
+    find_saturated_blob, hand_check, BBox, Labeller, Mode, ObjectModel, Tracker, TrackerParams, YuyvFrame,
+};
 use stats_alloc::{Region, StatsAlloc, INSTRUMENTED_SYSTEM};
 use std::alloc::System;
 

@@ -19,7 +19,11 @@ pub fn walk_velocity(head_yaw: f64, head_pitch: f64) -> PyResult<(f64, f64)> {
 /// head_control(object_px, target_px=(160, 80), camera=Camera.bottom()) -> (d_yaw, d_pitch), eq. 4.1.
 #[pyfunction]
 #[pyo3(signature = (object_px, target_px = (160.0, 80.0), camera = None))]
-pub fn head_control(object_px: (f64, f64), target_px: (f64, f64), camera: Option<PyRef<'_, PyCamera>>) -> PyResult<(f64, f64)> {
+pub fn head_control(
+    object_px: (f64, f64),
+    target_px: (f64, f64),
+    camera: Option<PyRef<'_, PyCamera>>,
+) -> PyResult<(f64, f64)> {
     let mut head = ControlParams::default().head;
     head.target_px = [finite(target_px.0, "target_px")?, finite(target_px.1, "target_px")?];
     let cam = camera.map_or(BOTTOM_CAMERA_V33, |c| c.inner);
@@ -30,7 +34,11 @@ pub fn head_control(object_px: (f64, f64), target_px: (f64, f64), camera: Option
 /// estimate_interaction_inverse(dv, ds): dv (2, N) hand moves, ds (2, N) feature changes ->
 /// (2, 2) L^-1 = dv ds^+ (eq. 2.28-2.29). ValueError when ds is singular or ill-conditioned.
 #[pyfunction]
-pub fn estimate_interaction_inverse<'py>(py: Python<'py>, dv: &Bound<'py, PyAny>, ds: &Bound<'py, PyAny>) -> PyResult<Bound<'py, PyArray2<f64>>> {
+pub fn estimate_interaction_inverse<'py>(
+    py: Python<'py>,
+    dv: &Bound<'py, PyAny>,
+    ds: &Bound<'py, PyAny>,
+) -> PyResult<Bound<'py, PyArray2<f64>>> {
     let np = py.import("numpy")?;
     // Accept (2, N): transpose to rows of moves.
     let to_rows = |a: &Bound<'py, PyAny>, name: &str| -> PyResult<Vec<[f64; 2]>> {
@@ -52,7 +60,13 @@ pub fn estimate_interaction_inverse<'py>(py: Python<'py>, dv: &Bound<'py, PyAny>
 /// ibvs_step(s, s_star, l_inv, gain=0.25) -> (2,) v = -gain * l_inv (s - s_star), eq. 3.15.
 #[pyfunction]
 #[pyo3(signature = (s, s_star, l_inv, gain = 0.25))]
-pub fn ibvs_step<'py>(py: Python<'py>, s: &Bound<'py, PyAny>, s_star: &Bound<'py, PyAny>, l_inv: &Bound<'py, PyAny>, gain: f64) -> PyResult<Bound<'py, PyArray1<f64>>> {
+pub fn ibvs_step<'py>(
+    py: Python<'py>,
+    s: &Bound<'py, PyAny>,
+    s_star: &Bound<'py, PyAny>,
+    l_inv: &Bound<'py, PyAny>,
+    gain: f64,
+) -> PyResult<Bound<'py, PyArray1<f64>>> {
     let s = f64_rows::<2>(s, "s")?;
     let t = f64_rows::<2>(s_star, "s_star")?;
     let l = f64_rows::<2>(l_inv, "l_inv")?;

@@ -1,6 +1,9 @@
 //! Checked conversions between numpy arrays and Rust values, with messages a user can act on.
 
-use numpy::{PyArrayDescrMethods, PyArrayDyn, PyArrayMethods, PyReadonlyArrayDyn, PyUntypedArray, PyUntypedArrayMethods};
+use numpy::{
+    PyArrayDescrMethods, PyArrayDyn, PyArrayMethods, PyReadonlyArrayDyn, PyUntypedArray,
+    PyUntypedArrayMethods,
+};
 use pyo3::exceptions::{PyTypeError, PyValueError};
 use pyo3::prelude::*;
 
@@ -22,7 +25,10 @@ pub fn f64_rows<const C: usize>(obj: &Bound<'_, PyAny>, name: &str) -> PyResult<
         let dt = a.dtype();
         let kind: String = dt.getattr("kind")?.extract()?;
         if kind != "f" {
-            return Err(type_error(format!("{name} must be a float array (float64), got dtype {}", dt.str()?)));
+            return Err(type_error(format!(
+                "{name} must be a float array (float64), got dtype {}",
+                dt.str()?
+            )));
         }
         a.call_method1("astype", ("float64",))?
     } else {
@@ -30,7 +36,8 @@ pub fn f64_rows<const C: usize>(obj: &Bound<'_, PyAny>, name: &str) -> PyResult<
         np.call_method1("asarray", (obj, "float64"))
             .map_err(|_| type_error(format!("{name} must be a numpy float64 array of shape (N, {C})")))?
     };
-    let arr = arr.cast_into::<PyArrayDyn<f64>>().map_err(|_| type_error(format!("{name} must be float64")))?;
+    let arr =
+        arr.cast_into::<PyArrayDyn<f64>>().map_err(|_| type_error(format!("{name} must be float64")))?;
     let ro = arr.readonly();
     let view = ro.as_array();
     let shape = view.shape().to_vec();
@@ -43,11 +50,15 @@ pub fn f64_rows<const C: usize>(obj: &Bound<'_, PyAny>, name: &str) -> PyResult<
     if let Some(i) = flat.iter().position(|v| !v.is_finite()) {
         return Err(value_error(format!("{name} contains a non-finite value at row {}", i / C)));
     }
-    Ok(flat.chunks_exact(C).take(rows).map(|c| {
-        let mut a = [0.0; C];
-        a.copy_from_slice(c);
-        a
-    }).collect())
+    Ok(flat
+        .chunks_exact(C)
+        .take(rows)
+        .map(|c| {
+            let mut a = [0.0; C];
+            a.copy_from_slice(c);
+            a
+        })
+        .collect())
 }
 
 /// A finite float argument.
@@ -83,15 +94,17 @@ impl std::ops::Deref for YuyvBytes<'_> {
 /// Reads a YUYV frame: uint8 of shape (240, 640) or (240, 320, 2), any strides (a
 /// contiguous array is borrowed, not copied).
 pub fn yuyv_bytes<'py>(obj: &Bound<'py, PyAny>, name: &str) -> PyResult<YuyvBytes<'py>> {
-    let a = obj
-        .cast::<PyUntypedArray>()
-        .map_err(|_| type_error(format!("{name} must be a numpy uint8 array of shape (240, 640) or (240, 320, 2)")))?;
+    let a = obj.cast::<PyUntypedArray>().map_err(|_| {
+        type_error(format!("{name} must be a numpy uint8 array of shape (240, 640) or (240, 320, 2)"))
+    })?;
     if !a.dtype().is_equiv_to(&numpy::dtype::<u8>(obj.py())) {
         return Err(type_error(format!("{name} must have dtype uint8, got {}", a.dtype().str()?)));
     }
     let shape = a.shape();
     if shape != [240, 640] && shape != [240, 320, 2] {
-        return Err(value_error(format!("{name} must have shape (240, 640) or (240, 320, 2) (320x240 YUYV), got {shape:?}")));
+        return Err(value_error(format!(
+            "{name} must have shape (240, 640) or (240, 320, 2) (320x240 YUYV), got {shape:?}"
+        )));
     }
     let arr = obj.cast::<PyArrayDyn<u8>>().map_err(|_| type_error(format!("{name} must be uint8")))?;
     let ro = arr.try_readonly().map_err(|e| value_error(format!("{name} cannot be read: {e}")))?;

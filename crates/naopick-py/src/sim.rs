@@ -6,7 +6,9 @@ use nalgebra::Vector3;
 use nao_control::robot::{CameraId, Robot};
 use nao_control::ControlParams;
 use nao_sim::model::RobotModel;
-use nao_sim::trial::{run_experiment as run_exp, run_trial_in, table, trial_seed, RobotKind, TrialResult, TrialSetup};
+use nao_sim::trial::{
+    run_experiment as run_exp, run_trial_in, table, trial_seed, RobotKind, TrialResult, TrialSetup,
+};
 use nao_sim::world::{colour_rgb, Cube, SimParams, World};
 use numpy::{PyArray1, PyArray2, PyArrayMethods};
 use pyo3::prelude::*;
@@ -28,7 +30,8 @@ fn angles(model: &RobotModel, q: Option<&Bound<'_, PyDict>>) -> PyResult<Vec<f64
     if let Some(d) = q {
         for (k, v) in d.iter() {
             let name: String = k.extract().map_err(|_| value_error("joint names must be strings"))?;
-            let v: f64 = v.extract().map_err(|_| value_error(format!("joint {name}: angle must be a number")))?;
+            let v: f64 =
+                v.extract().map_err(|_| value_error(format!("joint {name}: angle must be a number")))?;
             let v = finite(v, &name)?;
             out[model.joint(&name).map_err(model_err)?] = v;
         }
@@ -70,19 +73,29 @@ impl PyRobotModel {
     }
     /// (4, 4) pose of frame `name` in `torso` at joint angles q (dict; missing = 0).
     #[pyo3(signature = (name, q = None))]
-    fn frame<'py>(&self, py: Python<'py>, name: &str, q: Option<&Bound<'py, PyDict>>) -> PyResult<Bound<'py, PyArray2<f64>>> {
+    fn frame<'py>(
+        &self,
+        py: Python<'py>,
+        name: &str,
+        q: Option<&Bound<'py, PyDict>>,
+    ) -> PyResult<Bound<'py, PyArray2<f64>>> {
         let q = angles(&self.inner, q)?;
         iso_to_array(py, &self.inner.frame(name, &q).map_err(model_err)?)
     }
     /// Arm joint angles putting r_thumb_tip at `target` (torso frame, m); ValueError when unreachable.
     #[pyo3(signature = (target, q0 = None))]
-    fn ik_right_hand(&self, target: &Bound<'_, PyAny>, q0: Option<&Bound<'_, PyDict>>) -> PyResult<HashMap<String, f64>> {
+    fn ik_right_hand(
+        &self,
+        target: &Bound<'_, PyAny>,
+        q0: Option<&Bound<'_, PyDict>>,
+    ) -> PyResult<HashMap<String, f64>> {
         let t = f64_rows::<3>(target, "target")?;
         if t.len() != 1 {
             return Err(value_error("target must have shape (3,)"));
         }
         let q0 = angles(&self.inner, q0)?;
-        let sol = self.inner.ik_right_thumb(Vector3::new(t[0][0], t[0][1], t[0][2]), &q0).map_err(model_err)?;
+        let sol =
+            self.inner.ik_right_thumb(Vector3::new(t[0][0], t[0][1], t[0][2]), &q0).map_err(model_err)?;
         Ok(["RShoulderPitch", "RShoulderRoll", "RElbowYaw", "RElbowRoll", "RWristYaw"]
             .iter()
             .filter_map(|n| self.inner.joint(n).ok().map(|k| (n.to_string(), sol[k])))
@@ -122,10 +135,17 @@ impl PyTrialResult {
     /// [(time, from, to, attempt)] of every state transition.
     #[getter]
     fn transitions(&self) -> Vec<(f64, String, String, u32)> {
-        self.inner.transitions.iter().map(|t| (t.time, format!("{:?}", t.from), format!("{:?}", t.to), t.attempt)).collect()
+        self.inner
+            .transitions
+            .iter()
+            .map(|t| (t.time, format!("{:?}", t.from), format!("{:?}", t.to), t.attempt))
+            .collect()
     }
     fn __repr__(&self) -> String {
-        format!("TrialResult(success={}, attempts={}, failure_reason={:?}, duration_s={:.1})", self.inner.success, self.inner.attempts, self.inner.failure_reason, self.inner.duration_s)
+        format!(
+            "TrialResult(success={}, attempts={}, failure_reason={:?}, duration_s={:.1})",
+            self.inner.success, self.inner.attempts, self.inner.failure_reason, self.inner.duration_s
+        )
     }
 }
 
@@ -150,7 +170,12 @@ impl PySimulation {
     /// (x, y, colour) with colour blue|red|green|yellow; None = random (as TrialSetup.random).
     #[new]
     #[pyo3(signature = (seed, robot = "nominal", robot_pose = None, cube = None))]
-    fn new(seed: u64, robot: &str, robot_pose: Option<(f64, f64, f64)>, cube: Option<&Bound<'_, PyAny>>) -> PyResult<Self> {
+    fn new(
+        seed: u64,
+        robot: &str,
+        robot_pose: Option<(f64, f64, f64)>,
+        cube: Option<&Bound<'_, PyAny>>,
+    ) -> PyResult<Self> {
         let kind = parse_robot(robot)?;
         let mut setup = TrialSetup::random(seed, kind);
         if let Some((x, y, th)) = robot_pose {
@@ -173,7 +198,9 @@ impl PySimulation {
             finite(x, "cube.x")?;
             finite(y, "cube.y")?;
             if colour_rgb(&colour).is_none() {
-                return Err(value_error(format!("cube colour must be blue, red, green or yellow, got {colour:?}")));
+                return Err(value_error(format!(
+                    "cube colour must be blue, red, green or yellow, got {colour:?}"
+                )));
             }
             if x.abs() > 0.7 || y.abs() > 0.7 {
                 return Err(value_error("cube must lie at least 0.30 m from the border (|x|, |y| <= 0.7 m)"));
@@ -223,7 +250,12 @@ impl PySimulation {
     #[getter]
     fn joint_angles(&self) -> HashMap<String, f64> {
         let q = self.world.joint_angles();
-        self.world.model.joint_names().into_iter().filter_map(|n| self.world.model.joint(&n).ok().map(|k| (n, q[k]))).collect()
+        self.world
+            .model
+            .joint_names()
+            .into_iter()
+            .filter_map(|n| self.world.model.joint(&n).ok().map(|k| (n, q[k])))
+            .collect()
     }
     /// Sensed (head_yaw, head_pitch), as the robot's encoders report them.
     #[getter]
@@ -234,12 +266,14 @@ impl PySimulation {
     /// Centres of the cubes in the room, (N, 3).
     #[getter]
     fn cubes<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyArray2<f64>>> {
-        let rows: Vec<[f64; 3]> = self.world.cubes.iter().map(|c| [c.position.x, c.position.y, c.position.z]).collect();
+        let rows: Vec<[f64; 3]> =
+            self.world.cubes.iter().map(|c| [c.position.x, c.position.y, c.position.z]).collect();
         rows_to_array(py, &rows)
     }
     /// (4, 4) true pose of a frame in the room.
     fn frame_in_room<'py>(&self, py: Python<'py>, name: &str) -> PyResult<Bound<'py, PyArray2<f64>>> {
-        let iso = self.world.frame_in_room(name).ok_or_else(|| value_error(format!("unknown frame {name:?}")))?;
+        let iso =
+            self.world.frame_in_room(name).ok_or_else(|| value_error(format!("unknown frame {name:?}")))?;
         iso_to_array(py, &iso)
     }
     /// The current frame of a camera, (240, 640) uint8 YUYV (the top camera is rendered now).
@@ -262,7 +296,12 @@ impl PySimulation {
     /// Run the pick-up state machine from the current state until it ends (or `time_limit`
     /// simulated seconds); with `mcap`, record the trial there (Foxglove-readable).
     #[pyo3(signature = (mcap = None, time_limit = 400.0))]
-    fn run_trial(&mut self, py: Python<'_>, mcap: Option<std::path::PathBuf>, time_limit: f64) -> PyResult<PyTrialResult> {
+    fn run_trial(
+        &mut self,
+        py: Python<'_>,
+        mcap: Option<std::path::PathBuf>,
+        time_limit: f64,
+    ) -> PyResult<PyTrialResult> {
         let limit = finite(time_limit, "time_limit")?;
         let world = &mut self.world;
         let r = match mcap {
@@ -311,7 +350,14 @@ impl PyExperimentResult {
 /// thesis's values (assets/params.toml).
 #[pyfunction]
 #[pyo3(signature = (trials, seed, robot = "nominal", threads = 2, params = None))]
-pub fn run_experiment(py: Python<'_>, trials: usize, seed: u64, robot: &str, threads: usize, params: Option<std::path::PathBuf>) -> PyResult<PyExperimentResult> {
+pub fn run_experiment(
+    py: Python<'_>,
+    trials: usize,
+    seed: u64,
+    robot: &str,
+    threads: usize,
+    params: Option<std::path::PathBuf>,
+) -> PyResult<PyExperimentResult> {
     let kind = parse_robot(robot)?;
     if trials > 10_000 {
         return Err(value_error("trials must be <= 10000"));

@@ -41,7 +41,13 @@ impl PyBlob {
         self.inner.centroid
     }
     fn __repr__(&self) -> String {
-        format!("Blob(bbox={:?}, area={}, center={:?}, centroid={:?})", self.bbox(), self.inner.area, self.inner.center, self.inner.centroid)
+        format!(
+            "Blob(bbox={:?}, area={}, center={:?}, centroid={:?})",
+            self.bbox(),
+            self.inner.area,
+            self.inner.center,
+            self.inner.centroid
+        )
     }
 }
 
@@ -74,7 +80,11 @@ fn parse_mode(mode: &str) -> PyResult<Mode> {
 /// find_saturated_blob(frame, min_saturation, min_area=500) -> Blob | None
 #[pyfunction]
 #[pyo3(signature = (frame, min_saturation, min_area = 500))]
-pub fn find_saturated_blob(frame: &Bound<'_, PyAny>, min_saturation: i64, min_area: i64) -> PyResult<Option<PyBlob>> {
+pub fn find_saturated_blob(
+    frame: &Bound<'_, PyAny>,
+    min_saturation: i64,
+    min_area: i64,
+) -> PyResult<Option<PyBlob>> {
     let bytes = yuyv_bytes(frame, "frame")?;
     if !(0..=255).contains(&min_saturation) {
         return Err(value_error(format!("min_saturation must be in 0..=255, got {min_saturation}")));
@@ -83,8 +93,14 @@ pub fn find_saturated_blob(frame: &Bound<'_, PyAny>, min_saturation: i64, min_ar
         return Err(value_error(format!("min_area must be in 0..=76800, got {min_area}")));
     }
     let mut labeller = Box::new(Labeller::new());
-    let blob = nao_vision::find_saturated_blob(&frame_of(&bytes)?, BBox::FULL, min_saturation as u8, min_area as u32, &mut labeller)
-        .map_err(verr)?;
+    let blob = nao_vision::find_saturated_blob(
+        &frame_of(&bytes)?,
+        BBox::FULL,
+        min_saturation as u8,
+        min_area as u32,
+        &mut labeller,
+    )
+    .map_err(verr)?;
     Ok(blob.map(|inner| PyBlob { inner }))
 }
 
@@ -99,7 +115,13 @@ impl PyTracker {
     /// Tracker.from_patch(frame, bbox=(x, y, w, h), mode="separable" | "joint", min_area=1, delta=0)
     #[staticmethod]
     #[pyo3(signature = (frame, bbox, mode = "separable", min_area = 1, delta = 0))]
-    fn from_patch(frame: &Bound<'_, PyAny>, bbox: (i64, i64, i64, i64), mode: &str, min_area: i64, delta: i64) -> PyResult<Self> {
+    fn from_patch(
+        frame: &Bound<'_, PyAny>,
+        bbox: (i64, i64, i64, i64),
+        mode: &str,
+        min_area: i64,
+        delta: i64,
+    ) -> PyResult<Self> {
         let bytes = yuyv_bytes(frame, "frame")?;
         let bbox = parse_bbox(bbox)?;
         let mode = parse_mode(mode)?;
@@ -140,7 +162,11 @@ impl PyTracker {
     }
 
     /// The exact reference back projection, (240, 320) uint8.
-    fn back_project<'py>(&self, py: Python<'py>, frame: &Bound<'py, PyAny>) -> PyResult<Bound<'py, PyArray2<u8>>> {
+    fn back_project<'py>(
+        &self,
+        py: Python<'py>,
+        frame: &Bound<'py, PyAny>,
+    ) -> PyResult<Bound<'py, PyArray2<u8>>> {
         let bytes = yuyv_bytes(frame, "frame")?;
         let mut out = vec![0u8; PIXELS];
         self.inner.back_project(&frame_of(&bytes)?, &mut out).map_err(verr)?;
