@@ -13,10 +13,10 @@ use serde_json::json;
 use std::collections::BTreeMap;
 use std::io::BufWriter;
 
-const RAW_IMAGE_SCHEMA: &str = r#"{"title":"foxglove.RawImage","type":"object","properties":{"timestamp":{"type":"object","properties":{"sec":{"type":"integer"},"nsec":{"type":"integer"}}},"frame_id":{"type":"string"},"width":{"type":"integer"},"height":{"type":"integer"},"encoding":{"type":"string"},"step":{"type":"integer"},"data":{"type":"string","contentEncoding":"base64"}}}"#;
-const FRAME_TRANSFORMS_SCHEMA: &str = r#"{"title":"foxglove.FrameTransforms","type":"object","properties":{"transforms":{"type":"array","items":{"type":"object","properties":{"timestamp":{"type":"object","properties":{"sec":{"type":"integer"},"nsec":{"type":"integer"}}},"parent_frame_id":{"type":"string"},"child_frame_id":{"type":"string"},"translation":{"type":"object","properties":{"x":{"type":"number"},"y":{"type":"number"},"z":{"type":"number"}}},"rotation":{"type":"object","properties":{"x":{"type":"number"},"y":{"type":"number"},"z":{"type":"number"},"w":{"type":"number"}}}}}}}}"#;
-const STATE_SCHEMA: &str = r#"{"title":"naopick.State","type":"object","properties":{"t":{"type":"number"},"state":{"type":"string"},"attempt":{"type":"integer"},"servo_error_px":{"type":"number"},"temperature_c":{"type":"number"},"cube_x":{"type":"number"},"cube_y":{"type":"number"},"cube_z":{"type":"number"}}}"#;
-const EVENT_SCHEMA: &str = r#"{"title":"naopick.Transition","type":"object","properties":{"t":{"type":"number"},"from":{"type":"string"},"to":{"type":"string"},"attempt":{"type":"integer"}}}"#;
+const RAW_IMAGE_SCHEMA: &str = include_str!("../schemas/foxglove.RawImage.json");
+const FRAME_TRANSFORMS_SCHEMA: &str = include_str!("../schemas/foxglove.FrameTransforms.json");
+const STATE_SCHEMA: &str = include_str!("../schemas/naopick.State.json");
+const EVENT_SCHEMA: &str = include_str!("../schemas/naopick.Transition.json");
 
 /// Records a trial to an MCAP file.
 pub struct McapRecorder {
