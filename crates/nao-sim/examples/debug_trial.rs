@@ -33,7 +33,7 @@ impl Observer for P {
         if w.time() - self.0 >= 1.0 {
             self.0 = w.time();
             let p = w.robot_pose();
-            let c = w.cubes[0].position;
+            let c = w.cube_position(0).unwrap();
             let (dx, dy) = (c.x - p[0], c.y - p[1]);
             let (s, co) = p[2].sin_cos();
             let rel = (co * dx + s * dy, -s * dx + co * dy);
@@ -60,13 +60,10 @@ fn main() {
         .ok()
         .map(|p| ControlParams::load(std::path::Path::new(&p)).expect("parameters"))
         .unwrap_or_default();
-    let kind = if std::env::args().nth(2).as_deref() == Some("another") {
-        RobotKind::Another
-    } else {
-        RobotKind::Nominal
-    };
+    let kind: RobotKind =
+        std::env::args().nth(2).as_deref().unwrap_or("nominal").parse().expect("robot kind");
     let setup = TrialSetup::random(seed, kind);
-    let mut w = world_of(&setup);
+    let mut w = world_of(&setup, &nao_sim::world::SimParams::default());
     let r = run_trial_in(&mut w, &params, Some(&mut P(0.0, None)), 60.0);
     eprintln!("{:?}", r.failure_reason);
 }

@@ -10,7 +10,11 @@ fn main() {
         1,
         [0.0, 0.0, 0.0],
         vec![cube],
-        SimParams { render_frames: false, ..SimParams::default() },
+        {
+            let mut p = SimParams::default();
+            p.camera.render_frames = false;
+            p
+        },
         false,
     );
     w.play_motion(Motion::BowDown);

@@ -9,6 +9,7 @@ use clap::{Parser, Subcommand};
 use nao_control::ControlParams;
 use nao_geom::camera::{Pixel, BOTTOM_CAMERA_V33, TOP_CAMERA_V33};
 use nao_sim::trial::{run_experiment, table, world_of, RobotKind, TrialSetup};
+use nao_sim::world::SimParams;
 
 #[derive(Parser)]
 #[command(name = "naopick", about = "naopick: the simulated Nao V3.3 picking up foam cubes (thesis §5)")]
@@ -27,15 +28,18 @@ enum Command {
         /// Experiment seed; trial i uses seed * 1000003 + i.
         #[arg(long, default_value_t = 2012)]
         seed: u64,
-        /// "nominal" or "another" (§5.8).
-        #[arg(long, default_value = "nominal")]
-        robot: String,
+        /// Which robot (§5.8).
+        #[arg(long, value_enum, default_value_t = RobotKind::Nominal)]
+        robot: RobotKind,
         /// Worker threads.
         #[arg(long, default_value_t = 2)]
         threads: usize,
         /// Parameters (TOML), e.g. assets/params.toml.
         #[arg(long)]
         params: Option<std::path::PathBuf>,
+        /// Simulator parameters (TOML, the form of assets/sim.toml); default: assets/sim.toml's values.
+        #[arg(long)]
+        sim_params: Option<std::path::PathBuf>,
     },
     /// One seeded trial, optionally recorded to MCAP (open it in Foxglove).
     Trial {
@@ -45,9 +49,15 @@ enum Command {
         /// Record to this MCAP file.
         #[arg(long)]
         mcap: Option<std::path::PathBuf>,
-        /// "nominal" or "another" (§5.8).
-        #[arg(long, default_value = "nominal")]
-        robot: String,
+        /// Which robot (§5.8).
+        #[arg(long, value_enum, default_value_t = RobotKind::Nominal)]
+        robot: RobotKind,
+        /// Parameters (TOML), e.g. assets/params_sim.toml; default: the thesis's values.
+        #[arg(long)]
+        params: Option<std::path::PathBuf>,
+        /// Simulator parameters (TOML, the form of assets/sim.toml); default: assets/sim.toml's values.
+        #[arg(long)]
+        sim_params: Option<std::path::PathBuf>,
     },
     /// Render the bottom camera's view of a seeded scene to a PNG.
     Render {
@@ -62,6 +72,38 @@ enum Command {
     Geometry,
     /// Print the default control parameters as TOML (the content of assets/params.toml).
     Params,
+    /// Print the default simulator parameters as TOML (the content of assets/sim.toml).
+    SimParams,
+}
+
+/// The control parameters of `path` (or the thesis's defaults); a bad file ends the program
+/// with the loader's message, which names the key.
+fn load_params(path: Option<&std::path::Path>) -> ControlParams {
+    match path {
+        Some(p) => match ControlParams::load(p) {
+            Ok(p) => p,
+            Err(e) => {
+                eprintln!("error: {}: {e}", p.display());
+                std::process::exit(2);
+            }
+        },
+        None => ControlParams::default(),
+    }
+}
+
+/// The simulator parameters of `path` (or the defaults of assets/sim.toml); a bad file ends
+/// the program with a message naming the key.
+fn load_sim_params(path: Option<&std::path::Path>) -> SimParams {
+    match path {
+        Some(p) => match SimParams::load(p) {
+            Ok(p) => p,
+            Err(e) => {
+                eprintln!("error: {}: {e}", p.display());
+                std::process::exit(2);
+            }
+        },
+        None => SimParams::default(),
+    }
 }
 
 fn main() {
@@ -69,29 +111,14 @@ fn main() {
     match args.command.unwrap_or(Command::Experiment {
         trials: 10,
         seed: 2012,
-        robot: "nominal".into(),
+        robot: RobotKind::Nominal,
         threads: 2,
         params: None,
+        sim_params: None,
     }) {
-        Command::Experiment { trials, seed, robot, threads, params } => {
-            let robot = match robot.as_str() {
-                "nominal" => RobotKind::Nominal,
-                "another" => RobotKind::Another,
-                other => {
-                    eprintln!("error: --robot must be 'nominal' or 'another', got {other:?}");
-                    std::process::exit(2);
-                }
-            };
-            let params = match params {
-                Some(p) => match ControlParams::load(&p) {
-                    Ok(p) => p,
-                    Err(e) => {
-                        eprintln!("error: {e}");
-                        std::process::exit(2);
-                    }
-                },
-                None => ControlParams::default(),
-            };
+        Command::Experiment { trials, seed, robot, threads, params, sim_params } => {
+            let params = load_params(params.as_deref());
+            let sim = load_sim_params(sim_params.as_deref());
             let bar = indicatif::ProgressBar::new(trials as u64);
             bar.set_style(
                 indicatif::ProgressStyle::with_template(
@@ -100,11 +127,12 @@ fn main() {
                 .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar()),
             );
             let t0 = std::time::Instant::now();
-            let results =
-                run_experiment(trials, seed, robot, &params, threads, &|d, _| bar.set_position(d as u64));
+            let results = run_experiment(trials, seed, robot, &params, &sim, threads, &|d, _| {
+                bar.set_position(d as u64)
+            });
             bar.finish_and_clear();
             println!(
-                "Pick-up experiment (§5.7) in simulation: {trials} trials, seed {seed}, robot {robot:?}\n"
+                "Pick-up experiment (§5.7) in simulation: {trials} trials, seed {seed}, robot {robot}\n"
             );
             println!("{}", table(&results));
             let sim: f64 = results.iter().map(|r| r.duration_s).sum();
@@ -115,12 +143,12 @@ fn main() {
                     if r.success { "success" } else { "failed" },
                     r.attempts,
                     r.duration_s,
-                    r.failure_reason.as_deref().unwrap_or("")
+                    r.failure_reason.map(|f| f.name()).unwrap_or("")
                 );
             }
         }
         Command::Render { seed, out } => {
-            let world = world_of(&TrialSetup::random(seed, RobotKind::Nominal));
+            let world = world_of(&TrialSetup::random(seed, RobotKind::Nominal), &SimParams::default());
             let rgb = nao_sim::render::yuyv_to_rgb8(world.frame());
             match nao_sim::render::save_png(&out, &rgb) {
                 Ok(()) => println!("wrote {}", out.display()),
@@ -130,11 +158,10 @@ fn main() {
                 }
             }
         }
-        Command::Trial { seed, mcap, robot } => {
-            let kind = if robot == "another" { RobotKind::Another } else { RobotKind::Nominal };
-            let setup = TrialSetup::random(seed, kind);
-            let mut world = world_of(&setup);
-            let params = ControlParams::default();
+        Command::Trial { seed, mcap, robot, params, sim_params } => {
+            let setup = TrialSetup::random(seed, robot);
+            let mut world = world_of(&setup, &load_sim_params(sim_params.as_deref()));
+            let params = load_params(params.as_deref());
             let result = match &mcap {
                 Some(path) => {
                     let mut rec = match nao_sim::record::McapRecorder::create(path) {
@@ -159,11 +186,15 @@ fn main() {
                 println!("{:7.2} s  {:?} -> {:?} (attempt {})", t.time, t.from, t.to, t.attempt);
             }
             println!(
-                "success {} attempts {} reason {:?} duration {:.1} s",
-                result.success, result.attempts, result.failure_reason, result.duration_s
+                "success {} attempts {} reason {} duration {:.1} s",
+                result.success,
+                result.attempts,
+                result.failure_reason.map(|f| f.name()).unwrap_or("none"),
+                result.duration_s
             );
         }
         Command::Params => print!("{}", ControlParams::default().to_toml()),
+        Command::SimParams => print!("{}", SimParams::default().to_toml()),
         Command::Geometry => {
             for (name, cam) in [("bottom", BOTTOM_CAMERA_V33), ("top", TOP_CAMERA_V33)] {
                 let i = cam.intrinsics;

@@ -6,7 +6,7 @@
 //! logging never lives in the core crates.
 
 use crate::trial::Observer;
-use crate::world::World;
+use crate::world::{SimEvent, World};
 use base64::Engine;
 use nao_control::{PickUp, Transition};
 use serde_json::json;
@@ -17,6 +17,7 @@ const RAW_IMAGE_SCHEMA: &str = include_str!("../schemas/foxglove.RawImage.json")
 const FRAME_TRANSFORMS_SCHEMA: &str = include_str!("../schemas/foxglove.FrameTransforms.json");
 const STATE_SCHEMA: &str = include_str!("../schemas/naopick.State.json");
 const EVENT_SCHEMA: &str = include_str!("../schemas/naopick.Transition.json");
+const SIM_EVENT_SCHEMA: &str = include_str!("../schemas/naopick.SimEvent.json");
 
 /// Records a trial to an MCAP file.
 pub struct McapRecorder {
@@ -25,6 +26,9 @@ pub struct McapRecorder {
     tf: u16,
     state: u16,
     events: u16,
+    sim_events: u16,
+    /// How many of the world's events are written.
+    sim_events_written: usize,
     seq: u32,
     last_image: f64,
     /// Seconds between recorded camera frames (default 0.2: 5 Hz keeps files small).
@@ -55,12 +59,15 @@ impl McapRecorder {
         let tf = channel(FRAME_TRANSFORMS_SCHEMA, "foxglove.FrameTransforms", "/tf")?;
         let state = channel(STATE_SCHEMA, "naopick.State", "/state")?;
         let events = channel(EVENT_SCHEMA, "naopick.Transition", "/events")?;
+        let sim_events = channel(SIM_EVENT_SCHEMA, "naopick.SimEvent", "/sim/events")?;
         Ok(Self {
             writer,
             image,
             tf,
             state,
             events,
+            sim_events,
+            sim_events_written: 0,
             seq: 0,
             last_image: f64::NEG_INFINITY,
             image_period: 0.2,
@@ -119,12 +126,15 @@ impl Observer for McapRecorder {
                     "translation": {"x": v.x, "y": v.y, "z": v.z}, "rotation": {"x": r.i, "y": r.j, "z": r.k, "w": r.w}}));
             }
         }
-        for (i, c) in world.cubes.iter().enumerate() {
-            transforms.push(json!({"timestamp": stamp(t), "parent_frame_id": "room", "child_frame_id": format!("cube{i}"),
-                "translation": {"x": c.position.x, "y": c.position.y, "z": c.position.z}, "rotation": {"x": 0.0, "y": 0.0, "z": 0.0, "w": 1.0}}));
+        for (i, pose) in world.cube_poses().iter().enumerate() {
+            let (v, r) = (pose.translation.vector, pose.rotation);
+            transforms.push(json!({"timestamp": stamp(t), "parent_frame_id": "room",
+                "child_frame_id": format!("cube{i}"),
+                "translation": {"x": v.x, "y": v.y, "z": v.z},
+                "rotation": {"x": r.i, "y": r.j, "z": r.k, "w": r.w}}));
         }
         self.write(self.tf, t, &json!({ "transforms": transforms }));
-        let cube = world.cubes.first().map(|c| c.position).unwrap_or_default();
+        let cube = world.cube_position(0).unwrap_or_default();
         let err = machine.servo().map(|s| s.last_error).filter(|e| e.is_finite());
         self.write(
             self.state,
@@ -132,8 +142,26 @@ impl Observer for McapRecorder {
             &json!({"t": t, "state": machine.state().name(), "attempt": machine.attempt(), "servo_error_px": err,
                     "temperature_c": world.temperature(), "cube_x": cube.x, "cube_y": cube.y, "cube_z": cube.z}),
         );
+        let new_events: Vec<serde_json::Value> =
+            world.events().iter().skip(self.sim_events_written).map(sim_event_json).collect();
+        self.sim_events_written += new_events.len();
+        for e in &new_events {
+            self.write(self.sim_events, t, e);
+        }
         if let Some(tr) = transition {
             self.write(self.events, t, &json!({"t": tr.time, "from": format!("{:?}", tr.from), "to": format!("{:?}", tr.to), "attempt": tr.attempt}));
         }
+    }
+}
+
+/// A simulator event as the `/sim/events` channel's JSON (`naopick.SimEvent`).
+fn sim_event_json(e: &SimEvent) -> serde_json::Value {
+    match e {
+        SimEvent::Contact { t, cube, links, velocity } => json!({"t": t, "kind": "contact", "cube": cube,
+            "links": links, "velocity": {"x": velocity[0], "y": velocity[1], "z": velocity[2]}}),
+        SimEvent::Grasp { t, check } => json!({"t": t, "kind": "grasp_check", "cube": check.cube,
+            "caught": check.caught,
+            "in_hand": {"x": check.in_hand.x, "y": check.in_hand.y, "z": check.in_hand.z}}),
+        SimEvent::Fell { t, temperature } => json!({"t": t, "kind": "fell", "temperature_c": temperature}),
     }
 }

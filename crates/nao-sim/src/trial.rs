@@ -1,7 +1,7 @@
 //! Trials and experiments: the pick-up state machine of nao-control driving the simulated
 //! world through the `Robot` trait, with results in the form of Tables 5.1–5.4.
 
-use crate::world::{colour_rgb, Cube, SimParams, World};
+use crate::world::{colour_rgb, Cube, SimEvent, SimParams, World};
 use nalgebra::Vector3;
 use nao_control::{ControlParams, FailureReason, PickUp, StateKind, Transition};
 use nao_geom::camera::BOTTOM_CAMERA_V33;
@@ -10,13 +10,153 @@ use nao_vision::{Labeller, Mode, ObjectModel, Tracker, TrackerParams};
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 
-/// Which robot (§5.8).
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+/// Which robot (§5.8). Parsed once, here: `"nominal"` / `"another"` (`FromStr`, clap's
+/// `--robot`, Python's `robot=`); any other name is an error.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum)]
 pub enum RobotKind {
     /// The nominal V3.3 with the calibration of Table 2.1.
     Nominal,
     /// Another V3.3: calibration and encoders perturbed within Table 5.5's spread.
     Another,
+}
+
+impl RobotKind {
+    /// Every kind, in the order the CLI lists them.
+    pub const ALL: [RobotKind; 2] = [RobotKind::Nominal, RobotKind::Another];
+
+    /// The kind's name as users type it.
+    pub fn name(self) -> &'static str {
+        match self {
+            RobotKind::Nominal => "nominal",
+            RobotKind::Another => "another",
+        }
+    }
+}
+
+impl std::fmt::Display for RobotKind {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(self.name())
+    }
+}
+
+/// An unknown robot kind or failure name.
+#[derive(Clone, Debug, PartialEq, Eq, thiserror::Error)]
+#[error("unknown {what} {got:?}; expected one of: {expected}")]
+pub struct UnknownName {
+    /// What was being parsed ("robot kind", "failure reason").
+    pub what: &'static str,
+    /// The name given.
+    pub got: String,
+    /// The accepted names, comma-separated.
+    pub expected: String,
+}
+
+impl std::str::FromStr for RobotKind {
+    type Err = UnknownName;
+    fn from_str(s: &str) -> Result<Self, Self::Err> {
+        RobotKind::ALL.into_iter().find(|k| k.name() == s).ok_or_else(|| UnknownName {
+            what: "robot kind",
+            got: s.to_string(),
+            expected: RobotKind::ALL.map(RobotKind::name).join(", "),
+        })
+    }
+}
+
+/// Why a trial failed: the controller's reasons (Table 5.2) as the simulator scores them
+/// against the truth, plus the simulator's own. The one list used by the trial loop, the CLI
+/// table, Python (as [`Failure::name`] strings) and the tests.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
+pub enum Failure {
+    /// No saturated blob in any search pose (§5.1).
+    RoomEmpty,
+    /// The tracker lost the cube while walking (§5.7).
+    LostCubeWhileWalking,
+    /// The cube was pushed away (the walk did not end, or the cube's position jumped).
+    PushedCubeAway,
+    /// The robot fell.
+    Fell,
+    /// The hand check found no cube after the last attempt, and the hand is really empty.
+    HandEmpty,
+    /// The hand check found no cube after the last attempt, but the cube is in the hand
+    /// (Table 5.2's "hand-empty misdetection").
+    HandEmptyMisdetection,
+    /// The robot said Done, but the cube is not in its hand.
+    HandCheckFalsePositive,
+    /// Fine positioning did not reach `p_o` within its step bound.
+    FinePositionFailed,
+    /// A controller state exceeded its time bound.
+    StateTimedOut,
+    /// The trial's simulated-time limit ran out before the controller ended.
+    TimeLimit,
+}
+
+impl Failure {
+    /// Every failure, in the order tables list them.
+    pub const ALL: [Failure; 10] = [
+        Failure::RoomEmpty,
+        Failure::LostCubeWhileWalking,
+        Failure::PushedCubeAway,
+        Failure::Fell,
+        Failure::HandEmpty,
+        Failure::HandEmptyMisdetection,
+        Failure::HandCheckFalsePositive,
+        Failure::FinePositionFailed,
+        Failure::StateTimedOut,
+        Failure::TimeLimit,
+    ];
+
+    /// The name users see (Table 5.2's wording where the thesis has one).
+    pub fn name(self) -> &'static str {
+        match self {
+            Failure::RoomEmpty => "room is empty",
+            Failure::LostCubeWhileWalking => "lost cube during walking",
+            Failure::PushedCubeAway => "Nao pushed the cube away",
+            Failure::Fell => "Nao fell",
+            Failure::HandEmpty => "hand is empty",
+            Failure::HandEmptyMisdetection => "hand is empty (misdetection)",
+            Failure::HandCheckFalsePositive => "hand check false positive",
+            Failure::FinePositionFailed => "fine positioning failed",
+            Failure::StateTimedOut => "state timed out",
+            Failure::TimeLimit => "time limit",
+        }
+    }
+
+    /// How the simulator scores the controller's final state against the truth (`held`: the
+    /// cube really is in the hand). `None` is a success.
+    pub fn score(state: StateKind, held: bool) -> Option<Failure> {
+        Some(match state {
+            StateKind::Done if held => return None,
+            StateKind::Done => Failure::HandCheckFalsePositive,
+            StateKind::Failed(r) => match r {
+                FailureReason::RoomEmpty => Failure::RoomEmpty,
+                FailureReason::LostCubeWhileWalking => Failure::LostCubeWhileWalking,
+                FailureReason::PushedCubeAway => Failure::PushedCubeAway,
+                FailureReason::Fell => Failure::Fell,
+                FailureReason::HandCheckFailed if held => Failure::HandEmptyMisdetection,
+                FailureReason::HandCheckFailed => Failure::HandEmpty,
+                FailureReason::FinePositionFailed => Failure::FinePositionFailed,
+                FailureReason::Timeout(_) => Failure::StateTimedOut,
+            },
+            _ => Failure::TimeLimit,
+        })
+    }
+}
+
+impl std::fmt::Display for Failure {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(self.name())
+    }
+}
+
+impl std::str::FromStr for Failure {
+    type Err = UnknownName;
+    fn from_str(s: &str) -> Result<Self, Self::Err> {
+        Failure::ALL.into_iter().find(|k| k.name() == s).ok_or_else(|| UnknownName {
+            what: "failure reason",
+            got: s.to_string(),
+            expected: Failure::ALL.map(Failure::name).join(", "),
+        })
+    }
 }
 
 /// The set-up of one trial.
@@ -58,12 +198,14 @@ pub struct TrialResult {
     pub success: bool,
     /// Grasp attempts made.
     pub attempts: u32,
-    /// Why it failed (Table 5.2 names), or None.
-    pub failure_reason: Option<String>,
+    /// Why it failed, or None.
+    pub failure_reason: Option<Failure>,
     /// Simulated duration, s.
     pub duration_s: f64,
     /// Every state transition, for logs.
     pub transitions: Vec<Transition>,
+    /// What the simulator observed (contacts, grasp checks, falls), for logs.
+    pub events: Vec<SimEvent>,
 }
 
 /// An observer of a running trial (e.g. an MCAP recorder).
@@ -72,22 +214,24 @@ pub trait Observer {
     fn cycle(&mut self, world: &World, machine: &PickUp, transition: Option<&Transition>);
 }
 
-/// The world of a set-up.
-pub fn world_of(setup: &TrialSetup) -> World {
+/// The world of a set-up with the simulator's parameters: the one place a trial's world is
+/// built (the CLI, the experiment and Python use it).
+pub fn world_of(setup: &TrialSetup, sim: &SimParams) -> World {
     let colour = colour_rgb(&setup.cube.2).unwrap_or([25.0, 55.0, 190.0]);
-    let sim = SimParams::default();
+    let z = sim.cubes.size / 2.0;
     let cube =
-        Cube { position: Vector3::new(setup.cube.0, setup.cube.1, sim.cube_size / 2.0), yaw: 0.3, colour };
-    World::new(setup.seed, setup.robot_pose, vec![cube], sim, setup.robot == RobotKind::Another)
+        Cube { position: Vector3::new(setup.cube.0, setup.cube.1, z), yaw: sim.cubes.setup_yaw, colour };
+    World::new(setup.seed, setup.robot_pose, vec![cube], sim.clone(), setup.robot == RobotKind::Another)
 }
 
 /// Runs one trial to its end (or its time limit).
 pub fn run_trial(
     setup: &TrialSetup,
     params: &ControlParams,
+    sim: &SimParams,
     observer: Option<&mut dyn Observer>,
 ) -> TrialResult {
-    let mut world = world_of(setup);
+    let mut world = world_of(setup, sim);
     run_trial_in(&mut world, params, observer, setup.time_limit)
 }
 
@@ -119,20 +263,12 @@ pub fn run_trial_in(
         }
         world.step(period);
     }
-    let held = world.held_cube().is_some();
-    let (success, reason) = match machine.state() {
-        StateKind::Done if held => (true, None),
-        StateKind::Done => (false, Some("hand check false positive".to_string())),
-        StateKind::Failed(FailureReason::HandCheckFailed) if held => {
-            (false, Some("hand is empty (misdetection)".to_string()))
-        }
-        StateKind::Failed(r) => (false, Some(r.name().to_string())),
-        _ => (false, Some("time limit".to_string())),
-    };
+    let failure = Failure::score(machine.state(), world.held_cube().is_some());
     TrialResult {
-        success,
+        success: failure.is_none(),
         attempts: machine.attempt(),
-        failure_reason: reason,
+        failure_reason: failure,
+        events: world.take_events(),
         duration_s: world.time() - start,
         transitions,
     }
@@ -146,6 +282,7 @@ pub fn run_experiment(
     seed: u64,
     robot: RobotKind,
     params: &ControlParams,
+    sim: &SimParams,
     threads: usize,
     progress: &(dyn Fn(usize, usize) + Sync),
 ) -> Vec<TrialResult> {
@@ -160,7 +297,7 @@ pub fn run_experiment(
                     break;
                 }
                 let setup = TrialSetup::random(trial_seed(seed, i as u64), robot);
-                let r = run_trial(&setup, params, None);
+                let r = run_trial(&setup, params, sim, None);
                 if let Ok(mut v) = results.lock() {
                     v[i] = Some(r);
                 }
@@ -204,16 +341,11 @@ pub fn table(results: &[TrialResult]) -> String {
         pct(failed, n)
     ));
     s.push_str("Reasons for failing                       Number\n");
-    let mut reasons: Vec<(String, usize)> = Vec::new();
-    for r in results.iter().filter(|r| !r.success) {
-        let name = r.failure_reason.clone().unwrap_or_default();
-        match reasons.iter_mut().find(|(n, _)| *n == name) {
-            Some(e) => e.1 += 1,
-            None => reasons.push((name, 1)),
+    for f in Failure::ALL {
+        let c = results.iter().filter(|r| r.failure_reason == Some(f)).count();
+        if c > 0 {
+            s.push_str(&format!("{:<41} {c:>6}\n", f.name()));
         }
-    }
-    for (name, c) in reasons {
-        s.push_str(&format!("{name:<41} {c:>6}\n"));
     }
     s
 }

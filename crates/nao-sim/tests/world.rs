@@ -11,6 +11,16 @@ fn cube(x: f64, y: f64, colour: &str) -> Cube {
     Cube { position: Vector3::new(x, y, 0.025), yaw: 0.0, colour: colour_rgb(colour).unwrap() }
 }
 
+/// Simulator parameters with a slip-free, sway-free walk and no rendering.
+fn exact_gait() -> SimParams {
+    let mut p = SimParams::default();
+    p.camera.render_frames = false;
+    p.gait.slip_sigma = 0.0;
+    p.gait.turn_slip_sigma = 0.0;
+    p.gait.sway = 0.0;
+    p
+}
+
 fn stats(v: &[f64]) -> (f64, f64) {
     let m = v.iter().sum::<f64>() / v.len() as f64;
     let s = (v.iter().map(|x| (x - m) * (x - m)).sum::<f64>() / (v.len() - 1) as f64).sqrt();
@@ -57,13 +67,13 @@ fn a_cube_in_the_path_of_a_foot_is_pushed() {
     let mut w = World::new(1, [0.0, 0.0, 0.0], vec![cube(0.16, -0.05, "blue")], SimParams::default(), false);
     w.walk_velocity(1.0, 0.0, 0.0);
     w.step(2.0);
-    let c = w.cubes[0].position;
+    let c = w.cube_position(0).unwrap();
     assert!(c.x > 0.2, "the cube was pushed forward: {c:?}");
     let mut w = World::new(1, [0.0, 0.0, 0.0], vec![cube(0.16, 0.4, "blue")], SimParams::default(), false);
     w.walk_velocity(1.0, 0.0, 0.0);
     w.step(2.0);
     // a dynamic body settling on the floor moves by far less than a millimetre
-    let stayed = (w.cubes[0].position - Vector3::new(0.16, 0.4, 0.025)).norm();
+    let stayed = (w.cube_position(0).unwrap() - Vector3::new(0.16, 0.4, 0.025)).norm();
     assert!(stayed < 1e-3, "a cube off the path stays: moved {stayed} m");
 }
 
@@ -78,8 +88,8 @@ fn the_moving_hand_pushes_a_cube_it_does_not_enclose() {
     let target = torso.inverse() * nalgebra::Point3::from(thumb + Vector3::new(0.0, 0.08, 0.01));
     w.move_hand_to(nao_geom::frames::Point3::new(target.x, target.y, target.z));
     w.step(2.0);
-    let moved = (w.cubes[0].position - start).norm();
-    eprintln!("thumb tip {thumb:.3?}; cube moved {moved:.4} m to {:.3?}", w.cubes[0].position);
+    let moved = (w.cube_position(0).unwrap() - start).norm();
+    eprintln!("thumb tip {thumb:.3?}; cube moved {moved:.4} m to {:.3?}", w.cube_position(0).unwrap());
     assert!(w.sensed().last_hand_target_reachable, "the sweep is inside the arm's reach");
     assert!(moved > 0.01, "the hand pushed the cube");
     assert!(w.held_cube().is_none() && w.cube_on_floor(0), "pushed, not held");
@@ -88,7 +98,7 @@ fn the_moving_hand_pushes_a_cube_it_does_not_enclose() {
     let mut w = bowed_world(aside);
     w.move_hand_to(nao_geom::frames::Point3::new(target.x, target.y, target.z));
     w.step(2.0);
-    assert!((w.cubes[0].position - aside).norm() < 1e-3, "a cube out of the hand's way stays");
+    assert!((w.cube_position(0).unwrap() - aside).norm() < 1e-3, "a cube out of the hand's way stays");
 }
 
 fn bowed_world(cube_at: Vector3<f64>) -> World {
@@ -96,7 +106,11 @@ fn bowed_world(cube_at: Vector3<f64>) -> World {
         2,
         [0.0, 0.0, 0.0],
         vec![Cube { position: cube_at, yaw: 0.0, colour: colour_rgb("blue").unwrap() }],
-        SimParams { bow_sigma: [0.0, 0.0], ..SimParams::default() },
+        {
+            let mut p = SimParams::default();
+            p.motions.bow_sigma = [0.0, 0.0];
+            p
+        },
         false,
     );
     w.play_motion(Motion::BowDown);
@@ -115,7 +129,11 @@ fn enclosed_cube_is_lifted_and_one_beside_the_hand_is_not() {
     w.play_motion(Motion::SitUp);
     w.step(3.0);
     assert!(w.held_cube().is_some(), "enclosed cube is held");
-    assert!(w.cubes[0].position.z > 0.1, "and lifted with the hand: {:?}", w.cubes[0].position);
+    assert!(
+        w.cube_position(0).unwrap().z > 0.1,
+        "and lifted with the hand: {:?}",
+        w.cube_position(0).unwrap()
+    );
     let beside = hand * nalgebra::Point3::new(0.03, 0.09, -0.02);
     let mut w = bowed_world(Vector3::new(beside.x, beside.y, beside.z));
     w.set_hand_open(false);
@@ -126,7 +144,9 @@ fn enclosed_cube_is_lifted_and_one_beside_the_hand_is_not() {
 
 #[test]
 fn bowing_200_times_matches_the_configured_displacement_spread() {
-    let p = SimParams { start_temperature: 30.0, render_frames: false, ..SimParams::default() };
+    let mut p = SimParams::default();
+    p.hazards.start_temperature = 30.0;
+    p.camera.render_frames = false;
     let (mut dx, mut dy) = (Vec::new(), Vec::new());
     for seed in 0..200u64 {
         let mut w = World::new(seed, [0.0, 0.0, 0.0], vec![cube(0.7, 0.7, "blue")], p.clone(), false);
@@ -298,13 +318,7 @@ fn room_reuse_gives_identical_frames() {
 /// which rocks the whole body, feet included.)
 #[test]
 fn walking_legs_step_stance_still_swing_lifts() {
-    let params = SimParams {
-        render_frames: false,
-        slip_sigma: 0.0,
-        turn_slip_sigma: 0.0,
-        sway: 0.0,
-        ..SimParams::default()
-    };
+    let params = exact_gait();
     let mut w = World::new(2, [0.0, 0.0, 0.0], vec![], params, false);
     w.walk_velocity(1.0, 0.0, 0.0);
     w.step(1.0);
@@ -339,13 +353,7 @@ fn walking_legs_step_stance_still_swing_lifts() {
 
 #[test]
 fn turning_in_place_the_stance_sole_stays_and_the_swing_sole_turns() {
-    let params = SimParams {
-        render_frames: false,
-        slip_sigma: 0.0,
-        turn_slip_sigma: 0.0,
-        sway: 0.0,
-        ..SimParams::default()
-    };
+    let params = exact_gait();
     let mut w = World::new(3, [0.0, 0.0, 0.0], vec![], params, false);
     w.walk_velocity(0.0, 0.0, 1.0);
     w.step(1.0);

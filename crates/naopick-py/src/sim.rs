@@ -2,14 +2,13 @@
 
 use crate::convert::{f64_rows, finite, value_error};
 use crate::geom::rows_to_array;
-use nalgebra::Vector3;
 use nao_control::robot::{CameraId, Robot};
 use nao_control::ControlParams;
 use nao_sim::model::RobotModel;
 use nao_sim::trial::{
-    run_experiment as run_exp, run_trial_in, table, trial_seed, RobotKind, TrialResult, TrialSetup,
+    run_experiment as run_exp, run_trial_in, table, trial_seed, world_of, RobotKind, TrialResult, TrialSetup,
 };
-use nao_sim::world::{colour_rgb, Cube, SimParams, World};
+use nao_sim::world::{colour_rgb, SimParams, World};
 use numpy::{PyArray1, PyArray2, PyArrayMethods};
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
@@ -94,8 +93,10 @@ impl PyRobotModel {
             return Err(value_error("target must have shape (3,)"));
         }
         let q0 = angles(&self.inner, q0)?;
-        let sol =
-            self.inner.ik_right_thumb(Vector3::new(t[0][0], t[0][1], t[0][2]), &q0).map_err(model_err)?;
+        let sol = self
+            .inner
+            .ik_right_thumb(nalgebra::Vector3::new(t[0][0], t[0][1], t[0][2]), &q0)
+            .map_err(model_err)?;
         Ok(["RShoulderPitch", "RShoulderRoll", "RElbowYaw", "RElbowRoll", "RWristYaw"]
             .iter()
             .filter_map(|n| self.inner.joint(n).ok().map(|k| (n.to_string(), sol[k])))
@@ -124,8 +125,8 @@ impl PyTrialResult {
     }
     /// Table 5.2's reason, or None.
     #[getter]
-    fn failure_reason(&self) -> Option<String> {
-        self.inner.failure_reason.clone()
+    fn failure_reason(&self) -> Option<&'static str> {
+        self.inner.failure_reason.map(|f| f.name())
     }
     /// Simulated duration, s.
     #[getter]
@@ -144,38 +145,61 @@ impl PyTrialResult {
     fn __repr__(&self) -> String {
         format!(
             "TrialResult(success={}, attempts={}, failure_reason={:?}, duration_s={:.1})",
-            self.inner.success, self.inner.attempts, self.inner.failure_reason, self.inner.duration_s
+            self.inner.success,
+            self.inner.attempts,
+            self.inner.failure_reason.map(|f| f.name()),
+            self.inner.duration_s
         )
     }
 }
 
 fn parse_robot(robot: &str) -> PyResult<RobotKind> {
-    match robot {
-        "nominal" => Ok(RobotKind::Nominal),
-        "another" => Ok(RobotKind::Another),
-        o => Err(value_error(format!("robot must be 'nominal' or 'another', got {o:?}"))),
-    }
+    robot.parse::<RobotKind>().map_err(|e| value_error(e.to_string()))
 }
 
 /// A simulated Nao V3.3 in its 2 m x 2 m room.
 #[pyclass(module = "naopick", name = "Simulation", unsendable)]
 pub struct PySimulation {
     world: World,
+    params: ControlParams,
+}
+
+/// The control parameters of a TOML file, or the thesis's defaults.
+fn control_params(path: Option<&std::path::Path>) -> PyResult<ControlParams> {
+    match path {
+        Some(p) => ControlParams::load(p).map_err(|e| value_error(format!("params: {}: {e}", p.display()))),
+        None => Ok(ControlParams::default()),
+    }
+}
+
+/// The simulator parameters of a TOML file (the form of assets/sim.toml), or the defaults.
+fn sim_params(path: Option<&std::path::Path>) -> PyResult<SimParams> {
+    match path {
+        Some(p) => SimParams::load(p).map_err(|e| value_error(format!("sim_params: {}: {e}", p.display()))),
+        None => Ok(SimParams::default()),
+    }
 }
 
 #[pymethods]
 impl PySimulation {
-    /// Simulation(seed, robot="nominal"|"another", robot_pose=None, cube=None):
-    /// robot_pose (x, y, theta) of the Nao frame in the room (centre = (0, 0)); cube (x, y) or
-    /// (x, y, colour) with colour blue|red|green|yellow; None = random (as TrialSetup.random).
+    /// Simulation(seed, robot="nominal"|"another", robot_pose=None, cube=None, params=None,
+    /// sim_params=None): robot_pose (x, y, theta) of the Nao frame in the room (centre =
+    /// (0, 0)); cube (x, y) or (x, y, colour) with colour blue|red|green|yellow; None = random
+    /// (as TrialSetup.random). `params`: the control parameters' TOML file used by
+    /// `run_trial` (None: the thesis's values); `sim_params`: the simulator's (the form of
+    /// assets/sim.toml; None: its defaults).
     #[new]
-    #[pyo3(signature = (seed, robot = "nominal", robot_pose = None, cube = None))]
+    #[pyo3(signature = (seed, robot = "nominal", robot_pose = None, cube = None, params = None, sim_params = None))]
     fn new(
         seed: u64,
         robot: &str,
         robot_pose: Option<(f64, f64, f64)>,
         cube: Option<&Bound<'_, PyAny>>,
+        params: Option<std::path::PathBuf>,
+        sim_params: Option<std::path::PathBuf>,
     ) -> PyResult<Self> {
+        let control = control_params(params.as_deref())?;
+        let sim = self::sim_params(sim_params.as_deref())?;
         let kind = parse_robot(robot)?;
         let mut setup = TrialSetup::random(seed, kind);
         if let Some((x, y, th)) = robot_pose {
@@ -207,13 +231,7 @@ impl PySimulation {
             }
             setup.cube = (x, y, colour);
         }
-        let sim = SimParams::default();
-        let cube = Cube {
-            position: Vector3::new(setup.cube.0, setup.cube.1, sim.cube_size / 2.0),
-            yaw: 0.3,
-            colour: colour_rgb(&setup.cube.2).unwrap_or([25.0, 55.0, 190.0]),
-        };
-        Ok(Self { world: World::new(seed, setup.robot_pose, vec![cube], sim, kind == RobotKind::Another) })
+        Ok(Self { world: world_of(&setup, &sim), params: control })
     }
     /// Command head angles, rad (clamped to the joint limits).
     fn set_head(&mut self, yaw: f64, pitch: f64) -> PyResult<()> {
@@ -267,7 +285,7 @@ impl PySimulation {
     #[getter]
     fn cubes<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyArray2<f64>>> {
         let rows: Vec<[f64; 3]> =
-            self.world.cubes.iter().map(|c| [c.position.x, c.position.y, c.position.z]).collect();
+            self.world.cube_poses().iter().map(|p| p.translation.vector.into()).collect();
         rows_to_array(py, &rows)
     }
     /// (4, 4) true pose of a frame in the room.
@@ -294,21 +312,30 @@ impl PySimulation {
         nao_sim::render::save_png(&path, &rgb).map_err(|e| value_error(format!("{}: {e}", path.display())))
     }
     /// Run the pick-up state machine from the current state until it ends (or `time_limit`
-    /// simulated seconds); with `mcap`, record the trial there (Foxglove-readable).
-    #[pyo3(signature = (mcap = None, time_limit = 400.0))]
+    /// simulated seconds); with `mcap`, record the trial there (Foxglove-readable). `params`
+    /// (a control-parameter TOML file) overrides the Simulation's for this trial.
+    #[pyo3(signature = (mcap = None, time_limit = 400.0, params = None))]
     fn run_trial(
         &mut self,
         py: Python<'_>,
         mcap: Option<std::path::PathBuf>,
         time_limit: f64,
+        params: Option<std::path::PathBuf>,
     ) -> PyResult<PyTrialResult> {
         let limit = finite(time_limit, "time_limit")?;
+        if limit <= 0.0 {
+            return Err(value_error(format!("time_limit must be > 0 s, got {limit}")));
+        }
+        let control = match params {
+            Some(p) => control_params(Some(&p))?,
+            None => self.params,
+        };
         let world = &mut self.world;
         let r = match mcap {
-            None => py.detach(|| run_trial_in(world, &ControlParams::default(), None, limit)),
+            None => py.detach(|| run_trial_in(world, &control, None, limit)),
             Some(path) => {
                 let mut rec = nao_sim::record::McapRecorder::create(&path).map_err(value_error)?;
-                let r = py.detach(|| run_trial_in(world, &ControlParams::default(), Some(&mut rec), limit));
+                let r = py.detach(|| run_trial_in(world, &control, Some(&mut rec), limit));
                 rec.finish().map_err(|e| value_error(format!("{}: {e}", path.display())))?;
                 r
             }
@@ -344,12 +371,12 @@ impl PyExperimentResult {
     }
 }
 
-/// run_experiment(trials, seed, robot="nominal", threads=2, params=None) -> ExperimentResult.
+/// run_experiment(trials, seed, robot="nominal", threads=2, params=None, sim_params=None) -> ExperimentResult.
 /// Trial i equals Simulation(seed=trial_seed(seed, i)).run_trial() with trial_seed(s, i) = s * 1000003 + i.
 /// `params` is a control-parameter TOML file (e.g. "assets/params_sim.toml"); None = the
 /// thesis's values (assets/params.toml).
 #[pyfunction]
-#[pyo3(signature = (trials, seed, robot = "nominal", threads = 2, params = None))]
+#[pyo3(signature = (trials, seed, robot = "nominal", threads = 2, params = None, sim_params = None))]
 pub fn run_experiment(
     py: Python<'_>,
     trials: usize,
@@ -357,16 +384,15 @@ pub fn run_experiment(
     robot: &str,
     threads: usize,
     params: Option<std::path::PathBuf>,
+    sim_params: Option<std::path::PathBuf>,
 ) -> PyResult<PyExperimentResult> {
     let kind = parse_robot(robot)?;
     if trials > 10_000 {
         return Err(value_error("trials must be <= 10000"));
     }
-    let params = match params {
-        Some(path) => ControlParams::load(&path).map_err(|e| value_error(format!("params: {e}")))?,
-        None => ControlParams::default(),
-    };
-    let results = py.detach(|| run_exp(trials, seed, kind, &params, threads, &|_, _| {}));
+    let params = control_params(params.as_deref())?;
+    let sim = self::sim_params(sim_params.as_deref())?;
+    let results = py.detach(|| run_exp(trials, seed, kind, &params, &sim, threads, &|_, _| {}));
     Ok(PyExperimentResult { results })
 }
 

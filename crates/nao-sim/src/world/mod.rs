@@ -1,0 +1,493 @@
+//! The simulated world: a Nao V3.3 in its room with foam cubes, as a pipeline of stages,
+//! implementing nao-control's [`Robot`] trait.
+//!
+//! One cycle ([`World::step`] runs them every `timing.dt`) is, in order:
+//! 1. [`motions`]: the recorded motion's keyframes become joint targets (§5.4–5.6);
+//! 2. [`body`]: the joints track their targets (the [`Body`] seam; today the kinematic
+//!    idealisation, [`KinematicBody`]);
+//! 3. [`gait`]: the walk moves the body and steps its legs (§4.1);
+//! 4. [`hazards`]: the joints heat and cool; a bow may end in a fall (§5.7);
+//! 5. contacts ([`crate::physics`], rapier3d): the robot's links push the cubes, a held cube
+//!    follows the hand ([`grasp`]);
+//! 6. [`cameras`]: at 15 Hz the bottom camera renders the frame the controller sees.
+//!
+//! Everything random draws from one seeded generator per world; every number is a field of
+//! [`SimParams`] (`assets/sim.toml`). The cubes' state has one owner, the physics: read it
+//! through [`World::cube_pose`] and [`World::cube_poses`].
+
+pub mod body;
+pub mod cameras;
+pub mod gait;
+pub mod grasp;
+pub mod hazards;
+pub mod motions;
+pub mod params;
+mod robot;
+
+pub use body::{encoder_reading, Body, KinematicBody, Tilt};
+pub use grasp::GraspCheck;
+pub use motions::{bowed, sitting, standing, Posture};
+pub use params::{SimParams, SimParamsError};
+
+use crate::model::{JointAngles, RobotModel};
+use crate::physics::{Materials, Physics};
+use crate::render::{Room, Solid};
+use cameras::CameraStream;
+use gait::{Gait, LegIndices};
+use grasp::Grasp;
+use hazards::Hazards;
+use motions::Motions;
+use nalgebra::{Isometry3, Point3 as NPoint3, Translation3, UnitQuaternion, Vector3};
+use nao_geom::camera::{CameraModel, Distortion, Intrinsics, BOTTOM_CAMERA_V33, ROBOT_TO_ROBOT_SIGMA};
+use rand::SeedableRng;
+use rand_chacha::ChaCha8Rng;
+use rand_distr::{Distribution, StandardNormal};
+
+/// Cube colours (saturated RGB).
+pub fn colour_rgb(name: &str) -> Option<[f32; 3]> {
+    Some(match name {
+        "blue" => [25.0, 55.0, 190.0],
+        "red" => [200.0, 28.0, 32.0],
+        "green" => [30.0, 150.0, 45.0],
+        "yellow" => [215.0, 190.0, 25.0],
+        _ => return None,
+    })
+}
+
+/// Where a foam cube starts: the set-up of a world (its state then lives in the physics).
+#[derive(Clone, Debug)]
+pub struct Cube {
+    /// Centre in the room, m.
+    pub position: Vector3<f64>,
+    /// Yaw, rad.
+    pub yaw: f64,
+    /// RGB.
+    pub colour: [f32; 3],
+}
+
+/// What a link is to the world: one rule for the contacts and the renderer.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct LinkRole {
+    /// A rapier body that pushes cubes.
+    pub collides: bool,
+    /// Drawn by the cameras.
+    pub drawn: bool,
+}
+
+/// The role of the link named `name`: the fingers are drawn but do not push (the real
+/// fingers are under-actuated and spring-loaded: they yield on a cube instead of shoving it;
+/// see the README); the head and the torso push but are not drawn (the cameras sit inside).
+pub fn link_role(name: &str) -> LinkRole {
+    match name {
+        "r_fingers" | "l_fingers" => LinkRole { collides: false, drawn: true },
+        "Head" | "torso" => LinkRole { collides: true, drawn: false },
+        _ => LinkRole { collides: true, drawn: true },
+    }
+}
+
+/// Something the simulator observed that a log should show (the MCAP's `/sim/events`).
+#[derive(Clone, Debug, PartialEq)]
+pub enum SimEvent {
+    /// The set of robot links touching a cube changed.
+    Contact {
+        /// Time, s.
+        t: f64,
+        /// The cube.
+        cube: usize,
+        /// The links now touching it (none: the contact ended).
+        links: Vec<String>,
+        /// The cube's velocity, m/s (room).
+        velocity: [f64; 3],
+    },
+    /// The hand closed and checked a cube against its catch volume.
+    Grasp {
+        /// Time, s.
+        t: f64,
+        /// The check.
+        check: GraspCheck,
+    },
+    /// A bow ended in a fall.
+    Fell {
+        /// Time, s.
+        t: f64,
+        /// The joints' temperature, °C.
+        temperature: f64,
+    },
+}
+
+/// The simulated robot and room.
+pub struct World {
+    /// The kinematic model.
+    pub model: RobotModel,
+    /// Parameters.
+    pub params: SimParams,
+    /// The room.
+    pub room: Room,
+    rng: ChaCha8Rng,
+    t: f64,
+    body: Box<dyn Body>,
+    motions: Motions,
+    gait: Gait,
+    hazards: Hazards,
+    grasp: Grasp,
+    physics: Physics,
+    colours: Vec<[f32; 3]>,
+    touching: Vec<Vec<usize>>,
+    events: Vec<SimEvent>,
+    reachable: bool,
+    hand_link: usize,
+    legs: LegIndices,
+    bottom: CameraStream,
+    top: CameraStream,
+}
+
+impl World {
+    /// A world: the robot's Nao frame at `robot_pose` (x, y, θ) in the room, and the cubes.
+    /// `another_robot` perturbs the camera calibration (Table 5.5 spread) and the joint
+    /// encoders (fixed offsets, σ `body.another_joint_offset_sigma`) (§5.8).
+    pub fn new(
+        seed: u64,
+        robot_pose: [f64; 3],
+        cubes: Vec<Cube>,
+        params: SimParams,
+        another_robot: bool,
+    ) -> Self {
+        let model = RobotModel::nao_v33();
+        let mut rng = ChaCha8Rng::seed_from_u64(seed);
+        let q = standing(&model);
+        let mut offsets = model.zero();
+        let mut true_camera = BOTTOM_CAMERA_V33;
+        if another_robot {
+            for b in offsets.iter_mut() {
+                let n: f64 = StandardNormal.sample(&mut rng);
+                *b = params.body.another_joint_offset_sigma * n;
+            }
+            true_camera = perturbed_camera(&BOTTOM_CAMERA_V33, &mut rng);
+        }
+        let room = Room::default();
+        let poses: Vec<Isometry3<f64>> = cubes
+            .iter()
+            .map(|c| {
+                Isometry3::from_parts(
+                    Translation3::from(c.position),
+                    UnitQuaternion::from_euler_angles(0.0, 0.0, c.yaw),
+                )
+            })
+            .collect();
+        let mut parts = Vec::new();
+        for (l, link) in model.links().iter().enumerate() {
+            if link_role(&link.name).collides {
+                for s in &link.shapes {
+                    parts.push((l, s.link_from_shape, s.kind.box_half_extents()));
+                }
+            }
+        }
+        let materials = Materials { cube_density: params.cubes.density, friction: params.cubes.friction };
+        let physics = Physics::new(
+            room.half_size,
+            room.wall_height,
+            params.timing.dt,
+            params.cubes.size,
+            materials,
+            &poses,
+            &parts,
+        );
+        let body = Box::new(KinematicBody::new(q, offsets, robot_pose, params.body.max_joint_speed));
+        let mut w = Self {
+            legs: gait::leg_indices(&model),
+            hand_link: model.link("r_gripper").unwrap_or(0),
+            hazards: Hazards::new(&params.hazards),
+            touching: vec![Vec::new(); cubes.len()],
+            colours: cubes.iter().map(|c| c.colour).collect(),
+            model,
+            params,
+            room,
+            rng,
+            t: 0.0,
+            body,
+            motions: Motions::default(),
+            gait: Gait::default(),
+            grasp: Grasp::default(),
+            physics,
+            events: Vec::new(),
+            reachable: true,
+            bottom: CameraStream::new(true_camera),
+            top: CameraStream::new(nao_geom::camera::TOP_CAMERA_V33),
+        };
+        let links = w.links_in_room();
+        w.physics.place(&links);
+        w.render();
+        w
+    }
+
+    /// Simulated time, s.
+    pub fn time(&self) -> f64 {
+        self.t
+    }
+    /// The robot's Nao frame in the room (x, y, θ): the truth.
+    pub fn robot_pose(&self) -> [f64; 3] {
+        self.body.nao_in_room()
+    }
+    /// True joint angles of the body (the walking legs included).
+    pub fn joint_angles(&self) -> &[f64] {
+        self.body.joint_angles()
+    }
+    /// The robot's body.
+    pub fn body(&self) -> &dyn Body {
+        self.body.as_ref()
+    }
+    /// Index of the held cube, if any (the truth).
+    pub fn held_cube(&self) -> Option<usize> {
+        self.grasp.held()
+    }
+    /// True when the robot has fallen.
+    pub fn fallen(&self) -> bool {
+        self.hazards.fallen()
+    }
+    /// Joint temperature, °C.
+    pub fn temperature(&self) -> f64 {
+        self.hazards.temperature()
+    }
+    /// The posture the last recorded motion left the robot in.
+    pub fn posture(&self) -> Posture {
+        self.motions.posture()
+    }
+    /// The latest bottom-camera frame.
+    pub fn frame(&self) -> &[u8] {
+        self.bottom.frame()
+    }
+    /// The bottom camera's true calibration (perturbed for "another robot").
+    pub fn true_camera(&self) -> &CameraModel {
+        &self.bottom.model
+    }
+    /// The top camera's true calibration.
+    pub fn true_top_camera(&self) -> &CameraModel {
+        &self.top.model
+    }
+    /// Number of cubes.
+    pub fn cube_count(&self) -> usize {
+        self.colours.len()
+    }
+    /// The room pose of cube `i` (from the physics, its one owner).
+    pub fn cube_pose(&self, i: usize) -> Option<Isometry3<f64>> {
+        self.physics.cube_pose(i)
+    }
+    /// The centre of cube `i` in the room, m.
+    pub fn cube_position(&self, i: usize) -> Option<Vector3<f64>> {
+        self.cube_pose(i).map(|p| p.translation.vector)
+    }
+    /// Every cube's room pose, in order.
+    pub fn cube_poses(&self) -> Vec<Isometry3<f64>> {
+        (0..self.cube_count()).filter_map(|i| self.cube_pose(i)).collect()
+    }
+    /// The colour of cube `i`.
+    pub fn cube_colour(&self, i: usize) -> Option<[f32; 3]> {
+        self.colours.get(i).copied()
+    }
+    /// True when cube `i` lies on the floor (its centre below one edge length).
+    pub fn cube_on_floor(&self, i: usize) -> bool {
+        self.cube_position(i).is_some_and(|c| c.z < self.params.cubes.size)
+    }
+    /// The events observed since the last call (contacts, grasp checks, falls).
+    pub fn take_events(&mut self) -> Vec<SimEvent> {
+        std::mem::take(&mut self.events)
+    }
+    /// The events observed and not yet taken.
+    pub fn events(&self) -> &[SimEvent] {
+        &self.events
+    }
+
+    /// The torso's tilt that the kinematic body adds: the walking sway (when `with_sway`)
+    /// and the lean on the lifted support arm.
+    fn tilt(&self, with_sway: bool) -> Tilt {
+        let g = &self.params.gait;
+        let sway = if with_sway && self.gait.walking() && self.motions.posture() == Posture::Standing {
+            let phase = 2.0 * std::f64::consts::PI * g.step_hz * self.t;
+            [g.sway * phase.sin(), g.sway_pitch_share * g.sway * (2.0 * phase).sin()]
+        } else {
+            [0.0; 2]
+        };
+        let support = if self.motions.posture() == Posture::Bowed {
+            self.params.motions.support_tilt_per_m * self.motions.support_lift()
+        } else {
+            0.0
+        };
+        Tilt { sway, support }
+    }
+
+    fn room_from_torso(&self) -> Isometry3<f64> {
+        self.body.room_from_torso(&self.model, &self.tilt(true))
+    }
+
+    /// Every link's true pose in the room.
+    pub fn links_in_room(&self) -> Vec<Isometry3<f64>> {
+        let room_from_torso = self.room_from_torso();
+        self.model.forward(self.body.joint_angles()).into_iter().map(|p| room_from_torso * p).collect()
+    }
+
+    /// The true pose of a frame in the room.
+    pub fn frame_in_room(&self, name: &str) -> Option<Isometry3<f64>> {
+        let l = self.model.link(name).ok()?;
+        Some(self.room_from_torso() * self.model.forward(self.body.joint_angles())[l])
+    }
+
+    fn solids(&self) -> Vec<Solid> {
+        let half = Vector3::repeat(self.params.cubes.size / 2.0);
+        let mut out: Vec<Solid> = (0..self.cube_count())
+            .filter_map(|i| Some(Solid { pose: self.cube_pose(i)?, half, colour: self.colours[i] }))
+            .collect();
+        let room_from_torso = self.room_from_torso();
+        let poses = self.model.forward(self.body.joint_angles());
+        for (i, link) in self.model.links().iter().enumerate() {
+            if !link_role(&link.name).drawn {
+                continue;
+            }
+            for s in &link.shapes {
+                out.push(Solid {
+                    pose: room_from_torso * poses[i] * s.link_from_shape,
+                    half: s.kind.box_half_extents(),
+                    colour: [215.0, 215.0, 212.0],
+                });
+            }
+        }
+        out
+    }
+
+    fn render(&mut self) {
+        let Some(cam) = self.frame_in_room("CameraBottom_frame") else { return };
+        let solids = self.solids();
+        let blur = self.gait.walking();
+        self.bottom.capture(
+            self.t,
+            &cam,
+            blur,
+            &self.room,
+            &solids,
+            self.params.camera.pixel_noise,
+            &mut self.rng,
+        );
+    }
+
+    /// Advances the world by `seconds` (cycles of `timing.dt`, frames at the camera rate).
+    pub fn step(&mut self, seconds: f64) {
+        let n = (seconds / self.params.timing.dt).round().max(1.0) as usize;
+        for _ in 0..n {
+            self.cycle();
+            let due =
+                self.bottom.time().is_none_or(|f| self.t - f >= self.params.timing.camera_period - 1e-9);
+            if self.params.camera.render_frames && due {
+                self.render();
+            }
+        }
+    }
+
+    /// One cycle: the stages in order.
+    fn cycle(&mut self) {
+        let dt = self.params.timing.dt;
+        self.t += dt;
+        // 1. recorded motions
+        let motion = self.motions.advance(self.t, dt, self.body.targets_mut());
+        self.body.displace(motion.slip);
+        if motion.finished == Some(nao_control::robot::Motion::BowDown) {
+            self.hazards.after_bow(&self.params.hazards, &mut self.rng);
+            if self.hazards.fallen() {
+                self.events.push(SimEvent::Fell { t: self.t, temperature: self.hazards.temperature() });
+            }
+        }
+        // 2. the joints track their targets
+        self.body.servo(&self.model, dt);
+        // 3. the walk moves the body and steps its legs
+        let walk = if self.motions.posture() == Posture::Standing && !self.hazards.fallen() {
+            self.gait.advance(self.t, dt, &self.params.gait, &mut self.rng)
+        } else {
+            None
+        };
+        let legs = walk.as_ref().and_then(|w| {
+            let h = self.params.gait.step_height;
+            gait::walking_legs(&self.model, &self.legs, self.body.held_angles(), w, h)
+        });
+        self.body.walk(walk.as_ref(), legs);
+        // 4. heat
+        let bowed = self.motions.posture() == Posture::Bowed;
+        self.hazards.heat(&self.params.hazards, dt, walk.is_some(), bowed);
+        // 5. contacts: the robot's links push cubes; a held cube is carried by the hand
+        let links = self.links_in_room();
+        let held = links.get(self.hand_link).and_then(|hand| self.grasp.held_pose(hand));
+        self.physics.step(&links, held);
+        self.note_contacts();
+    }
+
+    fn note_contacts(&mut self) {
+        for i in 0..self.cube_count() {
+            let touching = self.physics.links_touching(i);
+            if touching != self.touching[i] {
+                let links = touching.iter().map(|&l| self.model.links()[l].name.clone()).collect();
+                let v = self.physics.cube_velocity(i).unwrap_or_default();
+                self.events.push(SimEvent::Contact { t: self.t, cube: i, links, velocity: v.into() });
+                self.touching[i] = touching;
+            }
+        }
+    }
+
+    /// Sensed joint angles (with encoder noise and bias), advancing the world's generator.
+    pub fn read_encoders(&mut self) -> JointAngles {
+        let sigma = self.params.body.encoder_sigma;
+        encoder_reading(self.body.joint_angles(), self.body.encoder_offsets(), sigma, &mut self.rng)
+    }
+
+    /// Whether the renderers reuse the room's image while a camera is at rest (default on;
+    /// the frames are the same either way).
+    pub fn set_render_reuse(&mut self, on: bool) {
+        self.bottom.set_room_reuse(on);
+        self.top.set_room_reuse(on);
+    }
+
+    /// Renders the bottom camera's view now (between its 15 Hz frames) and returns it; it
+    /// becomes the latest frame.
+    pub fn render_bottom(&mut self) -> &[u8] {
+        self.render();
+        self.bottom.frame()
+    }
+
+    /// Renders the top camera's view now (the controller only streams the bottom camera, so
+    /// the top one is rendered on request) and returns the frame.
+    pub fn render_top(&mut self) -> &[u8] {
+        if let Some(cam) = self.frame_in_room("CameraTop_frame") {
+            let solids = self.solids();
+            let noise = self.params.camera.pixel_noise;
+            self.top.capture(self.t, &cam, false, &self.room, &solids, noise, &mut self.rng);
+        }
+        self.top.frame()
+    }
+
+    /// The pixel where a room point appears in the bottom camera, if in view.
+    pub fn project_room_point(&self, p: Vector3<f64>) -> Option<(f64, f64)> {
+        let cam = self.frame_in_room("CameraBottom_frame")?;
+        let c = cam.inverse() * NPoint3::from(p);
+        let optical = nao_geom::frames::Point3::<nao_geom::frames::Optical>::new(-c.y, -c.z, c.x);
+        let px = self.bottom.model.project_in_domain(&optical).ok()?;
+        self.bottom.model.contains(px).then_some((px.x, px.y))
+    }
+}
+
+/// A camera of "another robot": `nominal` with its intrinsics and distortion drawn within
+/// Table 5.5's robot-to-robot spread (k3 kept 0, as Table 2.1).
+fn perturbed_camera(nominal: &CameraModel, rng: &mut ChaCha8Rng) -> CameraModel {
+    let s = ROBOT_TO_ROBOT_SIGMA;
+    let (i, d) = (nominal.intrinsics, nominal.distortion);
+    let mut n = || -> f64 { StandardNormal.sample(rng) };
+    let intr = Intrinsics {
+        fx: i.fx + s.intrinsics.fx * n(),
+        fy: i.fy + s.intrinsics.fy * n(),
+        px: i.px + s.intrinsics.px * n(),
+        py: i.py + s.intrinsics.py * n(),
+    };
+    let dist = Distortion {
+        k1: d.k1 + s.distortion.k1 * n(),
+        k2: d.k2 + s.distortion.k2 * n(),
+        p1: d.p1 + s.distortion.p1 * n(),
+        p2: d.p2 + s.distortion.p2 * n(),
+        k3: 0.0,
+    };
+    CameraModel::qvga(intr, dist).unwrap_or(*nominal)
+}

@@ -1,0 +1,239 @@
+//! Recorded motions (§5.4–5.6): the posture keyframes of `assets/postures.toml` and their
+//! playback as smoothstep-interpolated joint targets, and the posture the robot is in.
+
+use crate::model::{JointAngles, RobotModel};
+use crate::world::params::MotionParams;
+use nao_control::robot::Motion;
+use std::collections::BTreeMap;
+use std::sync::OnceLock;
+
+/// The recorded postures' file, compiled in.
+pub const POSTURES_TOML: &str = include_str!("../../../../assets/postures.toml");
+
+/// Joint name → angle of each recorded posture.
+#[derive(Clone, Debug, Default, PartialEq, serde::Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Postures {
+    /// Standing, legs slightly bent (the start and end of a trial, §5.6).
+    pub standing: BTreeMap<String, f64>,
+    /// Bowed down to the floor on the left arm (§5.4).
+    pub bowed: BTreeMap<String, f64>,
+    /// Sitting up to look at the hand (§5.5).
+    pub sitting: BTreeMap<String, f64>,
+}
+
+impl Postures {
+    /// Parses a postures file (the form of `assets/postures.toml`).
+    pub fn from_toml(text: &str) -> Result<Self, String> {
+        toml::from_str(text).map_err(|e| e.to_string())
+    }
+
+    /// The postures of `assets/postures.toml`.
+    pub fn recorded() -> &'static Postures {
+        static P: OnceLock<Postures> = OnceLock::new();
+        // the file is compiled in and checked by a unit test, so a parse error cannot ship
+        P.get_or_init(|| Postures::from_toml(POSTURES_TOML).unwrap_or_default())
+    }
+
+    /// The angles of a posture for `model` (joints not named are 0, names the model does not
+    /// have are ignored).
+    pub fn angles(model: &RobotModel, posture: &BTreeMap<String, f64>) -> JointAngles {
+        let mut q = model.zero();
+        for (name, v) in posture {
+            if let Ok(k) = model.joint(name) {
+                q[k] = *v;
+            }
+        }
+        q
+    }
+}
+
+/// The standing posture (legs slightly bent, arms down).
+pub fn standing(model: &RobotModel) -> JointAngles {
+    Postures::angles(model, &Postures::recorded().standing)
+}
+
+/// The bowed posture of §5.4 (see `assets/postures.toml`; checked by `tests/posture.rs`).
+pub fn bowed(model: &RobotModel) -> JointAngles {
+    Postures::angles(model, &Postures::recorded().bowed)
+}
+
+/// Sitting up to look at the hand (§5.5).
+pub fn sitting(model: &RobotModel) -> JointAngles {
+    Postures::angles(model, &Postures::recorded().sitting)
+}
+
+/// The posture the robot is in (the end of the last recorded motion).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Posture {
+    /// On its feet: it can walk.
+    Standing,
+    /// Bowed down, leaning on the left arm.
+    Bowed,
+    /// Sitting up, looking at the hand.
+    Sitting,
+}
+
+#[derive(Clone, Debug)]
+struct Playback {
+    from: JointAngles,
+    to: JointAngles,
+    start: f64,
+    duration: f64,
+    motion: Motion,
+    /// Displacement of the Nao frame over the motion (x, y in the Nao frame at its start, m),
+    /// applied along the motion's progress so the body's parts move continuously.
+    slip: [f64; 2],
+}
+
+/// What one cycle of playback did.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct MotionStep {
+    /// The Nao frame's displacement this cycle (x, y in the Nao frame, m).
+    pub slip: [f64; 2],
+    /// The motion that ended this cycle.
+    pub finished: Option<Motion>,
+}
+
+/// The keyframe player and the posture it leaves the robot in.
+#[derive(Clone, Debug)]
+pub struct Motions {
+    posture: Posture,
+    playback: Option<Playback>,
+    support_lift: f64,
+}
+
+impl Default for Motions {
+    fn default() -> Self {
+        Self { posture: Posture::Standing, playback: None, support_lift: 0.0 }
+    }
+}
+
+impl Motions {
+    /// The posture.
+    pub fn posture(&self) -> Posture {
+        self.posture
+    }
+    /// True while a motion plays.
+    pub fn playing(&self) -> bool {
+        self.playback.is_some()
+    }
+    /// How far the support arm is lifted, m (§5.5).
+    pub fn support_lift(&self) -> f64 {
+        self.support_lift
+    }
+
+    /// Lifts the support arm by `dz` m (only while bowed), within `[0, max]`.
+    pub fn lift_support_arm(&mut self, dz: f64, max: f64) {
+        if self.posture == Posture::Bowed && dz.is_finite() {
+            self.support_lift = (self.support_lift + dz).clamp(0.0, max);
+        }
+    }
+
+    /// The posture a motion ends in.
+    pub fn target(model: &RobotModel, motion: Motion) -> JointAngles {
+        match motion {
+            Motion::BowDown => bowed(model),
+            Motion::SitUp => sitting(model),
+            Motion::StandUp => standing(model),
+        }
+    }
+
+    /// The duration of a motion, s.
+    pub fn duration(params: &MotionParams, motion: Motion) -> f64 {
+        match motion {
+            Motion::BowDown => params.bow_down_s,
+            Motion::SitUp => params.sit_up_s,
+            Motion::StandUp => params.stand_up_s,
+        }
+    }
+
+    /// Starts `motion` at time `t` from the joint targets `from` towards `to`, displacing the
+    /// Nao frame by `slip` (m, Nao frame) over its course.
+    pub fn start(
+        &mut self,
+        motion: Motion,
+        from: JointAngles,
+        to: JointAngles,
+        t: f64,
+        duration: f64,
+        slip: [f64; 2],
+    ) {
+        self.playback = Some(Playback { from, to, start: t, duration, motion, slip });
+    }
+
+    /// One cycle ending at `t` (of length `dt`): writes the interpolated joint targets into
+    /// `targets` and returns the cycle's slip and the motion that ended, if any.
+    pub fn advance(&mut self, t: f64, dt: f64, targets: &mut [f64]) -> MotionStep {
+        let Some(p) = &self.playback else { return MotionStep::default() };
+        let progress = |t: f64| {
+            let a = ((t - p.start) / p.duration).clamp(0.0, 1.0);
+            a * a * (3.0 - 2.0 * a)
+        };
+        let a = ((t - p.start) / p.duration).clamp(0.0, 1.0);
+        let s = progress(t);
+        let ds = s - progress(t - dt);
+        for (k, target) in targets.iter_mut().enumerate() {
+            if let (Some(from), Some(to)) = (p.from.get(k), p.to.get(k)) {
+                *target = from + s * (to - from);
+            }
+        }
+        let step =
+            MotionStep { slip: [ds * p.slip[0], ds * p.slip[1]], finished: (a >= 1.0).then_some(p.motion) };
+        if let Some(m) = step.finished {
+            self.posture = match m {
+                Motion::BowDown => Posture::Bowed,
+                Motion::SitUp => Posture::Sitting,
+                Motion::StandUp => Posture::Standing,
+            };
+            if m == Motion::StandUp {
+                self.support_lift = 0.0;
+            }
+            self.playback = None;
+        }
+        step
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_postures_file_parses_and_names_only_real_joints() {
+        let p = Postures::from_toml(POSTURES_TOML).unwrap();
+        let model = RobotModel::nao_v33();
+        for posture in [&p.standing, &p.bowed, &p.sitting] {
+            assert!(!posture.is_empty());
+            for name in posture.keys() {
+                assert!(model.joint(name).is_ok(), "unknown joint {name}");
+            }
+        }
+        assert_eq!(bowed(&model)[model.joint("LHipPitch").unwrap()], -1.53);
+    }
+
+    #[test]
+    fn playback_reaches_the_posture_and_spreads_the_slip_over_the_motion() {
+        let model = RobotModel::nao_v33();
+        let mut m = Motions::default();
+        let mut targets = standing(&model);
+        m.start(Motion::BowDown, targets.clone(), bowed(&model), 0.0, 1.0, [0.01, -0.02]);
+        let mut slip = [0.0; 2];
+        let mut t = 0.0;
+        let mut finished = None;
+        while finished.is_none() && t < 2.0 {
+            t += 0.01;
+            let s = m.advance(t, 0.01, &mut targets);
+            assert!(s.slip[0].abs() < 0.01 * 0.02, "no jump: {s:?}");
+            slip[0] += s.slip[0];
+            slip[1] += s.slip[1];
+            finished = s.finished;
+        }
+        assert_eq!(finished, Some(Motion::BowDown));
+        assert!((t - 1.0).abs() < 0.015, "ends on time: {t}");
+        assert_eq!(m.posture(), Posture::Bowed);
+        assert!((slip[0] - 0.01).abs() < 1e-9 && (slip[1] + 0.02).abs() < 1e-9, "{slip:?}");
+        let off = targets.iter().zip(bowed(&model)).map(|(a, b)| (a - b).abs()).fold(0.0, f64::max);
+        assert!(off < 1e-12, "reaches the bowed posture: {off}");
+    }
+}
