@@ -37,6 +37,53 @@ pub fn virtual_thumb_pixel(
     camera.project(&(optical_from_camera() * in_camera))
 }
 
+/// A rectangle of whole pixels inside an image: upper-left corner (x, y) and size w × h.
+#[derive(Copy, Clone, Debug, PartialEq, Eq)]
+pub struct PixelRect {
+    /// Left column.
+    pub x: u16,
+    /// Top row.
+    pub y: u16,
+    /// Width, px (≥ 1).
+    pub w: u16,
+    /// Height, px (≥ 1).
+    pub h: u16,
+}
+
+/// §5.5's hand region for the hand check: the square of half-size `half_size` px around the
+/// pixel of the thumb tip `Dᵀ = T_T^H Dᴴ` (projected through the camera's distortion, like
+/// [`virtual_thumb_pixel`]), clamped to the camera's image. A square reaching past the image
+/// border keeps at least one pixel column and row inside it.
+///
+/// ```
+/// use nao_geom::camera::BOTTOM_CAMERA_V33;
+/// use nao_geom::frames::{Isometry, Point3};
+/// use nao_geom::thumb::hand_region_pixels;
+/// // a thumb tip 0.3 m straight ahead of a camera whose frame is the torso frame
+/// let hand = Isometry::from_translation(0.3, 0.0, 0.0);
+/// let r = hand_region_pixels(&BOTTOM_CAMERA_V33, &Isometry::identity(), &hand, &Point3::new(0.0, 0.0, 0.0), 60)
+///     .unwrap();
+/// assert_eq!((r.w, r.h), (120, 120));
+/// ```
+pub fn hand_region_pixels(
+    camera: &CameraModel,
+    torso_from_camera: &Isometry<Camera, Torso>,
+    torso_from_hand: &Isometry<Hand, Torso>,
+    thumb_in_hand: &Point3<Hand>,
+    half_size: u16,
+) -> Result<PixelRect, GeomError> {
+    let thumb = *torso_from_hand * *thumb_in_hand;
+    let c = virtual_thumb_pixel(camera, torso_from_camera, &thumb)?;
+    let (w, h) = (camera.width as f64, camera.height as f64);
+    let half = half_size as f64;
+    // `as u16` of a clamped, finite value: exact truncation towards zero, as the image indices
+    let x0 = (c.x - half).clamp(0.0, w - 1.0) as u16;
+    let y0 = (c.y - half).clamp(0.0, h - 1.0) as u16;
+    let x1 = (c.x + half).clamp(1.0, w) as u16;
+    let y1 = (c.y + half).clamp(1.0, h) as u16;
+    Ok(PixelRect { x: x0, y: y0, w: x1.saturating_sub(x0), h: y1.saturating_sub(y0) })
+}
+
 /// One view for the thumb estimate: the thumb tip's measured pixel and the sensed transform
 /// `T_C^H` placing the hand frame in the (Nao-oriented) camera frame.
 #[derive(Copy, Clone, Debug)]
@@ -198,6 +245,34 @@ mod tests {
             let u2 = self.uniform(0.0, 1.0);
             libm::sqrt(-2.0 * libm::log(u1)) * libm::cos(2.0 * core::f64::consts::PI * u2)
         }
+    }
+
+    #[test]
+    fn hand_region_is_centred_on_the_thumb_pixel_and_clamped() {
+        let cam = BOTTOM_CAMERA_V33;
+        let d = THUMB_IN_HAND_TABLE_2_3;
+        let torso_from_camera = Isometry::<Camera, Torso>::from_xyz_rpy([0.05, 0.0, 0.1], [0.0, 0.7, 0.0]);
+        // the hand placed so that the thumb tip lies 0.25 m along the optical axis: the image centre
+        let axis = torso_from_camera * Point3::<Camera>::new(0.25, 0.0, 0.0);
+        let torso_from_hand =
+            Isometry::<Hand, Torso>::from_translation(axis.x() - d.x(), axis.y() - d.y(), axis.z() - d.z());
+        let c = virtual_thumb_pixel(&cam, &torso_from_camera, &axis).unwrap();
+        let r = hand_region_pixels(&cam, &torso_from_camera, &torso_from_hand, &d, 60).unwrap();
+        assert_eq!((r.x, r.y), ((c.x - 60.0) as u16, (c.y - 60.0) as u16));
+        assert_eq!((r.w, r.h), (((c.x + 60.0) as u16) - r.x, ((c.y + 60.0) as u16) - r.y));
+        // the principal point of the V3.3 bottom camera is (151.62, 114.29)
+        assert_eq!(r, PixelRect { x: 91, y: 54, w: 120, h: 120 }, "around {c:?}");
+        // half size beyond the image: the whole image
+        let r = hand_region_pixels(&cam, &torso_from_camera, &torso_from_hand, &d, 500).unwrap();
+        assert_eq!(r, PixelRect { x: 0, y: 0, w: 320, h: 240 });
+        // a thumb tip behind the camera has no region
+        let behind = torso_from_camera * Point3::<Camera>::new(-0.25, 0.0, 0.0);
+        let hand = Isometry::<Hand, Torso>::from_translation(
+            behind.x() - d.x(),
+            behind.y() - d.y(),
+            behind.z() - d.z(),
+        );
+        assert_eq!(hand_region_pixels(&cam, &torso_from_camera, &hand, &d, 60), Err(GeomError::BehindCamera));
     }
 
     fn synthetic_views(rng: &mut TestRng, n: usize, noise_px: f64, out: &mut [ThumbView]) {
