@@ -18,6 +18,6 @@ pub mod params;
 pub mod robot;
 pub mod scheduler;
 
-pub use machine::{FailureReason, PickUp, StateKind, Transition};
+pub use machine::{ControlError, Event, FailureReason, PickUp, StateKind, Transition};
 pub use params::ControlParams;
 pub use robot::{CameraFrame, CameraId, Motion, Robot, SensedState};

@@ -1,0 +1,81 @@
+//! The adapter between the pure step and a [`Robot`]: gathers a cycle's inputs from the robot
+//! and the vision stages, runs [`PickUp::step`], applies the commands.
+
+use super::context::{Command, CycleInputs, FrameInfo, Vision, VisionRequest};
+use super::{PickUp, Transition};
+use crate::robot::{CameraId, Robot};
+use nao_vision::{find_saturated_blob, hand_check, BBox, Labeller, Tracker};
+
+impl PickUp {
+    /// One control cycle on a robot: read it, run the vision the state asks for
+    /// ([`PickUp::vision_request`]), step ([`PickUp::step`]), apply the commands in order.
+    /// Returns the transition taken, if any; the step's events are in [`PickUp::events`].
+    pub fn cycle<R: Robot>(
+        &mut self,
+        robot: &mut R,
+        tracker: &mut Tracker,
+        labeller: &mut Labeller,
+    ) -> Option<Transition> {
+        if self.finished() {
+            return None;
+        }
+        let time = robot.time();
+        let sensed = robot.sensed();
+        let (frame, vision) = {
+            let image = robot.camera_frame(CameraId::Bottom);
+            let frame = image.map(|f| FrameInfo { timestamp: f.timestamp, sequence: f.sequence });
+            let request = self.vision_request(time, &sensed, frame.as_ref());
+            let vision = match image {
+                Some(f) => self.see(request, &f.image, tracker, labeller),
+                None => Vision::None,
+            };
+            (frame, vision)
+        };
+        let out = self.step(&CycleInputs { time, sensed, frame, vision });
+        for c in out.commands.iter() {
+            apply(robot, c);
+        }
+        out.transition
+    }
+
+    /// Runs the vision a state asked for.
+    fn see(
+        &self,
+        request: VisionRequest,
+        image: &nao_vision::YuyvFrame<'_>,
+        tracker: &mut Tracker,
+        labeller: &mut Labeller,
+    ) -> Vision {
+        let search = &self.core.params.search;
+        let blob = |labeller: &mut Labeller| {
+            find_saturated_blob(image, BBox::FULL, search.min_saturation, search.min_area, labeller)
+        };
+        match request {
+            VisionRequest::None => Vision::None,
+            VisionRequest::SaturatedBlob => Vision::SaturatedBlob(blob(labeller)),
+            VisionRequest::Specify => Vision::Specified(match blob(labeller) {
+                Ok(Some(b)) => tracker.specify(image, b.bbox, self.mode).map(|()| Some(b)),
+                other => other,
+            }),
+            VisionRequest::Track => Vision::Tracked(tracker.track(image)),
+            VisionRequest::HandCheck(region) => {
+                let hc = &self.core.params.hand_check;
+                Vision::HandCheck(hand_check(image, region, hc.min_saturation, hc.min_area, labeller))
+            }
+        }
+    }
+}
+
+/// Applies one command to the robot.
+fn apply<R: Robot>(robot: &mut R, c: &Command) {
+    match *c {
+        Command::SetHead { yaw, pitch } => robot.set_head(yaw, pitch),
+        Command::WalkVelocity { vx, vy, vtheta } => robot.walk_velocity(vx, vy, vtheta),
+        Command::WalkTo { dx, dy, dtheta } => robot.walk_to(dx, dy, dtheta),
+        Command::MoveHandTo(p) => robot.move_hand_to(p),
+        Command::RollHand(a) => robot.roll_hand(a),
+        Command::LiftSupportArm(dz) => robot.lift_support_arm(dz),
+        Command::SetHandOpen(open) => robot.set_hand_open(open),
+        Command::PlayMotion(m) => robot.play_motion(m),
+    }
+}

@@ -1,0 +1,285 @@
+//! Walk (§4.3) and FinePosition (§5.3): head tracking of the tracked blob, the walk velocity
+//! law and its stop rule, and the corrective steps to `p_o` measured on the floor.
+
+use super::context::{Command, ControlError, CycleInputs, CycleOutputs, FrameInfo, Vision, VisionRequest};
+use super::{Core, FailureReason, Next, State};
+use crate::laws::{apply_head, head_control, walk_velocity, StopCriterion};
+use crate::robot::SensedState;
+use nao_geom::camera::Pixel;
+use nao_geom::object::object_position_in_nao;
+use nao_geom::plane::desired_plane;
+use nao_vision::Blob;
+
+/// The walk's data: the stop rule's run (§4.3.4) and the frames without the cube.
+#[derive(Copy, Clone, Debug, Default, PartialEq)]
+pub struct WalkState {
+    stop: StopCriterion,
+    lost_frames: u32,
+}
+
+/// Fine positioning's data (§5.3.2).
+#[derive(Copy, Clone, Debug, Default, PartialEq)]
+pub struct FineState {
+    /// Corrective steps taken.
+    iterations: u32,
+    /// The cube in the Nao frame at the last look.
+    last_object: Option<[f64; 2]>,
+    /// The last corrective step, m.
+    commanded_step: [f64; 2],
+    lost_frames: u32,
+}
+
+/// Pixels of the image: a blob covering more than a third of it is the background.
+const IMAGE_PIXELS: u32 = 76_800;
+/// The head counts as settled on the cube when it could still move less than this, rad.
+const HEAD_SETTLED: f64 = 0.02;
+/// Time given the head to follow before the next fine-positioning look, s.
+const HEAD_FOLLOW_S: f64 = 0.1;
+
+impl Core {
+    /// The tracked blob, unless it is implausible for the specified object: a blob covering more
+    /// than a third of the image, or more than 12 times the specified area, is the background
+    /// winning the back projection (the thesis's "lost cube" failure, §5.7), not the cube.
+    fn plausible(&self, vision: &Vision) -> Option<Blob> {
+        let Vision::Tracked(Some(b)) = *vision else { return None };
+        let too_big = b.area > IMAGE_PIXELS / 3
+            || (self.specified_area > 0 && b.area > 12 * self.specified_area.max(200));
+        (!too_big).then_some(b)
+    }
+
+    /// Head tracking (eq. 4.1) towards a blob: the head angles to command. When the pixel's
+    /// angles fail, the error is reported and the head holds.
+    fn head_towards(&self, blob: &Blob, sensed: &SensedState, out: &mut CycleOutputs) -> (f64, f64) {
+        let center = Pixel::new(blob.center.0, blob.center.1);
+        let delta = match head_control(&self.camera, center, &self.params.head) {
+            Ok(d) => d,
+            Err(e) => {
+                out.error(ControlError::HeadControl(e));
+                (0.0, 0.0)
+            }
+        };
+        apply_head(sensed.head_yaw, sensed.head_pitch, delta, &self.params.head)
+    }
+
+    /// The cube's position on the floor in the Nao frame (§5.3.1).
+    fn object_in_nao(&self, blob: &Blob, sensed: &SensedState) -> Result<[f64; 2], ControlError> {
+        let floor =
+            desired_plane(&sensed.torso_from_right_leg, 0.0).map_err(ControlError::FloorIntersection)?;
+        let p = object_position_in_nao(
+            &self.camera,
+            Pixel::new(blob.center.0, blob.center.1),
+            &floor,
+            &sensed.torso_from_bottom_camera,
+            &sensed.nao_from_torso,
+        )
+        .map_err(ControlError::FloorIntersection)?;
+        Ok([p.x(), p.y()])
+    }
+
+    /// One more frame without the cube; lost after `machine.lost_frames` of them.
+    fn lost(&self, lost_frames: &mut u32) -> Option<Next> {
+        *lost_frames += 1;
+        (*lost_frames >= self.params.machine.lost_frames)
+            .then(|| State::Failed(FailureReason::LostCubeWhileWalking).into())
+    }
+}
+
+impl WalkState {
+    /// A walk with the stop rule's run at zero and the cube in view.
+    pub fn new() -> Self {
+        Self::default()
+    }
+    /// The stop rule's state.
+    pub fn stop(&self) -> &StopCriterion {
+        &self.stop
+    }
+    /// Consecutive frames without a plausible blob.
+    pub fn lost_frames(&self) -> u32 {
+        self.lost_frames
+    }
+
+    pub(super) fn step(
+        &mut self,
+        core: &mut Core,
+        ctx: &CycleInputs,
+        out: &mut CycleOutputs,
+    ) -> Option<Next> {
+        core.new_frame(ctx)?;
+        let Some(blob) = core.plausible(&ctx.vision) else {
+            out.stop_walking();
+            return core.lost(&mut self.lost_frames);
+        };
+        self.lost_frames = 0;
+        let (yaw, pitch) = core.head_towards(&blob, &ctx.sensed, out);
+        out.command(Command::SetHead { yaw, pitch });
+        let (vx, vt) = walk_velocity(yaw, pitch, &core.params.walk);
+        if self.stop.update(vx, vt, &core.params.walk) {
+            out.stop_walking();
+            return Some(State::FinePosition(FineState::new()).into());
+        }
+        out.command(Command::WalkVelocity { vx, vy: 0.0, vtheta: vt });
+        None
+    }
+}
+
+/// Fine positioning looks once no step is running, on a frame captured after the settle time.
+fn fine_look_due(core: &Core, now: f64, sensed: &SensedState, frame: Option<&FrameInfo>) -> bool {
+    !core.is_waiting(now, sensed)
+        && core.is_new(frame)
+        && frame.is_some_and(|f| f.timestamp >= core.wait.until)
+}
+
+pub(super) fn fine_vision_request(
+    core: &Core,
+    now: f64,
+    sensed: &SensedState,
+    frame: Option<&FrameInfo>,
+) -> VisionRequest {
+    if fine_look_due(core, now, sensed, frame) {
+        VisionRequest::Track
+    } else {
+        VisionRequest::None
+    }
+}
+
+impl FineState {
+    /// Fine positioning from no step and no previous look.
+    pub fn new() -> Self {
+        Self::default()
+    }
+    /// Corrective steps taken.
+    pub fn iterations(&self) -> u32 {
+        self.iterations
+    }
+    /// The cube in the Nao frame at the last look, m.
+    pub fn last_object(&self) -> Option<[f64; 2]> {
+        self.last_object
+    }
+
+    pub(super) fn step(
+        &mut self,
+        core: &mut Core,
+        ctx: &CycleInputs,
+        out: &mut CycleOutputs,
+    ) -> Option<Next> {
+        let (now, sensed) = (ctx.time, &ctx.sensed);
+        if core.waiting(now, sensed) {
+            return None;
+        }
+        let frame = core.new_frame(ctx)?;
+        if frame.timestamp < core.wait.until {
+            return None;
+        }
+        let Some(blob) = core.plausible(&ctx.vision) else { return core.lost(&mut self.lost_frames) };
+        self.lost_frames = 0;
+        // Keep the cube in view; measure only once the head has settled on it: at a joint
+        // limit the remaining change is zero.
+        let (yaw, pitch) = core.head_towards(&blob, sensed, out);
+        if libm::hypot(yaw - sensed.head_yaw, pitch - sensed.head_pitch) > HEAD_SETTLED {
+            out.command(Command::SetHead { yaw, pitch });
+            core.wait.until = now + HEAD_FOLLOW_S;
+            return None;
+        }
+        let obj = match core.object_in_nao(&blob, sensed) {
+            Ok(o) => o,
+            Err(e) => {
+                out.error(e);
+                return None;
+            }
+        };
+        if let Some(last) = self.last_object {
+            let expect = [last[0] - self.commanded_step[0], last[1] - self.commanded_step[1]];
+            if libm::hypot(obj[0] - expect[0], obj[1] - expect[1]) > core.params.machine.pushed_jump {
+                return Some(State::Failed(FailureReason::PushedCubeAway).into());
+            }
+        }
+        self.last_object = Some(obj);
+        core.last_cube = Some(obj);
+        let f = core.params.fine;
+        let e = [obj[0] - f.target[0], obj[1] - f.target[1]];
+        let n = libm::hypot(e[0], e[1]);
+        if n <= f.tolerance {
+            return Some(State::BowDown.into());
+        }
+        if self.iterations >= f.max_iterations {
+            return Some(State::Failed(FailureReason::FinePositionFailed).into());
+        }
+        self.iterations += 1;
+        let scale = if n > f.max_step { f.max_step / n } else { 1.0 };
+        self.commanded_step = [e[0] * scale, e[1] * scale];
+        out.command(Command::WalkTo { dx: self.commanded_step[0], dy: self.commanded_step[1], dtheta: 0.0 });
+        core.start_motion(now);
+        None
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::super::test_support::{blob_at, inputs, machine_in, standing};
+    use super::super::{Command, Event, StateKind};
+    use super::*;
+
+    /// Walk with a hand-built blob at the head's target pixel (so the head holds) and the head
+    /// pitched down 0.4 rad: v_x = 1 − exp(−5 (−0.4 + 0.43)) ≈ 0.139 < 0.21 and v_Θ = 0, so
+    /// every step qualifies for the stop rule, which stops the walk on the 10th (§4.3.4).
+    #[test]
+    fn walk_stops_on_the_stop_rules_tenth_step() {
+        let mut m = machine_in(State::Walk(WalkState::new()), 0.0);
+        let sensed = standing(0.0, 0.4);
+        let blob = blob_at(160.0, 80.0, 900);
+        let vx = 1.0 - libm::exp(-5.0 * (-0.4 + 0.43));
+        for i in 1..=9u64 {
+            let out = m.step(&inputs(i as f64 / 15.0, sensed, i, Vision::Tracked(Some(blob))));
+            assert_eq!(out.transition, None, "step {i}");
+            let cmds: [Option<&Command>; 3] = [out.commands.get(0), out.commands.get(1), out.commands.get(2)];
+            assert_eq!(cmds[0], Some(&Command::SetHead { yaw: 0.0, pitch: 0.4 }), "step {i}");
+            let Some(&Command::WalkVelocity { vx: v, vy, vtheta }) = cmds[1] else {
+                panic!("step {i}: {cmds:?}")
+            };
+            assert!((v - vx).abs() < 1e-12 && vy == 0.0 && vtheta == 0.0);
+            assert_eq!(cmds[2], None);
+        }
+        let out = m.step(&inputs(10.0 / 15.0, sensed, 10, Vision::Tracked(Some(blob))));
+        assert_eq!(out.transition.map(|t| (t.from, t.to)), Some((StateKind::Walk, StateKind::FinePosition)));
+        assert_eq!(out.commands.get(1), Some(&Command::WalkVelocity { vx: 0.0, vy: 0.0, vtheta: 0.0 }));
+        assert_eq!(m.current(), &State::FinePosition(FineState::new()));
+    }
+
+    #[test]
+    fn walk_ignores_a_frame_it_has_seen_and_loses_the_cube_after_lost_frames() {
+        let mut m = machine_in(State::Walk(WalkState::new()), 0.0);
+        let sensed = standing(0.0, 0.0);
+        let lost = crate::params::ControlParams::default().machine.lost_frames as u64;
+        for i in 1..lost {
+            let out = m.step(&inputs(i as f64 / 15.0, sensed, i, Vision::Tracked(None)));
+            assert_eq!(out.transition, None);
+            assert_eq!(out.commands.get(0), Some(&Command::WalkVelocity { vx: 0.0, vy: 0.0, vtheta: 0.0 }));
+            // the same frame again: nothing this cycle
+            assert!(m
+                .step(&inputs(i as f64 / 15.0 + 0.01, sensed, i, Vision::Tracked(None)))
+                .commands
+                .is_empty());
+        }
+        let out = m.step(&inputs(2.0, sensed, lost, Vision::Tracked(None)));
+        assert_eq!(
+            out.transition.map(|t| t.to),
+            Some(StateKind::Failed(FailureReason::LostCubeWhileWalking))
+        );
+    }
+
+    #[test]
+    fn a_floor_intersection_failure_is_an_event_and_nothing_this_cycle() {
+        let mut m = machine_in(State::FinePosition(FineState::new()), 0.0);
+        // the head at the target already (blob at the target pixel), looking up: the ray
+        // through the image's upper part never meets the floor
+        let sensed = standing(0.0, -0.672);
+        let out = m.step(&inputs(0.5, sensed, 1, Vision::Tracked(Some(blob_at(160.0, 80.0, 900)))));
+        assert_eq!(out.transition, None);
+        assert!(out.commands.is_empty());
+        assert!(
+            matches!(out.events.get(0), Some(Event::Error(ControlError::FloorIntersection(_)))),
+            "{:?}",
+            out.events
+        );
+    }
+}

@@ -1,0 +1,271 @@
+//! The cycle's context: what one step of the machine reads ([`CycleInputs`]) and what it
+//! returns ([`CycleOutputs`]: robot [`Command`]s, a [`Transition`](super::Transition) and
+//! [`Event`]s, among them the typed [`ControlError`]s), all fixed-size.
+
+use crate::ibvs::IbvsError;
+use crate::robot::{Motion, SensedState};
+use nao_geom::frames::{Point3, Torso};
+use nao_geom::GeomError;
+use nao_vision::{BBox, Blob, HandCheck, VisionError};
+
+/// A list of at most `N` items in a fixed array (no allocation). A push beyond the capacity
+/// is refused and counted in [`Bounded::dropped`]; the capacities of [`Commands`] and
+/// [`Events`] are sized for the most any state emits in one cycle, so a drop is a bug.
+#[derive(Copy, Clone, Debug, PartialEq)]
+pub struct Bounded<T: Copy, const N: usize> {
+    items: [Option<T>; N],
+    len: usize,
+    dropped: u32,
+}
+
+impl<T: Copy, const N: usize> Default for Bounded<T, N> {
+    fn default() -> Self {
+        Self { items: [None; N], len: 0, dropped: 0 }
+    }
+}
+
+impl<T: Copy, const N: usize> Bounded<T, N> {
+    /// Appends an item; false (and the item counted as dropped) when the list is full.
+    pub fn push(&mut self, item: T) -> bool {
+        match self.items.get_mut(self.len) {
+            Some(slot) => {
+                *slot = Some(item);
+                self.len += 1;
+                true
+            }
+            None => {
+                debug_assert!(false, "Bounded list of capacity {N} overflowed");
+                self.dropped = self.dropped.saturating_add(1);
+                false
+            }
+        }
+    }
+    /// The items, in the order they were pushed.
+    pub fn iter(&self) -> impl Iterator<Item = &T> + '_ {
+        self.items.iter().take(self.len).flatten()
+    }
+    /// The `i`-th item.
+    pub fn get(&self, i: usize) -> Option<&T> {
+        self.items.get(i).and_then(Option::as_ref).filter(|_| i < self.len)
+    }
+    /// Number of items.
+    pub fn len(&self) -> usize {
+        self.len
+    }
+    /// True when there is no item.
+    pub fn is_empty(&self) -> bool {
+        self.len == 0
+    }
+    /// Items refused because the list was full.
+    pub fn dropped(&self) -> u32 {
+        self.dropped
+    }
+}
+
+/// The latest frame's identity (its pixels go to the vision step, not to the machine).
+#[derive(Copy, Clone, Debug, PartialEq)]
+pub struct FrameInfo {
+    /// Capture time, s (the robot's clock).
+    pub timestamp: f64,
+    /// A counter that increases with every new frame.
+    pub sequence: u64,
+}
+
+/// The vision work a state needs from this cycle's frame, asked by
+/// [`PickUp::vision_request`](super::PickUp::vision_request) before the step. The vision
+/// stages are stateful (the tracker's window, its model), so they run only when a state asks.
+#[derive(Copy, Clone, Debug, PartialEq)]
+pub enum VisionRequest {
+    /// Nothing this cycle.
+    None,
+    /// The largest saturated blob in the whole image (Search, §5.1).
+    SaturatedBlob,
+    /// The largest saturated blob, and the tracker's object model built from it (Specify, §4.2).
+    Specify,
+    /// The tracker's blob (Walk, FinePosition, the grasp's target, §4.3).
+    Track,
+    /// The hand check inside this region (Check, §5.5).
+    HandCheck(BBox),
+}
+
+/// The result of a [`VisionRequest`] on this cycle's frame.
+#[derive(Copy, Clone, Debug, PartialEq)]
+pub enum Vision {
+    /// Nothing was asked or there was no frame.
+    None,
+    /// [`VisionRequest::SaturatedBlob`]'s result.
+    SaturatedBlob(Result<Option<Blob>, VisionError>),
+    /// [`VisionRequest::Specify`]'s result: `Ok(Some(blob))` when the model was built from
+    /// `blob`, `Ok(None)` when there was no blob.
+    Specified(Result<Option<Blob>, VisionError>),
+    /// [`VisionRequest::Track`]'s result.
+    Tracked(Option<Blob>),
+    /// [`VisionRequest::HandCheck`]'s result.
+    HandCheck(Result<HandCheck, VisionError>),
+}
+
+/// Everything one step reads: the time, the sensed state, the frame and what vision made of it.
+#[derive(Copy, Clone, Debug)]
+pub struct CycleInputs {
+    /// Robot time, s.
+    pub time: f64,
+    /// The sensed state.
+    pub sensed: SensedState,
+    /// The latest bottom-camera frame, if any.
+    pub frame: Option<FrameInfo>,
+    /// The answer to this cycle's [`VisionRequest`].
+    pub vision: Vision,
+}
+
+/// One robot command, as the [`Robot`](crate::robot::Robot) trait's methods.
+#[derive(Copy, Clone, Debug, PartialEq)]
+pub enum Command {
+    /// [`Robot::set_head`](crate::robot::Robot::set_head)`(yaw, pitch)`.
+    SetHead {
+        /// Yaw, rad.
+        yaw: f64,
+        /// Pitch, rad.
+        pitch: f64,
+    },
+    /// [`Robot::walk_velocity`](crate::robot::Robot::walk_velocity)`(vx, vy, vtheta)`.
+    WalkVelocity {
+        /// Normalized forward velocity.
+        vx: f64,
+        /// Normalized sideways velocity.
+        vy: f64,
+        /// Normalized turn velocity.
+        vtheta: f64,
+    },
+    /// [`Robot::walk_to`](crate::robot::Robot::walk_to)`(dx, dy, dtheta)`.
+    WalkTo {
+        /// Forward, m.
+        dx: f64,
+        /// Left, m.
+        dy: f64,
+        /// Turn, rad.
+        dtheta: f64,
+    },
+    /// [`Robot::move_hand_to`](crate::robot::Robot::move_hand_to).
+    MoveHandTo(Point3<Torso>),
+    /// [`Robot::roll_hand`](crate::robot::Robot::roll_hand), rad.
+    RollHand(f64),
+    /// [`Robot::lift_support_arm`](crate::robot::Robot::lift_support_arm), m.
+    LiftSupportArm(f64),
+    /// [`Robot::set_hand_open`](crate::robot::Robot::set_hand_open).
+    SetHandOpen(bool),
+    /// [`Robot::play_motion`](crate::robot::Robot::play_motion).
+    PlayMotion(Motion),
+}
+
+/// A failed control computation, and (in each variant's doc) what the machine does about it.
+/// The policy follows STYLE.md: a failure that only spoils this cycle is "nothing this cycle";
+/// one that spoils the grasp attempt fails the attempt (stand up and retry, §5.7); none is
+/// hidden.
+#[derive(Copy, Clone, Debug, PartialEq)]
+pub enum ControlError {
+    /// L̂⁻¹ could not be estimated from the exploration moves (eq. 2.29). Policy: the servo
+    /// runs with the thesis's measured matrix `params.grasp.interaction_inverse` (§5.5), as
+    /// announced by the [`Event::InteractionInverse`] that follows.
+    InteractionEstimate(IbvsError),
+    /// The head control's pixel angles (eq. 4.1) failed. Policy: the head holds this cycle.
+    HeadControl(GeomError),
+    /// The cube's pixel ray did not meet the floor (§5.3.1). Policy: nothing this cycle; the
+    /// next frame measures again.
+    FloorIntersection(GeomError),
+    /// The desired plane (§3.2) could not be built from the sensed leg. Policy: the attempt fails.
+    MotionPlane(GeomError),
+    /// The virtual thumb or its pixel (eq. 3.4–3.10), the feature s, failed. Policy: the
+    /// attempt fails.
+    ThumbFeature(GeomError),
+    /// A hand target in the motion plane was not finite (eq. 3.16). Policy: the attempt fails.
+    NonFiniteHandTarget,
+    /// The robot could not reach the last hand target. Policy: the attempt fails.
+    HandUnreachable,
+    /// The arm roll Φ (§5.5) failed. Policy: the hand is not rolled; the grasp goes on.
+    ArmRoll(GeomError),
+    /// The thumb tip's pixel, the centre of the hand check's region (§5.5), failed. Policy:
+    /// the hand counts as empty, the attempt fails.
+    ThumbProjection(GeomError),
+    /// A vision stage failed. Policy: as if it had found nothing (Search searches on, Specify
+    /// returns to Search, Check counts the hand as empty).
+    Vision(VisionError),
+}
+
+impl core::fmt::Display for ControlError {
+    fn fmt(&self, f: &mut core::fmt::Formatter<'_>) -> core::fmt::Result {
+        match self {
+            ControlError::InteractionEstimate(e) => {
+                write!(f, "L̂⁻¹ estimate failed ({e}): thesis matrix used")
+            }
+            ControlError::HeadControl(e) => write!(f, "head control failed: {e:?}"),
+            ControlError::FloorIntersection(e) => write!(f, "cube's ray misses the floor: {e:?}"),
+            ControlError::MotionPlane(e) => write!(f, "motion plane failed: {e:?}"),
+            ControlError::ThumbFeature(e) => write!(f, "virtual thumb pixel failed: {e:?}"),
+            ControlError::NonFiniteHandTarget => write!(f, "hand target not finite"),
+            ControlError::HandUnreachable => write!(f, "hand target unreachable"),
+            ControlError::ArmRoll(e) => write!(f, "arm roll failed: {e:?}"),
+            ControlError::ThumbProjection(e) => write!(f, "thumb tip projection failed: {e:?}"),
+            ControlError::Vision(e) => write!(f, "vision failed: {e:?}"),
+        }
+    }
+}
+
+/// What happened in a step, for logs and the trial's result.
+#[derive(Copy, Clone, Debug, PartialEq)]
+pub enum Event {
+    /// A control computation failed (the policy is in [`ControlError`]'s docs).
+    Error(ControlError),
+    /// The L̂⁻¹ the servo uses in this attempt: estimated from the exploration moves
+    /// (eq. 2.29), or the thesis's measured matrix after a failed estimate.
+    InteractionInverse {
+        /// L̂⁻¹, row-major.
+        l_inv: [[f64; 2]; 2],
+        /// True when estimated, false when the parameters' matrix was used.
+        estimated: bool,
+    },
+    /// The servo reached its step bound without converging (§5.5); the attempt fails.
+    ServoGaveUp {
+        /// Steps taken.
+        steps: u32,
+        /// ‖e‖ of the last step, px.
+        error_px: f64,
+    },
+}
+
+impl Event {
+    /// The error this event carries, if it is one.
+    pub fn error(&self) -> Option<ControlError> {
+        match self {
+            Event::Error(e) => Some(*e),
+            _ => None,
+        }
+    }
+}
+
+/// The commands of one step (at most 4: no state issues more).
+pub type Commands = Bounded<Command, 4>;
+/// The events of one step (at most 4).
+pub type Events = Bounded<Event, 4>;
+
+/// Everything one step decided.
+#[derive(Copy, Clone, Debug, Default, PartialEq)]
+pub struct CycleOutputs {
+    /// Robot commands, to be applied in order.
+    pub commands: Commands,
+    /// The transition taken, if any.
+    pub transition: Option<super::Transition>,
+    /// What happened.
+    pub events: Events,
+}
+
+impl CycleOutputs {
+    pub(super) fn command(&mut self, c: Command) {
+        self.commands.push(c);
+    }
+    pub(super) fn error(&mut self, e: ControlError) {
+        self.events.push(Event::Error(e));
+    }
+    pub(super) fn stop_walking(&mut self) {
+        self.command(Command::WalkVelocity { vx: 0.0, vy: 0.0, vtheta: 0.0 });
+    }
+}

@@ -1,0 +1,369 @@
+//! BowDown (§5.4) and Grasp (§5.5): fixing s*, the exploration moves that estimate L̂⁻¹
+//! (eq. 2.29), the IBVS loop of the virtual thumb (eq. 3.14–3.17), levelling, the approach
+//! and the close.
+
+use super::context::{
+    Command, ControlError, CycleInputs, CycleOutputs, Event, FrameInfo, Vision, VisionRequest,
+};
+use super::{Core, Next, State};
+use crate::ibvs::{estimate_interaction_inverse, Servo, ServoOutcome};
+use crate::robot::{Motion, SensedState};
+use nao_geom::frames::{Hand, Point3, RightLeg, Torso};
+use nao_geom::object::arm_roll;
+use nao_geom::plane::{desired_plane, Plane};
+use nao_geom::thumb::{virtual_thumb, virtual_thumb_pixel};
+
+/// The exploration moves from the servo's start, in the motion plane, m (eq. 2.29 needs two
+/// independent ones; the first entry is the start itself).
+const EXPLORATION_MOVES: [[f64; 2]; 3] = [[0.0, 0.0], [0.02, 0.0], [0.0, 0.02]];
+
+/// The grasp's data: its phase.
+#[derive(Copy, Clone, Debug, PartialEq)]
+pub struct GraspState {
+    phase: GraspPhase,
+}
+
+/// The steps inside the grasp state, each with its data.
+#[derive(Copy, Clone, Debug, PartialEq)]
+pub enum GraspPhase {
+    /// Find the cube in the bowed view and fix s*.
+    Target {
+        /// Consecutive frames without the cube.
+        lost_frames: u32,
+    },
+    /// s* is fixed: the servo and what it does now.
+    Servoing {
+        /// The servo (s*, the commanded thumb position, its steps).
+        servo: Servo,
+        /// What it does now.
+        step: ServoStep,
+    },
+}
+
+/// The steps of the grasp once s* is fixed.
+#[derive(Copy, Clone, Debug, PartialEq)]
+pub enum ServoStep {
+    /// Hand to the start of the motion plane.
+    Start,
+    /// Exploration move `k` (0, 1, 2) to estimate L̂⁻¹ (eq. 2.29).
+    Explore {
+        /// Which move's feature is recorded next.
+        k: u8,
+        /// The features s recorded so far, px.
+        s: [[f64; 2]; 3],
+        /// The thumb positions (p_x, p_y) they were recorded at, m.
+        p: [[f64; 2]; 3],
+    },
+    /// The servo loop, one step every `grasp.period_s`.
+    Servo {
+        /// L̂⁻¹ in use (estimated, or the parameters' after a failed estimate).
+        l_inv: [[f64; 2]; 2],
+        /// Time of the next servo step, s.
+        next_at: f64,
+    },
+    /// Roll by −Φ, lift the support arm.
+    Level,
+    /// Move along the normal.
+    Approach,
+    /// Close the hand.
+    Close,
+}
+
+/// BowDown (§5.4): the recorded motion, then the grasp.
+pub(super) fn bow_down(core: &mut Core, ctx: &CycleInputs, out: &mut CycleOutputs) -> Option<Next> {
+    if !core.motion_done(Motion::BowDown, ctx, out) {
+        return None;
+    }
+    Some(State::Grasp(GraspState::new()).into())
+}
+
+impl Core {
+    fn motion_plane(&self, sensed: &SensedState) -> Result<Plane<Torso>, ControlError> {
+        desired_plane(&sensed.torso_from_right_leg, self.params.grasp.motion_plane_height)
+            .map_err(ControlError::MotionPlane)
+    }
+
+    pub(super) fn thumb(&self) -> Point3<Hand> {
+        let t = self.params.grasp.thumb_in_hand;
+        Point3::new(t[0], t[1], t[2])
+    }
+
+    /// The virtual thumb's pixel (eq. 3.4–3.10): the feature s.
+    fn feature(&self, sensed: &SensedState) -> Result<[f64; 2], ControlError> {
+        let floor = desired_plane(&sensed.torso_from_right_leg, 0.0).map_err(ControlError::ThumbFeature)?;
+        let o = virtual_thumb(&sensed.torso_from_hand, &self.thumb(), &floor)
+            .map_err(ControlError::ThumbFeature)?;
+        let px = virtual_thumb_pixel(&self.camera, &sensed.torso_from_bottom_camera, &o)
+            .map_err(ControlError::ThumbFeature)?;
+        Ok([px.x, px.y])
+    }
+
+    /// Eq. 3.16, generalized: the point of the motion plane at in-plane coordinates (x, y).
+    /// The thesis takes (x, y) in the torso frame and solves the plane equation for z, which is
+    /// ill-posed once the torso leans far forward (the plane's normal then lies along the
+    /// torso's x axis). Here (x, y) are coordinates along the right sole's x and y axes, which
+    /// span planes parallel to the desired plane (§3.2); for an upright torso the two agree.
+    fn on_plane(&self, xy: [f64; 2], sensed: &SensedState) -> Result<Point3<Torso>, ControlError> {
+        if !(xy[0].is_finite() && xy[1].is_finite()) {
+            return Err(ControlError::NonFiniteHandTarget);
+        }
+        let p = Point3::<RightLeg>::new(xy[0], xy[1], self.params.grasp.motion_plane_height);
+        Ok(sensed.torso_from_right_leg * p)
+    }
+
+    /// An error that spoils the attempt: reported, and the attempt fails.
+    fn attempt_failed_by(&mut self, e: ControlError, out: &mut CycleOutputs) -> Next {
+        out.error(e);
+        self.attempt_failed()
+    }
+}
+
+/// `Ok(v)`, or the attempt fails with the error reported.
+macro_rules! or_fail_attempt {
+    ($core:expr, $out:expr, $e:expr) => {
+        match $e {
+            Ok(v) => v,
+            Err(e) => return Some($core.attempt_failed_by(e, $out)),
+        }
+    };
+}
+
+impl Default for GraspState {
+    fn default() -> Self {
+        Self::new()
+    }
+}
+
+impl GraspState {
+    /// A grasp that has yet to find the cube in the bowed view.
+    pub fn new() -> Self {
+        Self { phase: GraspPhase::Target { lost_frames: 0 } }
+    }
+    /// The current phase.
+    pub fn phase(&self) -> &GraspPhase {
+        &self.phase
+    }
+    /// The servo, once s* is fixed.
+    pub fn servo(&self) -> Option<&Servo> {
+        match &self.phase {
+            GraspPhase::Target { .. } => None,
+            GraspPhase::Servoing { servo, .. } => Some(servo),
+        }
+    }
+
+    pub(super) fn vision_request(
+        &self,
+        core: &Core,
+        now: f64,
+        sensed: &SensedState,
+        frame: Option<&FrameInfo>,
+    ) -> VisionRequest {
+        let targeting = matches!(self.phase, GraspPhase::Target { .. });
+        if targeting
+            && !core.is_waiting(now, sensed)
+            && core.motion_plane(sensed).is_ok()
+            && core.is_new(frame)
+        {
+            VisionRequest::Track
+        } else {
+            VisionRequest::None
+        }
+    }
+
+    pub(super) fn step(
+        &mut self,
+        core: &mut Core,
+        ctx: &CycleInputs,
+        out: &mut CycleOutputs,
+    ) -> Option<Next> {
+        let (now, sensed) = (ctx.time, &ctx.sensed);
+        if core.waiting(now, sensed) {
+            return None;
+        }
+        let g = core.params.grasp;
+        let plane = or_fail_attempt!(core, out, core.motion_plane(sensed));
+        let (servo, step) = match &mut self.phase {
+            GraspPhase::Target { lost_frames } => {
+                core.new_frame(ctx)?;
+                let Vision::Tracked(Some(b)) = ctx.vision else {
+                    *lost_frames += 1;
+                    return (*lost_frames >= core.params.machine.lost_frames).then(|| core.attempt_failed());
+                };
+                // §5.5 (with the thesis's typo corrected): bottom centre of the bbox + offset.
+                let target = [
+                    b.bbox.x as f64 + b.bbox.w as f64 / 2.0 + g.target_offset_px[0],
+                    (b.bbox.y + b.bbox.h) as f64 + g.target_offset_px[1],
+                ];
+                out.command(Command::SetHandOpen(true));
+                self.phase =
+                    GraspPhase::Servoing { servo: Servo::new(target, g.start_xy), step: ServoStep::Start };
+                return None;
+            }
+            GraspPhase::Servoing { servo, step } => (servo, step),
+        };
+        match step {
+            ServoStep::Start => {
+                let p = or_fail_attempt!(core, out, core.on_plane(g.start_xy, sensed));
+                out.command(Command::MoveHandTo(p));
+                core.start_motion(now);
+                *step = ServoStep::Explore { k: 0, s: [[0.0; 2]; 3], p: [[0.0; 2]; 3] };
+                None
+            }
+            ServoStep::Explore { k, s, p } => {
+                // Record the feature at the current hand position, then make the next move.
+                let feature = or_fail_attempt!(core, out, core.feature(sensed));
+                let i = usize::from(*k).min(2);
+                let at = |m: [f64; 2]| [g.start_xy[0] + m[0], g.start_xy[1] + m[1]];
+                s[i] = feature;
+                p[i] = at(EXPLORATION_MOVES[i]);
+                if i < 2 {
+                    let next =
+                        or_fail_attempt!(core, out, core.on_plane(at(EXPLORATION_MOVES[i + 1]), sensed));
+                    out.command(Command::MoveHandTo(next));
+                    core.start_motion(now);
+                    *k += 1;
+                    return None;
+                }
+                let l_inv = interaction_inverse(s, p, &g, out);
+                servo.position = p[2];
+                *step = ServoStep::Servo { l_inv, next_at: now };
+                None
+            }
+            ServoStep::Servo { l_inv, next_at } => {
+                if now < *next_at {
+                    return None;
+                }
+                *next_at = now + g.period_s;
+                let s = or_fail_attempt!(core, out, core.feature(sensed));
+                match servo.step(s, l_inv, g.lambda, g.period_s, g.error_threshold_px, g.max_steps) {
+                    ServoOutcome::Move(xy) => {
+                        if !sensed.last_hand_target_reachable {
+                            return Some(core.attempt_failed_by(ControlError::HandUnreachable, out));
+                        }
+                        let p = or_fail_attempt!(core, out, core.on_plane(xy, sensed));
+                        out.command(Command::MoveHandTo(p));
+                        None
+                    }
+                    ServoOutcome::Converged => {
+                        *step = ServoStep::Level;
+                        None
+                    }
+                    ServoOutcome::GaveUp => {
+                        out.events
+                            .push(Event::ServoGaveUp { steps: servo.steps, error_px: servo.last_error });
+                        Some(core.attempt_failed())
+                    }
+                }
+            }
+            ServoStep::Level => {
+                // Φ from the floor's normal in the hand frame (§5.5); without it the hand is not rolled.
+                let phi = desired_plane(&sensed.torso_from_right_leg, 0.0)
+                    .and_then(|floor| arm_roll(&floor, &sensed.torso_from_hand));
+                match phi {
+                    Ok(phi) => out.command(Command::RollHand(-phi)),
+                    Err(e) => out.error(ControlError::ArmRoll(e)),
+                }
+                out.command(Command::LiftSupportArm(g.support_arm_lift));
+                core.start_motion(now);
+                *step = ServoStep::Approach;
+                None
+            }
+            ServoStep::Approach => {
+                let thumb = sensed.torso_from_hand * core.thumb();
+                out.command(Command::MoveHandTo(thumb - plane.normal().scale(g.approach)));
+                core.start_motion(now);
+                *step = ServoStep::Close;
+                None
+            }
+            ServoStep::Close => {
+                out.command(Command::SetHandOpen(false));
+                Some(State::SitUp.into())
+            }
+        }
+    }
+}
+
+/// Eq. 2.29 from the two exploration moves, as velocities held for one period. Policy when the
+/// estimate fails (singular or non-finite feature changes): the error is reported and the
+/// servo runs with the thesis's measured matrix, `params.grasp.interaction_inverse` (§5.5) —
+/// a wrong sign or scale there shows up as a servo that gives up, which fails the attempt.
+/// Either way an [`Event::InteractionInverse`] says which matrix is in use.
+fn interaction_inverse(
+    s: &[[f64; 2]; 3],
+    p: &[[f64; 2]; 3],
+    g: &crate::params::GraspParams,
+    out: &mut CycleOutputs,
+) -> [[f64; 2]; 2] {
+    let dv = [1, 2].map(|i| [(p[i][0] - p[0][0]) / g.period_s, (p[i][1] - p[0][1]) / g.period_s]);
+    let ds = [1, 2].map(|i| [s[i][0] - s[0][0], s[i][1] - s[0][1]]);
+    let (l_inv, estimated) = match estimate_interaction_inverse(&dv, &ds) {
+        Ok(l) => (l, true),
+        Err(e) => {
+            out.error(ControlError::InteractionEstimate(e));
+            (g.interaction_inverse, false)
+        }
+    };
+    out.events.push(Event::InteractionInverse { l_inv, estimated });
+    l_inv
+}
+
+#[cfg(test)]
+mod tests {
+    use super::super::test_support::{bowed, inputs, machine_in};
+    use super::super::StateKind;
+    use super::*;
+    use crate::ibvs::IbvsError;
+
+    fn exploring() -> State {
+        let servo = Servo::new([160.0, 200.0], [0.27, -0.01]);
+        State::Grasp(GraspState {
+            phase: GraspPhase::Servoing {
+                servo,
+                step: ServoStep::Explore { k: 0, s: [[0.0; 2]; 3], p: [[0.0; 2]; 3] },
+            },
+        })
+    }
+
+    /// The hand does not move between the exploration moves (a stuck arm): the feature changes
+    /// are zero, L̂⁻¹ cannot be estimated, and the step says so and falls back to the thesis's
+    /// matrix.
+    #[test]
+    fn a_failed_interaction_estimate_is_reported_and_the_thesis_matrix_used() {
+        let mut m = machine_in(exploring(), 0.0);
+        let sensed = bowed();
+        for k in 0..2u64 {
+            let out = m.step(&inputs(k as f64, sensed, k + 1, Vision::None));
+            assert!(matches!(out.commands.get(0), Some(Command::MoveHandTo(_))), "{out:?}");
+            assert!(out.events.is_empty(), "{:?}", out.events);
+        }
+        let out = m.step(&inputs(2.0, sensed, 3, Vision::None));
+        assert_eq!(out.transition, None);
+        let thesis = crate::params::ControlParams::default().grasp.interaction_inverse;
+        assert_eq!(
+            out.events.get(0),
+            Some(&Event::Error(ControlError::InteractionEstimate(IbvsError::IllConditioned(0.0))))
+        );
+        assert_eq!(out.events.get(1), Some(&Event::InteractionInverse { l_inv: thesis, estimated: false }));
+        assert_eq!(m.last_error(), Some(ControlError::InteractionEstimate(IbvsError::IllConditioned(0.0))));
+        let State::Grasp(g) = m.current() else { panic!("{:?}", m.state()) };
+        assert!(
+            matches!(g.phase(), GraspPhase::Servoing { step: ServoStep::Servo { l_inv, .. }, .. } if *l_inv == thesis)
+        );
+        assert_eq!(g.servo().map(|s| s.position), Some([0.27, -0.01 + 0.02]));
+    }
+
+    #[test]
+    fn an_unreachable_hand_target_fails_the_attempt_with_an_event() {
+        let servo = Servo::new([0.0, 0.0], [0.27, -0.01]);
+        let l_inv = crate::params::ControlParams::default().grasp.interaction_inverse;
+        let state = State::Grasp(GraspState {
+            phase: GraspPhase::Servoing { servo, step: ServoStep::Servo { l_inv, next_at: 0.0 } },
+        });
+        let mut m = machine_in(state, 0.0);
+        let mut sensed = bowed();
+        sensed.last_hand_target_reachable = false;
+        let out = m.step(&inputs(0.5, sensed, 1, Vision::None));
+        assert_eq!(out.transition.map(|t| (t.to, t.attempt)), Some((StateKind::StandUp, 2)));
+        assert_eq!(out.events.get(0), Some(&Event::Error(ControlError::HandUnreachable)));
+    }
+}
