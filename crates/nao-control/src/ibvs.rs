@@ -55,7 +55,7 @@ pub fn estimate_interaction_inverse(dv: &[[f64; 2]], ds: &[[f64; 2]]) -> Result<
     let (lo, hi) = (eig.min(), eig.max());
     // singular values of B are the square roots of BBᵀ's eigenvalues
     let rcond = if hi > 0.0 { libm::sqrt(lo.max(0.0) / hi) } else { 0.0 };
-    if !(rcond >= MIN_RCOND) {
+    if rcond.is_nan() || rcond < MIN_RCOND {
         return Err(IbvsError::IllConditioned(rcond));
     }
     let inv = bbt.try_inverse().ok_or(IbvsError::IllConditioned(rcond))?;
@@ -131,74 +131,109 @@ mod tests {
 
     const L_INV: [[f64; 2]; 2] = [[-0.001291, 0.0004441], [-0.0003545, -0.0007072]];
 
-    fn inverse(m: [[f64; 2]; 2]) -> [[f64; 2]; 2] {
-        let d = m[0][0] * m[1][1] - m[0][1] * m[1][0];
-        [[m[1][1] / d, -m[0][1] / d], [-m[1][0] / d, m[0][0] / d]]
+    /// The plant: a known interaction matrix (px per m of thumb displacement) that is not the
+    /// thesis's: the thesis's L (its L̂⁻¹ inverted, per Δt = 0.3 s, ≈ [[−2202, −1383],
+    /// [1104, −4022]]) turned by 90° in the image, as if the camera were mounted rotated.
+    const PLANT: [[f64; 2]; 2] = [[-1100.0, 4000.0], [-2200.0, -1400.0]];
+    const P0: [f64; 2] = [0.2, -0.1];
+
+    /// The feature at thumb position `p` of the plant whose feature at `P0` is `s0`, with its
+    /// matrix multiplied by `sign`.
+    fn plant(s0: [f64; 2], sign: f64, p: [f64; 2]) -> [f64; 2] {
+        let dp = [p[0] - P0[0], p[1] - P0[1]];
+        [
+            s0[0] + sign * (PLANT[0][0] * dp[0] + PLANT[0][1] * dp[1]),
+            s0[1] + sign * (PLANT[1][0] * dp[0] + PLANT[1][1] * dp[1]),
+        ]
     }
 
-    /// A linear plant s = s0 + L (p − p0) whose L matches the thesis's L̂⁻¹: L̂⁻¹ relates a hand
-    /// velocity held for one period Δt to the feature change it causes (eq. 2.26 with velocity
-    /// moves), so the displacement Jacobian is L = (L̂⁻¹)⁻¹ / Δt. Optionally sign-flipped.
-    fn run(start_px: [f64; 2], sign: f64) -> (ServoOutcome, u32) {
+    /// L̂⁻¹ from the machine's two exploration moves on the plant (eq. 2.29): 2 cm along x,
+    /// then along y, as velocities held for one period.
+    fn explore() -> [[f64; 2]; 2] {
         let g = ControlParams::default().grasp;
-        let li = inverse(L_INV);
-        let l = li.map(|r| r.map(|v| v / g.period_s));
-        let target = [160.0, 180.0];
-        let p0 = [0.2, -0.1];
-        let mut servo = Servo::new(target, p0);
-        // pick the plant offset so that s(p0) = start_px
-        let s_of = |p: [f64; 2]| {
-            let dp = [p[0] - p0[0], p[1] - p0[1]];
-            [
-                start_px[0] + sign * (l[0][0] * dp[0] + l[0][1] * dp[1]),
-                start_px[1] + sign * (l[1][0] * dp[0] + l[1][1] * dp[1]),
-            ]
-        };
-        let mut s = s_of(p0);
+        let s0 = plant([100.0, 100.0], 1.0, P0);
+        let moves = [[0.02, 0.0], [0.0, 0.02]];
+        let dv = moves.map(|m| [m[0] / g.period_s, m[1] / g.period_s]);
+        let ds = moves.map(|m| {
+            let s = plant([100.0, 100.0], 1.0, [P0[0] + m[0], P0[1] + m[1]]);
+            [s[0] - s0[0], s[1] - s0[1]]
+        });
+        estimate_interaction_inverse(&dv, &ds).unwrap()
+    }
+
+    /// The servo with `l_inv` on the plant (times `sign`) from the feature `start_px`.
+    fn run(start_px: [f64; 2], sign: f64, l_inv: &[[f64; 2]; 2]) -> (ServoOutcome, u32) {
+        let g = ControlParams::default().grasp;
+        let mut servo = Servo::new([160.0, 180.0], P0);
+        let mut s = plant(start_px, sign, P0);
         loop {
-            match servo.step(s, &L_INV, g.lambda, g.period_s, g.error_threshold_px, g.max_steps) {
-                ServoOutcome::Move(p) => s = s_of(p),
+            match servo.step(s, l_inv, g.lambda, g.period_s, g.error_threshold_px, g.max_steps) {
+                ServoOutcome::Move(p) => s = plant(start_px, sign, p),
                 other => return (other, servo.steps),
             }
         }
     }
 
     #[test]
-    fn converges_within_40_steps_from_a_grid() {
-        // The error shrinks by (1 − λ) = 0.75 a step: from 300 px to 5 px takes 15 steps.
-        for x in (0..=320).step_by(40) {
-            for y in (0..=240).step_by(40) {
-                let (out, steps) = run([x as f64, y as f64], 1.0);
-                assert_eq!(out, ServoOutcome::Converged, "from ({x}, {y})");
-                assert!(steps <= 40);
+    fn exploration_estimates_the_plants_matrix() {
+        // L̂⁻¹ = A B⁻¹ = (Δp/Δt) (L Δp)⁻¹ = L⁻¹/Δt: L̂⁻¹ L Δt is the identity
+        let dt = ControlParams::default().grasp.period_s;
+        let est = explore();
+        for i in 0..2 {
+            for j in 0..2 {
+                let ij = (est[i][0] * PLANT[0][j] + est[i][1] * PLANT[1][j]) * dt;
+                let want = if i == j { 1.0 } else { 0.0 };
+                assert!((ij - want).abs() < 1e-9, "({i}, {j}): {ij}");
             }
         }
+    }
+
+    #[test]
+    fn converges_within_40_steps_from_a_grid() {
+        // With the estimate the error shrinks by (1 − λ) = 0.75 a step: 300 px → 5 px in 15.
+        let est = explore();
+        for x in (0..=320).step_by(40) {
+            for y in (0..=240).step_by(40) {
+                let (out, steps) = run([x as f64, y as f64], 1.0, &est);
+                assert_eq!(out, ServoOutcome::Converged, "from ({x}, {y})");
+                assert!(steps <= 16, "from ({x}, {y}): {steps} steps");
+            }
+        }
+        // the thesis's matrix does not fit this plant: the estimate is what converges
+        assert_eq!(run([20.0, 20.0], 1.0, &L_INV).0, ServoOutcome::GaveUp);
     }
 
     #[test]
     fn wrong_plant_sign_is_reported() {
-        let (out, steps) = run([20.0, 20.0], -1.0);
+        let (out, steps) = run([20.0, 20.0], -1.0, &explore());
         assert_eq!(out, ServoOutcome::GaveUp);
         assert_eq!(steps, 40);
     }
 
+    /// Eq. 3.15 by hand: e = s − s* = (10, −20); L̂⁻¹ e = (1·10 + 2·(−20), 3·10 + 4·(−20))
+    /// = (−30, −50); v = −0.5 · (−30, −50) = (15, 25).
+    #[test]
+    fn ibvs_step_is_eq_3_15() {
+        let v = ibvs_step([170.0, 160.0], [160.0, 180.0], &[[1.0, 2.0], [3.0, 4.0]], 0.5);
+        assert_eq!(v, [15.0, 25.0]);
+    }
+
+    /// L = [[100, 20], [−10, 50]] px per (m/s over one period), so by hand
+    /// L̂⁻¹ = L⁻¹ = [[50, −20], [10, 100]] / 5200: with 2 moves (A B⁻¹) and with 6 (A B⁺).
     #[test]
     fn estimate_recovers_known_matrix() {
-        let l = inverse(L_INV);
+        let l = [[100.0, 20.0], [-10.0, 50.0]];
+        let want = [[50.0 / 5200.0, -20.0 / 5200.0], [10.0 / 5200.0, 100.0 / 5200.0]];
+        let close = |est: [[f64; 2]; 2]| {
+            est.iter().flatten().zip(want.iter().flatten()).all(|(e, w)| (e - w).abs() < 1e-15)
+        };
+        let ds_of = |v: [f64; 2]| [l[0][0] * v[0] + l[0][1] * v[1], l[1][0] * v[0] + l[1][1] * v[1]];
         let dv = [[0.01, 0.0], [0.0, 0.01]];
-        let ds: [[f64; 2]; 2] =
-            dv.map(|v| [l[0][0] * v[0] + l[0][1] * v[1], l[1][0] * v[0] + l[1][1] * v[1]]);
-        let est = estimate_interaction_inverse(&dv, &ds).unwrap();
-        for i in 0..2 {
-            for j in 0..2 {
-                assert!((est[i][j] - L_INV[i][j]).abs() < 1e-12);
-            }
-        }
-        // N = 6 noisy-free moves: the same answer by the pseudo-inverse
+        let est = estimate_interaction_inverse(&dv, &dv.map(ds_of)).unwrap();
+        assert!(close(est), "{est:?}");
         let dv6 = [[0.01, 0.0], [0.0, 0.01], [0.01, 0.01], [-0.01, 0.02], [0.005, -0.01], [0.02, 0.003]];
-        let ds6 = dv6.map(|v| [l[0][0] * v[0] + l[0][1] * v[1], l[1][0] * v[0] + l[1][1] * v[1]]);
-        let est = estimate_interaction_inverse(&dv6, &ds6).unwrap();
-        assert!((est[1][1] - L_INV[1][1]).abs() < 1e-12);
+        let est = estimate_interaction_inverse(&dv6, &dv6.map(ds_of)).unwrap();
+        assert!(close(est), "{est:?}");
     }
 
     #[test]

@@ -155,34 +155,34 @@ mod tests {
         assert!(s.update(0.0, -0.019, &w));
     }
 
+    /// §5.1, step by step: each sweep looks at the 3 pitches × 5 yaws (pitch by pitch, yaw
+    /// by yaw), then turns the body by Θ = (2, 2, 0): two turns of 2 rad, and after the third
+    /// sweep (Θ = 0) the search is exhausted — 45 looks and 2 turns in all.
     #[test]
     fn search_visits_15_poses_then_turns() {
-        let p = ControlParams::default().search;
-        let mut s = SearchPattern::default();
-        let mut looks = 0;
-        let mut turns = [0.0; 3];
-        let mut nturns = 0;
-        loop {
-            match s.next(&p) {
-                SearchStep::Look { yaw, pitch } => {
-                    assert!(p.yaws.contains(&yaw) && p.pitches.contains(&pitch));
-                    looks += 1;
-                    if nturns == 0 && looks <= 15 {
-                        assert_eq!(looks > 15, false);
-                    }
+        let pitches = [-0.4363, 0.0, 0.4363];
+        let yaws = [-1.047, -0.524, 0.0, 0.524, 1.047];
+        let mut expected = [SearchStep::Exhausted; 48];
+        let mut n = 0;
+        for sweep in 0..3 {
+            for pitch in pitches {
+                for yaw in yaws {
+                    expected[n] = SearchStep::Look { yaw, pitch };
+                    n += 1;
                 }
-                SearchStep::Turn(t) => {
-                    assert_eq!(looks % 15, 0, "turn only after a full sweep");
-                    turns[nturns] = t;
-                    nturns += 1;
-                }
-                SearchStep::Exhausted => break,
+            }
+            if sweep < 2 {
+                expected[n] = SearchStep::Turn(2.0);
+                n += 1;
             }
         }
-        assert_eq!(looks, 45);
-        assert_eq!(nturns, 2);
-        assert_eq!(&turns[..2], &[2.0, 2.0]);
-        assert_eq!(s.next(&p), SearchStep::Exhausted);
+        assert_eq!(n, 47);
+        let p = ControlParams::default().search;
+        let mut s = SearchPattern::default();
+        for (i, want) in expected.iter().enumerate() {
+            assert_eq!(s.next(&p), *want, "step {i}");
+        }
+        assert_eq!(s.next(&p), SearchStep::Exhausted, "stays exhausted");
     }
 
     #[test]

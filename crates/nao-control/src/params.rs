@@ -247,7 +247,8 @@ impl ControlParams {
     /// Checks every field's range; the error names the first bad field.
     pub fn validate(&self) -> Result<(), ParamError> {
         let h = &self.head;
-        finite(&[h.gain_yaw, h.gain_pitch], "head.gain")?;
+        check(h.gain_yaw.is_finite(), "head.gain_yaw", "must be finite")?;
+        check(h.gain_pitch.is_finite(), "head.gain_pitch", "must be finite")?;
         check(h.gain_yaw > 0.0 && h.gain_yaw <= 2.0, "head.gain_yaw", "must be in (0, 2]")?;
         check(h.gain_pitch > 0.0 && h.gain_pitch <= 2.0, "head.gain_pitch", "must be in (0, 2]")?;
         finite(&h.target_px, "head.target_px")?;
@@ -261,10 +262,19 @@ impl ControlParams {
         finite(&h.pitch_limits, "head.pitch_limits")?;
         check(h.pitch_limits[0] < h.pitch_limits[1], "head.pitch_limits", "lower must be < upper")?;
         let w = &self.walk;
-        finite(&[w.c_theta, w.c_x, w.c_md, w.stop_theta, w.stop_x], "walk")?;
+        for (v, name) in [
+            (w.c_theta, "walk.c_theta"),
+            (w.c_x, "walk.c_x"),
+            (w.c_md, "walk.c_md"),
+            (w.stop_theta, "walk.stop_theta"),
+            (w.stop_x, "walk.stop_x"),
+        ] {
+            check(v.is_finite(), name, "must be finite")?;
+        }
         check(w.c_theta >= 0.0, "walk.c_theta", "must be >= 0 (eq. 4.2)")?;
         check(w.c_x >= 0.0, "walk.c_x", "must be >= 0 (eq. 4.3)")?;
-        check(w.stop_theta > 0.0 && w.stop_x > 0.0, "walk.stop_theta/stop_x", "must be > 0")?;
+        check(w.stop_theta > 0.0, "walk.stop_theta", "must be > 0")?;
+        check(w.stop_x > 0.0, "walk.stop_x", "must be > 0")?;
         check(w.stop_steps >= 1, "walk.stop_steps", "must be >= 1")?;
         let s = &self.search;
         finite(&s.pitches, "search.pitches")?;
@@ -304,7 +314,8 @@ impl ControlParams {
             "grasp.interaction_inverse",
             "must be invertible",
         )?;
-        finite(&[g.support_arm_lift, g.approach], "grasp.support_arm_lift/approach")?;
+        check(g.support_arm_lift.is_finite(), "grasp.support_arm_lift", "must be finite")?;
+        check(g.approach.is_finite(), "grasp.approach", "must be finite")?;
         finite(&g.thumb_in_hand, "grasp.thumb_in_hand")?;
         finite(&g.start_xy, "grasp.start_xy")?;
         let c = &self.hand_check;
@@ -379,7 +390,34 @@ mod tests {
         assert_eq!(p.validate().unwrap_err().field, "grasp.lambda");
         let mut p = ControlParams::default();
         p.walk.c_x = f64::NAN;
-        assert_eq!(p.validate().unwrap_err().field, "walk");
+        assert_eq!(p.validate().unwrap_err().field, "walk.c_x");
+    }
+
+    /// Every error names the exact dotted key of the bad field (as in `assets/params.toml`),
+    /// never just its section, also where one check covers several fields.
+    #[test]
+    fn bad_values_name_the_exact_key() {
+        let cases: [(fn(&mut ControlParams), &str); 14] = [
+            (|p| p.head.gain_yaw = f64::NAN, "head.gain_yaw"),
+            (|p| p.head.gain_pitch = f64::INFINITY, "head.gain_pitch"),
+            (|p| p.walk.c_theta = f64::NAN, "walk.c_theta"),
+            (|p| p.walk.c_x = f64::NAN, "walk.c_x"),
+            (|p| p.walk.c_md = f64::NAN, "walk.c_md"),
+            (|p| p.walk.stop_theta = f64::NAN, "walk.stop_theta"),
+            (|p| p.walk.stop_x = f64::NAN, "walk.stop_x"),
+            (|p| p.walk.stop_theta = 0.0, "walk.stop_theta"),
+            (|p| p.walk.stop_x = -1.0, "walk.stop_x"),
+            (|p| p.grasp.support_arm_lift = f64::NAN, "grasp.support_arm_lift"),
+            (|p| p.grasp.approach = f64::NAN, "grasp.approach"),
+            (|p| p.fine.tolerance = 0.0, "fine.tolerance"),
+            (|p| p.machine.pushed_jump = f64::NAN, "machine.pushed_jump"),
+            (|p| p.hand_check.region_half_size = 0, "hand_check.region_half_size"),
+        ];
+        for (spoil, key) in cases {
+            let mut p = ControlParams::default();
+            spoil(&mut p);
+            assert_eq!(p.validate().map_err(|e| e.field), Err(key));
+        }
     }
 
     #[cfg(feature = "std")]
