@@ -179,13 +179,10 @@ mod tests {
         // L̂⁻¹ = A B⁻¹ = (Δp/Δt) (L Δp)⁻¹ = L⁻¹/Δt: L̂⁻¹ L Δt is the identity
         let dt = ControlParams::default().grasp.period_s;
         let est = explore();
-        for i in 0..2 {
-            for j in 0..2 {
-                let ij = (est[i][0] * PLANT[0][j] + est[i][1] * PLANT[1][j]) * dt;
-                let want = if i == j { 1.0 } else { 0.0 };
-                assert!((ij - want).abs() < 1e-9, "({i}, {j}): {ij}");
-            }
-        }
+        let m = |i: usize, j: usize| (est[i][0] * PLANT[0][j] + est[i][1] * PLANT[1][j]) * dt;
+        let product = [m(0, 0), m(0, 1), m(1, 0), m(1, 1)];
+        let identity = [1.0, 0.0, 0.0, 1.0];
+        assert!(product.iter().zip(identity).all(|(p, i)| (p - i).abs() < 1e-9), "{product:?}");
     }
 
     #[test]

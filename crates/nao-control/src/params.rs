@@ -397,7 +397,8 @@ mod tests {
     /// never just its section, also where one check covers several fields.
     #[test]
     fn bad_values_name_the_exact_key() {
-        let cases: [(fn(&mut ControlParams), &str); 14] = [
+        type Spoil = fn(&mut ControlParams);
+        let cases: [(Spoil, &str); 14] = [
             (|p| p.head.gain_yaw = f64::NAN, "head.gain_yaw"),
             (|p| p.head.gain_pitch = f64::INFINITY, "head.gain_pitch"),
             (|p| p.walk.c_theta = f64::NAN, "walk.c_theta"),

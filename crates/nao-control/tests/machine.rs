@@ -103,9 +103,9 @@ impl Fake {
             px.copy_from_slice(&[120, 128, 121, 128]);
         }
         let blob = |cx: f64, cy: f64, half: f64, frame: &mut Vec<u8>| {
-            for y in (cy - half).max(0.0) as usize..((cy + half).min(240.0).max(0.0)) as usize {
-                for x in ((cx - half).max(0.0) as usize & !1..((cx + half).min(320.0).max(0.0)) as usize)
-                    .step_by(2)
+            for y in (cy - half).max(0.0) as usize..((cy + half).clamp(0.0, 240.0)) as usize {
+                for x in
+                    ((cx - half).max(0.0) as usize & !1..((cx + half).clamp(0.0, 320.0)) as usize).step_by(2)
                 {
                     let i = y * 640 + x * 2;
                     frame[i..i + 4].copy_from_slice(&[60, 210, 62, 110]);
@@ -226,7 +226,7 @@ fn run(cube: [f64; 2], script: Script) -> (StateKind, u32, Fake) {
     let mut labeller = Box::new(Labeller::new());
     let mut machine = PickUp::new(ControlParams::default(), BOTTOM_CAMERA_V33, Mode::Separable, 0.0);
     for _ in 0..(20.0 * 60.0 / DT) as usize {
-        if std::env::var("FAKE_DEBUG").is_ok() && robot.seq % 15 == 0 {
+        if std::env::var("FAKE_DEBUG").is_ok() && robot.seq.is_multiple_of(15) {
             let proj = robot.cube.and_then(|c| robot.project(Point3::new(c[0], c[1], 0.03)));
             let tr = YuyvFrame::new(&robot.frame).ok().and_then(|f| tracker.track(&f));
             eprintln!(
