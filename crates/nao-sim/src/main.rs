@@ -158,6 +158,9 @@ fn main() {
             for t in &result.transitions {
                 println!("{:7.2} s  {:?} -> {:?} (attempt {})", t.time, t.from, t.to, t.attempt);
             }
+            for (time, e) in &result.control_errors {
+                println!("{time:7.2} s  control error: {e}");
+            }
             println!(
                 "success {} attempts {} reason {:?} duration {:.1} s",
                 result.success, result.attempts, result.failure_reason, result.duration_s

@@ -3,7 +3,7 @@
 
 use crate::world::{colour_rgb, Cube, SimParams, World};
 use nalgebra::Vector3;
-use nao_control::{ControlParams, FailureReason, PickUp, StateKind, Transition};
+use nao_control::{ControlError, ControlParams, Event, FailureReason, PickUp, StateKind, Transition};
 use nao_geom::camera::BOTTOM_CAMERA_V33;
 use nao_vision::histogram::BINS;
 use nao_vision::{Labeller, Mode, ObjectModel, Tracker, TrackerParams};
@@ -64,6 +64,9 @@ pub struct TrialResult {
     pub duration_s: f64,
     /// Every state transition, for logs.
     pub transitions: Vec<Transition>,
+    /// Every control error the machine reported, with its robot time (s), for logs. What the
+    /// machine did about each is documented on [`ControlError`].
+    pub control_errors: Vec<(f64, ControlError)>,
 }
 
 /// An observer of a running trial (e.g. an MCAP recorder).
@@ -107,10 +110,13 @@ pub fn run_trial_in(
     let start = world.time();
     let mut machine = PickUp::new(*params, BOTTOM_CAMERA_V33, Mode::Separable, start);
     let mut transitions = Vec::new();
+    let mut control_errors = Vec::new();
     let mut observer = observer;
     let period = 1.0 / 15.0;
     while world.time() - start < time_limit && !machine.finished() {
+        let now = world.time();
         let t = machine.cycle(world, &mut tracker, &mut labeller);
+        control_errors.extend(machine.events().iter().filter_map(Event::error).map(|e| (now, e)));
         if let Some(obs) = observer.as_deref_mut() {
             obs.cycle(world, &machine, t.as_ref());
         }
@@ -135,6 +141,7 @@ pub fn run_trial_in(
         failure_reason: reason,
         duration_s: world.time() - start,
         transitions,
+        control_errors,
     }
 }
 
