@@ -6,7 +6,9 @@
 //! cyclic executive with budgets sized for the Nao's 500 MHz Geode.
 //!
 //! The controller talks to a robot only through the [`robot::Robot`] trait, so the same code
-//! drives nao-sim or a real Nao. `#![no_std]`, no `alloc`; the `std` feature adds TOML
+//! drives nao-sim or a real Nao. The machine's cycle is a pure step from one context to its
+//! outputs ([`PickUp::step`]: commands, transition, [`Event`]s with typed [`ControlError`]s);
+//! [`PickUp::cycle`] runs it on a robot. `#![no_std]`, no `alloc`; the `std` feature adds TOML
 //! loading of [`params::ControlParams`].
 #![no_std]
 #![deny(missing_docs)]
