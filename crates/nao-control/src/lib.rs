@@ -12,6 +12,7 @@
 //! loading of [`params::ControlParams`].
 #![no_std]
 #![deny(missing_docs)]
+#![deny(clippy::unwrap_used, clippy::expect_used)]
 
 pub mod ibvs;
 pub mod laws;

@@ -262,7 +262,7 @@ impl CameraModel {
             return Err(GeomError::BehindCamera);
         }
         let (xn, yn) = (p.x() / p.z(), p.y() / p.z());
-        Ok(self.from_normalized_ideal(xn, yn))
+        Ok(self.ideal_of_normalized(xn, yn))
     }
 
     /// Projects an optical-frame point to the measured (distorted) pixel: eq. 2.7, 2.8–2.9, then K.
@@ -275,7 +275,7 @@ impl CameraModel {
             return Err(GeomError::BehindCamera);
         }
         let (xd, yd) = self.distortion.distort_normalized(p.x() / p.z(), p.y() / p.z());
-        Ok(self.from_normalized(xd, yd))
+        Ok(self.pixel_of_normalized(xd, yd))
     }
 
     /// Like [`CameraModel::project`], but a ray beyond the distortion polynomial's monotonic
@@ -306,9 +306,9 @@ impl CameraModel {
     /// Distorts an ideal pinhole pixel into the pixel the camera would measure (closed form).
     pub fn distort(&self, ideal: IdealPixel) -> Result<Pixel, GeomError> {
         check_finite(&[ideal.x, ideal.y], "pixel")?;
-        let (xn, yn) = self.to_normalized(ideal.x, ideal.y);
+        let (xn, yn) = self.normalized(ideal.x, ideal.y);
         let (xd, yd) = self.distortion.distort_normalized(xn, yn);
-        Ok(self.from_normalized(xd, yd))
+        Ok(self.pixel_of_normalized(xd, yd))
     }
 
     /// Undistorts a measured pixel to its ideal pinhole pixel (like `cv2.undistortPoints(..., P=K)`
@@ -317,13 +317,13 @@ impl CameraModel {
     /// residual; anything else is [`GeomError::NotConverged`].
     pub fn undistort(&self, pixel: Pixel) -> Result<IdealPixel, GeomError> {
         let (xn, yn) = self.undistort_normalized(pixel)?;
-        Ok(self.from_normalized_ideal(xn, yn))
+        Ok(self.ideal_of_normalized(xn, yn))
     }
 
     /// Undistorts a measured pixel to normalized coordinates `(x/z, y/z)` of its ray.
     pub fn undistort_normalized(&self, pixel: Pixel) -> Result<(f64, f64), GeomError> {
         check_finite(&[pixel.x, pixel.y], "pixel")?;
-        let (xd, yd) = self.to_normalized(pixel.x, pixel.y);
+        let (xd, yd) = self.normalized(pixel.x, pixel.y);
         let (mut x, mut y) = (xd, yd);
         let fmax = self.intrinsics.fx.max(self.intrinsics.fy);
         let mut residual = f64::INFINITY;
@@ -380,13 +380,13 @@ impl CameraModel {
         p.x >= 0.0 && p.y >= 0.0 && p.x < self.width as f64 && p.y < self.height as f64
     }
 
-    fn to_normalized(&self, u: f64, v: f64) -> (f64, f64) {
+    fn normalized(&self, u: f64, v: f64) -> (f64, f64) {
         ((u - self.intrinsics.px) / self.intrinsics.fx, (v - self.intrinsics.py) / self.intrinsics.fy)
     }
-    fn from_normalized(&self, x: f64, y: f64) -> Pixel {
+    fn pixel_of_normalized(&self, x: f64, y: f64) -> Pixel {
         Pixel::new(self.intrinsics.fx * x + self.intrinsics.px, self.intrinsics.fy * y + self.intrinsics.py)
     }
-    fn from_normalized_ideal(&self, x: f64, y: f64) -> IdealPixel {
+    fn ideal_of_normalized(&self, x: f64, y: f64) -> IdealPixel {
         IdealPixel::new(
             self.intrinsics.fx * x + self.intrinsics.px,
             self.intrinsics.fy * y + self.intrinsics.py,

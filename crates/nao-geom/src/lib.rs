@@ -19,6 +19,7 @@
 //! ```
 #![no_std]
 #![deny(missing_docs)]
+#![deny(clippy::unwrap_used, clippy::expect_used)]
 
 pub mod camera;
 pub mod error;

@@ -6,6 +6,8 @@
 //! simulated world implementing nao-control's `Robot` trait, and trials/experiments.
 //! See the README for what is simulated and what is still simplified.
 
+#![deny(missing_docs)]
+
 pub mod model;
 pub mod physics;
 pub mod record;

@@ -15,7 +15,14 @@ pub enum ModelError {
     Parse(String),
     /// A joint names a link that does not exist.
     #[error("joint {joint}: unknown {role} link {link:?}")]
-    UnknownLink { joint: String, role: &'static str, link: String },
+    UnknownLink {
+        /// The joint.
+        joint: String,
+        /// "parent" or "child".
+        role: &'static str,
+        /// The link it names.
+        link: String,
+    },
     /// A link has two parents, or there is no single root.
     #[error("inconsistent tree: {0}")]
     Tree(String),
@@ -24,10 +31,20 @@ pub enum ModelError {
     UnsupportedJoint(String),
     /// A revolute joint without a usable axis or limits.
     #[error("joint {joint}: {why}")]
-    BadJoint { joint: String, why: &'static str },
+    BadJoint {
+        /// The joint.
+        joint: String,
+        /// What is wrong with it.
+        why: &'static str,
+    },
     /// A mimic joint names an unknown joint.
     #[error("joint {joint}: mimics unknown joint {target:?}")]
-    UnknownMimic { joint: String, target: String },
+    UnknownMimic {
+        /// The mimicking joint.
+        joint: String,
+        /// The joint it names.
+        target: String,
+    },
     /// No such frame (link) or joint.
     #[error("unknown frame or joint {0:?}")]
     Unknown(String),

@@ -280,8 +280,8 @@ fn render_solids(
         .cast::<f32>();
         let half = s.half.cast::<f32>();
         let rot_room = s.pose.rotation.to_rotation_matrix().into_inner().cast::<f32>();
-        for v in v0..v1 {
-            let (a, b) = if tight { (spans[v].0 as usize, spans[v].1 as usize) } else { (u0, u1) };
+        for (v, span) in spans.iter().enumerate().take(v1).skip(v0) {
+            let (a, b) = if tight { (span.0 as usize, span.1 as usize) } else { (u0, u1) };
             for u in a.max(u0)..b.min(u1) {
                 let i = v * W + u;
                 let ray = table.rays[i];

@@ -177,6 +177,8 @@ pub struct TrialSetup {
 impl TrialSetup {
     /// A random set-up from a seed (§5.7): the robot near the room centre with a random
     /// heading, one blue cube ≥ 0.30 m from the border and ≥ 0.25 m from the robot.
+    // the heading's range is kept at ±3.14159 so that seeded set-ups stay those published
+    #[allow(clippy::approx_constant)]
     pub fn random(seed: u64, robot: RobotKind) -> Self {
         let mut rng = ChaCha8Rng::seed_from_u64(seed ^ 0xC0FFEE);
         let robot_pose: [f64; 3] =

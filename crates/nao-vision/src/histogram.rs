@@ -236,8 +236,8 @@ mod tests {
     #[test]
     fn hue_bins_equal_opencv_double_floor() {
         let t = 32.0f64 / 180.0;
-        for j in 0..180usize {
-            assert_eq!(HUE_BIN[j] as f64, libm_floor(j as f64 * t), "hue {j}");
+        for (j, &bin) in HUE_BIN.iter().enumerate().take(180) {
+            assert_eq!(bin as f64, libm_floor(j as f64 * t), "hue {j}");
         }
     }
 

@@ -25,6 +25,7 @@
 //! ```
 #![no_std]
 #![deny(missing_docs)]
+#![deny(clippy::unwrap_used, clippy::expect_used)]
 
 pub mod blob;
 pub mod color;

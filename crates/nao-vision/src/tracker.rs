@@ -540,7 +540,7 @@ mod tests {
             for c in row.chunks_exact_mut(4) {
                 // mostly low levels, now and then any word: the top level varies per row
                 let w = source.next().unwrap_or(0);
-                c.copy_from_slice(&(if w % 97 == 0 { w } else { w & 0x0303_0303 }).to_le_bytes());
+                c.copy_from_slice(&(if w.is_multiple_of(97) { w } else { w & 0x0303_0303 }).to_le_bytes());
             }
             let or = row.chunks_exact(4).fold(0u16, |m, c| {
                 let (i0, i1) = pair_indices(u32::from_le_bytes([c[0], c[1], c[2], c[3]]));

@@ -205,8 +205,8 @@ fn fast_path_is_identical_for_rich_models() {
         for b in 0..BINS {
             hue[b] = (rng.next() % 1000) as f32;
             sat[b] = (rng.next() % 1000) as f32;
-            for c in 0..BINS {
-                joint[b][c] = (rng.next() % 1000) as f32;
+            for cell in joint[b].iter_mut() {
+                *cell = (rng.next() % 1000) as f32;
             }
         }
         let mode = if seed % 2 == 0 { Mode::Separable } else { Mode::Joint };

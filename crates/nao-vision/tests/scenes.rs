@@ -7,6 +7,7 @@ impl Rng {
     pub fn new(seed: u64) -> Self {
         Self(seed ^ 0x5DEECE66D)
     }
+    #[allow(clippy::should_implement_trait)]
     pub fn next(&mut self) -> u64 {
         self.0 = self.0.wrapping_add(0x9E3779B97F4A7C15);
         let mut z = self.0;

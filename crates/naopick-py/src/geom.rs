@@ -20,7 +20,7 @@ pub fn rows_to_array<'py, const C: usize>(
     rows: &[[f64; C]],
 ) -> PyResult<Bound<'py, PyArray2<f64>>> {
     let flat: Vec<f64> = rows.iter().flatten().copied().collect();
-    Ok(PyArray1::from_vec(py, flat).reshape([rows.len(), C])?)
+    PyArray1::from_vec(py, flat).reshape([rows.len(), C])
 }
 
 /// Reads (N, C) rows, maps each through `f` (errors name the row) and returns (N, 2).

@@ -61,7 +61,7 @@ pub fn yuyv_to_hsy<'py>(py: Python<'py>, frame: &Bound<'py, PyAny>) -> PyResult<
     let bytes = yuyv_bytes(frame, "frame")?;
     let mut out = vec![0u8; HSY_BYTES];
     nao_vision::color::yuyv_to_hsy(&frame_of(&bytes)?, &mut out).map_err(verr)?;
-    Ok(PyArray1::from_vec(py, out).reshape([240, 320, 3])?)
+    PyArray1::from_vec(py, out).reshape([240, 320, 3])
 }
 
 fn parse_bbox(bbox: (i64, i64, i64, i64)) -> PyResult<BBox> {
@@ -150,7 +150,7 @@ impl PyTracker {
     #[getter]
     fn hist_joint<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyArray2<f32>>> {
         let flat: Vec<f32> = self.inner.model().hist.joint.iter().flatten().copied().collect();
-        Ok(PyArray1::from_vec(py, flat).reshape([32, 32])?)
+        PyArray1::from_vec(py, flat).reshape([32, 32])
     }
     /// "separable" or "joint".
     #[getter]
@@ -170,7 +170,7 @@ impl PyTracker {
         let bytes = yuyv_bytes(frame, "frame")?;
         let mut out = vec![0u8; PIXELS];
         self.inner.back_project(&frame_of(&bytes)?, &mut out).map_err(verr)?;
-        Ok(PyArray1::from_vec(py, out).reshape([240, 320])?)
+        PyArray1::from_vec(py, out).reshape([240, 320])
     }
 
     /// The per-frame path the robot runs: the largest blob at the frame's maximum, or None.

@@ -1,5 +1,5 @@
 //! The simulated world: a Nao V3.3 in its room with foam cubes, as a pipeline of stages,
-//! implementing nao-control's [`Robot`] trait.
+//! implementing nao-control's [`Robot`](nao_control::robot::Robot) trait.
 //!
 //! One cycle ([`World::step`] runs them every `timing.dt`) is, in order:
 //! 1. [`motions`]: the recorded motion's keyframes become joint targets (§5.4–5.6);

@@ -1,4 +1,4 @@
-//! The world as the controller sees it: nao-control's [`Robot`] trait — sensed state from
+//! The world as the controller sees it: nao-control's [`Robot`](nao_control::robot::Robot) trait — sensed state from
 //! the encoders (noise, offsets) and commands routed to the stages.
 
 use super::{encoder_reading, Posture, World};
