@@ -75,15 +75,37 @@ def test_walking_moves_the_robot():
     assert 0.3 < x < 0.65, "about 0.0952 m/s for 5 s, with slip"
 
 
-def test_trial_equals_experiment_trial():
-    exp = naopick.run_experiment(1, 5)
-    assert len(exp.trials) == 1
-    r = naopick.Simulation(naopick.trial_seed(5, 0)).run_trial()
-    t = exp.trials[0]
-    assert (r.success, r.attempts, r.failure_reason) == (t.success, t.attempts, t.failure_reason)
-    assert r.duration_s == pytest.approx(t.duration_s)
+ROOT = __import__("pathlib").Path(__file__).resolve().parents[2]
+
+
+@pytest.mark.parametrize("params", [None, str(ROOT / "assets" / "params_sim.toml")])
+def test_trial_i_of_an_experiment_equals_that_trial_on_its_own(params):
+    exp = naopick.run_experiment(2, 5, params=params)
+    assert len(exp.trials) == 2
+    for i, t in enumerate(exp.trials):
+        r = naopick.Simulation(naopick.trial_seed(5, i), params=params).run_trial()
+        assert (r.success, r.attempts, r.failure_reason) == (t.success, t.attempts, t.failure_reason)
+        assert r.duration_s == t.duration_s
+        assert r.transitions == t.transitions
+        # and with the parameters given to run_trial instead
+        r2 = naopick.Simulation(naopick.trial_seed(5, i)).run_trial(params=params)
+        assert r2.transitions == t.transitions
     assert "Pick up was successful" in exp.table()
-    assert 0.0 <= exp.success_rate <= 1.0
+    assert exp.success_rate == sum(t.success for t in exp.trials) / 2
+
+
+def test_failure_reasons_are_the_known_names():
+    exp = naopick.run_experiment(3, 7)
+    known = {
+        "room is empty", "lost cube during walking", "Nao pushed the cube away", "Nao fell",
+        "hand is empty", "hand is empty (misdetection)", "hand check false positive",
+        "fine positioning failed", "state timed out", "time limit",
+    }
+    for t in exp.trials:
+        assert (t.failure_reason is None) == t.success
+        assert t.failure_reason is None or t.failure_reason in known
+    with pytest.raises(ValueError, match="nominal, another"):
+        naopick.run_experiment(1, 7, robot="Another")
 
 
 def test_trial_recorded_to_mcap_is_readable(tmp_path):
@@ -134,6 +156,23 @@ def test_experiment_parameters_and_plot(tmp_path):
     spec.loader.exec_module(plot)
     out = tmp_path / "exp.png"
     assert plot.main(["--trials", "2", "--seed", "11", "--out", str(out)]) == 0
-    assert out.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n" and out.stat().st_size > 20_000
+    assert out.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+    import matplotlib.image
+
+    img = (matplotlib.image.imread(str(out))[..., :3] * 255).round().astype(int)
+    assert img.shape[:2] == (572, 1760), "three panels, 16 x 5.2 in at 110 dpi"
+
+    def has(hex_colour, at_least=50):
+        rgb = [int(hex_colour[k:k + 2], 16) for k in (1, 3, 5)]
+        return (np.abs(img - rgb).sum(axis=2) <= 6).sum() >= at_least
+
+    assert has("#4575b4"), "the simulated outcome bars are drawn"
+    assert has("#bbbbbb"), "the thesis's bars are drawn beside them"
+    outcomes = naopick.run_experiment(2, 11)
+    if any(t.success for t in outcomes.trials):
+        greens = ("#1a9850", "#91cf60", "#d9ef8b")
+        assert any(has(g, 20) for g in greens), "successful trials are drawn as map markers"
+    if not all(t.success for t in outcomes.trials):
+        assert has("#d73027", 20), "failed trials are drawn"
     with pytest.raises(SystemExit):
         plot.main(["--trials", "0"])

@@ -149,7 +149,14 @@ def test_empty_frame_has_no_object():
     tr = naopick.Tracker.from_patch(frame, rects[0])
     grey = np.full((240, 640), 128, np.uint8)
     grey[:, 0::2] = 120
-    assert tr.track(grey) is None or tr.back_project(grey).max() > 0
+    # a uniform grey frame back-projects to one value everywhere, OpenCV's
+    bp = tr.back_project(grey)
+    hists = (tr.hist_hue, tr.hist_sat, tr.hist_joint)
+    assert np.array_equal(bp, cv_back_projection(cv_hsv(grey), hists, "separable"))
+    assert (bp == bp[0, 0]).all()
+    # the blue cube's model gives grey nothing: no object (a frame whose maximum is 0)
+    assert bp.max() == 0
+    assert tr.track(grey) is None
     assert naopick.find_saturated_blob(grey, 50, 1) is None
 
 

@@ -21,45 +21,64 @@ fn exact_gait() -> SimParams {
     p
 }
 
+/// [`exact_gait`] with a mean shortfall of the distance walked.
+fn exact_gait_with_shortfall(shortfall: f64) -> SimParams {
+    let mut p = exact_gait();
+    p.gait.shortfall = shortfall;
+    p
+}
+
 fn stats(v: &[f64]) -> (f64, f64) {
     let m = v.iter().sum::<f64>() / v.len() as f64;
     let s = (v.iter().map(|x| (x - m) * (x - m)).sum::<f64>() / (v.len() - 1) as f64).sqrt();
     (m, s)
 }
 
+/// Where the Nao frame ends after commanding 1 m forward at full speed (1 / max_vx s).
+fn walk_one_metre(seed: u64, p: &SimParams) -> [f64; 3] {
+    let mut w = World::new(seed, [-0.8, 0.0, 0.0], vec![cube(0.7, 0.7, "blue")], p.clone(), false);
+    w.walk_velocity(1.0, 0.0, 0.0);
+    w.step(1.0 / p.gait.max_vx);
+    let q = w.robot_pose();
+    [q[0] + 0.8, q[1], q[2]]
+}
+
 #[test]
-fn walking_one_metre_lands_within_the_slip_distribution_and_turning_drifts_more() {
-    let mut straight = Vec::new();
-    let mut curved_err = Vec::new();
-    let mut straight_err = Vec::new();
+fn a_slip_free_walk_lands_on_the_command_and_slip_makes_it_fall_short() {
+    // without slip the kinematic walk integrates the command exactly
+    let exact = walk_one_metre(1, &exact_gait_with_shortfall(0.0));
+    assert!((exact[0] - 1.0).abs() < 0.002 && exact[1].abs() < 1e-9, "exact walk: {exact:?}");
+    // with the default slip the mean distance is 1 − shortfall, clearly below the command
+    let mut p = SimParams::default();
+    p.camera.render_frames = false;
+    let walked: Vec<f64> = (0..30u64).map(|seed| walk_one_metre(seed, &p)[0]).collect();
+    let (m, s) = stats(&walked);
+    let se = s / (walked.len() as f64).sqrt();
+    eprintln!("walked {m:.4} ± {s:.4} m (se {se:.4}) for 1 m commanded");
+    assert!(s > 0.003, "per-step slip spreads the distance: σ {s}");
+    assert!((m - (1.0 - p.gait.shortfall)).abs() < 3.0 * se + 0.002, "mean {m} near 1 − shortfall");
+    assert!(m < 1.0 - 3.0 * se, "the walk falls short of the command: {m} ± {se}");
+}
+
+#[test]
+fn turning_drifts_more_than_walking_straight() {
+    let mut p = SimParams::default();
+    p.camera.render_frames = false;
+    let (mut curved_err, mut straight_err) = (Vec::new(), Vec::new());
     for seed in 0..12u64 {
-        let mut w =
-            World::new(seed, [-0.8, 0.0, 0.0], vec![cube(0.7, 0.7, "blue")], SimParams::default(), false);
-        // command 1 m forward at full speed: 1 / 0.0952 s
-        w.walk_velocity(1.0, 0.0, 0.0);
-        w.step(1.0 / 0.0952);
-        let p = w.robot_pose();
-        straight.push(p[0] + 0.8);
-        straight_err.push(((p[0] + 0.8) - 1.0).hypot(p[1]));
-        // the same time walking a curve
-        let mut c =
-            World::new(seed, [-0.5, -0.5, 0.0], vec![cube(0.7, 0.7, "blue")], SimParams::default(), false);
+        let q = walk_one_metre(seed, &p);
+        straight_err.push((q[0] - 1.0).hypot(q[1]));
+        let mut c = World::new(seed, [-0.5, -0.5, 0.0], vec![cube(0.7, 0.7, "blue")], p.clone(), false);
         c.walk_velocity(0.6, 0.0, 0.5);
         c.step(6.0);
-        let ideal_th = 0.5 * 0.83 * 6.0;
-        curved_err.push((c.robot_pose()[2] - ideal_th).abs());
+        curved_err.push((c.robot_pose()[2] - 0.5 * p.gait.max_vtheta * 6.0).abs());
     }
-    let (m, s) = stats(&straight);
-    eprintln!(
-        "walked {m:.3} ± {s:.3} m for 1 m commanded; heading error while turning {:?}",
-        stats(&curved_err)
-    );
-    assert!((m - 0.96).abs() < 0.05, "mean distance walked ≠ commanded, near the configured 4 % shortfall");
-    assert!(s > 0.003 && s < 0.08, "spread from per-step slip");
-    // turning drifts more than walking straight (relative heading error vs relative distance error)
+    // relative heading error while turning vs relative distance error walking straight
     let (ce, _) = stats(&curved_err);
     let (se, _) = stats(&straight_err);
-    assert!(ce / (0.5 * 0.83 * 6.0) > se / 1.0 * 0.5, "turning drift {ce} vs straight {se}");
+    let ideal = 0.5 * p.gait.max_vtheta * 6.0;
+    eprintln!("heading error turning {ce:.4} rad of {ideal:.2}; straight error {se:.4} m of 1");
+    assert!(ce / ideal > se * 0.5, "turning drift {ce} vs straight {se}");
 }
 
 #[test]
@@ -143,7 +162,9 @@ fn enclosed_cube_is_lifted_and_one_beside_the_hand_is_not() {
 }
 
 #[test]
-fn bowing_200_times_matches_the_configured_displacement_spread() {
+/// A named check of the kinematic world's noise model (not a physics result): the bow's
+/// displacement is drawn from `motions.bow_sigma` (Fig. 5.3's σ) and spread over the motion.
+fn noise_model_check_the_kinematic_bow_draws_its_displacement_with_the_configured_sigma() {
     let mut p = SimParams::default();
     p.hazards.start_temperature = 30.0;
     p.camera.render_frames = false;
@@ -159,7 +180,8 @@ fn bowing_200_times_matches_the_configured_displacement_spread() {
     let (_, sx) = stats(&dx);
     let (_, sy) = stats(&dy);
     eprintln!("bow displacement σx {sx:.4} σy {sy:.4} (configured 0.0077, 0.0312)");
-    assert!((sx / 0.0077 - 1.0).abs() < 0.2 && (sy / 0.0312 - 1.0).abs() < 0.2);
+    let sigma = p.motions.bow_sigma;
+    assert!((sx / sigma[0] - 1.0).abs() < 0.2 && (sy / sigma[1] - 1.0).abs() < 0.2);
 }
 
 #[test]
@@ -196,9 +218,7 @@ fn cubes_of_every_colour_are_found_up_to_the_room_diagonal() {
             let start = [-0.85, -0.85, std::f64::consts::FRAC_PI_4];
             let along = (d - 0.0f64).min(2.3) / 2f64.sqrt();
             let c = Vector3::new(-0.85 + along, -0.85 + along, 0.025);
-            if c.x > 0.9 {
-                continue;
-            }
+            assert!(c.x <= 0.9 && c.y <= 0.9, "the cube at {d} m lies in the room");
             let mut w = World::new(
                 3,
                 start,
@@ -228,9 +248,7 @@ fn cubes_of_every_colour_are_found_up_to_the_room_diagonal() {
                     ys.push(v);
                 }
             }
-            if xs.len() < 8 {
-                continue;
-            }
+            assert_eq!(xs.len(), 8, "{colour} at {d} m: every corner of the cube is in view");
             let (x0, x1) = (
                 xs.iter().cloned().fold(f64::INFINITY, f64::min),
                 xs.iter().cloned().fold(f64::NEG_INFINITY, f64::max),
