@@ -12,5 +12,6 @@ pub mod model;
 pub mod physics;
 pub mod record;
 pub mod render;
+pub mod scenario;
 pub mod trial;
 pub mod world;

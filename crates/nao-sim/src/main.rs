@@ -68,6 +68,14 @@ enum Command {
         #[arg(long, default_value = "scene.png")]
         out: std::path::PathBuf,
     },
+    /// Run a named scenario (exit code 0 when its expected outcome happens); --list lists them.
+    Scenario {
+        /// The scenario's name.
+        name: Option<String>,
+        /// List the scenarios.
+        #[arg(long)]
+        list: bool,
+    },
     /// Print the camera geometry of Tables 2.1/2.2.
     Geometry,
     /// Print the default control parameters as TOML (the content of assets/params.toml).
@@ -195,6 +203,45 @@ fn main() {
                 result.failure_reason.map(|f| f.name()).unwrap_or("none"),
                 result.duration_s
             );
+        }
+        Command::Scenario { name, list } => {
+            if list || name.is_none() {
+                for s in &nao_sim::scenario::SCENARIOS {
+                    println!("{:<16} {}", s.name, s.description);
+                }
+                return;
+            }
+            let name = name.unwrap_or_default();
+            let scenario = match nao_sim::scenario::find(&name) {
+                Ok(s) => s,
+                Err(e) => {
+                    eprintln!("error: {e}");
+                    std::process::exit(2);
+                }
+            };
+            let params = match nao_sim::scenario::scenario_params() {
+                Ok(p) => p,
+                Err(e) => {
+                    eprintln!("error: scenario parameters: {e}");
+                    std::process::exit(2);
+                }
+            };
+            let run = scenario.run(&params, &SimParams::default());
+            let r = &run.result;
+            println!("{}: {}", scenario.name, scenario.description);
+            println!(
+                "expected {:?} within {:.0} s; got success {} attempts {} reason {} after {:.1} s",
+                scenario.expected,
+                scenario.time_limit,
+                r.success,
+                r.attempts,
+                r.failure_reason.map(|f| f.name()).unwrap_or("none"),
+                r.duration_s
+            );
+            println!("{}", if run.passed { "PASS" } else { "FAIL" });
+            if !run.passed {
+                std::process::exit(1);
+            }
         }
         Command::Params => print!("{}", ControlParams::default().to_toml()),
         Command::SimParams => print!("{}", SimParams::default().to_toml()),
