@@ -8,7 +8,8 @@
 use clap::{Parser, Subcommand};
 use nao_control::ControlParams;
 use nao_geom::camera::{Pixel, BOTTOM_CAMERA_V33, TOP_CAMERA_V33};
-use nao_sim::trial::{run_experiment, table, world_of, RobotKind, TrialSetup};
+use nao_sim::experiment::{run_trials, ExperimentSpec, ResultsDir};
+use nao_sim::trial::{run_trial, table, world_of, RobotKind, TrialSetup};
 use nao_sim::world::SimParams;
 
 #[derive(Parser)]
@@ -40,6 +41,10 @@ enum Command {
         /// Simulator parameters (TOML, the form of assets/sim.toml); default: assets/sim.toml's values.
         #[arg(long)]
         sim_params: Option<std::path::PathBuf>,
+        /// Results folder (trials.jsonl, the parameters); the same command with the same folder
+        /// resumes an interrupted run. Default: a new folder under runs/.
+        #[arg(long)]
+        out: Option<std::path::PathBuf>,
     },
     /// One seeded trial, optionally recorded to MCAP (open it in Foxglove).
     Trial {
@@ -114,6 +119,13 @@ fn load_sim_params(path: Option<&std::path::Path>) -> SimParams {
     }
 }
 
+/// A new results folder under `runs/`: the seed and the start time.
+fn default_out_dir(seed: u64) -> std::path::PathBuf {
+    let secs =
+        std::time::SystemTime::now().duration_since(std::time::UNIX_EPOCH).map(|d| d.as_secs()).unwrap_or(0);
+    std::path::PathBuf::from("runs").join(format!("experiment-seed{seed}-{secs}"))
+}
+
 fn main() {
     let args = Args::parse();
     match args.command.unwrap_or(Command::Experiment {
@@ -123,10 +135,38 @@ fn main() {
         threads: 2,
         params: None,
         sim_params: None,
+        out: None,
     }) {
-        Command::Experiment { trials, seed, robot, threads, params, sim_params } => {
-            let params = load_params(params.as_deref());
-            let sim = load_sim_params(sim_params.as_deref());
+        Command::Experiment { trials, seed, robot, threads, params, sim_params, out } => {
+            let (control, sim) = (load_params(params.as_deref()), load_sim_params(sim_params.as_deref()));
+            let spec = ExperimentSpec::new(trials, seed, robot, &control, &sim);
+            let out = out.unwrap_or_else(|| default_out_dir(seed));
+            let dir = match ResultsDir::open(&out, &spec, &control, &sim) {
+                Ok(d) => d,
+                Err(e) => {
+                    eprintln!("error: {e}");
+                    std::process::exit(2);
+                }
+            };
+            let resumed = dir.finished().len();
+            println!(
+                "results: {}/trials.jsonl{}",
+                out.display(),
+                if resumed > 0 {
+                    format!(" (resuming: {resumed} of {trials} trials already finished)")
+                } else {
+                    String::new()
+                }
+            );
+            // Ctrl-C / SIGTERM: finish the trials running, keep every finished one, say how to resume
+            let stop = std::sync::Arc::new(std::sync::atomic::AtomicBool::new(false));
+            let flag = stop.clone();
+            if let Err(e) = ctrlc::set_handler(move || flag.store(true, std::sync::atomic::Ordering::SeqCst))
+            {
+                eprintln!(
+                    "warning: no Ctrl-C handler ({e}); an interrupted run still keeps its finished trials"
+                );
+            }
             let bar = indicatif::ProgressBar::new(trials as u64);
             bar.set_style(
                 indicatif::ProgressStyle::with_template(
@@ -134,24 +174,54 @@ fn main() {
                 )
                 .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar()),
             );
+            bar.set_position(resumed as u64);
+            let write_error = std::sync::Mutex::new(None);
             let t0 = std::time::Instant::now();
-            let results = run_experiment(trials, seed, robot, &params, &sim, threads, &|d, _| {
-                bar.set_position(d as u64)
-            });
+            let run = run_trials(
+                &spec,
+                robot,
+                &|setup| run_trial(setup, &control, &sim, None),
+                threads,
+                dir.finished(),
+                &stop,
+                &|r| {
+                    if let Err(e) = dir.append(r) {
+                        stop.store(true, std::sync::atomic::Ordering::SeqCst);
+                        *write_error.lock().unwrap_or_else(|e| e.into_inner()) = Some(e.to_string());
+                    }
+                },
+                &|d, _| bar.set_position(d as u64),
+            );
             bar.finish_and_clear();
+            if let Some(e) = write_error.into_inner().unwrap_or_else(|e| e.into_inner()) {
+                eprintln!("error: {e}");
+                std::process::exit(1);
+            }
+            if run.interrupted {
+                eprintln!(
+                    "interrupted: {} of {trials} trials are in {}/trials.jsonl; run the same command with \
+                     --out {} to resume",
+                    run.records.len(),
+                    out.display(),
+                    out.display()
+                );
+                std::process::exit(130);
+            }
             println!(
                 "Pick-up experiment (§5.7) in simulation: {trials} trials, seed {seed}, robot {robot}\n"
             );
-            println!("{}", table(&results));
-            let sim: f64 = results.iter().map(|r| r.duration_s).sum();
-            println!("simulated {sim:.0} s in {:.1} s wall time", t0.elapsed().as_secs_f64());
-            for (i, r) in results.iter().enumerate() {
+            println!("{}", table(&run.records));
+            let simulated: f64 = run.records.iter().map(|r| r.duration_s).sum();
+            println!("simulated {simulated:.0} s in {:.1} s wall time", t0.elapsed().as_secs_f64());
+            for r in &run.records {
                 println!(
-                    "trial {i:>3}: {:<8} attempts {} duration {:>6.1} s {}",
+                    "trial {:>3}: {:<8} attempts {} duration {:>6.1} s {}{}",
+                    r.trial,
                     if r.success { "success" } else { "failed" },
                     r.attempts,
                     r.duration_s,
-                    r.failure_reason.map(|f| f.name()).unwrap_or("")
+                    r.failure_reason.as_deref().unwrap_or(""),
+                    r.error.as_deref().map(|e| format!("error (seed {}): {e}", r.seed)).unwrap_or_default()
                 );
             }
         }

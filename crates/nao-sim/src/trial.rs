@@ -283,78 +283,9 @@ pub fn run_trial_in(
     }
 }
 
-/// Runs `trials` trials of an experiment in `threads` worker threads; trial `i` uses
-/// `TrialSetup::random(trial_seed(seed, i), robot)`. Results come back in trial order;
-/// `progress(done, total)` is called as trials finish.
-pub fn run_experiment(
-    trials: usize,
-    seed: u64,
-    robot: RobotKind,
-    params: &ControlParams,
-    sim: &SimParams,
-    threads: usize,
-    progress: &(dyn Fn(usize, usize) + Sync),
-) -> Vec<TrialResult> {
-    let next = std::sync::atomic::AtomicUsize::new(0);
-    let done = std::sync::atomic::AtomicUsize::new(0);
-    let results = std::sync::Mutex::new(vec![None; trials]);
-    std::thread::scope(|s| {
-        for _ in 0..threads.max(1).min(trials.max(1)) {
-            s.spawn(|| loop {
-                let i = next.fetch_add(1, std::sync::atomic::Ordering::SeqCst);
-                if i >= trials {
-                    break;
-                }
-                let setup = TrialSetup::random(trial_seed(seed, i as u64), robot);
-                let r = run_trial(&setup, params, sim, None);
-                if let Ok(mut v) = results.lock() {
-                    v[i] = Some(r);
-                }
-                let d = done.fetch_add(1, std::sync::atomic::Ordering::SeqCst) + 1;
-                progress(d, trials);
-            });
-        }
-    });
-    results.into_inner().unwrap_or_default().into_iter().flatten().collect()
-}
-
 /// The seed of trial `i` of an experiment with seed `seed`: `seed * 1_000_003 + i`.
 pub fn trial_seed(seed: u64, i: u64) -> u64 {
     seed.wrapping_mul(1_000_003).wrapping_add(i)
 }
 
-/// Formats results as Tables 5.1/5.2.
-pub fn table(results: &[TrialResult]) -> String {
-    let n = results.len().max(1);
-    let ok: Vec<&TrialResult> = results.iter().filter(|r| r.success).collect();
-    let pct = |a: usize, b: usize| if b == 0 { 0.0 } else { 100.0 * a as f64 / b as f64 };
-    let by = |k: u32| ok.iter().filter(|r| r.attempts == k).count();
-    let mut s = String::new();
-    s.push_str("Outcome of the experiment                 Number  Percent\n");
-    s.push_str(&format!(
-        "Pick up was successful                    {:>6}  {:>6.1}\n",
-        ok.len(),
-        pct(ok.len(), n)
-    ));
-    for (k, name) in [
-        (1, "Nao grasped the cube the first time"),
-        (2, "Nao needed two trials"),
-        (3, "Nao needed three trials"),
-    ] {
-        s.push_str(&format!("  {:<39} {:>6}  {:>6.1}\n", name, by(k), pct(by(k), ok.len())));
-    }
-    let failed = results.len() - ok.len();
-    s.push_str(&format!(
-        "Pick up failed                            {:>6}  {:>6.1}\n\n",
-        failed,
-        pct(failed, n)
-    ));
-    s.push_str("Reasons for failing                       Number\n");
-    for f in Failure::ALL {
-        let c = results.iter().filter(|r| r.failure_reason == Some(f)).count();
-        if c > 0 {
-            s.push_str(&format!("{:<41} {c:>6}\n", f.name()));
-        }
-    }
-    s
-}
+pub use crate::experiment::{run_experiment, table};
