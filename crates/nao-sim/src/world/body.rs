@@ -5,6 +5,7 @@
 //! other. The cameras, the grasp, the scoring of outcomes and the trial loop only see this.
 
 use crate::model::{JointAngles, RobotModel};
+use crate::physics::Physics;
 use crate::world::gait::WalkStep;
 use nalgebra::{Isometry3, Translation3, UnitQuaternion, Vector3};
 use rand::Rng;
@@ -44,6 +45,17 @@ pub trait Body: Send {
     /// Nao-from-torso for joint angles `q` (the Nao frame midway between the soles on the
     /// floor, oriented like the right sole), with `tilt`.
     fn nao_from_torso(&self, model: &RobotModel, q: &[f64], tilt: &Tilt) -> Isometry3<f64>;
+    /// One cycle of contacts: the kinematic body moves its links' contact bodies to `links`
+    /// (room poses, by link index) and steps the physics, carrying a held cube `(index, room
+    /// pose)`; a rigid-body robot steps the physics with its motors instead.
+    fn step_physics(
+        &mut self,
+        physics: &mut Physics,
+        links: &[Isometry3<f64>],
+        held: Option<(usize, Isometry3<f64>)>,
+    ) {
+        physics.step(links, held);
+    }
     /// The torso's true pose in the room (the Nao frame follows the held legs: a stepping
     /// foot does not move the torso).
     fn room_from_torso(&self, model: &RobotModel, tilt: &Tilt) -> Isometry3<f64> {

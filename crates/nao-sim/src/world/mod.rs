@@ -413,7 +413,7 @@ impl World {
         // 5. contacts: the robot's links push cubes; a held cube is carried by the hand
         let links = self.links_in_room();
         let held = links.get(self.hand_link).and_then(|hand| self.grasp.held_pose(hand));
-        self.physics.step(&links, held);
+        self.body.step_physics(&mut self.physics, &links, held);
         self.note_contacts();
     }
 
