@@ -8,6 +8,7 @@
 
 #![deny(missing_docs)]
 
+pub mod dynamic;
 pub mod model;
 pub mod physics;
 pub mod record;

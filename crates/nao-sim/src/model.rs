@@ -1,7 +1,7 @@
 //! The robot model: `assets/nao_v33.urdf` loaded with urdf-rs into a kinematic tree, forward
 //! kinematics of every link, and right-arm inverse kinematics of the thumb tip.
 
-use nalgebra::{Isometry3, Translation3, UnitQuaternion, Vector3};
+use nalgebra::{Isometry3, Matrix3, Translation3, UnitQuaternion, Vector3};
 use std::collections::HashMap;
 
 /// The bundled Nao V3.3 model.
@@ -96,6 +96,11 @@ pub struct Link {
     pub name: String,
     /// Mass, kg.
     pub mass: f64,
+    /// The URDF `<inertial>` frame in the link frame: its origin is the centre of mass.
+    pub link_from_inertial: Isometry3<f64>,
+    /// The inertia tensor about the centre of mass in the inertial frame's axes, kg·m²
+    /// (URDF `<inertia>`; zero when the link has no `<inertial>`).
+    pub inertia: Matrix3<f64>,
     /// Collision primitives.
     pub shapes: Vec<Shape>,
 }
@@ -117,6 +122,8 @@ pub struct Joint {
     pub limits: (f64, f64),
     /// Velocity limit, rad/s.
     pub velocity: f64,
+    /// Effort (torque) limit, N·m (URDF `<limit effort>`).
+    pub effort: f64,
     /// `(joint index, multiplier, offset)` when this joint mimics another.
     pub mimic: Option<(usize, f64, f64)>,
 }
@@ -212,7 +219,15 @@ impl RobotModel {
             if link_index.insert(l.name.clone(), links.len()).is_some() {
                 return Err(ModelError::Tree(format!("link {:?} defined twice", l.name)));
             }
-            links.push(Link { name: l.name.clone(), mass: l.inertial.mass.value, shapes });
+            let i = &l.inertial.inertia;
+            let inertia = Matrix3::new(i.ixx, i.ixy, i.ixz, i.ixy, i.iyy, i.iyz, i.ixz, i.iyz, i.izz);
+            links.push(Link {
+                name: l.name.clone(),
+                mass: l.inertial.mass.value,
+                link_from_inertial: pose(&l.inertial.origin),
+                inertia,
+                shapes,
+            });
         }
         let mut joints = Vec::new();
         let mut joint_index = HashMap::new();
@@ -257,6 +272,7 @@ impl RobotModel {
                 axis,
                 limits: (j.limit.lower, j.limit.upper),
                 velocity: j.limit.velocity,
+                effort: j.limit.effort,
                 mimic: None,
             });
         }

@@ -1,0 +1,439 @@
+//! The Nao as a rapier rigid-body robot driven by its motors (issue 12, step 1).
+//!
+//! [`DynamicNao::insert`] builds the robot inside a rapier [`PhysicsWorld`] it is handed, so
+//! the robot, the floor, the walls and the cubes share one world and collide; the owner of the
+//! world calls [`DynamicNao::cycle`] once per 10 ms robot cycle, which runs the physics
+//! substeps (the world's other bodies step with it) and then reads the sensors.
+//!
+//! - **Bodies** ([`body`]): every link with mass or a collision shape is a dynamic body with
+//!   the URDF's mass, centre of mass and inertia; links on fixed joints (frames, the thumbs)
+//!   are merged into their parent body (parallel-axis theorem); the torso is a floating base.
+//!   Cylinders become capsules of the same length (smoother contacts, cheaper); each foot's
+//!   bottom is a thin sole box with the foot's real outline (NAO_FACTS §5), the only collider
+//!   the foot force sensors read.
+//! - **Joints**: revolute joints are *impulse* joints (`GenericJoint` with
+//!   `LOCKED_REVOLUTE_AXES`, free axis `AngX`). RUST_NOTES measured a multibody Nao at
+//!   1.74 ms a step drifting 7.8 mm in 5 s against 0.17 ms and 0.2 mm for impulse joints;
+//!   re-measured here (tests/dynamic.rs, `multibody` not kept): impulse joints are the
+//!   choice — see the report in the module's commit for the numbers.
+//! - **Motors** ([`motors`]): one position motor per joint (`MotorModel::ForceBased`, gains
+//!   [`DynamicParams::kp`], [`DynamicParams::kd`]), torque limited to the URDF effort times the
+//!   joint's stiffness (NAOqi `setStiffnesses`), setpoints rate-limited to the joint's velocity
+//!   limit, joint limits as rapier limits. A mimic joint (RHipYawPitch) takes its master's
+//!   target: the two HipYawPitch joints share one motor on the real robot.
+//! - **Sensors** ([`sensors`]): encoders, inertial unit and foot force sensors read from the
+//!   physics each cycle; ground truth (link poses, centre of mass) separately.
+//! - **Fall manager**: torso tilt from the inertial unit beyond
+//!   [`DynamicParams::fall_tilt`] latches [`DynamicNao::fallen`].
+//!
+//! rapier's API is f32 glam; conversions to nalgebra's f64 happen in this module only.
+
+pub mod body;
+pub mod motors;
+pub mod sensors;
+
+use nalgebra::{Isometry3, Point3, Quaternion, Translation3, UnitQuaternion, Vector3};
+use rapier3d::prelude::*;
+use serde::Deserialize;
+
+use crate::model::RobotModel;
+pub use body::RobotBodies;
+pub use sensors::{DynamicSensors, FootFsr};
+
+/// A dynamic-robot error.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum DynamicError {
+    /// A parameter is out of its range; names the field.
+    #[error("dynamic parameter {field}: {why}")]
+    Param {
+        /// The field at fault.
+        field: &'static str,
+        /// What is wrong.
+        why: &'static str,
+    },
+    /// A link that must be a body (the child of a revolute joint) has no mass.
+    #[error("link {0:?} is the child of a revolute joint but has no mass")]
+    Massless(String),
+    /// A vector argument has the wrong length.
+    #[error("{what}: expected {expected} values, got {got}")]
+    Length {
+        /// Which argument.
+        what: &'static str,
+        /// The expected length.
+        expected: usize,
+        /// The length given.
+        got: usize,
+    },
+    /// A non-finite input.
+    #[error("non-finite input: {0}")]
+    NonFinite(&'static str),
+    /// No joint of that index, or not a revolute joint.
+    #[error("joint {0} is not a revolute joint of the model")]
+    NoJoint(usize),
+    /// The model lacks a link the robot needs (the torso, a sole).
+    #[error("the model has no link {0:?}")]
+    NoLink(&'static str),
+    /// A body or joint handle is no longer in the world (removed by its owner).
+    #[error("the robot's {0} is no longer in the physics world")]
+    Removed(&'static str),
+}
+
+/// Parameters of the dynamic robot. Every field says where its value comes from.
+#[derive(Clone, Debug, Deserialize, PartialEq)]
+#[serde(default, deny_unknown_fields)]
+pub struct DynamicParams {
+    /// Physics step, s. Ours, measured: 2 ms stands still (RUST_NOTES; re-measured in the
+    /// report); 5 ms drifts 19 mm in 5 s. Must divide [`DynamicParams::cycle`].
+    pub dt: f64,
+    /// Solver iterations (rapier `num_solver_iterations`, its substeps). Ours, measured:
+    /// 8 (4 drifts 11 mm in 5 s, RUST_NOTES).
+    pub iterations: usize,
+    /// The robot's control cycle, s: 10 ms, the DCM cycle of NAOqi 1.x (SPEC §6's 10 ms).
+    pub cycle: f64,
+    /// Motor stiffness (position gain), N·m/rad, every joint. Ours, measured (standing 60 s at
+    /// 2 ms / 8 iterations, torso drift after the first second): kp 100 / kd 0.5 drifts
+    /// 0.85 mm, 200 / 0.5 drifts 0.42 mm and tilts 0.020 rad at most; 30 leans the robot
+    /// 0.14 rad (RUST_NOTES).
+    pub kp: f64,
+    /// Motor damping (velocity gain), N·m·s/rad, every joint. Ours, measured with `kp`: rapier's
+    /// implicit motor holds position worse as kd grows — with kp 100, kd 1 drifts 4 mm in
+    /// 30 s, kd 2 sags 18 mm and kd 3 topples the standing robot; 0.5 is the choice.
+    pub kd: f64,
+    /// Coulomb friction of the robot's colliders and of the floor [`room_world`] makes. Ours:
+    /// 0.7, the value physics.rs uses for foam on a carpet-like floor (rapier averages the
+    /// two colliders' coefficients).
+    pub friction: f64,
+    /// Linear damping of every robot body, 1/s (rapier's air drag). Ours: 0 (no drag).
+    pub linear_damping: f64,
+    /// Angular damping of every robot body, 1/s. Ours: 0 (joint damping is `kd`).
+    pub angular_damping: f64,
+    /// Thickness of the sole boxes, m. Ours: 4 mm (the FSR layer; the rest of the foot's
+    /// URDF box sits above it).
+    pub sole_thickness: f64,
+    /// Torso tilt from the vertical (from the inertial unit's roll and pitch) beyond which the
+    /// fall manager latches "fallen", rad. Ours: 0.75 rad (43°); NAOqi's own threshold was
+    /// not found. A robot pushed with 0.5 N·s tilts < 0.1 rad and recovers (measured).
+    pub fall_tilt: f64,
+    /// Encoder noise, standard deviation, rad, before quantisation. Ours (an assumption):
+    /// 0.5 LSB of the 12-bit encoder.
+    pub encoder_noise: f64,
+    /// Encoder resolution, rad per count: 2π/4096, the V3.3's 12-bit magnetic rotary encoders
+    /// (Aldebaran's joint documentation, "12 bit precision, i.e. 4096 values per turn";
+    /// not checked against NAO_FACTS — an assumption until it is).
+    pub encoder_lsb: f64,
+    /// Gyrometer noise, standard deviation, rad/s. Ours (an assumption).
+    pub gyro_noise: f64,
+    /// Accelerometer noise, standard deviation, m/s². Ours (an assumption).
+    pub accel_noise: f64,
+    /// Gravity, m/s², along the room's −z [`room_world`] sets.
+    pub gravity: f64,
+    /// rapier `warmstart_joints`: joint impulses carried over between steps. Ours, measured:
+    /// no effect on standing drift, +15 % cost; off.
+    pub warmstart_joints: bool,
+    /// rapier `FrictionModel::Coulomb` (one friction constraint per contact point) instead of
+    /// the default simplified model. Ours, measured: no effect on standing drift; off.
+    pub coulomb_friction: bool,
+    /// rapier `contact_recycling` (reuse contacts while a pair barely moves). Ours, measured:
+    /// turning it off does not stop the feet's creep; on (rapier's default).
+    pub contact_recycling: bool,
+    /// rapier `friction_in_bias_pass`: friction also solved in the position-correcting pass.
+    /// Ours, measured: without it the feet creep sideways (the left sole 3.7 mm in 30 s,
+    /// whatever the friction coefficient); with it 0.6 mm in 60 s.
+    pub friction_in_bias_pass: bool,
+}
+
+impl Default for DynamicParams {
+    fn default() -> Self {
+        Self {
+            dt: 0.002,
+            iterations: 8,
+            cycle: 0.010,
+            kp: 200.0,
+            kd: 0.5,
+            friction: 0.7,
+            linear_damping: 0.0,
+            angular_damping: 0.0,
+            sole_thickness: 0.004,
+            fall_tilt: 0.75,
+            encoder_noise: 0.5 * std::f64::consts::TAU / 4096.0,
+            encoder_lsb: std::f64::consts::TAU / 4096.0,
+            gyro_noise: 0.005,
+            accel_noise: 0.05,
+            gravity: 9.81,
+            warmstart_joints: false,
+            coulomb_friction: false,
+            contact_recycling: true,
+            friction_in_bias_pass: true,
+        }
+    }
+}
+
+impl DynamicParams {
+    /// Checks every field's range; the error names the field.
+    pub fn validate(&self) -> Result<(), DynamicError> {
+        let positive = |v: f64, field| {
+            if v.is_finite() && v > 0.0 {
+                Ok(())
+            } else {
+                Err(DynamicError::Param { field, why: "must be finite and > 0" })
+            }
+        };
+        let non_negative = |v: f64, field| {
+            if v.is_finite() && v >= 0.0 {
+                Ok(())
+            } else {
+                Err(DynamicError::Param { field, why: "must be finite and >= 0" })
+            }
+        };
+        positive(self.dt, "dt")?;
+        positive(self.cycle, "cycle")?;
+        positive(self.sole_thickness, "sole_thickness")?;
+        positive(self.fall_tilt, "fall_tilt")?;
+        positive(self.encoder_lsb, "encoder_lsb")?;
+        non_negative(self.kp, "kp")?;
+        non_negative(self.kd, "kd")?;
+        non_negative(self.friction, "friction")?;
+        non_negative(self.linear_damping, "linear_damping")?;
+        non_negative(self.angular_damping, "angular_damping")?;
+        non_negative(self.encoder_noise, "encoder_noise")?;
+        non_negative(self.gyro_noise, "gyro_noise")?;
+        non_negative(self.accel_noise, "accel_noise")?;
+        non_negative(self.gravity, "gravity")?;
+        if self.iterations == 0 {
+            return Err(DynamicError::Param { field: "iterations", why: "must be >= 1" });
+        }
+        let n = self.cycle / self.dt;
+        if (n - n.round()).abs() > 1e-6 || n.round() < 1.0 {
+            return Err(DynamicError::Param { field: "dt", why: "must divide the cycle" });
+        }
+        Ok(())
+    }
+
+    /// Physics substeps per robot cycle.
+    pub fn substeps(&self) -> usize {
+        (self.cycle / self.dt).round().max(1.0) as usize
+    }
+}
+
+/// A rapier world for the robot: z-up gravity, the step and solver iterations of `params`,
+/// and a floor (a fixed slab whose top face is z = 0, `half_size` m each side of the origin)
+/// with friction [`DynamicParams::friction`]. Walls and cubes are the owner's to add.
+pub fn room_world(params: &DynamicParams, half_size: f64) -> Result<PhysicsWorld, DynamicError> {
+    params.validate()?;
+    if !(half_size.is_finite() && half_size > 0.0) {
+        return Err(DynamicError::Param { field: "half_size", why: "must be finite and > 0" });
+    }
+    let mut world = PhysicsWorld::default();
+    configure(&mut world, params);
+    let h = half_size as f32;
+    world.insert(
+        RigidBodyBuilder::fixed().translation(Vector::new(0.0, 0.0, -0.05)),
+        ColliderBuilder::cuboid(h, h, 0.05).friction(params.friction as f32),
+    );
+    Ok(world)
+}
+
+/// Sets the world's gravity, step and solver iterations from `params`.
+pub fn configure(world: &mut PhysicsWorld, params: &DynamicParams) {
+    world.gravity = Vector::new(0.0, 0.0, -params.gravity as f32);
+    world.integration_parameters.dt = params.dt as f32;
+    world.integration_parameters.num_solver_iterations = params.iterations;
+    world.integration_parameters.warmstart_joints = params.warmstart_joints;
+    world.integration_parameters.friction_model =
+        if params.coulomb_friction { FrictionModel::Coulomb } else { FrictionModel::Simplified };
+    world.integration_parameters.contact_recycling = params.contact_recycling;
+    world.integration_parameters.friction_in_bias_pass = params.friction_in_bias_pass;
+}
+
+pub(crate) fn to_pose(iso: &Isometry3<f64>) -> Pose {
+    let t = iso.translation.vector.cast::<f32>();
+    let q = iso.rotation.coords.cast::<f32>();
+    Pose::from_parts(Vector::new(t.x, t.y, t.z), Rotation::from_xyzw(q.x, q.y, q.z, q.w).normalize())
+}
+
+pub(crate) fn to_iso(p: &Pose) -> Isometry3<f64> {
+    let (t, r) = (p.translation, p.rotation);
+    Isometry3::from_parts(
+        Translation3::new(t.x as f64, t.y as f64, t.z as f64),
+        UnitQuaternion::from_quaternion(Quaternion::new(r.w as f64, r.x as f64, r.y as f64, r.z as f64)),
+    )
+}
+
+pub(crate) fn to_vec(v: Vector3<f64>) -> Vector {
+    Vector::new(v.x as f32, v.y as f32, v.z as f32)
+}
+
+pub(crate) fn from_vec(v: Vector) -> Vector3<f64> {
+    Vector3::new(v.x as f64, v.y as f64, v.z as f64)
+}
+
+/// The dynamic Nao: its bodies and joints in a rapier world, its motors and its sensors.
+///
+/// ```no_run
+/// use nao_sim::{dynamic::{room_world, DynamicNao, DynamicParams}, model::RobotModel, world::standing};
+/// let model = RobotModel::nao_v33();
+/// let params = DynamicParams::default();
+/// let mut world = room_world(&params, 1.0).unwrap();
+/// let q = standing(&model);
+/// let mut nao = DynamicNao::insert(&mut world, &model, params, &q, &nalgebra::Isometry3::identity(), 7).unwrap();
+/// nao.set_targets(&q).unwrap();
+/// for _ in 0..100 {
+///     nao.cycle(&mut world).unwrap(); // 10 ms
+/// }
+/// let torso = nao.torso_pose(&world).unwrap();
+/// ```
+pub struct DynamicNao {
+    params: DynamicParams,
+    bodies: RobotBodies,
+    motors: motors::Motors,
+    sensors: sensors::SensorState,
+    fallen: bool,
+}
+
+impl DynamicNao {
+    /// Builds the robot in `world` at joint angles `q` (indexed like the model's joints),
+    /// standing on the floor z = 0 at `room_from_nao` (the Nao frame on the floor: x, y and
+    /// yaw; its z and tilt are ignored), motors holding `q` at full stiffness. Sets the world's
+    /// gravity, step and iterations from `params` ([`configure`]). `seed` seeds the sensors'
+    /// noise.
+    pub fn insert(
+        world: &mut PhysicsWorld,
+        model: &RobotModel,
+        params: DynamicParams,
+        q: &[f64],
+        room_from_nao: &Isometry3<f64>,
+        seed: u64,
+    ) -> Result<Self, DynamicError> {
+        params.validate()?;
+        configure(world, &params);
+        if q.len() != model.joints().len() {
+            return Err(DynamicError::Length {
+                what: "joint angles",
+                expected: model.joints().len(),
+                got: q.len(),
+            });
+        }
+        if !q.iter().all(|v| v.is_finite()) || !room_from_nao.translation.vector.iter().all(|v| v.is_finite())
+        {
+            return Err(DynamicError::NonFinite("initial pose"));
+        }
+        let bodies = body::build(world, model, &params, q, room_from_nao)?;
+        let motors = motors::Motors::new(model, &bodies, q);
+        let sensors = sensors::SensorState::new(&bodies, seed);
+        let mut nao = Self { params, bodies, motors, sensors, fallen: false };
+        nao.read_sensors(world)?;
+        Ok(nao)
+    }
+
+    /// The parameters.
+    pub fn params(&self) -> &DynamicParams {
+        &self.params
+    }
+
+    /// The bodies and joints in the world (handles, link placement).
+    pub fn bodies(&self) -> &RobotBodies {
+        &self.bodies
+    }
+
+    /// Sets every joint's target angle (rad, indexed like the model's joints; fixed joints and
+    /// mimic joints are ignored: a mimic joint follows its master's target). The motors move
+    /// their setpoints towards the targets at the joints' velocity limits.
+    pub fn set_targets(&mut self, q: &[f64]) -> Result<(), DynamicError> {
+        self.motors.set_targets(q)
+    }
+
+    /// Sets the stiffness (0..1, NAOqi `setStiffnesses`: the fraction of the motor's torque
+    /// limit) of the joint with model index `joint`.
+    pub fn set_stiffness(&mut self, joint: usize, stiffness: f64) -> Result<(), DynamicError> {
+        self.motors.set_stiffness(joint, stiffness)
+    }
+
+    /// Sets every joint's stiffness (0..1).
+    pub fn set_all_stiffness(&mut self, stiffness: f64) -> Result<(), DynamicError> {
+        self.motors.set_all_stiffness(stiffness)
+    }
+
+    /// The current motor setpoints (rate-limited targets), indexed like the model's joints.
+    pub fn setpoints(&self) -> Vec<f64> {
+        self.motors.setpoints()
+    }
+
+    /// One 10 ms robot cycle: [`DynamicParams::substeps`] physics steps of the whole world,
+    /// the motors' setpoints advanced before each, then the sensors read and the fall manager
+    /// updated.
+    pub fn cycle(&mut self, world: &mut PhysicsWorld) -> Result<(), DynamicError> {
+        let n = self.params.substeps();
+        self.sensors.begin_cycle();
+        for _ in 0..n {
+            self.motors.apply(world, self.params.dt, self.params.kp, self.params.kd)?;
+            world.step();
+            self.sensors.accumulate_fsr(world, &self.bodies, self.params.dt);
+        }
+        self.read_sensors(world)
+    }
+
+    fn read_sensors(&mut self, world: &PhysicsWorld) -> Result<(), DynamicError> {
+        self.sensors.read(world, &self.bodies, &self.params)?;
+        let s = self.sensors.latest();
+        let tilt = (s.roll.cos() * s.pitch.cos()).clamp(-1.0, 1.0).acos();
+        if tilt > self.params.fall_tilt {
+            self.fallen = true;
+        }
+        Ok(())
+    }
+
+    /// The sensors read at the end of the last cycle (with their noise).
+    pub fn sensors(&self) -> &DynamicSensors {
+        self.sensors.latest()
+    }
+
+    /// Whether the fall manager has detected a fall (latched).
+    pub fn fallen(&self) -> bool {
+        self.fallen
+    }
+
+    /// Applies an impulse (N·s, room axes) at the torso's centre of mass.
+    pub fn push(&self, world: &mut PhysicsWorld, impulse_room: Vector3<f64>) -> Result<(), DynamicError> {
+        if !impulse_room.iter().all(|v| v.is_finite()) {
+            return Err(DynamicError::NonFinite("push impulse"));
+        }
+        let b = world.bodies.get_mut(self.bodies.torso_handle()).ok_or(DynamicError::Removed("torso"))?;
+        b.apply_impulse(to_vec(impulse_room), true);
+        Ok(())
+    }
+
+    /// Ground truth: the room pose of every link, indexed like the model's links.
+    pub fn link_poses(&self, world: &PhysicsWorld) -> Result<Vec<Isometry3<f64>>, DynamicError> {
+        self.bodies.link_poses(world)
+    }
+
+    /// Ground truth: the torso's room pose.
+    pub fn torso_pose(&self, world: &PhysicsWorld) -> Result<Isometry3<f64>, DynamicError> {
+        world
+            .bodies
+            .get(self.bodies.torso_handle())
+            .map(|b| to_iso(b.position()))
+            .ok_or(DynamicError::Removed("torso"))
+    }
+
+    /// Ground truth: the torso's room velocity (m/s, at its centre of mass) and angular
+    /// velocity (rad/s).
+    pub fn torso_velocity(&self, world: &PhysicsWorld) -> Result<(Vector3<f64>, Vector3<f64>), DynamicError> {
+        world
+            .bodies
+            .get(self.bodies.torso_handle())
+            .map(|b| (from_vec(b.linvel()), from_vec(b.angvel())))
+            .ok_or(DynamicError::Removed("torso"))
+    }
+
+    /// Ground truth: the whole body's centre of mass in the room, m, and the total mass, kg.
+    pub fn center_of_mass(&self, world: &PhysicsWorld) -> Result<(Point3<f64>, f64), DynamicError> {
+        self.bodies.center_of_mass(world)
+    }
+
+    /// Ground truth: every revolute joint's angle from the two bodies' relative rotation,
+    /// indexed like the model's joints (0 for fixed joints).
+    pub fn joint_angles(&self, world: &PhysicsWorld) -> Result<Vec<f64>, DynamicError> {
+        self.bodies.joint_angles(world)
+    }
+}
