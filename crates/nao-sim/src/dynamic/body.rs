@@ -123,6 +123,12 @@ impl RobotBodies {
         [self.soles[0].collider, self.soles[1].collider]
     }
 
+    /// The force sensors' positions (x, y in the sole frame, m), left foot then right foot, in
+    /// [`DynamicSensors::fsr`](super::DynamicSensors::fsr) order.
+    pub fn fsr_positions(&self) -> [[Vector2<f64>; 4]; 2] {
+        [self.soles[0].fsr, self.soles[1].fsr]
+    }
+
     /// The rapier joint of model joint `joint`, if it is a revolute joint.
     pub fn joint_handle(&self, joint: usize) -> Option<ImpulseJointHandle> {
         self.joints.get(joint).and_then(|j| j.as_ref()).map(|j| j.handle)
