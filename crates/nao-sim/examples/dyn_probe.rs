@@ -47,7 +47,7 @@ fn main() {
             }
         }
         nao.cycle(&mut world).expect("cycle");
-        if c > settle && ((c - settle) % 1000 == 0 || (c < 600 && c % 50 == 0)) {
+        if c > settle && ((c - settle).is_multiple_of(1000) || (c < 600 && c.is_multiple_of(50))) {
             if let (Some(s0), Some(t0)) = (sole0, start) {
                 let sl = nao.link_poses(&world).expect("links")[model.link("l_sole").expect("sole")];
                 let t = nao.torso_pose(&world).expect("pose");

@@ -279,7 +279,7 @@ pub(crate) fn build(
             + links[l].mass * (Matrix3::identity() * d.norm_squared() - d * d.transpose());
     }
     for (b, &l) in body_root.iter().enumerate() {
-        if !(mass[b] > 0.0) {
+        if mass[b].is_nan() || mass[b] <= 0.0 {
             return Err(DynamicError::Massless(links[l].name.clone()));
         }
     }

@@ -105,7 +105,7 @@ impl SensorState {
                 let first = pair.collider1 == sole.collider;
                 for m in pair.solver_manifolds() {
                     for p in &m.points {
-                        if !(p.data.impulse > 0.0) {
+                        if p.data.impulse.is_nan() || p.data.impulse <= 0.0 {
                             continue;
                         }
                         let local = from_vec(if first { p.local_p1 } else { p.local_p2 });
