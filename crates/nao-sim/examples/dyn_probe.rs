@@ -22,6 +22,7 @@ fn main() {
         coulomb_friction: get(8, 0.0) > 0.5,
         contact_recycling: get(9, 1.0) > 0.5,
         friction_in_bias_pass: get(10, 1.0) > 0.5,
+        multibody: get(11, 0.0) > 0.5,
         ..DynamicParams::default()
     };
     let push = get(5, 0.0);

@@ -62,11 +62,33 @@ impl Limb {
     }
 }
 
+/// A robot joint's handle in the rapier world.
+#[derive(Copy, Clone, Debug, PartialEq)]
+pub enum JointHandle {
+    /// An impulse joint (the default, [`DynamicParams::multibody`] false).
+    Impulse(ImpulseJointHandle),
+    /// A multibody joint ([`DynamicParams::multibody`] true).
+    Multibody(MultibodyJointHandle),
+}
+
+impl JointHandle {
+    /// The joint's data, mutably (marks it modified in rapier).
+    pub fn data_mut<'a>(&self, world: &'a mut PhysicsWorld) -> Option<&'a mut GenericJoint> {
+        match *self {
+            JointHandle::Impulse(h) => world.impulse_joints.get_mut(h, true).map(|j| &mut j.data),
+            JointHandle::Multibody(h) => {
+                let (mb, id) = world.multibody_joints.get_mut(h)?;
+                mb.link_mut(id).map(|l| &mut l.joint.data)
+            }
+        }
+    }
+}
+
 /// A revolute joint of the robot in the world.
 #[derive(Clone, Debug)]
 pub(crate) struct JointPart {
     /// The rapier joint.
-    pub handle: ImpulseJointHandle,
+    pub handle: JointHandle,
     /// Parent and child body indices.
     pub parent: usize,
     pub child: usize,
@@ -130,7 +152,7 @@ impl RobotBodies {
     }
 
     /// The rapier joint of model joint `joint`, if it is a revolute joint.
-    pub fn joint_handle(&self, joint: usize) -> Option<ImpulseJointHandle> {
+    pub fn joint_handle(&self, joint: usize) -> Option<JointHandle> {
         self.joints.get(joint).and_then(|j| j.as_ref()).map(|j| j.handle)
     }
 
@@ -403,7 +425,15 @@ pub(crate) fn build(
             .motor_max_force(JointAxis::AngX, effort as f32)
             .contacts_enabled(false)
             .build();
-        let handle = world.insert_impulse_joint(handles[pb], handles[cb], joint);
+        let handle = if params.multibody {
+            JointHandle::Multibody(
+                world
+                    .insert_multibody_joint(handles[pb], handles[cb], joint)
+                    .ok_or(DynamicError::Removed("multibody joint (rejected by rapier)"))?,
+            )
+        } else {
+            JointHandle::Impulse(world.insert_impulse_joint(handles[pb], handles[cb], joint))
+        };
         parts[k] = Some(JointPart {
             handle,
             parent: pb,

@@ -12,10 +12,18 @@
 //!   bottom is a thin sole box with the foot's real outline (NAO_FACTS §5), the only collider
 //!   the foot force sensors read.
 //! - **Joints**: revolute joints are *impulse* joints (`GenericJoint` with
-//!   `LOCKED_REVOLUTE_AXES`, free axis `AngX`). RUST_NOTES measured a multibody Nao at
-//!   1.74 ms a step drifting 7.8 mm in 5 s against 0.17 ms and 0.2 mm for impulse joints;
-//!   re-measured here (tests/dynamic.rs, `multibody` not kept): impulse joints are the
-//!   choice — see the report in the module's commit for the numbers.
+//!   `LOCKED_REVOLUTE_AXES`, free axis `AngX`, `local_frame1` = parent-body-from-joint ×
+//!   rotation(x → axis), `local_frame2` = rotation(x → axis)), the choice after measuring
+//!   both (`examples/dyn_probe.rs`, standing 5 s after a 1 s settle, 2 ms, 8 iterations,
+//!   kp 200, kd 0.5, this shared 2-core machine): multibody joints
+//!   ([`DynamicParams::multibody`]) cost 1.78 ms a step (1.1× real time), drift 4.9 mm and
+//!   still move at 19 mm/s at the end; impulse joints cost 0.13 ms (15×), drift 0.10 mm and
+//!   end at 0.1 mm/s — as RUST_NOTES found (1.74 vs 0.17 ms).
+//! - **Step and iterations** (60 s standing, drift after the first second, cost a step):
+//!   1 ms / 8 it: 0.22 mm, 149 µs (6.7×); 2 ms / 4: 1.17 mm, 79 µs (25×); 2 ms / 6: 1.16 mm,
+//!   113 µs; **2 ms / 8: 0.42 mm, 147 µs (13.6×)**, the default; 2 ms / 12: 0.25 mm, 212 µs;
+//!   5 ms / 8: 3.3 mm; 5 ms / 12: 0.78 mm, 209 µs (24×), a faster option not yet checked
+//!   with pushes and walking.
 //! - **Motors** ([`motors`]): one position motor per joint (`MotorModel::ForceBased`, gains
 //!   [`DynamicParams::kp`], [`DynamicParams::kd`]), torque limited to the URDF effort times the
 //!   joint's stiffness (NAOqi `setStiffnesses`), setpoints rate-limited to the joint's velocity
@@ -37,7 +45,7 @@ use rapier3d::prelude::*;
 use serde::Deserialize;
 
 use crate::model::RobotModel;
-pub use body::RobotBodies;
+pub use body::{JointHandle, RobotBodies};
 pub use sensors::{DynamicSensors, FootFsr};
 
 /// A dynamic-robot error.
@@ -140,6 +148,9 @@ pub struct DynamicParams {
     /// Ours, measured: without it the feet creep sideways (the left sole 3.7 mm in 30 s,
     /// whatever the friction coefficient); with it 0.6 mm in 60 s.
     pub friction_in_bias_pass: bool,
+    /// Joints as rapier multibody (reduced-coordinate) joints instead of impulse joints.
+    /// Ours, measured: see the module documentation; false.
+    pub multibody: bool,
 }
 
 impl Default for DynamicParams {
@@ -164,6 +175,7 @@ impl Default for DynamicParams {
             coulomb_friction: false,
             contact_recycling: true,
             friction_in_bias_pass: true,
+            multibody: false,
         }
     }
 }

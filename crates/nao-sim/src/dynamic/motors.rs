@@ -11,14 +11,14 @@
 
 use rapier3d::prelude::*;
 
-use super::body::RobotBodies;
+use super::body::{JointHandle, RobotBodies};
 use super::DynamicError;
 use crate::model::RobotModel;
 
 #[derive(Clone, Debug)]
 struct Motor {
     joint: usize,
-    handle: ImpulseJointHandle,
+    handle: JointHandle,
     /// `(master joint, multiplier, offset)` for a mimic joint.
     mimic: Option<(usize, f64, f64)>,
     target: f64,
@@ -129,9 +129,9 @@ impl Motors {
             let want =
                 [m.setpoint as f32, m.velocity as f32, (m.effort * m.stiffness) as f32, kp as f32, kd as f32];
             if want != m.written {
-                let j = world.impulse_joints.get_mut(m.handle, true).ok_or(DynamicError::Removed("joint"))?;
-                j.data.set_motor(JointAxis::AngX, want[0], want[1], want[3], want[4]);
-                j.data.set_motor_max_force(JointAxis::AngX, want[2]);
+                let j = m.handle.data_mut(world).ok_or(DynamicError::Removed("joint"))?;
+                j.set_motor(JointAxis::AngX, want[0], want[1], want[3], want[4]);
+                j.set_motor_max_force(JointAxis::AngX, want[2]);
                 m.written = want;
             }
         }
