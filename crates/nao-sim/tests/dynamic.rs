@@ -233,3 +233,145 @@ fn parameters_are_checked() {
     assert!(matches!(bad.validate(), Err(DynamicError::Param { field: "kp", .. })));
     assert!(serde_json::from_str::<DynamicParams>("{\"kq\": 1}").is_err());
 }
+
+/// The whole-body centre of mass in the torso frame at joint angles `q` (kinematics only).
+fn model_com(model: &RobotModel, q: &[f64]) -> Vector3<f64> {
+    let fk = model.forward(q);
+    let (mut sum, mut mass) = (Vector3::zeros(), 0.0);
+    for (l, link) in model.links().iter().enumerate() {
+        sum += (fk[l] * link.link_from_inertial).translation.vector * link.mass;
+        mass += link.mass;
+    }
+    sum / mass
+}
+
+/// Both legs by the flat-foot IK, the hips moved by `shift` over the feet (torso axes) and the
+/// right ankle raised by `lift` m.
+fn legs(model: &RobotModel, q0: &[f64], shift: Vector3<f64>, lift: f64) -> Vec<f64> {
+    let fk = model.forward(q0);
+    let mut q = q0.to_vec();
+    for (side, ankle, up) in [(LegSide::Left, "l_ankle", 0.0), (LegSide::Right, "r_ankle", lift)] {
+        let chain = model.leg_joints(side).unwrap();
+        let hip = model.joints()[chain[0]].origin.translation.vector;
+        let ankle_from_hip = fk[model.link(ankle).unwrap()].translation.vector - hip;
+        let (leg, _) = model.ik_leg(side, ankle_from_hip - shift + Vector3::new(0.0, 0.0, up), 0.0).unwrap();
+        for (&j, v) in chain[1..].iter().zip(leg) {
+            q[j] = v;
+        }
+    }
+    q
+}
+
+/// The hip shift that puts the centre of mass `over` (x, y in the left sole frame) with the
+/// right ankle raised by `lift` (fixed-point iteration on the kinematic CoM).
+fn shift_for_com(model: &RobotModel, q0: &[f64], over: (f64, f64), lift: f64) -> Vector3<f64> {
+    let sole = model.link("l_sole").unwrap();
+    let mut shift = Vector3::zeros();
+    for _ in 0..50 {
+        let q = legs(model, q0, shift, lift);
+        let rel = model_com(model, &q) - model.forward(&q)[sole].translation.vector;
+        shift += Vector3::new(over.0 - rel.x, over.1 - rel.y, 0.0);
+    }
+    shift
+}
+
+/// Probe (a measured experiment, not a requirement; ignored, run with `--ignored`): single
+/// support on the left foot. The hips are shifted by the flat-foot leg IK until the kinematic
+/// CoM is over the left sole at (0.01, `PROBE_Y` = −0.025) m (2 s, double support), then the
+/// right foot is lifted 2 cm (1 s) and held (3 s). It fails today: the static gravity torque
+/// on LHipRoll is 2.7 N·m of its 3.35 N·m limit; the joint saturates, the robot rolls
+/// 0.10–0.13 rad towards the lifted foot, which stays 3–6 mm up but touches, carrying 3–15 %
+/// of the weight (kp 200–800, `PROBE_KP`); it does not fall. Single support needs the upper
+/// body leaned over the stance hip (less hip-roll torque), or a stronger hip, and feedback.
+#[test]
+#[ignore]
+fn single_support_probe() {
+    let kp = std::env::var("PROBE_KP").ok().and_then(|v| v.parse().ok()).unwrap_or(200.0);
+    let oy = std::env::var("PROBE_Y").ok().and_then(|v| v.parse().ok()).unwrap_or(-0.025);
+    let (model, mut world, mut nao, q0) = setup(DynamicParams { kp, ..DynamicParams::default() });
+    run(&mut nao, &mut world, 1.0);
+    let over = (0.01, oy);
+    let shift = shift_for_com(&model, &q0, over, 0.0);
+    let q_shift = legs(&model, &q0, shift, 0.0);
+    let shift_lift = shift_for_com(&model, &q0, over, 0.02);
+    let q_lift = legs(&model, &q0, shift_lift, 0.02);
+    let ramp = |nao: &mut DynamicNao, world: &mut PhysicsWorld, from: &[f64], to: &[f64], secs: f64| {
+        let n = (secs / nao.params().cycle) as usize;
+        for c in 1..=n {
+            let s = c as f64 / n as f64;
+            let s = 0.5 - 0.5 * (std::f64::consts::PI * s).cos();
+            let q: Vec<f64> = from.iter().zip(to).map(|(a, b)| a + (b - a) * s).collect();
+            nao.set_targets(&q).unwrap();
+            nao.cycle(world).unwrap();
+        }
+    };
+    {
+        // the static gravity torque about the left hip roll axis in single support (torso upright)
+        let fk = model.forward(&q_lift);
+        let hr = model.joint("LHipRoll").unwrap();
+        let child = model.joints()[hr].child;
+        let (p, axis) = (fk[child].translation.vector, fk[child].rotation * Vector3::x());
+        // links below the hip roll: the descendants of its child
+        let mut below = vec![false; model.links().len()];
+        below[child] = true;
+        for _ in 0..10 {
+            for j in model.joints() {
+                if below[j.parent] {
+                    below[j.child] = true;
+                }
+            }
+        }
+        let mut torque = 0.0;
+        for (l, link) in model.links().iter().enumerate() {
+            if !below[l] {
+                let r = (fk[l] * link.link_from_inertial).translation.vector - p;
+                torque += r.cross(&Vector3::new(0.0, 0.0, -9.81 * link.mass)).dot(&axis);
+            }
+        }
+        eprintln!("static LHipRoll gravity torque in single support: {torque:.3} N·m");
+    }
+    ramp(&mut nao, &mut world, &q0, &q_shift, 2.0);
+    run(&mut nao, &mut world, 1.0);
+    let double = nao.sensors().clone();
+    ramp(&mut nao, &mut world, &q_shift, &q_lift, 1.0);
+    let mut min_left_share: f64 = 1.0;
+    let mut max_tilt: f64 = 0.0;
+    for _ in 0..300 {
+        nao.cycle(&mut world).unwrap();
+        let s = nao.sensors();
+        min_left_share = min_left_share.min(s.foot_total(0) / s.fsr_total().max(1e-9));
+        max_tilt = max_tilt.max(tilt(&nao));
+    }
+    let angles = nao.joint_angles(&world).unwrap();
+    for side in [LegSide::Left, LegSide::Right] {
+        for j in model.leg_joints(side).unwrap() {
+            eprintln!(
+                "  {:>14}: target {:+.4} angle {:+.4} error {:+.4}",
+                model.joints()[j].name,
+                q_lift[j],
+                angles[j],
+                angles[j] - q_lift[j]
+            );
+        }
+    }
+    eprintln!("  torso roll {:+.4} pitch {:+.4}", nao.sensors().roll, nao.sensors().pitch);
+    let poses = nao.link_poses(&world).unwrap();
+    let right_sole_z = poses[model.link("r_sole").unwrap()].translation.z;
+    let (com, _) = nao.center_of_mass(&world).unwrap();
+    let left = poses[model.link("l_sole").unwrap()].translation.vector;
+    eprintln!(
+        "single support: shift {:.4?} m; double support left share {:.2}; over 3 s on one foot: \
+         fallen {}, min left share {:.3}, max tilt {:.3} rad, right sole at z {:.4} m, CoM over the \
+         left sole at ({:.4}, {:.4}) m",
+        shift_lift.as_slice(),
+        double.foot_total(0) / double.fsr_total(),
+        nao.fallen(),
+        min_left_share,
+        max_tilt,
+        right_sole_z,
+        com.x - left.x,
+        com.y - left.y
+    );
+    assert!(all_finite(&nao, &world));
+    assert!(!nao.fallen() && min_left_share > 0.99 && right_sole_z > 0.01, "single support failed");
+}

@@ -101,7 +101,9 @@ pub struct DynamicParams {
     /// Motor stiffness (position gain), N·m/rad, every joint. Ours, measured (standing 60 s at
     /// 2 ms / 8 iterations, torso drift after the first second): kp 100 / kd 0.5 drifts
     /// 0.85 mm, 200 / 0.5 drifts 0.42 mm and tilts 0.020 rad at most; 30 leans the robot
-    /// 0.14 rad (RUST_NOTES).
+    /// 0.14 rad (RUST_NOTES). rapier's motor is softer than kp under a steady load: a hinge
+    /// rig (`examples/motor_rig.rs`) sags as if kp 200 were about 125 N·m/rad at 8
+    /// iterations (17 at 1 iteration).
     pub kp: f64,
     /// Motor damping (velocity gain), N·m·s/rad, every joint. Ours, measured with `kp`: rapier's
     /// implicit motor holds position worse as kd grows — with kp 100, kd 1 drifts 4 mm in
