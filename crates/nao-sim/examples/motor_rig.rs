@@ -10,10 +10,15 @@ fn main() {
     for (load, max_torque, iterations) in
         [(2.7f32, 3.348f32, 8usize), (2.7, 100.0, 8), (2.7, 3.348, 1), (1.0, 3.348, 8)]
     {
-        let mut w = PhysicsWorld::default();
-        w.gravity = Vector::new(0.0, 0.0, -9.81);
-        w.integration_parameters.dt = 0.002;
-        w.integration_parameters.num_solver_iterations = iterations;
+        let mut w = PhysicsWorld {
+            gravity: Vector::new(0.0, 0.0, -9.81),
+            integration_parameters: IntegrationParameters {
+                dt: 0.002,
+                num_solver_iterations: iterations,
+                ..IntegrationParameters::default()
+            },
+            ..PhysicsWorld::default()
+        };
         let base = w.insert_body(RigidBodyBuilder::fixed());
         // 1 kg at x = load / g on a hinge about y: a gravity torque of `load` N·m
         let arm = w.insert_body(RigidBodyBuilder::dynamic().additional_mass_properties(MassProperties::new(
