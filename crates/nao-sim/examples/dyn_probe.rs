@@ -29,6 +29,10 @@ fn main() {
     let model = RobotModel::nao_v33();
     let q = standing(&model);
     let mut world = room_world(&params, 1.0).expect("world");
+    if let Some(f) = a.get(12) {
+        world.integration_parameters.static_contact_softness.natural_frequency = *f as f32;
+        world.integration_parameters.contact_softness.natural_frequency = *f as f32 / 2.0;
+    }
     let mut nao =
         DynamicNao::insert(&mut world, &model, params.clone(), &q, &Isometry3::identity(), 1).expect("nao");
     nao.set_targets(&q).expect("targets");
@@ -68,6 +72,37 @@ fn main() {
         }
     }
     let el = t0.elapsed().as_secs_f64();
+    let robot = nao.bodies().colliders();
+    let self_contacts = world
+        .contact_pairs()
+        .filter(|p| {
+            p.has_any_active_contact() && robot.contains(&p.collider1) && robot.contains(&p.collider2)
+        })
+        .count();
+    println!("robot self-contacts at the end: {self_contacts}");
+    let name = |c: rapier3d::prelude::ColliderHandle| {
+        let b = world.colliders[c].parent().expect("attached");
+        let k = nao.bodies().handles().iter().position(|h| *h == b).expect("robot body");
+        model.links()[nao.bodies().body_links()[k]].name.clone()
+    };
+    for p in world.contact_pairs().filter(|p| p.has_any_active_contact()) {
+        if robot.contains(&p.collider1) && robot.contains(&p.collider2) {
+            let (mut dist, mut impulse) = (f32::INFINITY, 0.0f32);
+            for m in p.solver_manifolds() {
+                for c in &m.points {
+                    dist = dist.min(c.dist);
+                    impulse += c.data.impulse;
+                }
+            }
+            println!(
+                "  {} – {}: min distance {:.4} m, normal force {:.3} N",
+                name(p.collider1),
+                name(p.collider2),
+                dist,
+                impulse / params.dt as f32
+            );
+        }
+    }
     let steps = cycles * params.substeps();
     let end = nao.torso_pose(&world).expect("pose");
     let start = start.unwrap_or(end);

@@ -375,3 +375,29 @@ fn single_support_probe() {
     assert!(all_finite(&nao, &world));
     assert!(!nao.fallen() && min_left_share > 0.99 && right_sole_z > 0.01, "single support failed");
 }
+
+/// The robot and a cube share the world: pushed hard forwards, the robot falls onto a foam
+/// cube on the floor in front of it and shoves it.
+#[test]
+fn the_robot_and_a_cube_collide() {
+    use rapier3d::prelude::{ColliderBuilder, RigidBodyBuilder, Vector};
+    let (_, mut world, mut nao, _) = setup(DynamicParams::default());
+    let (cube, cube_collider) = world.insert(
+        RigidBodyBuilder::dynamic().translation(Vector::new(0.22, 0.0, 0.025)),
+        ColliderBuilder::cuboid(0.025, 0.025, 0.025).density(100.0).friction(0.7),
+    );
+    run(&mut nao, &mut world, 1.0);
+    let start = world.bodies[cube].translation();
+    nao.push(&mut world, Vector3::new(8.0, 0.0, 0.0)).unwrap();
+    let mut touched = false;
+    for _ in 0..200 {
+        nao.cycle(&mut world).unwrap();
+        touched |= world.contact_pairs_with(cube_collider).any(|p| {
+            p.has_any_active_contact()
+                && nao.bodies().colliders().iter().any(|c| *c == p.collider1 || *c == p.collider2)
+        });
+    }
+    let moved = (world.bodies[cube].translation() - start).length();
+    assert!(nao.fallen() && touched, "fallen {} touched {touched}", nao.fallen());
+    assert!(moved > 0.01, "the cube moved {moved} m");
+}

@@ -115,6 +115,8 @@ pub(crate) struct SolePart {
 #[derive(Clone, Debug)]
 pub struct RobotBodies {
     pub(crate) handles: Vec<RigidBodyHandle>,
+    /// Per body: the model link whose frame is the body's frame.
+    pub(crate) roots: Vec<usize>,
     pub(crate) masses: Vec<f64>,
     /// Per model link: its body and the body-from-link pose.
     pub(crate) link_body: Vec<(usize, Isometry3<f64>)>,
@@ -133,6 +135,11 @@ impl RobotBodies {
     /// Every body of the robot (the torso first).
     pub fn handles(&self) -> &[RigidBodyHandle] {
         &self.handles
+    }
+
+    /// Per body (in [`RobotBodies::handles`] order): the model link whose frame is the body's.
+    pub fn body_links(&self) -> &[usize] {
+        &self.roots
     }
 
     /// Every collider of the robot.
@@ -429,7 +436,7 @@ pub(crate) fn build(
             JointHandle::Multibody(
                 world
                     .insert_multibody_joint(handles[pb], handles[cb], joint)
-                    .ok_or(DynamicError::Removed("multibody joint (rejected by rapier)"))?,
+                    .ok_or_else(|| DynamicError::JointRejected(j.name.clone()))?,
             )
         } else {
             JointHandle::Impulse(world.insert_impulse_joint(handles[pb], handles[cb], joint))
@@ -445,5 +452,5 @@ pub(crate) fn build(
             limits: j.limits,
         });
     }
-    Ok(RobotBodies { handles, masses: mass, link_body, joints: parts, soles, colliders })
+    Ok(RobotBodies { handles, roots: body_root, masses: mass, link_body, joints: parts, soles, colliders })
 }

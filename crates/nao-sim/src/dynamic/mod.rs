@@ -81,6 +81,9 @@ pub enum DynamicError {
     /// The model lacks a link the robot needs (the torso, a sole).
     #[error("the model has no link {0:?}")]
     NoLink(&'static str),
+    /// rapier refused a multibody joint (it would close a loop); names the joint.
+    #[error("rapier rejected multibody joint {0:?}")]
+    JointRejected(String),
     /// A body or joint handle is no longer in the world (removed by its owner).
     #[error("the robot's {0} is no longer in the physics world")]
     Removed(&'static str),
