@@ -245,16 +245,24 @@ fn model_com(model: &RobotModel, q: &[f64]) -> Vector3<f64> {
     sum / mass
 }
 
-/// Both legs by the flat-foot IK, the hips moved by `shift` over the feet (torso axes) and the
-/// right ankle raised by `lift` m.
-fn legs(model: &RobotModel, q0: &[f64], shift: Vector3<f64>, lift: f64) -> Vec<f64> {
+/// Both legs by the flat-foot IK with the torso moved by `shift` and rolled by `roll` (rad,
+/// about its x axis) over feet that stay flat on the floor (torso axes of the standing pose),
+/// the right foot moved by `inward` (+y) and raised by `lift` m. The chain is roll–pitch–
+/// pitch–pitch–roll with flat feet, so a torso roll is the ankle roll less `roll`.
+fn legs(model: &RobotModel, q0: &[f64], shift: Vector3<f64>, roll: f64, inward: f64, lift: f64) -> Vec<f64> {
     let fk = model.forward(q0);
+    let rot = nalgebra::Rotation3::from_axis_angle(&Vector3::x_axis(), roll);
     let mut q = q0.to_vec();
-    for (side, ankle, up) in [(LegSide::Left, "l_ankle", 0.0), (LegSide::Right, "r_ankle", lift)] {
+    for (side, ankle, offset) in [
+        (LegSide::Left, "l_ankle", Vector3::zeros()),
+        (LegSide::Right, "r_ankle", Vector3::new(0.0, inward, lift)),
+    ] {
         let chain = model.leg_joints(side).unwrap();
         let hip = model.joints()[chain[0]].origin.translation.vector;
-        let ankle_from_hip = fk[model.link(ankle).unwrap()].translation.vector - hip;
-        let (leg, _) = model.ik_leg(side, ankle_from_hip - shift + Vector3::new(0.0, 0.0, up), 0.0).unwrap();
+        let ankle_room = fk[model.link(ankle).unwrap()].translation.vector + offset;
+        let ankle_from_hip = rot.inverse() * (ankle_room - shift) - hip;
+        let (mut leg, _) = model.ik_leg(side, ankle_from_hip, 0.0).unwrap();
+        leg[4] -= roll;
         for (&j, v) in chain[1..].iter().zip(leg) {
             q[j] = v;
         }
@@ -262,39 +270,57 @@ fn legs(model: &RobotModel, q0: &[f64], shift: Vector3<f64>, lift: f64) -> Vec<f
     q
 }
 
-/// The hip shift that puts the centre of mass `over` (x, y in the left sole frame) with the
-/// right ankle raised by `lift` (fixed-point iteration on the kinematic CoM).
-fn shift_for_com(model: &RobotModel, q0: &[f64], over: (f64, f64), lift: f64) -> Vector3<f64> {
-    let sole = model.link("l_sole").unwrap();
+/// The torso shift that puts the centre of mass `over` (x, y from the left sole, room axes)
+/// for a torso `roll` and the right foot moved by `inward` and `lift` (fixed-point iteration
+/// on the kinematic CoM).
+fn shift_for_com(
+    model: &RobotModel,
+    q0: &[f64],
+    over: (f64, f64),
+    roll: f64,
+    inward: f64,
+    lift: f64,
+) -> Vector3<f64> {
+    let sole = model.forward(q0)[model.link("l_sole").unwrap()].translation.vector;
+    let rot = nalgebra::Rotation3::from_axis_angle(&Vector3::x_axis(), roll);
     let mut shift = Vector3::zeros();
     for _ in 0..50 {
-        let q = legs(model, q0, shift, lift);
-        let rel = model_com(model, &q) - model.forward(&q)[sole].translation.vector;
+        let q = legs(model, q0, shift, roll, inward, lift);
+        let rel = rot * model_com(model, &q) + shift - sole;
         shift += Vector3::new(over.0 - rel.x, over.1 - rel.y, 0.0);
     }
     shift
 }
 
 /// Probe (a measured experiment, not a requirement; ignored, run with `--ignored`): single
-/// support on the left foot. The hips are shifted by the flat-foot leg IK until the kinematic
-/// CoM is over the left sole at (0.01, `PROBE_Y` = −0.025) m (2 s, double support), then the
-/// right foot is lifted 2 cm (1 s) and held (3 s). It fails today: the static gravity torque
-/// on LHipRoll is 2.7 N·m of its 3.35 N·m limit; the joint saturates, the robot rolls
-/// 0.10–0.13 rad towards the lifted foot, which stays 3–6 mm up but touches, carrying 3–15 %
-/// of the weight (kp 200–800, `PROBE_KP`); it does not fall. Single support needs the upper
-/// body leaned over the stance hip (less hip-roll torque), or a stronger hip, and feedback.
+/// support on the left foot. The torso is moved (and rolled by `PROBE_ROLL`) by the flat-foot
+/// leg IK until the kinematic CoM is over the left sole at (0.01, `PROBE_Y` = −0.025) m (2 s,
+/// double support), then the right foot is moved inward by `PROBE_IN` and lifted 2 cm
+/// (`PROBE_T` = 1 s) and held (3 s). It fails today, without falling: LHipRoll (static need
+/// 2.7 N·m of its 3.35 N·m with the torso upright) sags 0.07 rad, the robot rolls 0.10–0.13 rad
+/// onto the lifted foot, which stays 3–6 mm up but touches and carries 10–15 % of the weight.
+/// Measured variations, none standing on one foot: kp 400 / 800 (`PROBE_KP`); 16 / 32
+/// iterations (`PROBE_IT`: the hip-roll sag drops to 0.055 / 0.039 rad, the roll stays
+/// 0.12 rad); a 4 s lift; the torso rolled −0.1 / −0.15 rad over the stance leg with the
+/// swing foot 2 cm inward (ends rolled +0.04..+0.08 rad onto the right foot). Single support
+/// needs feedback (CoM / ankle) and probably a closer look at how rapier's impulse joints
+/// carry a sustained load through the light pelvis and hip bodies.
 #[test]
 #[ignore]
 fn single_support_probe() {
-    let kp = std::env::var("PROBE_KP").ok().and_then(|v| v.parse().ok()).unwrap_or(200.0);
-    let oy = std::env::var("PROBE_Y").ok().and_then(|v| v.parse().ok()).unwrap_or(-0.025);
-    let (model, mut world, mut nao, q0) = setup(DynamicParams { kp, ..DynamicParams::default() });
+    let env = |k: &str, d: f64| std::env::var(k).ok().and_then(|v| v.parse().ok()).unwrap_or(d);
+    let kp = env("PROBE_KP", 200.0);
+    let oy = env("PROBE_Y", -0.025);
+    let roll = env("PROBE_ROLL", 0.0);
+    let inward = env("PROBE_IN", 0.0);
+    let iterations = env("PROBE_IT", 8.0) as usize;
+    let (model, mut world, mut nao, q0) = setup(DynamicParams { kp, iterations, ..DynamicParams::default() });
     run(&mut nao, &mut world, 1.0);
     let over = (0.01, oy);
-    let shift = shift_for_com(&model, &q0, over, 0.0);
-    let q_shift = legs(&model, &q0, shift, 0.0);
-    let shift_lift = shift_for_com(&model, &q0, over, 0.02);
-    let q_lift = legs(&model, &q0, shift_lift, 0.02);
+    let shift = shift_for_com(&model, &q0, over, roll, 0.0, 0.0);
+    let q_shift = legs(&model, &q0, shift, roll, 0.0, 0.0);
+    let shift_lift = shift_for_com(&model, &q0, over, roll, inward, 0.02);
+    let q_lift = legs(&model, &q0, shift_lift, roll, inward, 0.02);
     let ramp = |nao: &mut DynamicNao, world: &mut PhysicsWorld, from: &[f64], to: &[f64], secs: f64| {
         let n = (secs / nao.params().cycle) as usize;
         for c in 1..=n {
@@ -333,7 +359,7 @@ fn single_support_probe() {
     ramp(&mut nao, &mut world, &q0, &q_shift, 2.0);
     run(&mut nao, &mut world, 1.0);
     let double = nao.sensors().clone();
-    ramp(&mut nao, &mut world, &q_shift, &q_lift, 1.0);
+    ramp(&mut nao, &mut world, &q_shift, &q_lift, env("PROBE_T", 1.0));
     let mut min_left_share: f64 = 1.0;
     let mut max_tilt: f64 = 0.0;
     for _ in 0..300 {
