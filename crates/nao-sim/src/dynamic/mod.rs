@@ -28,7 +28,10 @@
 //!   [`DynamicParams::kp`], [`DynamicParams::kd`]), torque limited to the URDF effort times the
 //!   joint's stiffness (NAOqi `setStiffnesses`), setpoints rate-limited to the joint's velocity
 //!   limit, joint limits as rapier limits. A mimic joint (RHipYawPitch) takes its master's
-//!   target: the two HipYawPitch joints share one motor on the real robot.
+//!   target: the two HipYawPitch joints share one motor on the real robot. Here each has its
+//!   own motor with the full effort (so the pair can exert twice the real torque), and the
+//!   URDF's efforts are the file's (1.5 N·m for the head and arm joints, where NAO_FACTS §2.2
+//!   gives 1.329–1.7835). No joint friction, backlash or motor heating yet.
 //! - **Sensors** ([`sensors`]): encoders, inertial unit and foot force sensors read from the
 //!   physics each cycle; ground truth (link poses, centre of mass) separately.
 //! - **Fall manager**: torso tilt from the inertial unit beyond
@@ -377,16 +380,35 @@ impl DynamicNao {
 
     /// One 10 ms robot cycle: [`DynamicParams::substeps`] physics steps of the whole world,
     /// the motors' setpoints advanced before each, then the sensors read and the fall manager
-    /// updated.
+    /// updated. The same as [`DynamicNao::before_step`], `world.step()` and
+    /// [`DynamicNao::after_step`] for each substep, then [`DynamicNao::end_cycle`], for an
+    /// owner that needs its own work between the substeps.
     pub fn cycle(&mut self, world: &mut PhysicsWorld) -> Result<(), DynamicError> {
-        let n = self.params.substeps();
-        self.sensors.begin_cycle();
-        for _ in 0..n {
-            self.motors.apply(world, self.params.dt, self.params.kp, self.params.kd)?;
+        for _ in 0..self.params.substeps() {
+            self.before_step(world)?;
             world.step();
-            self.sensors.accumulate_fsr(world, &self.bodies, self.params.dt);
+            self.after_step(world);
         }
-        self.read_sensors(world)
+        self.end_cycle(world)
+    }
+
+    /// Before a physics step: the motors' setpoints advance by one step towards the targets
+    /// and are written to rapier.
+    pub fn before_step(&mut self, world: &mut PhysicsWorld) -> Result<(), DynamicError> {
+        self.motors.apply(world, self.params.dt, self.params.kp, self.params.kd)
+    }
+
+    /// After a physics step: the soles' contact forces are added to the cycle's FSR average.
+    pub fn after_step(&mut self, world: &PhysicsWorld) {
+        self.sensors.accumulate_fsr(world, &self.bodies, self.params.dt);
+    }
+
+    /// The end of a cycle: the sensors are read (the FSRs as the average over the steps since
+    /// the last cycle) and the fall manager updated.
+    pub fn end_cycle(&mut self, world: &PhysicsWorld) -> Result<(), DynamicError> {
+        self.read_sensors(world)?;
+        self.sensors.begin_cycle();
+        Ok(())
     }
 
     fn read_sensors(&mut self, world: &PhysicsWorld) -> Result<(), DynamicError> {

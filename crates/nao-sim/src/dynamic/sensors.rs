@@ -89,6 +89,7 @@ impl SensorState {
         &self.latest
     }
 
+    /// Starts a new FSR average (after a cycle's reading).
     pub(crate) fn begin_cycle(&mut self) {
         self.fsr_sum = [[0.0; 4]; 2];
         self.fsr_steps = 0;
