@@ -23,6 +23,7 @@ fn main() {
         contact_recycling: get(9, 1.0) > 0.5,
         friction_in_bias_pass: get(10, 1.0) > 0.5,
         multibody: get(11, 0.0) > 0.5,
+        pgs_iterations: get(13, 1.0) as usize,
         ..DynamicParams::default()
     };
     let push = get(5, 0.0);

@@ -304,7 +304,10 @@ fn shift_for_com(
 /// 0.12 rad); a 4 s lift; the torso rolled −0.1 / −0.15 rad over the stance leg with the
 /// swing foot 2 cm inward (ends rolled +0.04..+0.08 rad onto the right foot). Single support
 /// needs feedback (CoM / ankle) and probably a closer look at how rapier's impulse joints
-/// carry a sustained load through the light pelvis and hip bodies.
+/// carry a sustained load through the light pelvis and hip bodies. `PROBE_TRACE` prints the
+/// ramps: after the shift the right foot still carries 39 % (19 N) though the kinematic CoM
+/// is over the left sole, and as it unloads the torso rolls onto it (+0.06 rad half-way).
+/// 2 or 4 PGS sweeps (`PROBE_PGS`) change nothing.
 #[test]
 #[ignore]
 fn single_support_probe() {
@@ -314,7 +317,9 @@ fn single_support_probe() {
     let roll = env("PROBE_ROLL", 0.0);
     let inward = env("PROBE_IN", 0.0);
     let iterations = env("PROBE_IT", 8.0) as usize;
-    let (model, mut world, mut nao, q0) = setup(DynamicParams { kp, iterations, ..DynamicParams::default() });
+    let pgs_iterations = env("PROBE_PGS", 1.0) as usize;
+    let (model, mut world, mut nao, q0) =
+        setup(DynamicParams { kp, iterations, pgs_iterations, ..DynamicParams::default() });
     run(&mut nao, &mut world, 1.0);
     let over = (0.01, oy);
     let shift = shift_for_com(&model, &q0, over, roll, 0.0, 0.0);
@@ -329,6 +334,16 @@ fn single_support_probe() {
             let q: Vec<f64> = from.iter().zip(to).map(|(a, b)| a + (b - a) * s).collect();
             nao.set_targets(&q).unwrap();
             nao.cycle(world).unwrap();
+            if std::env::var("PROBE_TRACE").is_ok() && c % 25 == 0 {
+                let s = nao.sensors();
+                eprintln!(
+                    "  ramp {:.2}: roll {:+.4} left share {:.3} right foot {:.2} N",
+                    c as f64 / n as f64,
+                    s.roll,
+                    s.foot_total(0) / s.fsr_total().max(1e-9),
+                    s.foot_total(1)
+                );
+            }
         }
     };
     {

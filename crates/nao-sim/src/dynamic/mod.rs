@@ -102,6 +102,11 @@ pub struct DynamicParams {
     /// Solver iterations (rapier `num_solver_iterations`, its substeps). Ours, measured:
     /// 8 (4 drifts 11 mm in 5 s, RUST_NOTES).
     pub iterations: usize,
+    /// rapier `num_internal_pgs_iterations`: Gauss–Seidel sweeps per solver iteration. Ours,
+    /// measured: 4 sweeps bring a motor's static stiffness to its kp (`examples/motor_rig.rs`)
+    /// but the standing robot drifts no less (60 s: 0.39 mm against 0.23 mm for 1 sweep in
+    /// 30 s) at 1.4× the cost per step, and single support fails the same; 1 (rapier's default).
+    pub pgs_iterations: usize,
     /// The robot's control cycle, s: 10 ms, the DCM cycle of NAOqi 1.x (SPEC §6's 10 ms).
     pub cycle: f64,
     /// Motor stiffness (position gain), N·m/rad, every joint. Ours, measured (standing 60 s at
@@ -166,6 +171,7 @@ impl Default for DynamicParams {
         Self {
             dt: 0.002,
             iterations: 8,
+            pgs_iterations: 1,
             cycle: 0.010,
             kp: 200.0,
             kd: 0.5,
@@ -222,6 +228,9 @@ impl DynamicParams {
         if self.iterations == 0 {
             return Err(DynamicError::Param { field: "iterations", why: "must be >= 1" });
         }
+        if self.pgs_iterations == 0 {
+            return Err(DynamicError::Param { field: "pgs_iterations", why: "must be >= 1" });
+        }
         let n = self.cycle / self.dt;
         if (n - n.round()).abs() > 1e-6 || n.round() < 1.0 {
             return Err(DynamicError::Param { field: "dt", why: "must divide the cycle" });
@@ -258,6 +267,7 @@ pub fn configure(world: &mut PhysicsWorld, params: &DynamicParams) {
     world.gravity = Vector::new(0.0, 0.0, -params.gravity as f32);
     world.integration_parameters.dt = params.dt as f32;
     world.integration_parameters.num_solver_iterations = params.iterations;
+    world.integration_parameters.num_internal_pgs_iterations = params.pgs_iterations;
     world.integration_parameters.warmstart_joints = params.warmstart_joints;
     world.integration_parameters.friction_model =
         if params.coulomb_friction { FrictionModel::Coulomb } else { FrictionModel::Simplified };
