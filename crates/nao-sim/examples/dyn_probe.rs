@@ -16,7 +16,7 @@ fn main() {
         dt: get(1, 0.002),
         iterations: get(2, 8.0) as usize,
         kp: get(3, 200.0),
-        kd: get(4, 0.5),
+        kd: get(4, 0.1),
         friction: get(6, 0.7),
         warmstart_joints: get(7, 0.0) > 0.5,
         coulomb_friction: get(8, 0.0) > 0.5,

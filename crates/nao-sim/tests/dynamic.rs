@@ -321,7 +321,8 @@ fn shift_for_com(
 /// the stiff position-controlled other leg presses on the floor — and 3 cm more hip shift by
 /// FSR feedback (CoM 6 mm from the sole's centre line) still leaves 28 %. Tried without
 /// success: kp 400 / 800 / 3000, 16 / 32 iterations, 2 / 4 PGS sweeps, a 4 s lift, the torso
-/// rolled −0.1 / −0.15 rad with the swing foot 2 cm inward, swing-leg stiffness 0.3 / 0.15.
+/// rolled −0.1 / −0.15 rad with the swing foot 2 cm inward, swing-leg stiffness 0.3 / 0.15,
+/// kd 0.1 / 0.02 (`PROBE_KD`: the hip-roll sag drops to 0.038 / 0.026 rad, the roll stays).
 /// Single support needs force-aware balance (unload the swing foot by its FSRs, hold the CoM
 /// over the stance foot by feedback), as RUST_NOTES predicted.
 #[test]
@@ -334,8 +335,13 @@ fn single_support_probe() {
     let inward = env("PROBE_IN", 0.0);
     let iterations = env("PROBE_IT", 8.0) as usize;
     let pgs_iterations = env("PROBE_PGS", 1.0) as usize;
-    let (model, mut world, mut nao, q0) =
-        setup(DynamicParams { kp, iterations, pgs_iterations, ..DynamicParams::default() });
+    let (model, mut world, mut nao, q0) = setup(DynamicParams {
+        kp,
+        kd: env("PROBE_KD", 0.1),
+        iterations,
+        pgs_iterations,
+        ..DynamicParams::default()
+    });
     run(&mut nao, &mut world, 1.0);
     let over = (0.01, oy);
     let shift = shift_for_com(&model, &q0, over, roll, 0.0, 0.0);

@@ -15,15 +15,18 @@
 //!   `LOCKED_REVOLUTE_AXES`, free axis `AngX`, `local_frame1` = parent-body-from-joint ×
 //!   rotation(x → axis), `local_frame2` = rotation(x → axis)), the choice after measuring
 //!   both (`examples/dyn_probe.rs`, standing 5 s after a 1 s settle, 2 ms, 8 iterations,
-//!   kp 200, kd 0.5, this shared 2-core machine): multibody joints
-//!   ([`DynamicParams::multibody`]) cost 1.78 ms a step (1.1× real time), drift 4.9 mm and
-//!   still move at 19 mm/s at the end; impulse joints cost 0.13 ms (15×), drift 0.10 mm and
-//!   end at 0.1 mm/s — as RUST_NOTES found (1.74 vs 0.17 ms).
-//! - **Step and iterations** (60 s standing, drift after the first second, cost a step):
-//!   1 ms / 8 it: 0.22 mm, 149 µs (6.7×); 2 ms / 4: 1.17 mm, 79 µs (25×); 2 ms / 6: 1.16 mm,
-//!   113 µs; **2 ms / 8: 0.42 mm, 147 µs (13.6×)**, the default; 2 ms / 12: 0.25 mm, 212 µs;
-//!   5 ms / 8: 3.3 mm; 5 ms / 12: 0.78 mm, 209 µs (24×), a faster option not yet checked
-//!   with pushes and walking.
+//!   kp 200, this shared 2-core machine): multibody joints ([`DynamicParams::multibody`])
+//!   cost 1.78 ms a step (1.1× real time; kd 0.5), drift 0.65–4.9 mm and still move at
+//!   5–19 mm/s at the end (kd 0.1 / 0.5); impulse joints cost 0.13–0.15 ms (13–15×), drift
+//!   0.03–0.10 mm and end below 0.1 mm/s — as RUST_NOTES found (1.74 vs 0.17 ms).
+//! - **Step and iterations** (60 s standing, kp 200, kd 0.1, drift after the first second /
+//!   largest tilt): 1 ms / 8 it: 0.08 mm / 0.013 rad; 2 ms / 4: 0.35 mm / 0.018; 2 ms / 6:
+//!   0.24 mm; **2 ms / 8: 0.24 mm / 0.015, the default**; 2 ms / 12: 0.14 mm; 5 ms / 8:
+//!   0.73 mm / 0.020; 5 ms / 12: 0.26 mm. The cost a step grows about linearly with the
+//!   iterations: 79 / 113 / 147 / 212 µs for 4 / 6 / 8 / 12 at 2 ms, and about the same per
+//!   step at 5 ms (measured at load ~3 on this machine; 2 ms / 8 is 13× real time, 5 ms / 12
+//!   about 24×). 5 ms / 12 and 2 ms / 4 are cheaper options not yet checked with pushes and
+//!   walking.
 //! - **Motors** ([`motors`]): one position motor per joint (`MotorModel::ForceBased`, gains
 //!   [`DynamicParams::kp`], [`DynamicParams::kd`]), torque limited to the URDF effort times the
 //!   joint's stiffness (NAOqi `setStiffnesses`), setpoints rate-limited to the joint's velocity
@@ -114,11 +117,14 @@ pub struct DynamicParams {
     /// 0.85 mm, 200 / 0.5 drifts 0.42 mm and tilts 0.020 rad at most; 30 leans the robot
     /// 0.14 rad (RUST_NOTES). rapier's motor is softer than kp under a steady load: a hinge
     /// rig (`examples/motor_rig.rs`) sags as if kp 200 were about 125 N·m/rad at 8
-    /// iterations (17 at 1 iteration).
+    /// iterations (17 at 1 iteration; see [`DynamicParams::pgs_iterations`]).
     pub kp: f64,
-    /// Motor damping (velocity gain), N·m·s/rad, every joint. Ours, measured with `kp`: rapier's
-    /// implicit motor holds position worse as kd grows — with kp 100, kd 1 drifts 4 mm in
-    /// 30 s, kd 2 sags 18 mm and kd 3 topples the standing robot; 0.5 is the choice.
+    /// Motor damping (velocity gain), N·m·s/rad, every joint. Ours, measured with kp 200:
+    /// rapier's implicit motor holds position worse as kd grows (kd enters the spring's
+    /// denominator) — with kp 100, kd 1 drifts 4 mm in 30 s, kd 2 sags 18 mm and kd 3 topples
+    /// the standing robot; with kp 200, kd 0.5 drifts 0.42 mm in 60 s, 0.2 drifts 0.25 mm and
+    /// 0.1 drifts 0.24 mm, tilts 0.015 rad at most and settles after a 0.5 N·s push within
+    /// 2 s (torso < 0.3 mm/s); 0.1 is the choice.
     pub kd: f64,
     /// Coulomb friction of the robot's colliders and of the floor [`room_world`] makes. Ours:
     /// 0.7, the value physics.rs uses for foam on a carpet-like floor (rapier averages the
@@ -174,7 +180,7 @@ impl Default for DynamicParams {
             pgs_iterations: 1,
             cycle: 0.010,
             kp: 200.0,
-            kd: 0.5,
+            kd: 0.1,
             friction: 0.7,
             linear_damping: 0.0,
             angular_damping: 0.0,
