@@ -563,3 +563,32 @@ fn the_robot_and_a_cube_collide() {
     assert!(nao.fallen() && touched, "fallen {} touched {touched}", nao.fallen());
     assert!(moved > 0.01, "the cube moved {moved} m");
 }
+
+/// The bodies carry the URDF's masses: 27 bodies (the thumbs and the frames merged into their
+/// parents), 26 motorised joints, the total mass and the whole-body CoM of the kinematic model.
+#[test]
+fn bodies_carry_the_urdf_masses() {
+    let (model, world, nao, q) = setup(DynamicParams::default());
+    assert_eq!(nao.bodies().handles().len(), 27);
+    let joints = (0..model.joints().len()).filter(|&j| nao.bodies().joint_handle(j).is_some()).count();
+    assert_eq!(joints, 26);
+    let total: f64 = model.links().iter().map(|l| l.mass).sum();
+    let (com, mass) = nao.center_of_mass(&world).unwrap();
+    assert!((mass - total).abs() < 1e-9, "{mass} vs {total}");
+    let kinematic = nao.torso_pose(&world).unwrap() * nalgebra::Point3::from(model_com(&model, &q));
+    assert!((com - kinematic).norm() < 1e-4, "CoM {com:?} vs {kinematic:?}");
+    // rapier's own mass properties, after a step: the same mass and centre of mass
+    let mut world = world;
+    let mut nao = nao;
+    nao.cycle(&mut world).unwrap();
+    let handles = nao.bodies().handles();
+    let rapier_mass: f64 = handles.iter().map(|h| world.bodies[*h].mass() as f64).sum();
+    assert!((rapier_mass - total).abs() < 1e-4, "rapier's masses sum to {rapier_mass}");
+    let rapier_com = handles.iter().fold(Vector3::zeros(), |s, h| {
+        let b = &world.bodies[*h];
+        let c = b.center_of_mass();
+        s + Vector3::new(c.x as f64, c.y as f64, c.z as f64) * b.mass() as f64
+    }) / rapier_mass;
+    let (com, _) = nao.center_of_mass(&world).unwrap();
+    assert!((com.coords - rapier_com).norm() < 1e-4, "rapier's CoM {rapier_com:?} vs {com:?}");
+}

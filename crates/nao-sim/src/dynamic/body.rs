@@ -118,6 +118,8 @@ pub struct RobotBodies {
     /// Per body: the model link whose frame is the body's frame.
     pub(crate) roots: Vec<usize>,
     pub(crate) masses: Vec<f64>,
+    /// Per body: its centre of mass in the body frame.
+    pub(crate) local_com: Vec<Vector3<f64>>,
     /// Per model link: its body and the body-from-link pose.
     pub(crate) link_body: Vec<(usize, Isometry3<f64>)>,
     /// Per model joint: the revolute joint in the world (None for fixed joints).
@@ -189,10 +191,10 @@ impl RobotBodies {
 
     /// The whole body's centre of mass (room, m) and mass (kg).
     pub fn center_of_mass(&self, world: &PhysicsWorld) -> Result<(Point3<f64>, f64), DynamicError> {
+        // from the body poses and our mass properties (rapier updates its own at the next step)
         let mut sum = Vector3::zeros();
-        for (h, m) in self.handles.iter().zip(&self.masses) {
-            let b = world.bodies.get(*h).ok_or(DynamicError::Removed("body"))?;
-            sum += super::from_vec(b.center_of_mass()) * *m;
+        for (b, m) in self.masses.iter().enumerate() {
+            sum += (self.body_pose(world, b)? * Point3::from(self.local_com[b])).coords * *m;
         }
         let total = self.total_mass();
         Ok((Point3::from(sum / total), total))
@@ -452,5 +454,14 @@ pub(crate) fn build(
             limits: j.limits,
         });
     }
-    Ok(RobotBodies { handles, roots: body_root, masses: mass, link_body, joints: parts, soles, colliders })
+    Ok(RobotBodies {
+        handles,
+        roots: body_root,
+        masses: mass,
+        local_com: com,
+        link_body,
+        joints: parts,
+        soles,
+        colliders,
+    })
 }
