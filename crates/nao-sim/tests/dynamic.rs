@@ -63,6 +63,10 @@ fn stands_still_for_a_minute() {
     let end = nao.torso_pose(&world).unwrap();
     let drift = (end.translation.vector - start.translation.vector).norm();
     assert!(all_finite(&nao, &world));
+    eprintln!(
+        "standing 59 s: drift {:.3} mm, end speed {max_speed:.2e} m/s, spin {max_spin:.2e} rad/s, tilt {max_tilt:.4} rad",
+        drift * 1e3
+    );
     assert!(drift <= 1e-3, "torso drifted {:.3} mm in 59 s", drift * 1e3);
     assert!(max_speed < 1e-3 && max_spin < 1e-2, "jitter: {max_speed:.2e} m/s, {max_spin:.2e} rad/s");
     assert!(max_tilt < 0.05 && !nao.fallen(), "tilt {max_tilt}");
@@ -98,6 +102,13 @@ fn pushed(impulse: f64) -> (DynamicNao, PhysicsWorld, f64) {
     run(&mut nao, &mut world, 1.0);
     let z0 = nao.torso_pose(&world).unwrap().translation.z;
     nao.push(&mut world, Vector3::new(impulse, 0.0, 0.0)).unwrap();
+    nao.cycle(&mut world).unwrap();
+    // the gyrometer reads the torso's angular velocity in the torso frame, within its noise
+    let (_, w) = nao.torso_velocity(&world).unwrap();
+    let truth = nao.torso_pose(&world).unwrap().rotation.inverse() * w;
+    let gyro = nao.sensors().gyro;
+    assert!((gyro - truth).norm() < 5.0 * nao.params().gyro_noise, "gyro {gyro:?} vs {truth:?}");
+    assert!(impulse == 0.0 || truth.y > 0.05, "a forward push pitches the torso: {truth:?}");
     run(&mut nao, &mut world, 3.0);
     (nao, world, z0)
 }
