@@ -10,7 +10,8 @@
 //!   are merged into their parent body (parallel-axis theorem); the torso is a floating base.
 //!   Cylinders become capsules of the same length (smoother contacts, cheaper); each foot's
 //!   bottom is a thin sole box with the foot's real outline (NAO_FACTS §5), the only collider
-//!   the foot force sensors read.
+//!   the foot force sensors read. Self-collision only where it matters (collision groups): the
+//!   arms against the legs and the trunk, and one leg against the other. 27 bodies, 26 joints.
 //! - **Joints**: revolute joints are *impulse* joints (`GenericJoint` with
 //!   `LOCKED_REVOLUTE_AXES`, free axis `AngX`, `local_frame1` = parent-body-from-joint ×
 //!   rotation(x → axis), `local_frame2` = rotation(x → axis)), the choice after measuring
@@ -39,6 +40,13 @@
 //!   physics each cycle; ground truth (link poses, centre of mass) separately.
 //! - **Fall manager**: torso tilt from the inertial unit beyond
 //!   [`DynamicParams::fall_tilt`] latches [`DynamicNao::fallen`].
+//!
+//!
+//! Known limits (measured): single support is not reached open-loop (the ignored probe in
+//! `tests/dynamic.rs` documents why: in double support the unloaded leg keeps pressing, and
+//! the stance foot tips onto its edge); rapier's motor is softer than kp under a sustained
+//! load (see [`DynamicParams::kp`]); the soles sink 1.9 mm into the floor with rapier's
+//! default contact softness (0.12 mm with 240 Hz static contacts, `dyn_probe` argument 12).
 //!
 //! rapier's API is f32 glam; conversions to nalgebra's f64 happen in this module only.
 
