@@ -32,11 +32,11 @@ pub const GROUP_TRUNK: Group = Group::GROUP_5;
 pub const SOLES: [&str; 2] = ["l_sole", "r_sole"];
 
 /// The left foot's outline in its sole frame, m: x from −47 to +110 mm, y from −38 to
-/// +50 mm (outer side +y) (NAO_FACTS §5, [CLIP]); the right foot is its mirror image.
+/// +50 mm (outer side +y) (NAO_FACTS §5, \[CLIP\]); the right foot is its mirror image.
 pub const LEFT_SOLE_OUTLINE: [(f64, f64); 2] = [(-0.047, 0.110), (-0.038, 0.050)];
 
 /// The left foot's FSRs in its sole frame (x, y), m: front-left, front-right, rear-left,
-/// rear-right (NAO_FACTS §5, [ROS33], from the ankle frame, whose x and y the sole shares).
+/// rear-right (NAO_FACTS §5, \[ROS33\], from the ankle frame, whose x and y the sole shares).
 /// The right foot's are their mirror images (y negated, left and right swapped).
 pub const LEFT_FSR: [(f64, f64); 4] =
     [(0.07025, 0.0299), (0.07025, -0.0231), (-0.03025, 0.0299), (-0.02965, -0.0191)];
