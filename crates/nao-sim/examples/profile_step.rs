@@ -16,7 +16,8 @@ fn main() {
             p
         },
         false,
-    );
+    )
+    .unwrap();
     w.play_motion(Motion::BowDown);
     w.step(4.0);
     if std::env::args().any(|a| a == "moving") {

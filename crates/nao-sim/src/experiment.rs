@@ -3,7 +3,7 @@
 //! trial that panics reported as that trial's error, and the Tables 5.1–5.4 form.
 
 use crate::trial::{run_trial, trial_seed, Failure, RobotKind, TrialResult, TrialSetup};
-use crate::world::SimParams;
+use crate::world::{SimParams, WorldError};
 use nao_control::ControlParams;
 use serde::{Deserialize, Serialize};
 use std::io::Write;
@@ -251,7 +251,7 @@ pub struct Run {
 pub fn run_trials(
     spec: &ExperimentSpec,
     robot: RobotKind,
-    trial: &(dyn Fn(&TrialSetup) -> TrialResult + Sync),
+    trial: &(dyn Fn(&TrialSetup) -> Result<TrialResult, String> + Sync),
     threads: usize,
     done: &[TrialRecord],
     stop: &AtomicBool,
@@ -272,13 +272,17 @@ pub fn run_trials(
                 let setup = TrialSetup::random(trial_seed(spec.seed, i as u64), robot);
                 let outcome = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| trial(&setup)));
                 let record = match outcome {
-                    Ok(r) => TrialRecord::new(i, &setup, &spec.params_hash, &r),
-                    Err(e) => {
-                        let msg = e
-                            .downcast_ref::<&str>()
-                            .map(|s| s.to_string())
-                            .or_else(|| e.downcast_ref::<String>().cloned())
-                            .unwrap_or_else(|| "unknown panic".into());
+                    Ok(Ok(r)) => TrialRecord::new(i, &setup, &spec.params_hash, &r),
+                    failed => {
+                        let msg = match failed {
+                            Ok(Err(e)) => e,
+                            Err(e) => e
+                                .downcast_ref::<&str>()
+                                .map(|s| s.to_string())
+                                .or_else(|| e.downcast_ref::<String>().cloned())
+                                .unwrap_or_else(|| "unknown panic".into()),
+                            Ok(Ok(_)) => String::new(),
+                        };
                         let empty = TrialResult {
                             success: false,
                             attempts: 0,
@@ -308,8 +312,8 @@ pub fn run_trials(
 
 /// Runs `trials` trials of an experiment in `threads` worker threads, in memory; trial `i`
 /// uses `TrialSetup::random(trial_seed(seed, i), robot)`. Results come back in trial order;
-/// `progress(done, total)` is called as trials finish. A trial that panics is not caught here
-/// (use [`run_trials`] for that).
+/// `progress(done, total)` is called as trials finish. A world that cannot be built (bad
+/// parameters) is an error; a trial that panics is not caught here (use [`run_trials`]).
 pub fn run_experiment(
     trials: usize,
     seed: u64,
@@ -318,10 +322,11 @@ pub fn run_experiment(
     sim: &SimParams,
     threads: usize,
     progress: &(dyn Fn(usize, usize) + Sync),
-) -> Vec<TrialResult> {
+) -> Result<Vec<TrialResult>, WorldError> {
+    sim.validate()?;
     let next = AtomicUsize::new(0);
     let done = AtomicUsize::new(0);
-    let results = Mutex::new(vec![None; trials]);
+    let results = Mutex::new((0..trials).map(|_| None).collect::<Vec<_>>());
     std::thread::scope(|s| {
         for _ in 0..threads.max(1).min(trials.max(1)) {
             s.spawn(|| loop {
@@ -338,7 +343,9 @@ pub fn run_experiment(
             });
         }
     });
-    results.into_inner().unwrap_or_default().into_iter().flatten().collect()
+    let results: Vec<Result<TrialResult, WorldError>> =
+        results.into_inner().unwrap_or_default().into_iter().flatten().collect();
+    results.into_iter().collect()
 }
 
 /// The outcome of one trial, as the tables count it.

@@ -10,7 +10,7 @@ use nao_control::ControlParams;
 use nao_geom::camera::{Pixel, BOTTOM_CAMERA_V33, TOP_CAMERA_V33};
 use nao_sim::experiment::{run_trials, ExperimentSpec, ResultsDir};
 use nao_sim::trial::{run_trial, table, world_of, RobotKind, TrialSetup};
-use nao_sim::world::SimParams;
+use nao_sim::world::{PhysicsMode, SimParams};
 
 #[derive(Parser)]
 #[command(name = "naopick", about = "naopick: the simulated Nao V3.3 picking up foam cubes (thesis §5)")]
@@ -41,6 +41,10 @@ enum Command {
         /// Simulator parameters (TOML, the form of assets/sim.toml); default: assets/sim.toml's values.
         #[arg(long)]
         sim_params: Option<std::path::PathBuf>,
+        /// The robot's physics (overrides the simulator parameters' `physics`): the kinematic
+        /// idealisation, or the rigid-body robot (not yet walking or grasping).
+        #[arg(long, value_enum)]
+        physics: Option<PhysicsMode>,
         /// Results folder (trials.jsonl, the parameters); the same command with the same folder
         /// resumes an interrupted run. Default: a new folder under runs/.
         #[arg(long)]
@@ -63,6 +67,10 @@ enum Command {
         /// Simulator parameters (TOML, the form of assets/sim.toml); default: assets/sim.toml's values.
         #[arg(long)]
         sim_params: Option<std::path::PathBuf>,
+        /// The robot's physics (overrides the simulator parameters' `physics`): the kinematic
+        /// idealisation, or the rigid-body robot (not yet walking or grasping).
+        #[arg(long, value_enum)]
+        physics: Option<PhysicsMode>,
     },
     /// Render the bottom camera's view of a seeded scene to a PNG.
     Render {
@@ -126,6 +134,14 @@ fn default_out_dir(seed: u64) -> std::path::PathBuf {
     std::path::PathBuf::from("runs").join(format!("experiment-seed{seed}-{secs}"))
 }
 
+/// The value, or the program ends with the error's message (exit code 2).
+fn or_exit<T, E: std::fmt::Display>(r: Result<T, E>) -> T {
+    r.unwrap_or_else(|e| {
+        eprintln!("error: {e}");
+        std::process::exit(2)
+    })
+}
+
 fn main() {
     let args = Args::parse();
     match args.command.unwrap_or(Command::Experiment {
@@ -135,10 +151,14 @@ fn main() {
         threads: 2,
         params: None,
         sim_params: None,
+        physics: None,
         out: None,
     }) {
-        Command::Experiment { trials, seed, robot, threads, params, sim_params, out } => {
-            let (control, sim) = (load_params(params.as_deref()), load_sim_params(sim_params.as_deref()));
+        Command::Experiment { trials, seed, robot, threads, params, sim_params, physics, out } => {
+            let (control, mut sim) = (load_params(params.as_deref()), load_sim_params(sim_params.as_deref()));
+            if let Some(p) = physics {
+                sim.physics = p;
+            }
             let spec = ExperimentSpec::new(trials, seed, robot, &control, &sim);
             let out = out.unwrap_or_else(|| default_out_dir(seed));
             let dir = match ResultsDir::open(&out, &spec, &control, &sim) {
@@ -180,7 +200,7 @@ fn main() {
             let run = run_trials(
                 &spec,
                 robot,
-                &|setup| run_trial(setup, &control, &sim, None),
+                &|setup| run_trial(setup, &control, &sim, None).map_err(|e| e.to_string()),
                 threads,
                 dir.finished(),
                 &stop,
@@ -226,7 +246,8 @@ fn main() {
             }
         }
         Command::Render { seed, out } => {
-            let world = world_of(&TrialSetup::random(seed, RobotKind::Nominal), &SimParams::default());
+            let world =
+                or_exit(world_of(&TrialSetup::random(seed, RobotKind::Nominal), &SimParams::default()));
             let rgb = nao_sim::render::yuyv_to_rgb8(world.frame());
             match nao_sim::render::save_png(&out, &rgb) {
                 Ok(()) => println!("wrote {}", out.display()),
@@ -236,9 +257,13 @@ fn main() {
                 }
             }
         }
-        Command::Trial { seed, mcap, robot, params, sim_params } => {
+        Command::Trial { seed, mcap, robot, params, sim_params, physics } => {
             let setup = TrialSetup::random(seed, robot);
-            let mut world = world_of(&setup, &load_sim_params(sim_params.as_deref()));
+            let mut sim = load_sim_params(sim_params.as_deref());
+            if let Some(p) = physics {
+                sim.physics = p;
+            }
+            let mut world = or_exit(world_of(&setup, &sim));
             let params = load_params(params.as_deref());
             let result = match &mcap {
                 Some(path) => {
@@ -296,7 +321,7 @@ fn main() {
                     std::process::exit(2);
                 }
             };
-            let run = scenario.run(&params, &SimParams::default());
+            let run = or_exit(scenario.run(&params, &SimParams::default()));
             let r = &run.result;
             println!("{}: {}", scenario.name, scenario.description);
             println!(

@@ -187,6 +187,16 @@ impl Physics {
         links
     }
 
+    /// The rapier world (for a rigid-body robot that lives in it).
+    pub fn world(&self) -> &PhysicsWorld {
+        &self.world
+    }
+
+    /// The rapier world, to step or to add bodies to.
+    pub fn world_mut(&mut self) -> &mut PhysicsWorld {
+        &mut self.world
+    }
+
     /// Number of cubes.
     pub fn cube_count(&self) -> usize {
         self.cubes.len()

@@ -3,7 +3,7 @@
 //! test (`tests/scenarios.rs`). Deterministic: every scenario has its own seed.
 
 use crate::trial::{run_trial_in, Failure, RobotKind, TrialResult, UnknownName};
-use crate::world::{colour_rgb, Cube, SimParams, World};
+use crate::world::{colour_rgb, Cube, SimParams, World, WorldError};
 use nalgebra::Vector3;
 use nao_control::ControlParams;
 
@@ -118,7 +118,7 @@ pub struct ScenarioRun {
 
 impl Scenario {
     /// The scenario's world.
-    pub fn world(&self, sim: &SimParams) -> World {
+    pub fn world(&self, sim: &SimParams) -> Result<World, WorldError> {
         let cubes = self
             .cubes
             .iter()
@@ -141,9 +141,9 @@ impl Scenario {
     }
 
     /// Runs the scenario with the control parameters `params`.
-    pub fn run(&self, params: &ControlParams, sim: &SimParams) -> ScenarioRun {
-        let mut world = self.world(sim);
+    pub fn run(&self, params: &ControlParams, sim: &SimParams) -> Result<ScenarioRun, WorldError> {
+        let mut world = self.world(sim)?;
         let result = run_trial_in(&mut world, params, None, self.time_limit);
-        ScenarioRun { passed: self.judge(&result), result }
+        Ok(ScenarioRun { passed: self.judge(&result), result })
     }
 }

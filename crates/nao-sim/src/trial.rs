@@ -1,7 +1,7 @@
 //! Trials and experiments: the pick-up state machine of nao-control driving the simulated
 //! world through the `Robot` trait, with results in the form of Tables 5.1–5.4.
 
-use crate::world::{colour_rgb, Cube, SimEvent, SimParams, World};
+use crate::world::{colour_rgb, Cube, SimEvent, SimParams, World, WorldError};
 use nalgebra::Vector3;
 use nao_control::{ControlError, ControlParams, Event, FailureReason, PickUp, StateKind, Transition};
 use nao_geom::camera::BOTTOM_CAMERA_V33;
@@ -221,7 +221,7 @@ pub trait Observer {
 
 /// The world of a set-up with the simulator's parameters: the one place a trial's world is
 /// built (the CLI, the experiment and Python use it).
-pub fn world_of(setup: &TrialSetup, sim: &SimParams) -> World {
+pub fn world_of(setup: &TrialSetup, sim: &SimParams) -> Result<World, WorldError> {
     let colour = colour_rgb(&setup.cube.2).unwrap_or([25.0, 55.0, 190.0]);
     let z = sim.cubes.size / 2.0;
     let cube =
@@ -235,9 +235,9 @@ pub fn run_trial(
     params: &ControlParams,
     sim: &SimParams,
     observer: Option<&mut dyn Observer>,
-) -> TrialResult {
-    let mut world = world_of(setup, sim);
-    run_trial_in(&mut world, params, observer, setup.time_limit)
+) -> Result<TrialResult, WorldError> {
+    let mut world = world_of(setup, sim)?;
+    Ok(run_trial_in(&mut world, params, observer, setup.time_limit))
 }
 
 /// Runs the pick-up machine on an existing world until it ends or `time_limit` (simulated s).
@@ -247,12 +247,7 @@ pub fn run_trial_in(
     observer: Option<&mut dyn Observer>,
     time_limit: f64,
 ) -> TrialResult {
-    let mut hue = [0.0f32; BINS];
-    hue[0] = 1.0;
-    let placeholder =
-        ObjectModel::from_counts(hue, hue, [[1.0; BINS]; BINS], Mode::Separable).expect("valid placeholder");
-    let mut tracker = Box::new(Tracker::new(placeholder, TrackerParams::default()));
-    let mut labeller = Box::new(Labeller::new());
+    let (mut tracker, mut labeller) = vision_workspace();
     let start = world.time();
     let mut machine = PickUp::new(*params, BOTTOM_CAMERA_V33, Mode::Separable, start);
     let mut transitions = Vec::new();
@@ -280,6 +275,27 @@ pub fn run_trial_in(
         duration_s: world.time() - start,
         transitions,
         control_errors,
+    }
+}
+
+/// The vision's fixed buffers (the tracker's tables, 1.0 MB; the labeller's, 0.4 MB), built
+/// on the heap. They are built on a helper thread with a large stack: constructed by value
+/// (nao-vision has no allocator), they would overflow the 2 MB stack of a test or worker
+/// thread on their way into the box.
+fn vision_workspace() -> (Box<Tracker>, Box<Labeller>) {
+    let build = || {
+        let mut hue = [0.0f32; BINS];
+        hue[0] = 1.0;
+        let placeholder = ObjectModel::from_counts(hue, hue, [[1.0; BINS]; BINS], Mode::Separable)
+            .expect("a one-bin histogram is a valid model");
+        (Box::new(Tracker::new(placeholder, TrackerParams::default())), Box::new(Labeller::new()))
+    };
+    let worker = std::thread::Builder::new().stack_size(16 << 20).spawn(build);
+    match worker.map(|h| h.join()) {
+        Ok(Ok(buffers)) => buffers,
+        Ok(Err(panic)) => std::panic::resume_unwind(panic),
+        // no thread to be had: build them here
+        Err(_) => build(),
     }
 }
 

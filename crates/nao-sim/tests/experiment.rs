@@ -15,8 +15,8 @@ fn tmp(name: &str) -> std::path::PathBuf {
 
 /// A fast stand-in trial (the outcome derived from the seed) so the bookkeeping is tested
 /// without simulating; one closed-loop run below uses the real trial.
-fn fake_trial(setup: &TrialSetup) -> TrialResult {
-    TrialResult {
+fn fake_trial(setup: &TrialSetup) -> Result<TrialResult, String> {
+    Ok(TrialResult {
         success: !setup.seed.is_multiple_of(3),
         attempts: 1 + (setup.seed % 3) as u32,
         failure_reason: setup.seed.is_multiple_of(3).then_some(nao_sim::trial::Failure::HandEmpty),
@@ -24,7 +24,7 @@ fn fake_trial(setup: &TrialSetup) -> TrialResult {
         transitions: Vec::new(),
         events: Vec::new(),
         control_errors: Vec::new(),
-    }
+    })
 }
 
 fn run_into(dir: &ResultsDir, spec: &ExperimentSpec, stop_after: Option<usize>) -> Vec<TrialRecord> {
@@ -120,12 +120,12 @@ fn a_real_trial_record_matches_its_result() {
     let spec = ExperimentSpec::new(1, 3, RobotKind::Nominal, &p, &s);
     let d = tmp("real");
     let dir = ResultsDir::open(&d, &spec, &p, &s).unwrap();
-    let trial = |setup: &TrialSetup| run_trial(setup, &p, &s, None);
+    let trial = |setup: &TrialSetup| run_trial(setup, &p, &s, None).map_err(|e| e.to_string());
     let stop = AtomicBool::new(false);
     let run =
         run_trials(&spec, RobotKind::Nominal, &trial, 1, &[], &stop, &|r| dir.append(r).unwrap(), &|_, _| {});
     let setup = TrialSetup::random(nao_sim::trial::trial_seed(3, 0), RobotKind::Nominal);
-    let alone = run_trial(&setup, &p, &s, None);
+    let alone = run_trial(&setup, &p, &s, None).unwrap();
     assert_eq!(run.records[0], TrialRecord::new(0, &setup, &spec.params_hash, &alone));
     let on_disk = ResultsDir::open(&d, &spec, &p, &s).unwrap();
     assert_eq!(on_disk.finished(), &run.records[..]);

@@ -6,7 +6,7 @@ use nao_sim::world::{Cube, SimParams, World};
 
 fn world_with_cube(x: f64, y: f64) -> World {
     let cube = Cube { position: Vector3::new(x, y, 0.025), yaw: 0.0, colour: [25.0, 55.0, 190.0] };
-    World::new(1, [0.0, 0.0, 0.0], vec![cube], SimParams::default(), false)
+    World::new(1, [0.0, 0.0, 0.0], vec![cube], SimParams::default(), false).unwrap()
 }
 
 #[test]

@@ -9,7 +9,7 @@ fn every_scenario_has_its_expected_outcome() {
     let sim = SimParams::default();
     let mut failed = Vec::new();
     for s in &SCENARIOS {
-        let run = s.run(&params, &sim);
+        let run = s.run(&params, &sim).unwrap();
         let r = &run.result;
         eprintln!(
             "{:<16} expected {:?}: success {} attempts {} {:?} {:.1} s",
@@ -31,7 +31,7 @@ fn every_scenario_has_its_expected_outcome() {
 fn judging_tells_the_expected_outcome_from_others() {
     let params = scenario_params().unwrap();
     let empty = find("empty-room").unwrap();
-    let run = empty.run(&params, &SimParams::default());
+    let run = empty.run(&params, &SimParams::default()).unwrap();
     assert!(run.passed);
     // the same run judged against another expectation fails
     let mut other = empty.clone();

@@ -11,7 +11,8 @@ use nao_sim::world::SimParams;
 fn a_short_seeded_experiment_runs_to_the_end_and_picks_up_cubes() {
     let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../..");
     let params = ControlParams::load(&root.join("assets/params_sim.toml")).unwrap();
-    let results = run_experiment(6, 7, RobotKind::Nominal, &params, &SimParams::default(), 2, &|_, _| {});
+    let results =
+        run_experiment(6, 7, RobotKind::Nominal, &params, &SimParams::default(), 2, &|_, _| {}).unwrap();
     eprintln!("{}", table(&results));
     assert_eq!(results.len(), 6);
     for r in &results {
@@ -30,7 +31,8 @@ fn a_short_seeded_experiment_runs_to_the_end_and_picks_up_cubes() {
         &params,
         &SimParams::default(),
         None,
-    );
+    )
+    .unwrap();
     assert_eq!(again, results[2]);
 }
 

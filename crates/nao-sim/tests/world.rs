@@ -36,7 +36,7 @@ fn stats(v: &[f64]) -> (f64, f64) {
 
 /// Where the Nao frame ends after commanding 1 m forward at full speed (1 / max_vx s).
 fn walk_one_metre(seed: u64, p: &SimParams) -> [f64; 3] {
-    let mut w = World::new(seed, [-0.8, 0.0, 0.0], vec![cube(0.7, 0.7, "blue")], p.clone(), false);
+    let mut w = World::new(seed, [-0.8, 0.0, 0.0], vec![cube(0.7, 0.7, "blue")], p.clone(), false).unwrap();
     w.walk_velocity(1.0, 0.0, 0.0);
     w.step(1.0 / p.gait.max_vx);
     let q = w.robot_pose();
@@ -68,7 +68,8 @@ fn turning_drifts_more_than_walking_straight() {
     for seed in 0..12u64 {
         let q = walk_one_metre(seed, &p);
         straight_err.push((q[0] - 1.0).hypot(q[1]));
-        let mut c = World::new(seed, [-0.5, -0.5, 0.0], vec![cube(0.7, 0.7, "blue")], p.clone(), false);
+        let mut c =
+            World::new(seed, [-0.5, -0.5, 0.0], vec![cube(0.7, 0.7, "blue")], p.clone(), false).unwrap();
         c.walk_velocity(0.6, 0.0, 0.5);
         c.step(6.0);
         curved_err.push((c.robot_pose()[2] - 0.5 * p.gait.max_vtheta * 6.0).abs());
@@ -83,12 +84,14 @@ fn turning_drifts_more_than_walking_straight() {
 
 #[test]
 fn a_cube_in_the_path_of_a_foot_is_pushed() {
-    let mut w = World::new(1, [0.0, 0.0, 0.0], vec![cube(0.16, -0.05, "blue")], SimParams::default(), false);
+    let mut w =
+        World::new(1, [0.0, 0.0, 0.0], vec![cube(0.16, -0.05, "blue")], SimParams::default(), false).unwrap();
     w.walk_velocity(1.0, 0.0, 0.0);
     w.step(2.0);
     let c = w.cube_position(0).unwrap();
     assert!(c.x > 0.2, "the cube was pushed forward: {c:?}");
-    let mut w = World::new(1, [0.0, 0.0, 0.0], vec![cube(0.16, 0.4, "blue")], SimParams::default(), false);
+    let mut w =
+        World::new(1, [0.0, 0.0, 0.0], vec![cube(0.16, 0.4, "blue")], SimParams::default(), false).unwrap();
     w.walk_velocity(1.0, 0.0, 0.0);
     w.step(2.0);
     // a dynamic body settling on the floor moves by far less than a millimetre
@@ -131,7 +134,8 @@ fn bowed_world(cube_at: Vector3<f64>) -> World {
             p
         },
         false,
-    );
+    )
+    .unwrap();
     w.play_motion(Motion::BowDown);
     w.step(4.0);
     w
@@ -170,7 +174,8 @@ fn noise_model_check_the_kinematic_bow_draws_its_displacement_with_the_configure
     p.camera.render_frames = false;
     let (mut dx, mut dy) = (Vec::new(), Vec::new());
     for seed in 0..200u64 {
-        let mut w = World::new(seed, [0.0, 0.0, 0.0], vec![cube(0.7, 0.7, "blue")], p.clone(), false);
+        let mut w =
+            World::new(seed, [0.0, 0.0, 0.0], vec![cube(0.7, 0.7, "blue")], p.clone(), false).unwrap();
         w.play_motion(Motion::BowDown);
         w.step(3.2);
         let q = w.robot_pose();
@@ -225,7 +230,8 @@ fn cubes_of_every_colour_are_found_up_to_the_room_diagonal() {
                 vec![Cube { position: c, yaw: 0.0, colour: colour_rgb(colour).unwrap() }],
                 SimParams::default(),
                 false,
-            );
+            )
+            .unwrap();
             // look at it: pitch so that the cube is near the image centre
             let h = 0.45;
             let pitch = (h / d).atan() - 0.6981;
@@ -299,7 +305,8 @@ fn cubes_of_every_colour_are_found_up_to_the_room_diagonal() {
 #[test]
 fn the_top_camera_sees_far_cubes_the_bottom_one_misses() {
     let mut labeller = Box::new(Labeller::new());
-    let mut w = World::new(4, [-0.6, 0.0, 0.0], vec![cube(0.6, 0.0, "yellow")], SimParams::default(), false);
+    let mut w =
+        World::new(4, [-0.6, 0.0, 0.0], vec![cube(0.6, 0.0, "yellow")], SimParams::default(), false).unwrap();
     w.set_head(0.0, 0.25);
     w.step(1.0);
     let bottom = YuyvFrame::new(w.frame()).unwrap();
@@ -316,7 +323,8 @@ fn the_top_camera_sees_far_cubes_the_bottom_one_misses() {
 fn room_reuse_gives_identical_frames() {
     let make = |reuse: bool| {
         let mut w =
-            World::new(9, [0.0, 0.0, 0.0], vec![cube(0.35, -0.06, "blue")], SimParams::default(), false);
+            World::new(9, [0.0, 0.0, 0.0], vec![cube(0.35, -0.06, "blue")], SimParams::default(), false)
+                .unwrap();
         w.set_render_reuse(reuse);
         w
     };
@@ -337,7 +345,7 @@ fn room_reuse_gives_identical_frames() {
 #[test]
 fn walking_legs_step_stance_still_swing_lifts() {
     let params = exact_gait();
-    let mut w = World::new(2, [0.0, 0.0, 0.0], vec![], params, false);
+    let mut w = World::new(2, [0.0, 0.0, 0.0], vec![], params, false).unwrap();
     w.walk_velocity(1.0, 0.0, 0.0);
     w.step(1.0);
     let (mut stance_drift, mut max_lift, mut swing_advance) = (0.0f64, 0.0f64, 0.0f64);
@@ -372,7 +380,7 @@ fn walking_legs_step_stance_still_swing_lifts() {
 #[test]
 fn turning_in_place_the_stance_sole_stays_and_the_swing_sole_turns() {
     let params = exact_gait();
-    let mut w = World::new(3, [0.0, 0.0, 0.0], vec![], params, false);
+    let mut w = World::new(3, [0.0, 0.0, 0.0], vec![], params, false).unwrap();
     w.walk_velocity(0.0, 0.0, 1.0);
     w.step(1.0);
     let yaw = |w: &World, f: &str| {

@@ -2,13 +2,13 @@
 
 use crate::convert::{f64_rows, finite, value_error};
 use crate::geom::rows_to_array;
-use nao_control::robot::{CameraId, Robot};
+use nao_control::robot::{CameraId, Motion, Robot};
 use nao_control::ControlParams;
 use nao_sim::model::RobotModel;
 use nao_sim::trial::{
     run_experiment as run_exp, run_trial_in, table, trial_seed, world_of, RobotKind, TrialResult, TrialSetup,
 };
-use nao_sim::world::{colour_rgb, SimParams, World};
+use nao_sim::world::{colour_rgb, PhysicsMode, SimParams, World};
 use numpy::{PyArray1, PyArray2, PyArrayMethods};
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
@@ -189,7 +189,8 @@ impl PySimulation {
     /// `run_trial` (None: the thesis's values); `sim_params`: the simulator's (the form of
     /// assets/sim.toml; None: its defaults).
     #[new]
-    #[pyo3(signature = (seed, robot = "nominal", robot_pose = None, cube = None, params = None, sim_params = None))]
+    #[pyo3(signature = (seed, robot = "nominal", robot_pose = None, cube = None, params = None, sim_params = None, physics = None))]
+    #[allow(clippy::too_many_arguments)]
     fn new(
         seed: u64,
         robot: &str,
@@ -197,9 +198,10 @@ impl PySimulation {
         cube: Option<&Bound<'_, PyAny>>,
         params: Option<std::path::PathBuf>,
         sim_params: Option<std::path::PathBuf>,
+        physics: Option<&str>,
     ) -> PyResult<Self> {
         let control = control_params(params.as_deref())?;
-        let sim = self::sim_params(sim_params.as_deref())?;
+        let mut sim = self::sim_params(sim_params.as_deref())?;
         let kind = parse_robot(robot)?;
         let mut setup = TrialSetup::random(seed, kind);
         if let Some((x, y, th)) = robot_pose {
@@ -231,7 +233,73 @@ impl PySimulation {
             }
             setup.cube = (x, y, colour);
         }
-        Ok(Self { world: world_of(&setup, &sim), params: control })
+        if let Some(p) = physics {
+            sim.physics = p.parse::<PhysicsMode>().map_err(value_error)?;
+        }
+        let world = world_of(&setup, &sim).map_err(|e| value_error(e.to_string()))?;
+        Ok(Self { world, params: control })
+    }
+    /// The physics of the robot's body: "kinematic" or "dynamic".
+    #[getter]
+    fn physics(&self) -> &'static str {
+        self.world.physics_mode().name()
+    }
+    /// Play a recorded motion: "bow_down", "sit_up" or "stand_up" (as the controller does;
+    /// step the simulation to see it).
+    fn play_motion(&mut self, motion: &str) -> PyResult<()> {
+        let m = match motion {
+            "bow_down" => Motion::BowDown,
+            "sit_up" => Motion::SitUp,
+            "stand_up" => Motion::StandUp,
+            o => {
+                return Err(value_error(format!(
+                    "motion must be 'bow_down', 'sit_up' or 'stand_up', got {o:?}"
+                )))
+            }
+        };
+        self.world.play_motion(m);
+        Ok(())
+    }
+    /// Push the torso with `force` (x, y, z) N in room axes for `duration` s (the impulse
+    /// force × duration is applied at once): only the dynamic robot can be pushed.
+    fn push(&mut self, force: (f64, f64, f64), duration: f64) -> PyResult<()> {
+        let (fx, fy, fz) =
+            (finite(force.0, "force.x")?, finite(force.1, "force.y")?, finite(force.2, "force.z")?);
+        let d = finite(duration, "duration")?;
+        if !(0.0..=10.0).contains(&d) {
+            return Err(value_error(format!("duration must be in [0, 10] s, got {d}")));
+        }
+        if self.world.physics_mode() != PhysicsMode::Dynamic {
+            return Err(value_error("push needs physics=\"dynamic\": the kinematic robot has no dynamics"));
+        }
+        if !self.world.push(nalgebra::Vector3::new(fx, fy, fz) * d) {
+            return Err(value_error("the push could not be applied (the robot's torso is not in the world)"));
+        }
+        Ok(())
+    }
+    /// The simulator's truth (never seen by the controller): a dict with `torso_position`
+    /// (x, y, z m, room), `torso_rpy` (rad), `com` (x, y, z m), `fallen`, `cube_held`,
+    /// `cubes` ((N, 3) centres, m), `robot_pose` (x, y, θ of the Nao frame), `time` (s) and
+    /// `temperature` (°C).
+    fn truth<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
+        let d = PyDict::new(py);
+        let torso = self.world.torso_in_room();
+        let t = torso.translation.vector;
+        let (r, p, y) = torso.rotation.euler_angles();
+        let c = self.world.center_of_mass();
+        d.set_item("torso_position", (t.x, t.y, t.z))?;
+        d.set_item("torso_rpy", (r, p, y))?;
+        d.set_item("com", (c.x, c.y, c.z))?;
+        d.set_item("fallen", self.world.fallen())?;
+        d.set_item("cube_held", self.world.held_cube().is_some())?;
+        let rows: Vec<[f64; 3]> =
+            self.world.cube_poses().iter().map(|p| p.translation.vector.into()).collect();
+        d.set_item("cubes", rows_to_array(py, &rows)?)?;
+        let n = self.world.robot_pose();
+        d.set_item("robot_pose", (n[0], n[1], n[2]))?;
+        d.set_item("time", self.world.time())?;
+        d.set_item("temperature", self.world.temperature())?;
+        Ok(d)
     }
     /// Command head angles, rad (clamped to the joint limits).
     fn set_head(&mut self, yaw: f64, pitch: f64) -> PyResult<()> {
@@ -392,7 +460,9 @@ pub fn run_experiment(
     }
     let params = control_params(params.as_deref())?;
     let sim = self::sim_params(sim_params.as_deref())?;
-    let results = py.detach(|| run_exp(trials, seed, kind, &params, &sim, threads, &|_, _| {}));
+    let results = py
+        .detach(|| run_exp(trials, seed, kind, &params, &sim, threads, &|_, _| {}))
+        .map_err(|e| value_error(e.to_string()))?;
     Ok(PyExperimentResult { results })
 }
 

@@ -104,7 +104,7 @@ pub enum DynamicError {
 }
 
 /// Parameters of the dynamic robot. Every field says where its value comes from.
-#[derive(Clone, Debug, Deserialize, PartialEq)]
+#[derive(Clone, Debug, Deserialize, serde::Serialize, PartialEq)]
 #[serde(default, deny_unknown_fields)]
 pub struct DynamicParams {
     /// Physics step, s. Ours, measured: 2 ms stands still (RUST_NOTES; re-measured in the

@@ -56,6 +56,28 @@ pub trait Body: Send {
     ) {
         physics.step(links, held);
     }
+    /// Every link's true pose in the room, by link index (forward kinematics of the body's
+    /// angles from the torso, unless the body knows better).
+    fn room_from_links(&self, model: &RobotModel, tilt: &Tilt) -> Vec<Isometry3<f64>> {
+        let room_from_torso = self.room_from_torso(model, tilt);
+        model.forward(self.joint_angles()).into_iter().map(|p| room_from_torso * p).collect()
+    }
+    /// True once the body's own fall detection (a rigid-body robot's fall manager) says it
+    /// has fallen; the kinematic body never falls by itself.
+    fn fallen(&self) -> bool {
+        false
+    }
+    /// A push at the torso: `impulse` N·s in room axes. A kinematic body cannot be pushed
+    /// (`false`).
+    fn push(&mut self, physics: &mut Physics, impulse: Vector3<f64>) -> bool {
+        let _ = (physics, impulse);
+        false
+    }
+    /// The whole body's centre of mass in the room, when the body knows it (the rigid-body
+    /// robot; the world computes it from the model otherwise).
+    fn center_of_mass(&self) -> Option<Vector3<f64>> {
+        None
+    }
     /// The torso's true pose in the room (the Nao frame follows the held legs: a stepping
     /// foot does not move the torso).
     fn room_from_torso(&self, model: &RobotModel, tilt: &Tilt) -> Isometry3<f64> {

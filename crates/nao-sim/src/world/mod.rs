@@ -17,6 +17,7 @@
 
 pub mod body;
 pub mod cameras;
+pub mod dynamic_body;
 pub mod gait;
 pub mod grasp;
 pub mod hazards;
@@ -27,7 +28,7 @@ mod robot;
 pub use body::{encoder_reading, Body, KinematicBody, Tilt};
 pub use grasp::GraspCheck;
 pub use motions::{bowed, sitting, standing, Posture};
-pub use params::{SimParams, SimParamsError};
+pub use params::{PhysicsMode, SimParams, SimParamsError};
 
 use crate::model::{JointAngles, RobotModel};
 use crate::physics::{Materials, Physics};
@@ -115,6 +116,29 @@ pub enum SimEvent {
     },
 }
 
+/// A world that could not be built.
+#[derive(Debug, thiserror::Error)]
+pub enum WorldError {
+    /// A parameter is out of its range.
+    #[error("simulator parameters: {0}")]
+    Params(#[from] SimParamsError),
+    /// The rigid-body robot could not be built.
+    #[error("dynamic robot: {0}")]
+    Dynamic(#[from] crate::dynamic::DynamicError),
+    /// A cube lies outside the floor or inside the robot.
+    #[error("cube {index} at ({x:.3}, {y:.3}): {why}")]
+    Cube {
+        /// Its index.
+        index: usize,
+        /// Its centre, m.
+        x: f64,
+        /// Its centre, m.
+        y: f64,
+        /// What is wrong.
+        why: &'static str,
+    },
+}
+
 /// The simulated robot and room.
 pub struct World {
     /// The kinematic model.
@@ -144,14 +168,25 @@ pub struct World {
 impl World {
     /// A world: the robot's Nao frame at `robot_pose` (x, y, θ) in the room, and the cubes.
     /// `another_robot` perturbs the camera calibration (Table 5.5 spread) and the joint
-    /// encoders (fixed offsets, σ `body.another_joint_offset_sigma`) (§5.8).
+    /// encoders (fixed offsets, σ `body.another_joint_offset_sigma`) (§5.8). The robot's body
+    /// is `params.physics`'s. Invalid parameters and cubes off the floor are errors.
     pub fn new(
         seed: u64,
         robot_pose: [f64; 3],
         cubes: Vec<Cube>,
         params: SimParams,
         another_robot: bool,
-    ) -> Self {
+    ) -> Result<Self, WorldError> {
+        params.validate()?;
+        let half = Room::default().half_size;
+        for (index, c) in cubes.iter().enumerate() {
+            let (x, y) = (c.position.x, c.position.y);
+            let finite = x.is_finite() && y.is_finite() && c.position.z.is_finite();
+            let r = params.cubes.size / 2.0;
+            if !finite || x.abs() > half - r || y.abs() > half - r {
+                return Err(WorldError::Cube { index, x, y, why: "must lie on the floor, inside the walls" });
+            }
+        }
         let model = RobotModel::nao_v33();
         let mut rng = ChaCha8Rng::seed_from_u64(seed);
         let q = standing(&model);
@@ -175,15 +210,17 @@ impl World {
             })
             .collect();
         let mut parts = Vec::new();
+        let dynamic = params.physics == PhysicsMode::Dynamic;
         for (l, link) in model.links().iter().enumerate() {
-            if link_role(&link.name).collides {
+            // the rigid-body robot brings its own colliders
+            if !dynamic && link_role(&link.name).collides {
                 for s in &link.shapes {
                     parts.push((l, s.link_from_shape, s.kind.box_half_extents()));
                 }
             }
         }
         let materials = Materials { cube_density: params.cubes.density, friction: params.cubes.friction };
-        let physics = Physics::new(
+        let mut physics = Physics::new(
             room.half_size,
             room.wall_height,
             params.timing.dt,
@@ -192,7 +229,12 @@ impl World {
             &poses,
             &parts,
         );
-        let body = Box::new(KinematicBody::new(q, offsets, robot_pose, params.body.max_joint_speed));
+        let body: Box<dyn Body> = if dynamic {
+            let d = params.dynamic.clone();
+            Box::new(dynamic_body::DynamicBody::new(&mut physics, &model, d, q, offsets, robot_pose, seed)?)
+        } else {
+            Box::new(KinematicBody::new(q, offsets, robot_pose, params.body.max_joint_speed))
+        };
         let mut w = Self {
             legs: gait::leg_indices(&model),
             hand_link: model.link("r_gripper").unwrap_or(0),
@@ -217,7 +259,7 @@ impl World {
         let links = w.links_in_room();
         w.physics.place(&links);
         w.render();
-        w
+        Ok(w)
     }
 
     /// Simulated time, s.
@@ -240,9 +282,41 @@ impl World {
     pub fn held_cube(&self) -> Option<usize> {
         self.grasp.held()
     }
-    /// True when the robot has fallen.
+    /// True when the robot has fallen (drawn by the kinematic world's hazard model, detected
+    /// by the rigid-body robot's fall manager).
     pub fn fallen(&self) -> bool {
-        self.hazards.fallen()
+        self.hazards.fallen() || self.body.fallen()
+    }
+    /// The physics the robot's body is simulated with.
+    pub fn physics_mode(&self) -> PhysicsMode {
+        self.params.physics
+    }
+    /// Pushes the torso with `impulse` N·s (room axes): only a rigid-body robot can be pushed
+    /// (`false` for the kinematic world, or a non-finite impulse).
+    pub fn push(&mut self, impulse: Vector3<f64>) -> bool {
+        impulse.iter().all(|v| v.is_finite()) && self.body.push(&mut self.physics, impulse)
+    }
+    /// The whole robot's centre of mass in the room (the rigid bodies', or the model's masses
+    /// placed by forward kinematics).
+    pub fn center_of_mass(&self) -> Vector3<f64> {
+        if let Some(c) = self.body.center_of_mass() {
+            return c;
+        }
+        let links = self.links_in_room();
+        let (mut sum, mut mass) = (Vector3::zeros(), 0.0);
+        for (link, pose) in self.model.links().iter().zip(&links) {
+            sum += link.mass * (pose * link.link_from_inertial).translation.vector;
+            mass += link.mass;
+        }
+        if mass > 0.0 {
+            sum / mass
+        } else {
+            Vector3::zeros()
+        }
+    }
+    /// The torso's true pose in the room.
+    pub fn torso_in_room(&self) -> Isometry3<f64> {
+        self.room_from_torso()
     }
     /// Joint temperature, °C.
     pub fn temperature(&self) -> f64 {
@@ -321,14 +395,13 @@ impl World {
 
     /// Every link's true pose in the room.
     pub fn links_in_room(&self) -> Vec<Isometry3<f64>> {
-        let room_from_torso = self.room_from_torso();
-        self.model.forward(self.body.joint_angles()).into_iter().map(|p| room_from_torso * p).collect()
+        self.body.room_from_links(&self.model, &self.tilt(true))
     }
 
     /// The true pose of a frame in the room.
     pub fn frame_in_room(&self, name: &str) -> Option<Isometry3<f64>> {
         let l = self.model.link(name).ok()?;
-        Some(self.room_from_torso() * self.model.forward(self.body.joint_angles())[l])
+        self.links_in_room().get(l).copied()
     }
 
     fn solids(&self) -> Vec<Solid> {
@@ -336,15 +409,14 @@ impl World {
         let mut out: Vec<Solid> = (0..self.cube_count())
             .filter_map(|i| Some(Solid { pose: self.cube_pose(i)?, half, colour: self.colours[i] }))
             .collect();
-        let room_from_torso = self.room_from_torso();
-        let poses = self.model.forward(self.body.joint_angles());
+        let poses = self.links_in_room();
         for (i, link) in self.model.links().iter().enumerate() {
             if !link_role(&link.name).drawn {
                 continue;
             }
             for s in &link.shapes {
                 out.push(Solid {
-                    pose: room_from_torso * poses[i] * s.link_from_shape,
+                    pose: poses[i] * s.link_from_shape,
                     half: s.kind.box_half_extents(),
                     colour: [215.0, 215.0, 212.0],
                 });
@@ -388,7 +460,8 @@ impl World {
         // 1. recorded motions
         let motion = self.motions.advance(self.t, dt, self.body.targets_mut());
         self.body.displace(motion.slip);
-        if motion.finished == Some(nao_control::robot::Motion::BowDown) {
+        let kinematic = self.params.physics == PhysicsMode::Kinematic;
+        if motion.finished == Some(nao_control::robot::Motion::BowDown) && kinematic {
             self.hazards.after_bow(&self.params.hazards, &mut self.rng);
             if self.hazards.fallen() {
                 self.events.push(SimEvent::Fell { t: self.t, temperature: self.hazards.temperature() });

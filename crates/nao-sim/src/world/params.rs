@@ -241,10 +241,49 @@ impl Default for CameraParams {
     }
 }
 
+/// Which robot body the world simulates.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize, clap::ValueEnum)]
+#[serde(rename_all = "lowercase")]
+pub enum PhysicsMode {
+    /// The kinematic idealisation: joints reach their targets within their speed limits, the
+    /// base follows the walk command with drawn slip, falls are drawn (the reference results).
+    #[default]
+    Kinematic,
+    /// The rapier rigid-body robot driven by its motors (`crates/nao-sim/src/dynamic`): what
+    /// happens is the physics. Not yet walking or grasping (see `world/dynamic_body.rs`).
+    Dynamic,
+}
+
+impl PhysicsMode {
+    /// Every mode.
+    pub const ALL: [PhysicsMode; 2] = [PhysicsMode::Kinematic, PhysicsMode::Dynamic];
+    /// The name users type.
+    pub fn name(self) -> &'static str {
+        match self {
+            PhysicsMode::Kinematic => "kinematic",
+            PhysicsMode::Dynamic => "dynamic",
+        }
+    }
+}
+
+impl std::str::FromStr for PhysicsMode {
+    type Err = String;
+    fn from_str(s: &str) -> Result<Self, Self::Err> {
+        PhysicsMode::ALL
+            .into_iter()
+            .find(|m| m.name() == s)
+            .ok_or_else(|| format!("unknown physics {s:?}; expected one of: kinematic, dynamic"))
+    }
+}
+
 /// Every parameter of the simulated world, by stage. `assets/sim.toml` holds the defaults.
 #[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields)]
 pub struct SimParams {
+    /// Which robot body: the kinematic idealisation or the rigid-body robot.
+    pub physics: PhysicsMode,
+    /// The rigid-body robot's parameters (used with `physics = "dynamic"`).
+    pub dynamic: crate::dynamic::DynamicParams,
     /// The loop's timing.
     pub timing: TimingParams,
     /// The walk.
@@ -278,6 +317,9 @@ pub enum SimParamsError {
     /// names the key).
     #[error("{0}")]
     Toml(String),
+    /// A rigid-body robot parameter is out of its range (names the field of `[dynamic]`).
+    #[error("{0}")]
+    Dynamic(String),
     /// A value is out of its range.
     #[error("{key} = {value}: {why}")]
     Invalid {
@@ -312,6 +354,12 @@ impl SimParams {
 
     /// Checks every value that must be positive, finite or a probability.
     pub fn validate(&self) -> Result<(), SimParamsError> {
+        self.dynamic.validate().map_err(|e| {
+            SimParamsError::Dynamic(match e {
+                crate::dynamic::DynamicError::Param { field, why } => format!("dynamic.{field}: {why}"),
+                other => other.to_string(),
+            })
+        })?;
         let positive: [(&'static str, f64); 9] = [
             ("timing.dt", self.timing.dt),
             ("timing.camera_period", self.timing.camera_period),

@@ -1,0 +1,151 @@
+//! The rigid-body robot behind the [`Body`] seam: [`DynamicNao`] (rapier bodies, motors,
+//! sensors) living in the room's physics world, so its feet, hands and body meet the floor
+//! and the cubes through contacts, and its pose, falls and slips are what the physics does.
+//!
+//! What it does not do yet (the documented gaps of `--physics dynamic`): walk (the walking
+//! engine is not connected: walk commands leave the legs where they are), carry a cube (no
+//! finger joints yet: the held cube of the kinematic grasp is not carried), heat its motors.
+
+use super::body::{nao_from_torso_by_legs, pose2, Body, Tilt};
+use super::gait::WalkStep;
+use crate::dynamic::{DynamicError, DynamicNao, DynamicParams};
+use crate::model::{JointAngles, RobotModel};
+use crate::physics::Physics;
+use nalgebra::{Isometry3, Vector3};
+
+/// The rigid-body robot as a world body.
+pub struct DynamicBody {
+    nao: DynamicNao,
+    targets: JointAngles,
+    offsets: JointAngles,
+    /// Truth cached at the end of each cycle: joint angles, link poses, torso pose, CoM.
+    q: JointAngles,
+    links: Vec<Isometry3<f64>>,
+    torso: Isometry3<f64>,
+    com: Vector3<f64>,
+    /// Link indices of the soles, for the Nao frame on the floor.
+    soles: (usize, usize),
+    /// The last error the physics reported (the body then holds its last state).
+    error: Option<DynamicError>,
+}
+
+impl DynamicBody {
+    /// Builds the robot in the room's physics at joint angles `q` (its motors holding them),
+    /// its Nao frame at `nao` (x, y, θ) on the floor, encoder `offsets` ("another robot"),
+    /// sensor noise seeded by `seed`.
+    pub fn new(
+        physics: &mut Physics,
+        model: &RobotModel,
+        params: DynamicParams,
+        q: JointAngles,
+        offsets: JointAngles,
+        nao: [f64; 3],
+        seed: u64,
+    ) -> Result<Self, DynamicError> {
+        let world = physics.world_mut();
+        let nao_pose = pose2(nao[0], nao[1], nao[2]);
+        let dynamic = DynamicNao::insert(world, model, params, &q, &nao_pose, seed)?;
+        let soles = (model.link("l_sole").unwrap_or(0), model.link("r_sole").unwrap_or(0));
+        let mut body = Self {
+            nao: dynamic,
+            targets: q.clone(),
+            offsets,
+            q,
+            links: Vec::new(),
+            torso: Isometry3::identity(),
+            com: Vector3::zeros(),
+            soles,
+            error: None,
+        };
+        body.read(physics)?;
+        Ok(body)
+    }
+
+    fn read(&mut self, physics: &Physics) -> Result<(), DynamicError> {
+        let world = physics.world();
+        self.q = self.nao.joint_angles(world)?;
+        self.links = self.nao.link_poses(world)?;
+        self.torso = self.nao.torso_pose(world)?;
+        self.com = self.nao.center_of_mass(world)?.0.coords;
+        Ok(())
+    }
+
+    /// The robot's sensors (encoders, inertial unit, foot force sensors) at the last cycle.
+    pub fn sensors(&self) -> &crate::dynamic::DynamicSensors {
+        self.nao.sensors()
+    }
+
+    /// The last error the physics reported, if any.
+    pub fn error(&self) -> Option<&DynamicError> {
+        self.error.as_ref()
+    }
+}
+
+impl Body for DynamicBody {
+    fn joint_angles(&self) -> &[f64] {
+        &self.q
+    }
+    fn targets(&self) -> &[f64] {
+        &self.targets
+    }
+    fn targets_mut(&mut self) -> &mut [f64] {
+        &mut self.targets
+    }
+    fn encoder_offsets(&self) -> &[f64] {
+        &self.offsets
+    }
+    fn servo(&mut self, _model: &RobotModel, _dt: f64) {
+        // the joint controllers servo the (offset) encoder reading to the command, so the
+        // motors aim at command − offset; they move during the physics step
+        let aim: Vec<f64> = self.targets.iter().zip(&self.offsets).map(|(t, o)| t - o).collect();
+        if let Err(e) = self.nao.set_targets(&aim) {
+            self.error = Some(e);
+        }
+    }
+    fn held_angles(&self) -> &[f64] {
+        &self.q
+    }
+    fn walk(&mut self, _step: Option<&WalkStep>, _legs: Option<JointAngles>) {
+        // no walking engine connected yet: the legs keep their targets (see the module doc)
+    }
+    fn displace(&mut self, _slip: [f64; 2]) {
+        // the physics moves the robot: nothing is displaced by decree
+    }
+    fn nao_in_room(&self) -> [f64; 3] {
+        let (Some(l), Some(r)) = (self.links.get(self.soles.0), self.links.get(self.soles.1)) else {
+            return [0.0; 3];
+        };
+        let mid = (l.translation.vector + r.translation.vector) / 2.0;
+        let x = r.rotation * Vector3::x();
+        [mid.x, mid.y, x.y.atan2(x.x)]
+    }
+    fn nao_from_torso(&self, model: &RobotModel, q: &[f64], _tilt: &Tilt) -> Isometry3<f64> {
+        nao_from_torso_by_legs(model, q)
+    }
+    fn room_from_torso(&self, _model: &RobotModel, _tilt: &Tilt) -> Isometry3<f64> {
+        self.torso
+    }
+    fn room_from_links(&self, _model: &RobotModel, _tilt: &Tilt) -> Vec<Isometry3<f64>> {
+        self.links.clone()
+    }
+    fn step_physics(
+        &mut self,
+        physics: &mut Physics,
+        _links: &[Isometry3<f64>],
+        _held: Option<(usize, Isometry3<f64>)>,
+    ) {
+        let result = self.nao.cycle(physics.world_mut()).and_then(|_| self.read(physics));
+        if let Err(e) = result {
+            self.error = Some(e);
+        }
+    }
+    fn fallen(&self) -> bool {
+        self.nao.fallen()
+    }
+    fn push(&mut self, physics: &mut Physics, impulse: Vector3<f64>) -> bool {
+        self.nao.push(physics.world_mut(), impulse).is_ok()
+    }
+    fn center_of_mass(&self) -> Option<Vector3<f64>> {
+        Some(self.com)
+    }
+}
