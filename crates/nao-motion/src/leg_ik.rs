@@ -1,0 +1,446 @@
+//! Analytic inverse and forward kinematics of the Nao's legs.
+//!
+//! The chain of each leg, in torso axes (NAO_FACTS §2.1, [`crate::dimensions`]):
+//!
+//! ```text
+//! torso ─T(0, ±HipOffsetY, −HipOffsetZ)─ HipYawPitch (about (0, 1, ∓1)/√2) ─ HipRoll (x)
+//!       ─ HipPitch (y) ─T(0, 0, −Thigh)─ KneePitch (y) ─T(0, 0, −Tibia)─ AnklePitch (y)
+//!       ─ AnkleRoll (x) ─T(0, 0, −FootHeight)─ sole
+//! ```
+//!
+//! Six joints place the sole anywhere (position and orientation) in the leg's workspace:
+//! [`inverse`] solves all six in closed form. HipYawPitch is one motor shared by both legs
+//! ("LHipYawPitch always takes the priority", NAO_FACTS §2.1), so [`inverse_with_hip_yaw_pitch`]
+//! solves the other five for a given HipYawPitch: the ankle position exactly and the sole's
+//! normal (its roll and pitch) exactly, leaving the sole's yaw to what that HipYawPitch gives.
+//! [`legs_inverse`] does what the robot does: the left leg gets its exact solution and the
+//! right leg uses the left's HipYawPitch.
+//!
+//! Everything is closed form (a fixed count of operations, no iteration), `no_std`, and never
+//! returns NaN: a non-finite target is [`IkError::NonFinite`], a target out of reach or out of the
+//! joint ranges is [`IkError::Unreachable`].
+
+use core::f64::consts::FRAC_PI_4;
+use nalgebra::{Isometry3, Rotation3, Translation3, UnitQuaternion, Vector3};
+
+use crate::dimensions::{
+    JointRange, FOOT_HEIGHT, HIP_OFFSET_Y, HIP_OFFSET_Z, LEFT_LEG_LIMITS, RIGHT_LEG_LIMITS, THIGH_LENGTH,
+    TIBIA_LENGTH,
+};
+
+/// Tolerance on the joint ranges when checking a solution, rad (numerical slack only).
+pub const LIMIT_TOLERANCE: f64 = 1e-9;
+
+/// Which leg.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+pub enum LegSide {
+    /// The left leg (joints `L…`, hip at +y).
+    Left,
+    /// The right leg (joints `R…`, hip at −y).
+    Right,
+}
+
+impl LegSide {
+    /// +1 for the left leg, −1 for the right.
+    pub fn sign(self) -> f64 {
+        match self {
+            LegSide::Left => 1.0,
+            LegSide::Right => -1.0,
+        }
+    }
+
+    /// The other leg.
+    pub fn other(self) -> LegSide {
+        match self {
+            LegSide::Left => LegSide::Right,
+            LegSide::Right => LegSide::Left,
+        }
+    }
+
+    /// This leg's joint ranges in [`LegJoints`] order.
+    pub fn limits(self) -> &'static [JointRange; 6] {
+        match self {
+            LegSide::Left => &LEFT_LEG_LIMITS,
+            LegSide::Right => &RIGHT_LEG_LIMITS,
+        }
+    }
+
+    /// The hip joint (HipYawPitch origin) in the torso frame, m.
+    pub fn hip(self) -> Vector3<f64> {
+        Vector3::new(0.0, self.sign() * HIP_OFFSET_Y, -HIP_OFFSET_Z)
+    }
+}
+
+/// The six joint angles of one leg, radians, in chain order. As an array (see
+/// [`LegJoints::to_array`]) the order is [`LegJoints::NAMES`].
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+pub struct LegJoints {
+    /// HipYawPitch (shared by both legs on the robot).
+    pub hip_yaw_pitch: f64,
+    /// HipRoll.
+    pub hip_roll: f64,
+    /// HipPitch.
+    pub hip_pitch: f64,
+    /// KneePitch.
+    pub knee_pitch: f64,
+    /// AnklePitch.
+    pub ankle_pitch: f64,
+    /// AnkleRoll.
+    pub ankle_roll: f64,
+}
+
+impl LegJoints {
+    /// Joint names without the `L`/`R` prefix, in array order.
+    pub const NAMES: [&'static str; 6] =
+        ["HipYawPitch", "HipRoll", "HipPitch", "KneePitch", "AnklePitch", "AnkleRoll"];
+
+    /// The angles in [`LegJoints::NAMES`] order.
+    pub fn to_array(&self) -> [f64; 6] {
+        [
+            self.hip_yaw_pitch,
+            self.hip_roll,
+            self.hip_pitch,
+            self.knee_pitch,
+            self.ankle_pitch,
+            self.ankle_roll,
+        ]
+    }
+
+    /// Angles from an array in [`LegJoints::NAMES`] order.
+    pub fn from_array(q: [f64; 6]) -> Self {
+        LegJoints {
+            hip_yaw_pitch: q[0],
+            hip_roll: q[1],
+            hip_pitch: q[2],
+            knee_pitch: q[3],
+            ankle_pitch: q[4],
+            ankle_roll: q[5],
+        }
+    }
+}
+
+/// Why a leg target has no solution.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum IkError {
+    /// The target pose (or the given HipYawPitch) has a NaN or infinite component.
+    NonFinite,
+    /// The target is out of reach: `joint` is `None` when the hip–ankle distance is beyond the
+    /// stretched or folded leg, or the index (in [`LegJoints::NAMES`] order) of the first joint
+    /// whose solution lies outside its range; `excess` is by how much (m or rad).
+    Unreachable {
+        /// The leg.
+        side: LegSide,
+        /// The offending joint, or `None` for the distance.
+        joint: Option<usize>,
+        /// How far beyond the limit, m (distance) or rad (joint).
+        excess: f64,
+    },
+}
+
+impl core::fmt::Display for IkError {
+    fn fmt(&self, f: &mut core::fmt::Formatter<'_>) -> core::fmt::Result {
+        match self {
+            IkError::NonFinite => write!(f, "leg target is not finite"),
+            IkError::Unreachable { side, joint: None, excess } => {
+                write!(f, "{side:?} leg target out of reach by {excess} m")
+            }
+            IkError::Unreachable { side, joint: Some(j), excess } => {
+                let name = LegJoints::NAMES.get(*j).copied().unwrap_or("?");
+                write!(f, "{side:?} leg: {name} beyond its range by {excess} rad")
+            }
+        }
+    }
+}
+
+fn rx(a: f64) -> Rotation3<f64> {
+    Rotation3::from_axis_angle(&Vector3::x_axis(), a)
+}
+
+fn ry(a: f64) -> Rotation3<f64> {
+    Rotation3::from_axis_angle(&Vector3::y_axis(), a)
+}
+
+/// The pelvis rotation HipYawPitch `q` gives: about (0, 1, ∓1)/√2, i.e. Rx(∓π/4) Ry(q) Rx(±π/4).
+fn pelvis(side: LegSide, q: f64) -> Rotation3<f64> {
+    let s = side.sign();
+    rx(-s * FRAC_PI_4) * ry(q) * rx(s * FRAC_PI_4)
+}
+
+/// Forward kinematics: the sole frame's pose in the torso frame for joint angles `q`.
+pub fn forward(side: LegSide, q: &LegJoints) -> Isometry3<f64> {
+    let t = |z: f64| Isometry3::from_parts(Translation3::new(0.0, 0.0, z), UnitQuaternion::identity());
+    let rot = |r: Rotation3<f64>| {
+        Isometry3::from_parts(Translation3::identity(), UnitQuaternion::from_rotation_matrix(&r))
+    };
+    Isometry3::from_parts(Translation3::from(side.hip()), UnitQuaternion::identity())
+        * rot(pelvis(side, q.hip_yaw_pitch) * rx(q.hip_roll) * ry(q.hip_pitch))
+        * t(-THIGH_LENGTH)
+        * rot(ry(q.knee_pitch))
+        * t(-TIBIA_LENGTH)
+        * rot(ry(q.ankle_pitch) * rx(q.ankle_roll))
+        * t(-FOOT_HEIGHT)
+}
+
+fn finite(p: &Isometry3<f64>) -> bool {
+    p.translation.vector.iter().all(|v| v.is_finite()) && p.rotation.coords.iter().all(|v| v.is_finite())
+}
+
+/// The knee angle for a hip–ankle distance `d`, or the distance error.
+fn knee_for(side: LegSide, d: f64) -> Result<f64, IkError> {
+    let (l1, l2) = (THIGH_LENGTH, TIBIA_LENGTH);
+    if d > l1 + l2 {
+        return Err(IkError::Unreachable { side, joint: None, excess: d - l1 - l2 });
+    }
+    if d < (l2 - l1).abs() {
+        return Err(IkError::Unreachable { side, joint: None, excess: (l2 - l1).abs() - d });
+    }
+    Ok(((d * d - l1 * l1 - l2 * l2) / (2.0 * l1 * l2)).clamp(-1.0, 1.0).acos())
+}
+
+fn check_limits(side: LegSide, q: LegJoints) -> Result<LegJoints, IkError> {
+    for (k, (v, range)) in q.to_array().iter().zip(side.limits().iter()).enumerate() {
+        if !v.is_finite() {
+            return Err(IkError::NonFinite);
+        }
+        if !range.contains(*v, LIMIT_TOLERANCE) {
+            return Err(IkError::Unreachable { side, joint: Some(k), excess: range.excess(*v) });
+        }
+    }
+    Ok(q)
+}
+
+/// Wraps an angle into (−π, π].
+fn wrap(a: f64) -> f64 {
+    let two_pi = 2.0 * core::f64::consts::PI;
+    let mut a = a % two_pi;
+    if a > core::f64::consts::PI {
+        a -= two_pi;
+    } else if a <= -core::f64::consts::PI {
+        a += two_pi;
+    }
+    a
+}
+
+/// Full inverse kinematics: the six joint angles placing leg `side`'s sole at `sole` (its pose
+/// in the torso frame), with the knee bent forward (KneePitch ≥ 0).
+///
+/// Closed form, from the foot up: the hip seen from the ankle fixes AnkleRoll and (by the
+/// triangle thigh–tibia) KneePitch and AnklePitch; the remaining hip rotation
+/// Rx(±π/4) M = Ry(HipYawPitch) Rx(HipRoll ± π/4) Ry(HipPitch) is a y–x–y Euler decomposition.
+pub fn inverse(side: LegSide, sole: &Isometry3<f64>) -> Result<LegJoints, IkError> {
+    if !finite(sole) {
+        return Err(IkError::NonFinite);
+    }
+    let s = side.sign();
+    let r = sole.rotation.to_rotation_matrix();
+    let ankle = sole.translation.vector + r * Vector3::new(0.0, 0.0, FOOT_HEIGHT);
+    // the hip seen from the ankle, in the foot's axes
+    let v = r.inverse() * (side.hip() - ankle);
+    // the branch |AnkleRoll| < π/2 (the hip may lie below the ankle's xy plane in a deep crouch)
+    let ankle_roll = if v.z >= 0.0 { v.y.atan2(v.z) } else { (-v.y).atan2(-v.z) };
+    let knee = knee_for(side, v.norm())?;
+    let w = rx(ankle_roll) * v;
+    let (l1, l2) = (THIGH_LENGTH, TIBIA_LENGTH);
+    let (ux, uz) = (-l1 * knee.sin(), l2 + l1 * knee.cos());
+    let ankle_pitch = wrap(ux.atan2(uz) - w.x.atan2(w.z));
+    // M = R Rx(−ar) Ry(−(k + a)) = P(q0) Rx(roll) Ry(pitch); N = Rx(±π/4) M = Ry(q0) Rx(roll ± π/4) Ry(pitch)
+    let n = rx(s * FRAC_PI_4) * r * rx(-ankle_roll) * ry(-(knee + ankle_pitch));
+    let n = n.matrix();
+    let sin_b = s * (n[(1, 0)] * n[(1, 0)] + n[(1, 2)] * n[(1, 2)]).sqrt();
+    let beta = sin_b.atan2(n[(1, 1)]);
+    let hip_yaw_pitch = (s * n[(0, 1)]).atan2(s * n[(2, 1)]);
+    let hip_pitch = (s * n[(1, 0)]).atan2(-s * n[(1, 2)]);
+    let hip_roll = beta - s * FRAC_PI_4;
+    check_limits(
+        side,
+        LegJoints { hip_yaw_pitch, hip_roll, hip_pitch, knee_pitch: knee, ankle_pitch, ankle_roll },
+    )
+}
+
+/// Inverse kinematics of leg `side` for a given HipYawPitch (the shared joint): the five other
+/// joints putting the ankle exactly where `sole` puts it and the sole's normal (its roll and
+/// pitch relative to the torso) exactly as `sole`'s; the sole's yaw is whatever this
+/// HipYawPitch gives (see [`sole_yaw_error`]).
+pub fn inverse_with_hip_yaw_pitch(
+    side: LegSide,
+    sole: &Isometry3<f64>,
+    hip_yaw_pitch: f64,
+) -> Result<LegJoints, IkError> {
+    if !finite(sole) || !hip_yaw_pitch.is_finite() {
+        return Err(IkError::NonFinite);
+    }
+    let r = sole.rotation.to_rotation_matrix();
+    let normal = r * Vector3::z();
+    let ankle = sole.translation.vector + normal * FOOT_HEIGHT;
+    let p0 = pelvis(side, hip_yaw_pitch).inverse();
+    let p = p0 * (ankle - side.hip());
+    // the leg's plane through the ankle, on the branch |HipRoll| < π/2
+    let rho = (p.y * p.y + p.z * p.z).sqrt();
+    let (hip_roll, zp) = if p.z <= 0.0 { (p.y.atan2(-p.z), rho) } else { ((-p.y).atan2(p.z), -rho) };
+    let knee = knee_for(side, (p.x * p.x + zp * zp).sqrt())?;
+    let (l1, l2) = (THIGH_LENGTH, TIBIA_LENGTH);
+    let hip_pitch = wrap((-p.x).atan2(zp) - (l2 * knee.sin()).atan2(l1 + l2 * knee.cos()));
+    let m = rx(-hip_roll) * (p0 * normal);
+    let ankle_roll = (-m.y).atan2((m.x * m.x + m.z * m.z).sqrt());
+    let sum = m.x.atan2(m.z);
+    let ankle_pitch = wrap(sum - hip_pitch - knee);
+    check_limits(
+        side,
+        LegJoints { hip_yaw_pitch, hip_roll, hip_pitch, knee_pitch: knee, ankle_pitch, ankle_roll },
+    )
+}
+
+/// The yaw (about the sole's normal) by which joints `q` miss the sole orientation `sole`, rad:
+/// 0 for [`inverse`]'s solution; for [`inverse_with_hip_yaw_pitch`] the price of sharing the
+/// HipYawPitch.
+pub fn sole_yaw_error(side: LegSide, q: &LegJoints, sole: &Isometry3<f64>) -> f64 {
+    let got = forward(side, q).rotation;
+    let d = sole.rotation.inverse() * got;
+    let x = d * Vector3::x();
+    x.y.atan2(x.x)
+}
+
+/// Both legs as the robot moves them: the left leg's exact solution for `left_sole`, and the
+/// right leg with the left's HipYawPitch for `right_sole` (NAO_FACTS §2.1: "LHipYawPitch always
+/// takes the priority"). Returns (left, right).
+pub fn legs_inverse(
+    left_sole: &Isometry3<f64>,
+    right_sole: &Isometry3<f64>,
+) -> Result<(LegJoints, LegJoints), IkError> {
+    let left = inverse(LegSide::Left, left_sole)?;
+    let right = inverse_with_hip_yaw_pitch(LegSide::Right, right_sole, left.hip_yaw_pitch)?;
+    Ok((left, right))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A small deterministic generator (xorshift64*), so the tests need no `rand`.
+    pub(crate) struct Rng(u64);
+    impl Rng {
+        pub(crate) fn new(seed: u64) -> Self {
+            Rng(seed.max(1))
+        }
+        pub(crate) fn uniform(&mut self, lo: f64, hi: f64) -> f64 {
+            self.0 ^= self.0 >> 12;
+            self.0 ^= self.0 << 25;
+            self.0 ^= self.0 >> 27;
+            let u = (self.0.wrapping_mul(0x2545_f491_4f6c_dd1d) >> 11) as f64 / (1u64 << 53) as f64;
+            lo + (hi - lo) * u
+        }
+    }
+
+    fn random_joints(rng: &mut Rng, side: LegSide) -> LegJoints {
+        let lim = side.limits();
+        let mut q = [0.0; 6];
+        for k in 0..6 {
+            // keep clear of the limits a little, and the knee bent (the solver's branch)
+            let (lo, hi) = (lim[k].lower + 0.02, lim[k].upper - 0.02);
+            q[k] = rng.uniform(if k == 3 { lo.max(0.05) } else { lo }, hi);
+        }
+        LegJoints::from_array(q)
+    }
+
+    fn pose_distance(a: &Isometry3<f64>, b: &Isometry3<f64>) -> (f64, f64) {
+        ((a.translation.vector - b.translation.vector).norm(), a.rotation.angle_to(&b.rotation))
+    }
+
+    #[test]
+    fn zero_pose_is_the_stretched_leg() {
+        for side in [LegSide::Left, LegSide::Right] {
+            let p = forward(side, &LegJoints::default());
+            let want =
+                Vector3::new(0.0, side.sign() * HIP_OFFSET_Y, -HIP_OFFSET_Z - crate::dimensions::LEG_LENGTH);
+            assert!((p.translation.vector - want).norm() < 1e-15);
+            assert!(p.rotation.angle() < 1e-15);
+        }
+    }
+
+    #[test]
+    fn hip_yaw_pitch_axis_is_the_urdf_axis() {
+        // a small HipYawPitch turns the left pelvis about (0, 1, −1)/√2
+        let p = pelvis(LegSide::Left, 0.3);
+        let axis = p.axis().map(|a| a.into_inner()).unwrap_or_else(Vector3::zeros);
+        let want = Vector3::from(crate::dimensions::LEFT_HIP_YAW_PITCH_AXIS);
+        assert!((axis - want).norm() < 1e-12, "{axis:?}");
+        let p = pelvis(LegSide::Right, 0.3);
+        let axis = p.axis().map(|a| a.into_inner()).unwrap_or_else(Vector3::zeros);
+        assert!((axis - Vector3::from(crate::dimensions::RIGHT_HIP_YAW_PITCH_AXIS)).norm() < 1e-12);
+    }
+
+    #[test]
+    fn inverse_round_trips_random_reachable_poses() {
+        let mut rng = Rng::new(7);
+        for side in [LegSide::Left, LegSide::Right] {
+            for _ in 0..2000 {
+                let q = random_joints(&mut rng, side);
+                let pose = forward(side, &q);
+                let got = inverse(side, &pose).unwrap_or_else(|e| panic!("{side:?} {q:?}: {e}"));
+                let (dp, da) = pose_distance(&forward(side, &got), &pose);
+                assert!(dp < 1e-9 && da < 1e-9, "{side:?} pose off by {dp} m, {da} rad");
+                for (a, b) in got.to_array().iter().zip(q.to_array()) {
+                    assert!((a - b).abs() < 1e-9, "{side:?}: {got:?} vs {q:?}");
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn inverse_with_given_hip_yaw_pitch_matches_position_and_normal() {
+        let mut rng = Rng::new(11);
+        for side in [LegSide::Left, LegSide::Right] {
+            for _ in 0..2000 {
+                let q = random_joints(&mut rng, side);
+                let pose = forward(side, &q);
+                // the true HipYawPitch gives the exact solution back
+                let got = inverse_with_hip_yaw_pitch(side, &pose, q.hip_yaw_pitch).unwrap();
+                let (dp, da) = pose_distance(&forward(side, &got), &pose);
+                assert!(dp < 1e-9 && da < 1e-9, "{side:?}: {dp} m {da} rad");
+                assert!(sole_yaw_error(side, &got, &pose).abs() < 1e-9);
+            }
+        }
+        // another HipYawPitch: position and normal still exact, only the yaw differs
+        let target = Isometry3::translation(0.01, 0.05, -0.25);
+        let got = inverse_with_hip_yaw_pitch(LegSide::Left, &target, -0.2).unwrap();
+        let fk = forward(LegSide::Left, &got);
+        assert!((fk.translation.vector - target.translation.vector).norm() < 1e-12);
+        assert!((fk.rotation * Vector3::z() - Vector3::z()).norm() < 1e-12);
+        assert!(sole_yaw_error(LegSide::Left, &got, &target).abs() > 0.05);
+    }
+
+    #[test]
+    fn symmetric_targets_share_the_hip_yaw_pitch() {
+        // mirrored sole poses (yaw ±ψ) need the same HipYawPitch: legs_inverse is then exact
+        let yaw = 0.3;
+        let l = Isometry3::new(Vector3::new(0.01, 0.05, -0.26), Vector3::z() * yaw);
+        let r = Isometry3::new(Vector3::new(0.01, -0.05, -0.26), Vector3::z() * -yaw);
+        let (ql, qr) = legs_inverse(&l, &r).unwrap();
+        let exact_r = inverse(LegSide::Right, &r).unwrap();
+        assert!((ql.hip_yaw_pitch - exact_r.hip_yaw_pitch).abs() < 1e-12);
+        assert!(sole_yaw_error(LegSide::Right, &qr, &r).abs() < 1e-12);
+        assert!(ql.hip_yaw_pitch < -0.1, "turning the feet out opens the hips: {}", ql.hip_yaw_pitch);
+    }
+
+    #[test]
+    fn unreachable_and_non_finite_targets_are_errors() {
+        let far = Isometry3::translation(0.0, 0.05, -0.40);
+        assert!(matches!(
+            inverse(LegSide::Left, &far),
+            Err(IkError::Unreachable { side: LegSide::Left, joint: None, excess }) if excess > 0.0
+        ));
+        // reachable in distance but beyond the hip roll's range (foot far to the side, flat)
+        let inside = Isometry3::translation(0.0, 0.24, -0.09);
+        assert!(matches!(inverse(LegSide::Left, &inside), Err(IkError::Unreachable { joint: Some(_), .. })));
+        let nan = Isometry3::translation(f64::NAN, 0.05, -0.25);
+        assert_eq!(inverse(LegSide::Right, &nan), Err(IkError::NonFinite));
+        let ok = Isometry3::translation(0.0, -0.05, -0.25);
+        assert_eq!(inverse_with_hip_yaw_pitch(LegSide::Right, &ok, f64::INFINITY), Err(IkError::NonFinite));
+        assert!(matches!(
+            inverse_with_hip_yaw_pitch(LegSide::Right, &ok, 2.0),
+            Err(IkError::Unreachable { joint: Some(0), .. })
+        ));
+    }
+}
