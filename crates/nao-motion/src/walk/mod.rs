@@ -1,1 +1,2 @@
 //! Walk.
+pub mod preview;
