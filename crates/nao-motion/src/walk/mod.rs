@@ -1,2 +1,467 @@
-//! Walk.
+//! The walking engine: a normalized walk velocity in, twelve leg joint targets out, every 10 ms.
+//!
+//! Each [`WalkEngine::cycle`]:
+//! 1. the command is checked (each component clamped to [−1, 1]; a non-finite component
+//!    zeroes the whole command, which stops the walk — see [`CommandStatus`]);
+//! 2. the [step planner](planner) extends the footstep plan to cover the next 0.8 s;
+//! 3. the [preview controller](preview) moves the cart-table CoM one 10 ms sample along x and y,
+//!    looking 80 samples of ZMP reference ahead;
+//! 4. the feet (support foot fixed, swing foot on its [profile](swing)) and the torso (the CoM
+//!    minus a fixed offset, upright, at a fixed height, with the feet's mean yaw) give the soles
+//!    in the torso frame, and [`crate::leg_ik::legs_inverse`] the joints;
+//! 5. the [balance feedback](balance) adds its corrections to the support leg(s).
+//!
+//! **The CoM approximation:** the whole body's centre of mass is taken as a fixed point of the
+//! torso frame, [`WalkParams::com_in_torso`] (default (0, 0, −0.065) m: the V3.3's URDF masses
+//! with the legs straight and the arms hanging), so the torso height is
+//! z_c − com_in_torso.z = 0.315 m, ALMotion's torso height (NAO_FACTS §4). The swing leg's
+//! motion moving the true CoM is not modelled.
+//!
+//! The cost of a cycle is bounded: every loop has a fixed bound (80 preview samples, a plan of
+//! at most [`planner::PLAN_CAPACITY`] steps); nothing iterates to convergence at run time (see
+//! [`WalkEngine::last_cycle_work`] and [`MAX_CYCLE_WORK`]).
+
+pub mod balance;
+pub mod planner;
 pub mod preview;
+pub mod swing;
+
+use nalgebra::{Isometry3, Vector3};
+
+pub use balance::BalanceParams;
+pub use planner::{FootOutline, FootState, Pose2, StepParams, Support, WalkCommand};
+pub use preview::{PreviewError, PreviewGains, PreviewParams, PREVIEW_SAMPLES};
+
+use crate::leg_ik::{legs_inverse, IkError, LegJoints, LegSide};
+use planner::{cos, sin, Plan, PLAN_CAPACITY};
+use preview::CartAxis;
+
+/// The engine's cycle time, s (ALMotion's 10 ms).
+pub const CYCLE_TIME: f64 = 0.01;
+
+/// Upper bound on [`WalkEngine::last_cycle_work`]: plan lookups for the N + 1 preview samples
+/// and the output, plus dropping and appending plan steps.
+pub const MAX_CYCLE_WORK: u32 = (PREVIEW_SAMPLES as u32 + 2) + 3 * PLAN_CAPACITY as u32;
+
+/// Parameters of the walking engine.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+pub struct WalkParams {
+    /// The step planner.
+    pub steps: StepParams,
+    /// The preview controller; its `com_height` is z_c, and with [`WalkParams::com_in_torso`]
+    /// fixes the torso height.
+    pub preview: PreviewParams,
+    /// The whole-body CoM as a fixed point of the torso frame, m (ours: (0, 0, −0.065), from the
+    /// URDF masses with legs straight and arms hanging; x and y ≈ 0).
+    pub com_in_torso: ComOffset,
+    /// The balance feedback.
+    pub balance: BalanceParams,
+}
+
+/// The CoM's position in the torso frame, m.
+#[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+pub struct ComOffset {
+    /// Forward, m.
+    pub x: f64,
+    /// Left, m.
+    pub y: f64,
+    /// Up, m (negative: below the torso origin).
+    pub z: f64,
+}
+
+impl Default for ComOffset {
+    fn default() -> Self {
+        ComOffset { x: 0.0, y: 0.0, z: -0.065 }
+    }
+}
+
+impl WalkParams {
+    /// Height of the torso frame above the floor, m: z_c − com_in_torso.z (0.315 by default,
+    /// ALMotion's torso height, NAO_FACTS §4).
+    pub fn torso_height(&self) -> f64 {
+        self.preview.com_height - self.com_in_torso.z
+    }
+
+    /// Checks every field; the error names the first bad one.
+    pub fn validate(&self) -> Result<(), WalkError> {
+        self.steps.validate().map_err(WalkError::InvalidParameter)?;
+        self.balance.validate().map_err(WalkError::InvalidParameter)?;
+        let c = &self.com_in_torso;
+        if !(c.x.is_finite() && c.y.is_finite() && c.z.is_finite() && c.x.abs() < 0.1 && c.y.abs() < 0.1) {
+            return Err(WalkError::InvalidParameter("com_in_torso"));
+        }
+        if (self.preview.dt - CYCLE_TIME).abs() > 1e-12 {
+            return Err(WalkError::InvalidParameter("preview.dt"));
+        }
+        let h = self.torso_height();
+        if !(h.is_finite() && h > 0.2 && h < crate::dimensions::HIP_OFFSET_Z + crate::dimensions::LEG_LENGTH)
+        {
+            return Err(WalkError::InvalidParameter("preview.com_height"));
+        }
+        Ok(())
+    }
+}
+
+/// What the engine was told and what it sensed this cycle.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct WalkInput {
+    /// The normalized walk velocity.
+    pub command: WalkCommand,
+    /// Torso (roll, pitch) rates from the gyrometer, rad/s, or none.
+    pub gyro: Option<[f64; 2]>,
+    /// Torso acceleration from the accelerometer, m/s², or none. Not used by the current
+    /// feedback (kept so a real-robot adapter passes everything the inertial unit gives).
+    pub accelerometer: Option<[f64; 3]>,
+    /// The measured ZMP (centre of pressure of the foot sensors), m, in the torso's ground
+    /// frame (origin under the torso, x forward, y left), or none.
+    pub measured_zmp: Option<[f64; 2]>,
+}
+
+/// What the engine did with the command.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum CommandStatus {
+    /// Used as given.
+    Accepted,
+    /// A component was outside [−1, 1] and was clamped.
+    Clamped,
+    /// A component was NaN or infinite: the whole command was replaced by zero (stop).
+    NonFiniteZeroed,
+}
+
+/// The engine's output for one cycle (targets for the end of the cycle).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct WalkOutput {
+    /// Left leg joint targets.
+    pub left: LegJoints,
+    /// Right leg joint targets (its HipYawPitch equals the left's: one motor).
+    pub right: LegJoints,
+    /// Which feet carry the robot.
+    pub support: Support,
+    /// Planned odometry: the torso's ground projection and yaw in the walk's frame (the frame
+    /// of the standing robot when the engine was made).
+    pub odometry: Pose2,
+    /// Whether a walk is under way (the plan holds steps).
+    pub walking: bool,
+    /// The command as used.
+    pub command: WalkCommand,
+    /// What happened to the command.
+    pub command_status: CommandStatus,
+    /// Time of these targets since the engine was made, s.
+    pub time: f64,
+    /// The ZMP reference, m, in the walk's frame.
+    pub zmp_reference: [f64; 2],
+    /// The cart-table ZMP of the planned CoM (C x), m, in the walk's frame.
+    pub cart_zmp: [f64; 2],
+    /// The planned CoM (x, y, z), m, in the walk's frame.
+    pub com: [f64; 3],
+    /// The left foot's planned place.
+    pub left_foot: FootState,
+    /// The right foot's planned place.
+    pub right_foot: FootState,
+}
+
+impl WalkOutput {
+    /// Names of [`WalkOutput::joints`], in order.
+    pub const JOINT_NAMES: [&'static str; 12] = [
+        "LHipYawPitch",
+        "LHipRoll",
+        "LHipPitch",
+        "LKneePitch",
+        "LAnklePitch",
+        "LAnkleRoll",
+        "RHipYawPitch",
+        "RHipRoll",
+        "RHipPitch",
+        "RKneePitch",
+        "RAnklePitch",
+        "RAnkleRoll",
+    ];
+
+    /// The 12 leg joint targets, rad, in [`WalkOutput::JOINT_NAMES`] order.
+    pub fn joints(&self) -> [f64; 12] {
+        let (l, r) = (self.left.to_array(), self.right.to_array());
+        core::array::from_fn(|k| if k < 6 { l[k] } else { r[k - 6] })
+    }
+}
+
+/// Why the engine could not be made or could not produce targets.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum WalkError {
+    /// A parameter is out of range; names the field.
+    InvalidParameter(&'static str),
+    /// The preview gains could not be computed.
+    Preview(PreviewError),
+    /// The legs cannot reach the planned feet (a bug or extreme parameters); the engine's state
+    /// advanced, so the next cycle continues the plan.
+    Ik(IkError),
+}
+
+impl From<PreviewError> for WalkError {
+    fn from(e: PreviewError) -> Self {
+        WalkError::Preview(e)
+    }
+}
+
+impl From<IkError> for WalkError {
+    fn from(e: IkError) -> Self {
+        WalkError::Ik(e)
+    }
+}
+
+/// The walking engine. Make it once (the Riccati solve), then call [`WalkEngine::cycle`] every
+/// 10 ms.
+#[derive(Debug, Clone)]
+pub struct WalkEngine {
+    params: WalkParams,
+    gains: PreviewGains,
+    plan: Plan,
+    axes: [CartAxis; 2],
+    tick: u64,
+    work: u32,
+}
+
+impl WalkEngine {
+    /// A standing engine: feet parallel at the reference separation, the CoM at rest over
+    /// their midpoint at the origin of the walk's frame. Solves the preview gains.
+    pub fn new(params: WalkParams) -> Result<Self, WalkError> {
+        params.validate()?;
+        let gains = PreviewGains::new(&params.preview)?;
+        Ok(WalkEngine {
+            params,
+            gains,
+            plan: Plan::standing(params.steps.foot_separation),
+            axes: [CartAxis::at_rest(0.0), CartAxis::at_rest(0.0)],
+            tick: 0,
+            work: 0,
+        })
+    }
+
+    /// The parameters.
+    pub fn params(&self) -> &WalkParams {
+        &self.params
+    }
+
+    /// The preview gains solved at construction.
+    pub fn gains(&self) -> &PreviewGains {
+        &self.gains
+    }
+
+    /// Iterations of the cycle's bounded loops in the last [`WalkEngine::cycle`] (plan lookups
+    /// and plan edits); never above [`MAX_CYCLE_WORK`].
+    pub fn last_cycle_work(&self) -> u32 {
+        self.work
+    }
+
+    fn time(&self, tick: u64) -> f64 {
+        tick as f64 * CYCLE_TIME
+    }
+
+    fn sanitize(&self, c: &WalkCommand) -> (WalkCommand, CommandStatus) {
+        let v = [c.vx, c.vy, c.vtheta];
+        if !v.iter().all(|x| x.is_finite()) {
+            return (WalkCommand::default(), CommandStatus::NonFiniteZeroed);
+        }
+        let clamped =
+            WalkCommand::new(c.vx.clamp(-1.0, 1.0), c.vy.clamp(-1.0, 1.0), c.vtheta.clamp(-1.0, 1.0));
+        let status = if clamped == *c { CommandStatus::Accepted } else { CommandStatus::Clamped };
+        (clamped, status)
+    }
+
+    /// The ZMP reference at time `t`, with a moving index into the plan (`hint`), counting work.
+    fn zmp_at(&self, t: f64, hint: &mut usize, work: &mut u32) -> [f64; 2] {
+        while let Some(s) = self.plan.get(*hint) {
+            *work += 1;
+            if t < s.end() || *hint + 1 == self.plan.len() {
+                return s.zmp(t);
+            }
+            *hint += 1;
+        }
+        let (l, r) = (self.plan.left, self.plan.right);
+        [(l.x + r.x) / 2.0, (l.y + r.y) / 2.0]
+    }
+
+    fn feet_at(&self, t: f64, work: &mut u32) -> (FootState, FootState, Support) {
+        for k in 0..self.plan.len() {
+            *work += 1;
+            if let Some(s) = self.plan.get(k) {
+                if t < s.end() || k + 1 == self.plan.len() {
+                    return s.feet(t, self.params.steps.step_height);
+                }
+            }
+        }
+        let ground = |p| FootState { pose: p, lift: 0.0 };
+        (ground(self.plan.left), ground(self.plan.right), Support::Double)
+    }
+
+    /// One 10 ms cycle: plans, moves the CoM one sample, and returns the leg joint targets for
+    /// the end of the cycle. Errors only if the legs cannot reach the planned feet
+    /// ([`WalkError::Ik`]); bad commands are handled as [`CommandStatus`] says.
+    pub fn cycle(&mut self, input: &WalkInput) -> Result<WalkOutput, WalkError> {
+        let (command, command_status) = self.sanitize(&input.command);
+        let p = self.params;
+        let th = p.steps.stop_threshold;
+        let stop = command.vx.abs() < th && command.vy.abs() < th && command.vtheta.abs() < th;
+        let now = self.time(self.tick);
+        let mut work = self.plan.drop_finished(now);
+        let horizon = now + (PREVIEW_SAMPLES as f64 + 1.0) * CYCLE_TIME;
+        work += self.plan.extend(&p.steps, &command, stop, now, horizon);
+        // the preview: references p_ref(k + j), j = 0..=N, for both axes at once
+        let mut refs = [[0.0; 2]; PREVIEW_SAMPLES + 1];
+        let mut hint = 0;
+        for (j, r) in refs.iter_mut().enumerate() {
+            *r = self.zmp_at(self.time(self.tick + j as u64), &mut hint, &mut work);
+        }
+        for (axis, state) in self.axes.iter_mut().enumerate() {
+            state.step(&self.gains, |j| refs[j][axis]);
+        }
+        self.tick += 1;
+        let t = self.time(self.tick);
+        let (left_foot, right_foot, support) = self.feet_at(t, &mut work);
+        self.work = work;
+        // the torso: upright, the feet's mean yaw, the CoM minus its fixed offset
+        let yaw = (left_foot.pose.theta + right_foot.pose.theta) / 2.0;
+        let com = [self.axes[0].state[0], self.axes[1].state[0]];
+        let (s, c) = (sin(yaw), cos(yaw));
+        let o = &p.com_in_torso;
+        let torso = Pose2::new(com[0] - (c * o.x - s * o.y), com[1] - (s * o.x + c * o.y), yaw);
+        let h = p.torso_height();
+        let torso3 = Isometry3::new(Vector3::new(torso.x, torso.y, h), Vector3::z() * torso.theta);
+        let sole = |f: &FootState| {
+            torso3.inverse()
+                * Isometry3::new(Vector3::new(f.pose.x, f.pose.y, f.lift), Vector3::z() * f.pose.theta)
+        };
+        let (mut left, mut right) = legs_inverse(&sole(&left_foot), &sole(&right_foot))?;
+        // balance feedback on the support leg(s)
+        let zmp_reference = refs[1];
+        let zmp_error = input.measured_zmp.map(|m| {
+            let r = torso.inverse_transform(zmp_reference);
+            [r[0] - m[0], r[1] - m[1]]
+        });
+        let corr = p.balance.correction(input.gyro, zmp_error);
+        let apply = |q: &mut LegJoints, side: LegSide| {
+            let lim = side.limits();
+            q.hip_roll = lim[1].clamp(q.hip_roll + corr.hip_roll);
+            q.ankle_pitch = lim[4].clamp(q.ankle_pitch + corr.ankle_pitch);
+            q.ankle_roll = lim[5].clamp(q.ankle_roll + corr.ankle_roll);
+        };
+        if support != Support::Right {
+            apply(&mut left, LegSide::Left);
+        }
+        if support != Support::Left {
+            apply(&mut right, LegSide::Right);
+        }
+        let cart_zmp = [self.axes[0].zmp(&self.gains), self.axes[1].zmp(&self.gains)];
+        Ok(WalkOutput {
+            left,
+            right,
+            support,
+            odometry: torso,
+            walking: self.plan.len() > 0,
+            command,
+            command_status,
+            time: t,
+            zmp_reference,
+            cart_zmp,
+            com: [com[0], com[1], p.preview.com_height],
+            left_foot,
+            right_foot,
+        })
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn engine() -> WalkEngine {
+        WalkEngine::new(WalkParams::default()).unwrap()
+    }
+
+    fn input(vx: f64, vy: f64, vt: f64) -> WalkInput {
+        WalkInput { command: WalkCommand::new(vx, vy, vt), ..WalkInput::default() }
+    }
+
+    #[test]
+    fn standing_stays_standing() {
+        let mut e = engine();
+        for _ in 0..100 {
+            let o = e.cycle(&WalkInput::default()).unwrap();
+            assert!(!o.walking && o.support == Support::Double);
+            assert!(o.odometry.x.abs() < 1e-12 && o.odometry.y.abs() < 1e-12);
+            assert!(o.left.knee_pitch > 0.2, "knees bent at torso height 0.315");
+            assert_eq!(o.left.hip_yaw_pitch, o.right.hip_yaw_pitch);
+        }
+    }
+
+    #[test]
+    fn commands_are_clamped_or_zeroed() {
+        let mut e = engine();
+        let o = e.cycle(&input(2.0, -3.0, 0.5)).unwrap();
+        assert_eq!(o.command_status, CommandStatus::Clamped);
+        assert_eq!(o.command, WalkCommand::new(1.0, -1.0, 0.5));
+        let o = e.cycle(&input(f64::NAN, 0.0, 0.2)).unwrap();
+        assert_eq!(o.command_status, CommandStatus::NonFiniteZeroed);
+        assert_eq!(o.command, WalkCommand::default());
+        let o = e.cycle(&input(0.3, 0.0, f64::INFINITY)).unwrap();
+        assert_eq!(o.command_status, CommandStatus::NonFiniteZeroed);
+        assert!(o.joints().iter().all(|q| q.is_finite()));
+        let o = e.cycle(&input(0.3, 0.0, 0.0)).unwrap();
+        assert_eq!(o.command_status, CommandStatus::Accepted);
+    }
+
+    #[test]
+    fn bad_parameters_are_named() {
+        let mut p = WalkParams::default();
+        p.steps.step_period = 0.7;
+        assert!(matches!(WalkEngine::new(p), Err(WalkError::InvalidParameter("step_period"))));
+        let mut p = WalkParams::default();
+        p.preview.com_height = 0.5;
+        assert!(matches!(WalkEngine::new(p), Err(WalkError::InvalidParameter("preview.com_height"))));
+        let mut p = WalkParams::default();
+        p.balance.max_correction = f64::NAN;
+        assert!(matches!(WalkEngine::new(p), Err(WalkError::InvalidParameter("max_correction"))));
+    }
+
+    #[test]
+    fn gyro_feedback_moves_the_support_ankle_only() {
+        let run = |balance: BalanceParams, gyro: Option<[f64; 2]>| {
+            let mut e = WalkEngine::new(WalkParams { balance, ..WalkParams::default() }).unwrap();
+            let mut out = None;
+            for k in 0..150 {
+                let inp = WalkInput { gyro: if k == 149 { gyro } else { None }, ..input(1.0, 0.0, 0.0) };
+                out = Some(e.cycle(&inp).unwrap());
+            }
+            out.unwrap()
+        };
+        let open = run(BalanceParams::open_loop(), Some([0.4, 0.4]));
+        let none = run(BalanceParams::default(), None);
+        assert_eq!(open.joints(), none.joints(), "open loop ignores the gyro");
+        let fed = run(BalanceParams::default(), Some([0.4, 0.4]));
+        assert!(none.support != Support::Double, "the test samples single support");
+        let (sup, sw, sup_none, sw_none) = match none.support {
+            Support::Left => (fed.left, fed.right, none.left, none.right),
+            _ => (fed.right, fed.left, none.right, none.left),
+        };
+        assert!((sup.ankle_pitch - sup_none.ankle_pitch - 0.02).abs() < 1e-12);
+        assert!((sup.ankle_roll - sup_none.ankle_roll - 0.02).abs() < 1e-12);
+        assert_eq!(sw, sw_none, "the swing leg is not corrected");
+    }
+
+    #[test]
+    fn cycle_work_is_bounded() {
+        let mut e = engine();
+        let mut max = 0;
+        let commands =
+            [(1.0, 0.0, 0.0), (0.0, 1.0, 0.0), (0.0, 0.0, -1.0), (-1.0, 0.5, 0.5), (0.0, 0.0, 0.0)];
+        for (vx, vy, vt) in commands {
+            for _ in 0..300 {
+                e.cycle(&input(vx, vy, vt)).unwrap();
+                max = max.max(e.last_cycle_work());
+            }
+        }
+        assert!(max <= MAX_CYCLE_WORK, "{max} > {MAX_CYCLE_WORK}");
+        assert!(max >= PREVIEW_SAMPLES as u32, "the preview looks at every sample: {max}");
+    }
+}
