@@ -187,9 +187,17 @@ fn finite(p: &Isometry3<f64>) -> bool {
     p.translation.vector.iter().all(|v| v.is_finite()) && p.rotation.coords.iter().all(|v| v.is_finite())
 }
 
-/// The knee angle for a hip–ankle distance `d`, or the distance error.
-fn knee_for(side: LegSide, d: f64) -> Result<f64, IkError> {
+/// The knee angle for a hip–ankle distance `d`, or the distance error. With `reach` set, a
+/// distance beyond the stretched leg is added to `*reach` and the leg stretched (knee 0)
+/// towards the target instead.
+fn knee_for(side: LegSide, d: f64, reach: Option<&mut f64>) -> Result<f64, IkError> {
     let (l1, l2) = (THIGH_LENGTH, TIBIA_LENGTH);
+    if let Some(r) = reach {
+        if d > l1 + l2 && d.is_finite() {
+            *r = r.max(d - l1 - l2);
+            return Ok(0.0);
+        }
+    }
     if d > l1 + l2 {
         return Err(IkError::Unreachable { side, joint: None, excess: d - l1 - l2 });
     }
@@ -197,6 +205,14 @@ fn knee_for(side: LegSide, d: f64) -> Result<f64, IkError> {
         return Err(IkError::Unreachable { side, joint: None, excess: (l2 - l1).abs() - d });
     }
     Ok(((d * d - l1 * l1 - l2 * l2) / (2.0 * l1 * l2)).clamp(-1.0, 1.0).acos())
+}
+
+fn finite_joints(q: LegJoints) -> Result<LegJoints, IkError> {
+    if q.to_array().iter().all(|v| v.is_finite()) {
+        Ok(q)
+    } else {
+        Err(IkError::NonFinite)
+    }
 }
 
 fn check_limits(side: LegSide, q: LegJoints) -> Result<LegJoints, IkError> {
@@ -230,6 +246,11 @@ fn wrap(a: f64) -> f64 {
 /// triangle thigh–tibia) KneePitch and AnklePitch; the remaining hip rotation
 /// Rx(±π/4) M = Ry(HipYawPitch) Rx(HipRoll ± π/4) Ry(HipPitch) is a y–x–y Euler decomposition.
 pub fn inverse(side: LegSide, sole: &Isometry3<f64>) -> Result<LegJoints, IkError> {
+    check_limits(side, solve_full(side, sole, None)?)
+}
+
+/// [`inverse`] without the joint-range check (the distance is checked).
+fn solve_full(side: LegSide, sole: &Isometry3<f64>, reach: Option<&mut f64>) -> Result<LegJoints, IkError> {
     if !finite(sole) {
         return Err(IkError::NonFinite);
     }
@@ -240,7 +261,7 @@ pub fn inverse(side: LegSide, sole: &Isometry3<f64>) -> Result<LegJoints, IkErro
     let v = r.inverse() * (side.hip() - ankle);
     // the branch |AnkleRoll| < π/2 (the hip may lie below the ankle's xy plane in a deep crouch)
     let ankle_roll = if v.z >= 0.0 { v.y.atan2(v.z) } else { (-v.y).atan2(-v.z) };
-    let knee = knee_for(side, v.norm())?;
+    let knee = knee_for(side, v.norm(), reach)?;
     let w = rx(ankle_roll) * v;
     let (l1, l2) = (THIGH_LENGTH, TIBIA_LENGTH);
     let (ux, uz) = (-l1 * knee.sin(), l2 + l1 * knee.cos());
@@ -253,10 +274,7 @@ pub fn inverse(side: LegSide, sole: &Isometry3<f64>) -> Result<LegJoints, IkErro
     let hip_yaw_pitch = (s * n[(0, 1)]).atan2(s * n[(2, 1)]);
     let hip_pitch = (s * n[(1, 0)]).atan2(-s * n[(1, 2)]);
     let hip_roll = beta - s * FRAC_PI_4;
-    check_limits(
-        side,
-        LegJoints { hip_yaw_pitch, hip_roll, hip_pitch, knee_pitch: knee, ankle_pitch, ankle_roll },
-    )
+    finite_joints(LegJoints { hip_yaw_pitch, hip_roll, hip_pitch, knee_pitch: knee, ankle_pitch, ankle_roll })
 }
 
 /// Inverse kinematics of leg `side` for a given HipYawPitch (the shared joint): the five other
@@ -267,6 +285,16 @@ pub fn inverse_with_hip_yaw_pitch(
     side: LegSide,
     sole: &Isometry3<f64>,
     hip_yaw_pitch: f64,
+) -> Result<LegJoints, IkError> {
+    check_limits(side, solve_given(side, sole, hip_yaw_pitch, None)?)
+}
+
+/// [`inverse_with_hip_yaw_pitch`] without the joint-range check (the distance is checked).
+fn solve_given(
+    side: LegSide,
+    sole: &Isometry3<f64>,
+    hip_yaw_pitch: f64,
+    reach: Option<&mut f64>,
 ) -> Result<LegJoints, IkError> {
     if !finite(sole) || !hip_yaw_pitch.is_finite() {
         return Err(IkError::NonFinite);
@@ -279,17 +307,14 @@ pub fn inverse_with_hip_yaw_pitch(
     // the leg's plane through the ankle, on the branch |HipRoll| < π/2
     let rho = (p.y * p.y + p.z * p.z).sqrt();
     let (hip_roll, zp) = if p.z <= 0.0 { (p.y.atan2(-p.z), rho) } else { ((-p.y).atan2(p.z), -rho) };
-    let knee = knee_for(side, (p.x * p.x + zp * zp).sqrt())?;
+    let knee = knee_for(side, (p.x * p.x + zp * zp).sqrt(), reach)?;
     let (l1, l2) = (THIGH_LENGTH, TIBIA_LENGTH);
     let hip_pitch = wrap((-p.x).atan2(zp) - (l2 * knee.sin()).atan2(l1 + l2 * knee.cos()));
     let m = rx(-hip_roll) * (p0 * normal);
     let ankle_roll = (-m.y).atan2((m.x * m.x + m.z * m.z).sqrt());
     let sum = m.x.atan2(m.z);
     let ankle_pitch = wrap(sum - hip_pitch - knee);
-    check_limits(
-        side,
-        LegJoints { hip_yaw_pitch, hip_roll, hip_pitch, knee_pitch: knee, ankle_pitch, ankle_roll },
-    )
+    finite_joints(LegJoints { hip_yaw_pitch, hip_roll, hip_pitch, knee_pitch: knee, ankle_pitch, ankle_roll })
 }
 
 /// The yaw (about the sole's normal) by which joints `q` miss the sole orientation `sole`, rad:
@@ -312,6 +337,48 @@ pub fn legs_inverse(
     let left = inverse(LegSide::Left, left_sole)?;
     let right = inverse_with_hip_yaw_pitch(LegSide::Right, right_sole, left.hip_yaw_pitch)?;
     Ok((left, right))
+}
+
+/// How much [`legs_inverse_clamped`] had to give up.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct IkClamp {
+    /// The largest clamp of a joint into its range, rad.
+    pub joint: f64,
+    /// The largest hip–ankle distance beyond the stretched leg, m (the leg is then stretched
+    /// towards the target).
+    pub reach: f64,
+}
+
+impl IkClamp {
+    /// Whether both legs reached their targets exactly.
+    pub fn is_exact(&self) -> bool {
+        self.joint == 0.0 && self.reach == 0.0
+    }
+}
+
+/// [`legs_inverse`] for a walk, which must always send targets: solutions beyond a joint's
+/// range are clamped into it (HipYawPitch before the right leg is solved with it), and an
+/// ankle beyond the stretched leg gets the stretched leg pointing at it, instead of failing.
+/// Returns (left, right, what was clamped; [`IkClamp::is_exact`] when nothing was). Still an
+/// error for a non-finite target or an ankle closer to the hip than the folded leg.
+pub fn legs_inverse_clamped(
+    left_sole: &Isometry3<f64>,
+    right_sole: &Isometry3<f64>,
+) -> Result<(LegJoints, LegJoints, IkClamp), IkError> {
+    let clamp = |side: LegSide, q: LegJoints, worst: &mut f64| {
+        let lim = side.limits();
+        let a = q.to_array();
+        LegJoints::from_array(core::array::from_fn(|k| {
+            *worst = worst.max(lim[k].excess(a[k]));
+            lim[k].clamp(a[k])
+        }))
+    };
+    let mut c = IkClamp::default();
+    let left = solve_full(LegSide::Left, left_sole, Some(&mut c.reach))?;
+    let left = clamp(LegSide::Left, left, &mut c.joint);
+    let right = solve_given(LegSide::Right, right_sole, left.hip_yaw_pitch, Some(&mut c.reach))?;
+    let right = clamp(LegSide::Right, right, &mut c.joint);
+    Ok((left, right, c))
 }
 
 #[cfg(test)]
@@ -422,6 +489,33 @@ mod tests {
         assert!((ql.hip_yaw_pitch - exact_r.hip_yaw_pitch).abs() < 1e-12);
         assert!(sole_yaw_error(LegSide::Right, &qr, &r).abs() < 1e-12);
         assert!(ql.hip_yaw_pitch < -0.1, "turning the feet out opens the hips: {}", ql.hip_yaw_pitch);
+    }
+
+    #[test]
+    fn the_clamped_solver_stays_in_range() {
+        // beyond the hip roll's range: the strict solver fails, the clamped one clamps
+        let wide = Isometry3::translation(0.0, 0.24, -0.09);
+        let right = Isometry3::translation(0.0, -0.05, -0.25);
+        assert!(legs_inverse(&wide, &right).is_err());
+        let (l, r, c) = legs_inverse_clamped(&wide, &right).unwrap();
+        assert!(c.joint > 0.1 && c.reach == 0.0);
+        for (side, q) in [(LegSide::Left, l), (LegSide::Right, r)] {
+            for (v, lim) in q.to_array().iter().zip(side.limits()) {
+                assert!(lim.contains(*v, 0.0));
+            }
+        }
+        // inside the ranges it is the strict solver
+        let left = Isometry3::translation(0.01, 0.05, -0.25);
+        let (l, r, c) = legs_inverse_clamped(&left, &right).unwrap();
+        assert!(c.is_exact());
+        assert_eq!((l, r), legs_inverse(&left, &right).unwrap());
+        // too far: the stretched leg points at the target
+        let far = Isometry3::translation(0.0, 0.05, -0.4);
+        let (l, _, c) = legs_inverse_clamped(&far, &right).unwrap();
+        assert!((c.reach - (0.4 - 0.085 - crate::dimensions::LEG_LENGTH)).abs() < 1e-12, "{c:?}");
+        assert!(l.knee_pitch == 0.0 && l.hip_pitch.abs() < 1e-12);
+        let near = Isometry3::translation(0.0, 0.05, -0.085 - crate::dimensions::FOOT_HEIGHT);
+        assert!(legs_inverse_clamped(&near, &right).is_err());
     }
 
     #[test]

@@ -8,7 +8,7 @@
 //!    looking 80 samples of ZMP reference ahead;
 //! 4. the feet (support foot fixed, swing foot on its [profile](swing)) and the torso (the CoM
 //!    minus a fixed offset, upright, at a fixed height, with the feet's mean yaw) give the soles
-//!    in the torso frame, and [`crate::leg_ik::legs_inverse`] the joints;
+//!    in the torso frame, and [`crate::leg_ik::legs_inverse_clamped`] the joints;
 //! 5. the [balance feedback](balance) adds its corrections to the support leg(s).
 //!
 //! **The CoM approximation:** the whole body's centre of mass is taken as a fixed point of the
@@ -32,7 +32,7 @@ pub use balance::BalanceParams;
 pub use planner::{FootOutline, FootState, Pose2, StepParams, Support, WalkCommand};
 pub use preview::{PreviewError, PreviewGains, PreviewParams, PREVIEW_SAMPLES};
 
-use crate::leg_ik::{legs_inverse, IkError, LegJoints, LegSide};
+use crate::leg_ik::{legs_inverse_clamped, IkClamp, IkError, LegJoints, LegSide};
 use planner::{cos, sin, Plan, PLAN_CAPACITY};
 use preview::CartAxis;
 
@@ -160,6 +160,9 @@ pub struct WalkOutput {
     pub left_foot: FootState,
     /// The right foot's planned place.
     pub right_foot: FootState,
+    /// What the leg IK had to clamp this cycle (nothing normally; otherwise the soles miss
+    /// their planned poses slightly).
+    pub ik_clamped: IkClamp,
 }
 
 impl WalkOutput {
@@ -193,8 +196,10 @@ pub enum WalkError {
     InvalidParameter(&'static str),
     /// The preview gains could not be computed.
     Preview(PreviewError),
-    /// The legs cannot reach the planned feet (a bug or extreme parameters); the engine's state
-    /// advanced, so the next cycle continues the plan.
+    /// The leg IK failed: a non-finite target, or an ankle closer to the hip than the folded
+    /// leg (a bug or extreme parameters; joint ranges and the stretched leg's reach are
+    /// clamped instead, see [`WalkOutput::ik_clamped`]). The engine's state advanced, so the
+    /// next cycle continues the plan.
     Ik(IkError),
 }
 
@@ -332,7 +337,7 @@ impl WalkEngine {
             torso3.inverse()
                 * Isometry3::new(Vector3::new(f.pose.x, f.pose.y, f.lift), Vector3::z() * f.pose.theta)
         };
-        let (mut left, mut right) = legs_inverse(&sole(&left_foot), &sole(&right_foot))?;
+        let (mut left, mut right, ik_clamped) = legs_inverse_clamped(&sole(&left_foot), &sole(&right_foot))?;
         // balance feedback on the support leg(s)
         let zmp_reference = refs[1];
         let zmp_error = input.measured_zmp.map(|m| {
@@ -367,6 +372,7 @@ impl WalkEngine {
             com: [com[0], com[1], p.preview.com_height],
             left_foot,
             right_foot,
+            ik_clamped,
         })
     }
 }

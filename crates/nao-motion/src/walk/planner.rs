@@ -451,7 +451,9 @@ impl Plan {
                         Pose2::new(m[0], m[1], (self.left.theta + self.right.theta) / 2.0)
                     };
                     let from = self.midpoint();
-                    self.regular(p, command, t0, p.start_stop_double_support, Some(from))
+                    // a walk from standing starts at the far end of the preview window, so the
+                    // controller sees it coming and moves the CoM smoothly from rest
+                    self.regular(p, command, t0.max(until), p.start_stop_double_support, Some(from))
                 }
                 (Some(StepKind::Regular | StepKind::Close), false) => {
                     self.regular(p, command, t0, p.step_period * p.double_support_ratio, None)
