@@ -170,8 +170,8 @@ mod tests {
                 let j = joint(&u, &format!("{side}{}", names[k]));
                 assert!((j.limit.lower - limits[k].lower).abs() < 1e-12, "{} lower", j.name);
                 assert!((j.limit.upper - limits[k].upper).abs() < 1e-12, "{} upper", j.name);
-                for c in 0..3 {
-                    assert!((j.axis.xyz[c] - axis[k][c]).abs() < 1e-8, "{} axis", j.name);
+                for (got, want) in j.axis.xyz.iter().zip(axis[k]) {
+                    assert!((got - want).abs() < 1e-8, "{} axis", j.name);
                 }
             }
         }

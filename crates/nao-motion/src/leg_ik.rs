@@ -154,6 +154,23 @@ impl core::fmt::Display for IkError {
     }
 }
 
+// float functions without std, called through nalgebra's (libm) traits
+fn atan2(y: f64, x: f64) -> f64 {
+    nalgebra::RealField::atan2(y, x)
+}
+fn sin(x: f64) -> f64 {
+    nalgebra::ComplexField::sin(x)
+}
+fn cos(x: f64) -> f64 {
+    nalgebra::ComplexField::cos(x)
+}
+fn acos(x: f64) -> f64 {
+    nalgebra::ComplexField::acos(x)
+}
+fn sqrt(x: f64) -> f64 {
+    nalgebra::ComplexField::sqrt(x)
+}
+
 fn rx(a: f64) -> Rotation3<f64> {
     Rotation3::from_axis_angle(&Vector3::x_axis(), a)
 }
@@ -204,7 +221,7 @@ fn knee_for(side: LegSide, d: f64, reach: Option<&mut f64>) -> Result<f64, IkErr
     if d < (l2 - l1).abs() {
         return Err(IkError::Unreachable { side, joint: None, excess: (l2 - l1).abs() - d });
     }
-    Ok(((d * d - l1 * l1 - l2 * l2) / (2.0 * l1 * l2)).clamp(-1.0, 1.0).acos())
+    Ok(acos(((d * d - l1 * l1 - l2 * l2) / (2.0 * l1 * l2)).clamp(-1.0, 1.0)))
 }
 
 fn finite_joints(q: LegJoints) -> Result<LegJoints, IkError> {
@@ -260,19 +277,19 @@ fn solve_full(side: LegSide, sole: &Isometry3<f64>, reach: Option<&mut f64>) -> 
     // the hip seen from the ankle, in the foot's axes
     let v = r.inverse() * (side.hip() - ankle);
     // the branch |AnkleRoll| < π/2 (the hip may lie below the ankle's xy plane in a deep crouch)
-    let ankle_roll = if v.z >= 0.0 { v.y.atan2(v.z) } else { (-v.y).atan2(-v.z) };
+    let ankle_roll = if v.z >= 0.0 { atan2(v.y, v.z) } else { atan2(-v.y, -v.z) };
     let knee = knee_for(side, v.norm(), reach)?;
     let w = rx(ankle_roll) * v;
     let (l1, l2) = (THIGH_LENGTH, TIBIA_LENGTH);
-    let (ux, uz) = (-l1 * knee.sin(), l2 + l1 * knee.cos());
-    let ankle_pitch = wrap(ux.atan2(uz) - w.x.atan2(w.z));
+    let (ux, uz) = (-l1 * sin(knee), l2 + l1 * cos(knee));
+    let ankle_pitch = wrap(atan2(ux, uz) - atan2(w.x, w.z));
     // M = R Rx(−ar) Ry(−(k + a)) = P(q0) Rx(roll) Ry(pitch); N = Rx(±π/4) M = Ry(q0) Rx(roll ± π/4) Ry(pitch)
     let n = rx(s * FRAC_PI_4) * r * rx(-ankle_roll) * ry(-(knee + ankle_pitch));
     let n = n.matrix();
-    let sin_b = s * (n[(1, 0)] * n[(1, 0)] + n[(1, 2)] * n[(1, 2)]).sqrt();
-    let beta = sin_b.atan2(n[(1, 1)]);
-    let hip_yaw_pitch = (s * n[(0, 1)]).atan2(s * n[(2, 1)]);
-    let hip_pitch = (s * n[(1, 0)]).atan2(-s * n[(1, 2)]);
+    let sin_b = s * sqrt(n[(1, 0)] * n[(1, 0)] + n[(1, 2)] * n[(1, 2)]);
+    let beta = atan2(sin_b, n[(1, 1)]);
+    let hip_yaw_pitch = atan2(s * n[(0, 1)], s * n[(2, 1)]);
+    let hip_pitch = atan2(s * n[(1, 0)], -s * n[(1, 2)]);
     let hip_roll = beta - s * FRAC_PI_4;
     finite_joints(LegJoints { hip_yaw_pitch, hip_roll, hip_pitch, knee_pitch: knee, ankle_pitch, ankle_roll })
 }
@@ -305,14 +322,14 @@ fn solve_given(
     let p0 = pelvis(side, hip_yaw_pitch).inverse();
     let p = p0 * (ankle - side.hip());
     // the leg's plane through the ankle, on the branch |HipRoll| < π/2
-    let rho = (p.y * p.y + p.z * p.z).sqrt();
-    let (hip_roll, zp) = if p.z <= 0.0 { (p.y.atan2(-p.z), rho) } else { ((-p.y).atan2(p.z), -rho) };
-    let knee = knee_for(side, (p.x * p.x + zp * zp).sqrt(), reach)?;
+    let rho = sqrt(p.y * p.y + p.z * p.z);
+    let (hip_roll, zp) = if p.z <= 0.0 { (atan2(p.y, -p.z), rho) } else { (atan2(-p.y, p.z), -rho) };
+    let knee = knee_for(side, sqrt(p.x * p.x + zp * zp), reach)?;
     let (l1, l2) = (THIGH_LENGTH, TIBIA_LENGTH);
-    let hip_pitch = wrap((-p.x).atan2(zp) - (l2 * knee.sin()).atan2(l1 + l2 * knee.cos()));
+    let hip_pitch = wrap(atan2(-p.x, zp) - atan2(l2 * sin(knee), l1 + l2 * cos(knee)));
     let m = rx(-hip_roll) * (p0 * normal);
-    let ankle_roll = (-m.y).atan2((m.x * m.x + m.z * m.z).sqrt());
-    let sum = m.x.atan2(m.z);
+    let ankle_roll = atan2(-m.y, sqrt(m.x * m.x + m.z * m.z));
+    let sum = atan2(m.x, m.z);
     let ankle_pitch = wrap(sum - hip_pitch - knee);
     finite_joints(LegJoints { hip_yaw_pitch, hip_roll, hip_pitch, knee_pitch: knee, ankle_pitch, ankle_roll })
 }
@@ -324,7 +341,7 @@ pub fn sole_yaw_error(side: LegSide, q: &LegJoints, sole: &Isometry3<f64>) -> f6
     let got = forward(side, q).rotation;
     let d = sole.rotation.inverse() * got;
     let x = d * Vector3::x();
-    x.y.atan2(x.x)
+    atan2(x.y, x.x)
 }
 
 /// Both legs as the robot moves them: the left leg's exact solution for `left_sole`, and the

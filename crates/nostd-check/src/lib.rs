@@ -18,3 +18,23 @@ pub extern "C" fn naopick_check_geom(u: f64, v: f64) -> f64 {
         Err(_) => 0.0,
     }
 }
+
+/// Keeps the motion layer reachable: builds the walking engine (the Riccati solve), runs one
+/// 10 ms cycle and samples a keyframe motion, all without an allocator.
+#[no_mangle]
+pub extern "C" fn naopick_check_motion(vx: f64) -> f64 {
+    use nao_motion::keyframes::KeyframeMotion;
+    use nao_motion::walk::{WalkCommand, WalkEngine, WalkInput, WalkParams};
+    let mut engine = match WalkEngine::new(WalkParams::default()) {
+        Ok(e) => e,
+        Err(_) => return 0.0,
+    };
+    let input = WalkInput { command: WalkCommand::new(vx, 0.0, 0.0), ..WalkInput::default() };
+    let walk = match engine.cycle(&input) {
+        Ok(o) => o.joints().iter().sum::<f64>(),
+        Err(_) => 0.0,
+    };
+    let motion = KeyframeMotion::<26, 8>::from_frames(&[(1.0, [vx; 26])]);
+    let key = motion.ok().and_then(|m| m.sample(0.5, Some(&[0.0; 26]))).map_or(0.0, |q| q[0]);
+    walk + key
+}

@@ -81,7 +81,7 @@ pub(crate) fn cos(x: f64) -> f64 {
     nalgebra::ComplexField::cos(x)
 }
 
-/// The sole's outline in its own frame for the **left** foot, m (NAO_FACTS §5, [CLIP]: x
+/// The sole's outline in its own frame for the **left** foot, m (NAO_FACTS §5, \[CLIP\]: x
 /// −47..+110 mm, y −38..+50 mm, the outer side +y); the right foot is its mirror.
 #[derive(Debug, Clone, Copy, PartialEq)]
 #[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
@@ -473,6 +473,7 @@ impl Plan {
         self.foot(side).transform([p.zmp_offset_x, 0.0])
     }
 
+    #[allow(clippy::too_many_arguments)] // a private constructor: every field of the step
     fn step_with(
         &self,
         kind: StepKind,

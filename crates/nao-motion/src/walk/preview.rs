@@ -185,7 +185,7 @@ impl PreviewGains {
             }
             change = if norm > 0.0 { diff / norm } else { diff };
         }
-        if !(change < 1e-9) {
+        if change.is_nan() || change >= 1e-9 {
             return Err(PreviewError::NotConverged(change));
         }
         let pb = mat_vec(&pm, &bt);
