@@ -177,11 +177,11 @@ fn straight_at_full_speed_is_0_0952_m_per_s() {
     let (a, b) = (&out[299], &out[999]);
     let speed = (b.odometry.x - a.odometry.x) / (b.time - a.time);
     println!("straight: {speed:.5} m/s, {st:?}");
+    st.assert_walk_ok();
+    st.assert_no_clamping();
     assert!((speed - 0.0952).abs() < 0.05 * 0.0952, "speed {speed}");
     assert!(b.odometry.y.abs() < 0.01 && b.odometry.theta.abs() < 1e-9, "{:?}", b.odometry);
     assert!(out.iter().all(|o| o.walking));
-    st.assert_walk_ok();
-    st.assert_no_clamping();
 }
 
 #[test]

@@ -272,8 +272,8 @@ mod tests {
         for _ in 0..10 {
             m = mat_mul(&m, &m); // Ãc^(2^10)
         }
-        let norm = m.iter().flatten().map(|v| v.abs()).fold(0.0, f64::max);
-        assert!(norm < 1e-6, "closed loop not stable: ‖Ãc^1024‖ = {norm}");
+        // (NaN-aware: an unstable loop overflows to inf and NaN)
+        assert!(m.iter().flatten().all(|v| v.abs() < 1e-6), "closed loop not stable: Ãc^1024 = {m:?}");
     }
 
     #[test]
