@@ -14,6 +14,21 @@
 //! operations (the preview gains come from a Riccati equation iterated a fixed number of times
 //! at construction). Fallible functions return typed errors; none panics or returns NaN.
 //! Parameter structs implement `serde` traits with the optional `serde` feature.
+//!
+//! ```
+//! use nao_motion::walk::{WalkCommand, WalkEngine, WalkInput, WalkParams};
+//! let mut params = WalkParams::default();
+//! params.steps.step_period = 0.42; // the fastest step: 0.0952 m/s at vx = 1
+//! let mut engine = WalkEngine::new(params).unwrap(); // solves the preview gains once
+//! let input = WalkInput { command: WalkCommand::new(1.0, 0.0, 0.0), ..WalkInput::default() };
+//! let mut out = engine.cycle(&input).unwrap();
+//! for _ in 0..500 {
+//!     out = engine.cycle(&input).unwrap(); // every 10 ms
+//! }
+//! assert!(out.walking && out.odometry.x > 0.3); // 5 s, less the 0.8 s start
+//! let targets: [f64; 12] = out.joints(); // LHipYawPitch … RAnkleRoll
+//! assert!(targets.iter().all(|q| q.is_finite()));
+//! ```
 #![cfg_attr(not(test), no_std)]
 #![deny(missing_docs)]
 
