@@ -15,6 +15,8 @@ M = [
  ("ik: no reach check", "src/leg_ik.rs", "    if d > l1 + l2 {\n        return Err", "    if d > 10.0 {\n        return Err", "--lib leg_ik::tests::unreachable_and_non_finite_targets_are_errors"),
  ("preview: feedback sign flipped (Ac = A + BK, u = +K x)", "src/walk/preview.rs", "let mut u = -g.integral * self.error_sum - (0..3)", "let mut u = g.integral * self.error_sum + (0..3)", "--lib walk::preview::tests::tracks_a_ramp_of_the_reference_with_preview"),
  ("preview: closed loop built with the wrong sign", "src/walk/preview.rs", "ac[i][j] -= bt[i] * k[j];", "ac[i][j] += bt[i] * k[j];", "--lib walk::preview::tests::closed_loop_is_stable"),
+ ("preview: 10 % less state feedback in the preview recursion", "src/walk/preview.rs", "ac[i][j] -= bt[i] * k[j];", "ac[i][j] -= 0.9 * bt[i] * k[j];", "--lib walk::preview::tests::gains_match_an_independent_doubling_solution"),
+ ("preview: Riccati weight R 1e-5 for 1e-6", "src/walk/preview.rs", "r_jerk: 1e-6,", "r_jerk: 1e-5,", "--lib walk::preview::tests::gains_match_an_independent_doubling_solution"),
  ("preview: preview term dropped (ramp test)", "src/walk/preview.rs", "            u -= gp * reference(j + 1);", "            let _ = (gp, reference(j + 1));", "--lib walk::preview::tests::tracks_a_ramp_of_the_reference_with_preview"),
  ("preview: preview term dropped (gain shape)", "src/walk/preview.rs", "        preview[0] = -k[0];", "        preview[0] = k[0];", "--lib walk::preview::tests::preview_gains_have_kajitas_shape"),
  ("walk: preview term dropped (CoM tracking over 10 s)", "src/walk/preview.rs", "            u -= gp * reference(j + 1);", "            let _ = (gp, reference(j + 1));", "--test walk straight_at_full_speed"),

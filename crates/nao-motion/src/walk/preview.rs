@@ -293,6 +293,27 @@ mod tests {
     }
 
     #[test]
+    fn gains_match_an_independent_doubling_solution() {
+        // scripts/preview_gains_reference.py: the same DARE solved by the structure-preserving
+        // doubling algorithm in pure Python (z_c 0.25, T 0.01, Qe 1, R 1e-6)
+        let g = gains();
+        let close = |a: f64, b: f64| (a - b).abs() <= 1e-9 * b.abs();
+        assert!(close(g.integral, 656.6831863051684), "G_i {}", g.integral);
+        for (got, want) in g.state.iter().zip([22857.579311518828, 4092.3776579396995, 76.95764791695507]) {
+            assert!(close(*got, want), "G_x {got} vs {want}");
+        }
+        for (j, want) in [
+            (1, -656.6831863051684),
+            (2, -766.5075443375212),
+            (10, -901.6881199117612),
+            (40, -132.31566657703164),
+            (80, -10.800036601922589),
+        ] {
+            assert!(close(g.preview[j - 1], want), "G_p({j}) {} vs {want}", g.preview[j - 1]);
+        }
+    }
+
+    #[test]
     fn tracks_a_ramp_of_the_reference_with_preview() {
         // the reference ramps by 5 cm over 0.2 s from k = 100 (like a double support): the CoM
         // moves before it (preview), the ZMP error stays within 1 cm, and the CoM ends at rest
