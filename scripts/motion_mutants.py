@@ -26,6 +26,8 @@ M = [
  ("walk: ZMP 6 cm ahead of the sole", "src/walk/planner.rs", "self.foot(side).transform([p.zmp_offset_x, 0.0])", "self.foot(side).transform([p.zmp_offset_x, side.sign() * 0.06])", "--test walk straight_at_full_speed"),
  ("walk: half turn per step", "src/walk/planner.rs", "let dtheta = c.vtheta * p.max_step_theta;", "let dtheta = c.vtheta * p.max_step_theta / 2.0;", "--test walk turning_at_full_rate"),
  ("walk: no foot clearance", "src/walk/planner.rs", "    let y = y.max(y1).max(y2);", "    let y = y.max(y1 * 0.0).max(y2 * 0.0);", "--test walk turning_at_full_rate"),
+ ("walk: feet may open beyond MaxStepY", "src/walk/planner.rs", "let y = (m * nominal.y).min(p.max_step_y);", "let y = m * nominal.y;", "--test walk changing_commands"),
+ ("walk: no yaw reduction when keeping clear needs more than MaxStepY", "src/walk/planner.rs", "        if m * rel.y <= p.max_step_y + 1e-12 {", "        if true {", "--lib walk::planner::tests::the_swing_foot_stays_within_max_step_y"),
  ("walk: sideways on every step", "src/walk/planner.rs", "let dy = if c.vy * s > 0.0 {", "let dy = if c.vy * s != 0.0 {", "--test walk sideways_opens"),
  ("walk: closing step to half the separation", "src/walk/planner.rs", "let target = support.compose(&Pose2::new(0.0, s * p.foot_separation, 0.0));", "let target = support.compose(&Pose2::new(0.0, s * p.foot_separation / 2.0, 0.0));", "--test walk stop_brings"),
  ("walk: no final double support", "src/walk/planner.rs", "ds: p.start_stop_double_support,\n            ss: 0.0,", "ds: 0.01,\n            ss: 0.0,", "--test walk stop_brings"),

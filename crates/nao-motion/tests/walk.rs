@@ -34,6 +34,7 @@ struct Stats {
     min_zmp_margin: f64,
     min_foot_gap: f64,
     max_right_yaw_error: f64,
+    max_separation: f64,
     max_ik_clamp: f64,
     max_reach_clamp: f64,
     clamped_cycles: usize,
@@ -125,6 +126,16 @@ impl Stats {
         };
         self.min_zmp_margin = self.min_zmp_margin.min(margin(&poly, o.zmp_reference));
         self.min_foot_gap = self.min_foot_gap.min(gap(&l, &r));
+        // MaxStepY is the largest foot separation: with both feet down, in the frame of the
+        // foot that was placed relative to the other (the smaller of the two readings)
+        let sep = match o.support {
+            Support::Double => {
+                let (l, r) = (o.left_foot.pose, o.right_foot.pose);
+                l.inverse().compose(&r).y.abs().min(r.inverse().compose(&l).y.abs())
+            }
+            _ => 0.0,
+        };
+        self.max_separation = self.max_separation.max(sep);
         let e = ((o.cart_zmp[0] - o.zmp_reference[0]).powi(2) + (o.cart_zmp[1] - o.zmp_reference[1]).powi(2))
             .sqrt();
         self.max_zmp_error = self.max_zmp_error.max(e);
@@ -160,6 +171,7 @@ impl Stats {
             -self.min_zmp_margin
         );
         assert!(self.min_foot_gap > 0.0, "feet overlap by {}", -self.min_foot_gap);
+        assert!(self.max_separation <= 0.14 + 1e-9, "feet opened to {} m", self.max_separation);
         assert!(self.max_zmp_error < 0.01, "cart-table ZMP off the reference by {} m", self.max_zmp_error);
     }
 
@@ -309,9 +321,8 @@ fn changing_commands_keep_every_invariant() {
         run(&mut e, cmd(0.0, 0.0, 0.0), 3.0, &mut st);
         println!("period {period}: {st:?}");
         st.assert_walk_ok();
-        // extreme combined commands may ask a joint beyond its range: rare, small, clamped
-        assert!(st.max_ik_clamp < 0.05 && st.max_reach_clamp < 0.005, "{st:?}");
-        assert!(st.clamped_cycles * 20 < st.cycles, "{st:?}");
+        // with the feet kept within MaxStepY no joint leaves its range
+        st.assert_no_clamping();
         assert!(e.last_cycle_work() <= nao_motion::walk::MAX_CYCLE_WORK);
     }
 }

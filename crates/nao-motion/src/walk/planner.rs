@@ -20,7 +20,8 @@
 //! body yaw, so the feet's relative yaw alternates between ±vθ·MaxStepTheta. On the step that
 //! closes the feet (toe in) and the one that opens them (heel in), the swing foot is set further
 //! out if needed so that the feet's rectangles keep [`StepParams::min_foot_gap`] between them:
-//! the feet never cross or touch.
+//! the feet never cross or touch. The feet never open beyond MaxStepY either: where keeping
+//! clear would need more, that step turns less and the next ones make it up.
 
 use super::swing::{lift, smoothstep};
 use crate::leg_ik::LegSide;
@@ -522,7 +523,7 @@ impl Plan {
         let half = Pose2::new(0.0, 0.0, dtheta / 2.0);
         self.body = self.body.compose(&half).compose(&Pose2::new(dx, dy, 0.0)).compose(&half);
         let nominal = self.body.compose(&Pose2::new(0.0, s * p.foot_separation / 2.0, 0.0));
-        let target = support.compose(&keep_clear(p, swing, &support.inverse().compose(&nominal)));
+        let target = support.compose(&place_swing_foot(p, swing, &support.inverse().compose(&nominal)));
         let from = zmp_from.unwrap_or_else(|| self.zmp_point(p, swing));
         let to = self.zmp_point(p, support_side);
         let ss = p.step_period * (1.0 - p.double_support_ratio);
@@ -571,6 +572,25 @@ fn first_swing(c: &WalkCommand) -> LegSide {
     } else {
         LegSide::Left
     }
+}
+
+/// The swing foot's target `nominal` (in the support foot's frame) made feasible: its lateral
+/// distance capped at MaxStepY, then [`keep_clear`] of the support foot; if keeping clear would
+/// open the feet beyond MaxStepY, the foot's yaw relative to the support foot is reduced (to
+/// 3/4, 1/2, 1/4, 0 — at most five tries, parallel feet always fit) and the turn lost on this
+/// step is made up by the next ones (the body plan keeps its yaw).
+pub(crate) fn place_swing_foot(p: &StepParams, swing: LegSide, nominal: &Pose2) -> Pose2 {
+    let m = swing.sign();
+    let y = (m * nominal.y).min(p.max_step_y);
+    let mut rel = keep_clear(p, swing, &Pose2::new(nominal.x, m * y, nominal.theta));
+    for k in 1..=4 {
+        if m * rel.y <= p.max_step_y + 1e-12 {
+            break;
+        }
+        let f = 1.0 - k as f64 / 4.0;
+        rel = keep_clear(p, swing, &Pose2::new(nominal.x, m * y, nominal.theta * f));
+    }
+    rel
 }
 
 /// The swing foot's target `rel` (in the support foot's frame) moved outwards, if needed, so
@@ -622,6 +642,21 @@ mod tests {
         // toe-in by MaxStepTheta would overlap: widened
         let rel = Pose2::new(0.0, 0.095, -0.349);
         assert!(keep_clear(&p, LegSide::Left, &rel).y > 0.11);
+    }
+
+    #[test]
+    fn the_swing_foot_stays_within_max_step_y() {
+        let p = StepParams::default();
+        // toe-in by 0.5 rad with the foot behind: clear only at 0.174 m, so the yaw gives way
+        let got = place_swing_foot(&p, LegSide::Left, &Pose2::new(-0.04, 0.095, -0.5));
+        assert!(got.y <= p.max_step_y + 1e-12, "{got:?}");
+        assert!(got.theta.abs() < 0.5 && got.theta <= 0.0, "{got:?}");
+        assert_eq!(keep_clear(&p, LegSide::Left, &got), got, "still clear");
+        // mirrored for the right foot, and a nominal step beyond MaxStepY is capped
+        let got = place_swing_foot(&p, LegSide::Right, &Pose2::new(-0.04, -0.095, 0.5));
+        assert!(got.y >= -p.max_step_y - 1e-12 && got.theta.abs() < 0.5, "{got:?}");
+        let got = place_swing_foot(&p, LegSide::Left, &Pose2::new(0.0, 0.2, 0.0));
+        assert_eq!(got, Pose2::new(0.0, p.max_step_y, 0.0));
     }
 
     #[test]
