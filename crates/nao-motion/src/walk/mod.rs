@@ -456,6 +456,30 @@ mod tests {
     }
 
     #[test]
+    fn zmp_feedback_reads_the_measurement_in_the_torso_ground_frame() {
+        let balance = BalanceParams { ankle_pitch_per_zmp_error: 1.0, ..BalanceParams::open_loop() };
+        let mut e = WalkEngine::new(WalkParams { balance, ..WalkParams::default() }).unwrap();
+        for _ in 0..150 {
+            e.cycle(&input(1.0, 0.0, 0.5)).unwrap();
+        }
+        // what this cycle plans, then the same cycle with the ZMP measured 1 cm behind it
+        let plain = e.clone().cycle(&input(1.0, 0.0, 0.5)).unwrap();
+        let r = plain.odometry.inverse_transform(plain.zmp_reference);
+        let at = |dx: f64| {
+            let inp = WalkInput { measured_zmp: Some([r[0] - dx, r[1]]), ..input(1.0, 0.0, 0.5) };
+            e.clone().cycle(&inp).unwrap()
+        };
+        assert_eq!(at(0.0).joints(), plain.joints(), "no error, no correction");
+        let fed = at(0.01);
+        let (got, want) = match plain.support {
+            Support::Left => (fed.left.ankle_pitch, plain.left.ankle_pitch),
+            Support::Right => (fed.right.ankle_pitch, plain.right.ankle_pitch),
+            Support::Double => (fed.left.ankle_pitch, plain.left.ankle_pitch),
+        };
+        assert!((got - want - 0.01).abs() < 1e-12, "{got} vs {want}");
+    }
+
+    #[test]
     fn cycle_work_is_bounded() {
         let mut e = engine();
         let mut max = 0;
