@@ -1,6 +1,6 @@
 //! The robot model: `assets/nao_v33.urdf` loaded with urdf-rs into a kinematic tree (links
 //! with their masses, inertias and shapes; joints with axes, limits and mimics) and forward
-//! kinematics of every link; the inverse kinematics are in [`ik`].
+//! kinematics of every link; the inverse kinematics are in `model/ik.rs`.
 
 use nalgebra::{Isometry3, Matrix3, Translation3, UnitQuaternion, Vector3};
 use std::collections::HashMap;

@@ -1,8 +1,10 @@
 //! The robot's two cameras: each one's true calibration (perturbed for "another robot"), its
-//! renderer and its latest YUYV frame with time and sequence number.
+//! renderer and its latest YUYV frame with time and sequence number; what the world draws
+//! (cubes and the links' shapes) and when it renders.
 
+use super::{link_role, World};
 use crate::render::{Renderer, Room, Solid, H, W};
-use nalgebra::Isometry3;
+use nalgebra::{Isometry3, Point3, Vector3};
 use nao_geom::camera::CameraModel;
 use rand::Rng;
 
@@ -66,5 +68,77 @@ impl CameraStream {
     /// Whether the renderer reuses the room's image while the camera rests.
     pub fn set_room_reuse(&mut self, on: bool) {
         self.renderer.set_room_reuse(on);
+    }
+}
+
+impl World {
+    pub(super) fn solids(&self) -> Vec<Solid> {
+        let half = Vector3::repeat(self.params.cubes.size / 2.0);
+        let mut out: Vec<Solid> = (0..self.cube_count())
+            .filter_map(|i| Some(Solid { pose: self.cube_pose(i)?, half, colour: self.colours[i] }))
+            .collect();
+        let poses = self.links_in_room();
+        for (i, link) in self.model.links().iter().enumerate() {
+            if !link_role(&link.name).drawn {
+                continue;
+            }
+            for s in &link.shapes {
+                out.push(Solid {
+                    pose: poses[i] * s.link_from_shape,
+                    half: s.kind.box_half_extents(),
+                    colour: [215.0, 215.0, 212.0],
+                });
+            }
+        }
+        out
+    }
+
+    pub(super) fn render(&mut self) {
+        let Some(cam) = self.frame_in_room("CameraBottom_frame") else { return };
+        let solids = self.solids();
+        let blur = self.gait.walking();
+        self.bottom.capture(
+            self.t,
+            &cam,
+            blur,
+            &self.room,
+            &solids,
+            self.params.camera.pixel_noise,
+            &mut self.rng,
+        );
+    }
+
+    /// Whether the renderers reuse the room's image while a camera is at rest (default on;
+    /// the frames are the same either way).
+    pub fn set_render_reuse(&mut self, on: bool) {
+        self.bottom.set_room_reuse(on);
+        self.top.set_room_reuse(on);
+    }
+
+    /// Renders the bottom camera's view now (between its 15 Hz frames) and returns it; it
+    /// becomes the latest frame.
+    pub fn render_bottom(&mut self) -> &[u8] {
+        self.render();
+        self.bottom.frame()
+    }
+
+    /// Renders the top camera's view now (the controller only streams the bottom camera, so
+    /// the top one is rendered on request) and returns the frame.
+    pub fn render_top(&mut self) -> &[u8] {
+        if let Some(cam) = self.frame_in_room("CameraTop_frame") {
+            let solids = self.solids();
+            let noise = self.params.camera.pixel_noise;
+            self.top.capture(self.t, &cam, false, &self.room, &solids, noise, &mut self.rng);
+        }
+        self.top.frame()
+    }
+
+    /// The pixel where a room point appears in the bottom camera, if in view.
+    pub fn project_room_point(&self, p: Vector3<f64>) -> Option<(f64, f64)> {
+        let cam = self.frame_in_room("CameraBottom_frame")?;
+        let c = cam.inverse() * Point3::from(p);
+        let optical = nao_geom::frames::Point3::<nao_geom::frames::Optical>::new(-c.y, -c.z, c.x);
+        let px = self.bottom.model.project_in_domain(&optical).ok()?;
+        self.bottom.model.contains(px).then_some((px.x, px.y))
     }
 }

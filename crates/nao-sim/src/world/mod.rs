@@ -32,13 +32,13 @@ pub use params::{PhysicsMode, SimParams, SimParamsError};
 
 use crate::model::{JointAngles, RobotModel};
 use crate::physics::{Materials, Physics};
-use crate::render::{Room, Solid};
+use crate::render::Room;
 use cameras::CameraStream;
 use gait::{Gait, LegIndices};
 use grasp::Grasp;
 use hazards::Hazards;
 use motions::Motions;
-use nalgebra::{Isometry3, Point3 as NPoint3, Translation3, UnitQuaternion, Vector3};
+use nalgebra::{Isometry3, Translation3, UnitQuaternion, Vector3};
 use nao_geom::camera::{CameraModel, Distortion, Intrinsics, BOTTOM_CAMERA_V33, ROBOT_TO_ROBOT_SIGMA};
 use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
@@ -404,42 +404,6 @@ impl World {
         self.links_in_room().get(l).copied()
     }
 
-    fn solids(&self) -> Vec<Solid> {
-        let half = Vector3::repeat(self.params.cubes.size / 2.0);
-        let mut out: Vec<Solid> = (0..self.cube_count())
-            .filter_map(|i| Some(Solid { pose: self.cube_pose(i)?, half, colour: self.colours[i] }))
-            .collect();
-        let poses = self.links_in_room();
-        for (i, link) in self.model.links().iter().enumerate() {
-            if !link_role(&link.name).drawn {
-                continue;
-            }
-            for s in &link.shapes {
-                out.push(Solid {
-                    pose: poses[i] * s.link_from_shape,
-                    half: s.kind.box_half_extents(),
-                    colour: [215.0, 215.0, 212.0],
-                });
-            }
-        }
-        out
-    }
-
-    fn render(&mut self) {
-        let Some(cam) = self.frame_in_room("CameraBottom_frame") else { return };
-        let solids = self.solids();
-        let blur = self.gait.walking();
-        self.bottom.capture(
-            self.t,
-            &cam,
-            blur,
-            &self.room,
-            &solids,
-            self.params.camera.pixel_noise,
-            &mut self.rng,
-        );
-    }
-
     /// Advances the world by `seconds` (cycles of `timing.dt`, frames at the camera rate).
     pub fn step(&mut self, seconds: f64) {
         let n = (seconds / self.params.timing.dt).round().max(1.0) as usize;
@@ -506,40 +470,6 @@ impl World {
     pub fn read_encoders(&mut self) -> JointAngles {
         let sigma = self.params.body.encoder_sigma;
         encoder_reading(self.body.joint_angles(), self.body.encoder_offsets(), sigma, &mut self.rng)
-    }
-
-    /// Whether the renderers reuse the room's image while a camera is at rest (default on;
-    /// the frames are the same either way).
-    pub fn set_render_reuse(&mut self, on: bool) {
-        self.bottom.set_room_reuse(on);
-        self.top.set_room_reuse(on);
-    }
-
-    /// Renders the bottom camera's view now (between its 15 Hz frames) and returns it; it
-    /// becomes the latest frame.
-    pub fn render_bottom(&mut self) -> &[u8] {
-        self.render();
-        self.bottom.frame()
-    }
-
-    /// Renders the top camera's view now (the controller only streams the bottom camera, so
-    /// the top one is rendered on request) and returns the frame.
-    pub fn render_top(&mut self) -> &[u8] {
-        if let Some(cam) = self.frame_in_room("CameraTop_frame") {
-            let solids = self.solids();
-            let noise = self.params.camera.pixel_noise;
-            self.top.capture(self.t, &cam, false, &self.room, &solids, noise, &mut self.rng);
-        }
-        self.top.frame()
-    }
-
-    /// The pixel where a room point appears in the bottom camera, if in view.
-    pub fn project_room_point(&self, p: Vector3<f64>) -> Option<(f64, f64)> {
-        let cam = self.frame_in_room("CameraBottom_frame")?;
-        let c = cam.inverse() * NPoint3::from(p);
-        let optical = nao_geom::frames::Point3::<nao_geom::frames::Optical>::new(-c.y, -c.z, c.x);
-        let px = self.bottom.model.project_in_domain(&optical).ok()?;
-        self.bottom.model.contains(px).then_some((px.x, px.y))
     }
 }
 
