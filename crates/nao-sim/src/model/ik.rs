@@ -14,7 +14,7 @@ impl RobotModel {
         self.ik_leg(side, ankle_from_hip, 0.0).map(|(q, _)| q)
     }
 
-    /// The joint indices of a leg's chain, in [`LEG_CHAIN`] order (HipYawPitch … AnkleRoll),
+    /// The joint indices of a leg's chain, in [`LEG_CHAIN`](super::LEG_CHAIN) order (HipYawPitch … AnkleRoll),
     /// resolved when the model was loaded.
     pub fn leg_joints(&self, side: LegSide) -> Result<[usize; 6], ModelError> {
         self.leg_joints[side as usize]
