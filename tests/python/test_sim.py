@@ -176,3 +176,48 @@ def test_experiment_parameters_and_plot(tmp_path):
         assert has("#d73027", 20), "failed trials are drawn"
     with pytest.raises(SystemExit):
         plot.main(["--trials", "0"])
+
+
+def test_dynamic_robot_stands_falls_when_pushed_and_reports_its_truth():
+    sim = naopick.Simulation(3, robot_pose=(0.0, 0.0, 0.0), cube=(0.5, 0.0), physics="dynamic")
+    assert sim.physics == "dynamic"
+    sim.step(0.5)
+    t0 = sim.truth()
+    assert set(t0) >= {"torso_position", "torso_rpy", "com", "fallen", "cube_held", "cubes"}
+    assert not t0["fallen"] and not t0["cube_held"]
+    assert 0.25 < t0["torso_position"][2] < 0.4
+    assert t0["cubes"].shape == (1, 3) and abs(t0["cubes"][0, 0] - 0.5) < 1e-3
+    sim.step(1.0)
+    drift = np.linalg.norm(np.subtract(sim.truth()["torso_position"], t0["torso_position"]))
+    assert drift < 0.002, f"stands still: {drift}"
+    sim.push((80.0, 0.0, 0.0), 0.1)  # 8 N.s
+    sim.step(3.0)
+    t1 = sim.truth()
+    assert t1["fallen"] and t1["torso_position"][2] < 0.2
+
+
+def test_pushes_need_the_dynamic_robot_and_bad_arguments_raise():
+    sim = naopick.Simulation(3)
+    assert sim.physics == "kinematic"
+    with pytest.raises(ValueError, match="dynamic"):
+        sim.push((1.0, 0.0, 0.0), 0.1)
+    with pytest.raises(ValueError, match="physics"):
+        naopick.Simulation(3, physics="rigid")
+    with pytest.raises(ValueError, match="motion"):
+        sim.play_motion("dance")
+    dyn = naopick.Simulation(3, physics="dynamic")
+    with pytest.raises(ValueError):
+        dyn.push((float("nan"), 0.0, 0.0), 0.1)
+    with pytest.raises(ValueError, match="duration"):
+        dyn.push((1.0, 0.0, 0.0), -1.0)
+
+
+def test_play_motion_bows_the_kinematic_robot():
+    sim = naopick.Simulation(4, robot_pose=(0.0, 0.0, 0.0), cube=(0.5, 0.3))
+    z0 = sim.truth()["torso_position"][2]
+    sim.play_motion("bow_down")
+    sim.step(3.5)
+    assert sim.truth()["torso_position"][2] < z0 - 0.05, "bowed: the torso is lower"
+    sim.play_motion("stand_up")
+    sim.step(3.5)
+    assert abs(sim.truth()["torso_position"][2] - z0) < 0.01
