@@ -24,19 +24,22 @@ pub const W: usize = 320;
 /// Image size.
 pub const H: usize = 240;
 
-/// Room geometry and colours.
-#[derive(Clone, Debug, PartialEq)]
+/// Room geometry and colours (`[room]` of `assets/sim.toml`).
+#[derive(Clone, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
+#[serde(default, deny_unknown_fields)]
 pub struct Room {
-    /// Half the side of the square floor, m (1.0 for the thesis's 2 m room).
+    /// Half the side of the square floor, m (§5.7: the thesis's 2 m x 2 m room).
     pub half_size: f64,
-    /// Wall height, m.
+    /// Wall height, m (ours: 0.3; the thesis: a white border).
     pub wall_height: f64,
-    /// Floor RGB (unsaturated brown).
+    /// Floor RGB (§5.7: unsaturated; ours: brown 150, 128, 112).
     pub floor: [f32; 3],
-    /// Wall RGB (white).
+    /// Wall RGB (§5.7: white).
     pub wall: [f32; 3],
-    /// Beyond the room (unsaturated grey).
+    /// Beyond the room (ours: unsaturated grey).
     pub outside: [f32; 3],
+    /// RGB the robot's links are drawn in (ours: the Nao's light grey).
+    pub robot: [f32; 3],
 }
 
 impl Default for Room {
@@ -47,6 +50,7 @@ impl Default for Room {
             floor: [150.0, 128.0, 112.0],
             wall: [238.0, 238.0, 234.0],
             outside: [120.0, 120.0, 118.0],
+            robot: [215.0, 215.0, 212.0],
         }
     }
 }

@@ -86,7 +86,7 @@ impl World {
                 out.push(Solid {
                     pose: poses[i] * s.link_from_shape,
                     half: s.kind.box_half_extents(),
-                    colour: [215.0, 215.0, 212.0],
+                    colour: self.room.robot,
                 });
             }
         }

@@ -178,7 +178,7 @@ impl World {
         another_robot: bool,
     ) -> Result<Self, WorldError> {
         params.validate()?;
-        let half = Room::default().half_size;
+        let half = params.room.half_size;
         for (index, c) in cubes.iter().enumerate() {
             let (x, y) = (c.position.x, c.position.y);
             let finite = x.is_finite() && y.is_finite() && c.position.z.is_finite();
@@ -199,7 +199,7 @@ impl World {
             }
             true_camera = perturbed_camera(&BOTTOM_CAMERA_V33, &mut rng);
         }
-        let room = Room::default();
+        let room = params.room.clone();
         let poses: Vec<Isometry3<f64>> = cubes
             .iter()
             .map(|c| {

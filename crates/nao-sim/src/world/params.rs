@@ -284,6 +284,8 @@ pub struct SimParams {
     pub physics: PhysicsMode,
     /// The rigid-body robot's parameters (used with `physics = "dynamic"`).
     pub dynamic: crate::dynamic::DynamicParams,
+    /// The room's size and colours.
+    pub room: crate::render::Room,
     /// The loop's timing.
     pub timing: TimingParams,
     /// The walk.
@@ -360,7 +362,9 @@ impl SimParams {
                 other => other.to_string(),
             })
         })?;
-        let positive: [(&'static str, f64); 9] = [
+        let positive: [(&'static str, f64); 11] = [
+            ("room.half_size", self.room.half_size),
+            ("room.wall_height", self.room.wall_height),
             ("timing.dt", self.timing.dt),
             ("timing.camera_period", self.timing.camera_period),
             ("gait.step_hz", self.gait.step_hz),
