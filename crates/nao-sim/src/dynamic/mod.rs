@@ -51,8 +51,10 @@
 //! rapier's API is f32 glam; conversions to nalgebra's f64 happen in this module only.
 
 pub mod body;
+pub mod motion;
 pub mod motors;
 pub mod sensors;
+pub mod support;
 
 use nalgebra::{Isometry3, Point3, Quaternion, Translation3, UnitQuaternion, Vector3};
 use rapier3d::prelude::*;
@@ -332,6 +334,7 @@ pub struct DynamicNao {
     motors: motors::Motors,
     sensors: sensors::SensorState,
     fallen: bool,
+    fall_manager: bool,
 }
 
 impl DynamicNao {
@@ -364,7 +367,7 @@ impl DynamicNao {
         let bodies = body::build(world, model, &params, q, room_from_nao)?;
         let motors = motors::Motors::new(model, &bodies, q);
         let sensors = sensors::SensorState::new(&bodies, seed);
-        let mut nao = Self { params, bodies, motors, sensors, fallen: false };
+        let mut nao = Self { params, bodies, motors, sensors, fallen: false, fall_manager: true };
         nao.read_sensors(world)?;
         Ok(nao)
     }
@@ -439,7 +442,7 @@ impl DynamicNao {
         self.sensors.read(world, &self.bodies, &self.params)?;
         let s = self.sensors.latest();
         let tilt = (s.roll.cos() * s.pitch.cos()).clamp(-1.0, 1.0).acos();
-        if tilt > self.params.fall_tilt {
+        if self.fall_manager && tilt > self.params.fall_tilt {
             self.fallen = true;
         }
         Ok(())
@@ -448,6 +451,13 @@ impl DynamicNao {
     /// The sensors read at the end of the last cycle (with their noise).
     pub fn sensors(&self) -> &DynamicSensors {
         self.sensors.latest()
+    }
+
+    /// Enables or disables the fall manager (NAOqi `setFallManagerEnabled`): a motion that
+    /// tilts the torso on purpose beyond [`DynamicParams::fall_tilt`] (the bow, §5.4) turns it
+    /// off. Enabled at insertion. Does not clear a latched fall.
+    pub fn set_fall_manager(&mut self, enabled: bool) {
+        self.fall_manager = enabled;
     }
 
     /// Whether the fall manager has detected a fall (latched).
