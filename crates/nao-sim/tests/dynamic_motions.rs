@@ -148,7 +148,22 @@ fn bows_onto_the_left_arm_and_holds() {
     let load = left_arm_load(&r, &hold.last);
     let right = load_on(&r, &hold.last, &["r_fingers", "r_thumb"]);
     let feet = load_on(&r, &hold.last, &["l_ankle", "r_ankle"]);
-    eprintln!("hold: feet {feet:.1} N, right fingers {right:.1} N");
+    // the margin without the right hand's contacts (the grasping hand should not be a support)
+    let rh: Vec<usize> = ["r_fingers", "r_thumb"].iter().map(|n| r.model.link(n).unwrap()).collect();
+    let pts: Vec<nalgebra::Point2<f64>> = hold
+        .last
+        .contacts
+        .iter()
+        .filter(|c| !collider_link(&r.world, &r.nao, c.collider).is_some_and(|l| rh.contains(&l)))
+        .map(|c| nalgebra::Point2::new(c.point.x, c.point.y))
+        .collect();
+    let c = hold.last.com;
+    let without_right = nao_sim::dynamic::support::com_margin(
+        &nao_sim::dynamic::support::support_polygon(&pts),
+        nalgebra::Point2::new(c.x, c.y),
+    );
+    eprintln!("hold: feet {feet:.1} N, right fingers {right:.1} N, margin without the right hand {without_right:.4} m");
+    assert!(without_right > 0.01, "the right hand holds the robot up: margin without it {without_right}");
     let w = weight(&r);
     let creep = (after.translation.vector - before.translation.vector).norm();
     eprintln!(
@@ -196,6 +211,32 @@ fn sits_and_stands_five_times() {
     );
     assert!(worst > 0.0, "CoM margin {worst}");
     assert!(moved < 0.02 && dz.abs() < 0.01, "moved {moved} m, height {dz} m");
+}
+
+/// As [`sits_and_stands_five_times`], 20 times (the count; ignored: ~30 s).
+#[test]
+#[ignore = "slow: 20 cycles"]
+fn sits_and_stands_twenty_times() {
+    let mut r = setup(8, None);
+    let start = r.nao.torso_pose(&r.world).unwrap();
+    let mut worst = f64::INFINITY;
+    for c in 0..20 {
+        let down = Motion::named(&r.model, r.nao.setpoints(), &[(1.5, "crouch"), (1.0, "sitting")]).unwrap();
+        let sit = phase(&mut r, &down, 1.0, 0.0);
+        let up = motion::stand_up(&r.model, r.nao.setpoints());
+        let stand = phase(&mut r, &up, 1.0, 0.0);
+        assert!(
+            sit.stray.is_empty() && stand.stray.is_empty(),
+            "cycle {c}: {:?} {:?}",
+            sit.stray,
+            stand.stray
+        );
+        worst = worst.min(sit.worst).min(stand.worst);
+    }
+    let end = r.nao.torso_pose(&r.world).unwrap();
+    let moved = (end.translation.vector - start.translation.vector).xy().norm();
+    eprintln!("20 cycles: worst margin {worst:.4} m, moved {:.1} mm", moved * 1e3);
+    assert!(worst > 0.0 && moved < 0.02, "margin {worst}, moved {moved}");
 }
 
 /// The whole §5.4–5.6 sequence: bow → hold 5 s → sit up → stand up. Known to fail (ignored):
