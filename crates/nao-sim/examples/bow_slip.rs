@@ -5,6 +5,7 @@
 //! standing Nao frame) in the Nao frame bowed (1 s into the hold) less that standing — the Nao
 //! frame on the floor midway between the two soles (ground truth), x along the soles' mean
 //! heading. No noise is drawn on the result: what varies is the physics' response.
+//! Measured (50 bows): mean e (+5.2, +4.9) mm, σ (1.5, 5.8) mm; x 2.1..8.8 mm, y −7.1..15.7 mm.
 use nalgebra::{Isometry3, Point3, Translation3, UnitQuaternion, Vector3};
 use nao_sim::dynamic::motion::{self, Motion};
 use nao_sim::dynamic::{room_world, DynamicNao, DynamicParams};

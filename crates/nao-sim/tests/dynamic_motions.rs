@@ -50,6 +50,8 @@ fn setup(seed: u64, q0: Option<Vec<f64>>) -> Run {
 /// the last support.
 struct Phase {
     worst: f64,
+    /// Cycles with the centre of mass outside the support polygon.
+    outside: usize,
     worst_at: f64,
     stray: Vec<String>,
     last: Support,
@@ -62,7 +64,11 @@ fn phase(r: &mut Run, m: &Motion, hold: f64, margin_from: f64) -> Phase {
     let Run { model, world, nao } = r;
     let allowed: Vec<usize> = SUPPORT_LINKS.iter().map(|n| model.link(n).unwrap()).collect();
     let mut touched = Vec::new();
+    let mut outside = 0;
     motion::play(world, nao, m, hold, |t, s| {
+        if s.margin <= 0.0 {
+            outside += 1;
+        }
         if t >= margin_from && s.margin < worst.0 {
             worst = (s.margin, t);
         }
@@ -84,7 +90,7 @@ fn phase(r: &mut Run, m: &Motion, hold: f64, margin_from: f64) -> Phase {
     }
     stray.sort();
     stray.dedup();
-    Phase { worst: worst.0, worst_at: worst.1, stray, last: s }
+    Phase { worst: worst.0, outside, worst_at: worst.1, stray, last: s }
 }
 
 fn weight(r: &Run) -> f64 {
@@ -138,10 +144,13 @@ fn bows_onto_the_left_arm_and_holds() {
     let m = motion::bow_down(&r.model, r.nao.setpoints());
     let bow = phase(&mut r, &m, 0.5, 0.0);
     eprintln!(
-        "bow: worst margin {:.4} m at {:.2} s (the tipping onto the hand), stray {:?}",
-        bow.worst, bow.worst_at, bow.stray
+        "bow: worst margin {:.4} m at {:.2} s (the tipping onto the hand), {} cycles outside, stray {:?}",
+        bow.worst, bow.worst_at, bow.outside, bow.stray
     );
     assert!(bow.stray.is_empty(), "touched the floor: {:?}", bow.stray);
+    // the CoM leaves the feet before the hand lands (unavoidable with the soles flat, see
+    // motion.rs): measured 0.67 s
+    assert!(bow.outside < 100, "{} cycles with the CoM outside the support", bow.outside);
     let before = r.nao.torso_pose(&r.world).unwrap();
     let hold = phase(&mut r, &Motion::new(m.end().to_vec(), vec![]), 5.0, 0.0);
     let after = r.nao.torso_pose(&r.world).unwrap();

@@ -10,6 +10,25 @@
 //! rate-limit. The postures were designed with forward kinematics ([`torso_from_nao`],
 //! [`fk_center_of_mass`], [`lowest_point`]: `examples/bow_design.rs`) and checked in the
 //! dynamics (`tests/dynamic_motions.rs`, with [`super::support`]).
+//!
+//! Measured (default [`super::DynamicParams`], full stiffness):
+//! - **The bow's geometry** (FK, soles flat): the straight left arm reaches the floor only when
+//!   the torso's z axis is within ~0.16 rad of the floor (a grid over hips, knees, ankles and
+//!   the left shoulder, `bow_design search`), and then the centre of mass is ≥ 5.6 cm beyond
+//!   the toes. So the bowed posture leans 1.41 rad (z axis 0.16 rad from the floor; eq. 3.16's
+//!   divisor sin 0.16 = 0.16) and the robot must tip onto its hand: during the bow the CoM is
+//!   outside the support for 0.67 s, 4.5 cm at worst, before the hand lands.
+//! - **The hold** (5 s): margin 3.5 cm (2.8 cm without the right fingers, which touch with
+//!   0.7 N), the left arm carries 33 of 49 N, the torso creeps 1.7 mm.
+//! - **Sitting and standing from the squat**: margin ≥ 4.2 cm every cycle, 20 cycles in a row,
+//!   0.2 mm drift.
+//! - **Sitting up from the bow fails**: the arm at its full reach cannot push — the hand
+//!   leaves the floor as soon as the torso rises, the CoM still beyond the toes, and the robot
+//!   falls on its face (the ignored test `bow_hold_sit_up_stand_up`; a random search over two
+//!   sit-up keyframes, 41 tries, found none that works). A kneeling bow is the likely way out.
+//! - **The bow's displacement of the Nao frame** (`examples/bow_slip.rs`, 50 bows with
+//!   seeded ±0.01 rad starting joints and ±2 % timing): e = p_down − p_up has mean
+//!   (+5.2, +4.9) mm and σ (1.5, 5.8) mm, against the thesis's σ (7.7, 31.2) mm (Fig. 5.3).
 
 use std::collections::BTreeMap;
 use std::sync::OnceLock;
