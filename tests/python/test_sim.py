@@ -221,3 +221,21 @@ def test_play_motion_bows_the_kinematic_robot():
     sim.play_motion("stand_up")
     sim.step(3.5)
     assert abs(sim.truth()["torso_position"][2] - z0) < 0.01
+
+
+def test_any_scene_on_the_floor_and_clear_errors_for_impossible_ones():
+    near_wall = naopick.Simulation(1, robot_pose=(0.0, 0.0, 0.0), cube=(0.95, -0.95, "green"))
+    assert near_wall.cubes.shape == (1, 3)
+    several = naopick.Simulation(1, robot_pose=(0.0, 0.0, 0.0), cube=[(0.5, 0.0), (-0.5, 0.3, "red")])
+    assert several.cubes.shape == (2, 3)
+    empty = naopick.Simulation(1, robot_pose=(0.0, 0.0, 0.0), cube=[])
+    assert empty.cubes.shape == (0, 3)
+    assert empty.run_trial(time_limit=60.0).failure_reason == "room is empty"
+    with pytest.raises(ValueError, match="inside the walls"):
+        naopick.Simulation(1, cube=(0.99, 0.0))
+    with pytest.raises(ValueError, match="feet"):
+        naopick.Simulation(1, robot_pose=(0.2, 0.1, 0.0), cube=(0.25, 0.1))
+    with pytest.raises(ValueError, match="robot pose"):
+        naopick.Simulation(1, robot_pose=(0.95, 0.0, 0.0), cube=(0.0, 0.0))
+    with pytest.raises(ValueError, match="colour"):
+        naopick.Simulation(1, cube=[(0.5, 0.0, "purple")])

@@ -222,11 +222,33 @@ pub trait Observer {
 /// The world of a set-up with the simulator's parameters: the one place a trial's world is
 /// built (the CLI, the experiment and Python use it).
 pub fn world_of(setup: &TrialSetup, sim: &SimParams) -> Result<World, WorldError> {
-    let colour = colour_rgb(&setup.cube.2).unwrap_or([25.0, 55.0, 190.0]);
+    world_of_scene(setup.seed, setup.robot, setup.robot_pose, std::slice::from_ref(&setup.cube), sim)
+}
+
+/// A world of any scene in the room: the robot at `robot_pose`, the cubes `(x, y, colour
+/// name)` (none, one or several; each on the floor, clear of the walls and of the robot's feet,
+/// at the set-up's yaw). An unknown colour or a cube off the floor is an error.
+pub fn world_of_scene(
+    seed: u64,
+    robot: RobotKind,
+    robot_pose: [f64; 3],
+    cubes: &[(f64, f64, String)],
+    sim: &SimParams,
+) -> Result<World, WorldError> {
     let z = sim.cubes.size / 2.0;
-    let cube =
-        Cube { position: Vector3::new(setup.cube.0, setup.cube.1, z), yaw: sim.cubes.setup_yaw, colour };
-    World::new(setup.seed, setup.robot_pose, vec![cube], sim.clone(), setup.robot == RobotKind::Another)
+    let mut placed = Vec::with_capacity(cubes.len());
+    for (index, (x, y, colour)) in cubes.iter().enumerate() {
+        let Some(rgb) = colour_rgb(colour) else {
+            return Err(WorldError::Cube {
+                index,
+                x: *x,
+                y: *y,
+                why: "colour must be blue, red, green or yellow",
+            });
+        };
+        placed.push(Cube { position: Vector3::new(*x, *y, z), yaw: sim.cubes.setup_yaw, colour: rgb });
+    }
+    World::new(seed, robot_pose, placed, sim.clone(), robot == RobotKind::Another)
 }
 
 /// Runs one trial to its end (or its time limit).

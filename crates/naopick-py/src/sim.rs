@@ -6,7 +6,8 @@ use nao_control::robot::{CameraId, Motion, Robot};
 use nao_control::ControlParams;
 use nao_sim::model::RobotModel;
 use nao_sim::trial::{
-    run_experiment as run_exp, run_trial_in, table, trial_seed, world_of, RobotKind, TrialResult, TrialSetup,
+    run_experiment as run_exp, run_trial_in, table, trial_seed, world_of_scene, RobotKind, TrialResult,
+    TrialSetup,
 };
 use nao_sim::world::{colour_rgb, PhysicsMode, SimParams, World};
 use numpy::{PyArray1, PyArray2, PyArrayMethods};
@@ -184,8 +185,9 @@ fn sim_params(path: Option<&std::path::Path>) -> PyResult<SimParams> {
 impl PySimulation {
     /// Simulation(seed, robot="nominal"|"another", robot_pose=None, cube=None, params=None,
     /// sim_params=None): robot_pose (x, y, theta) of the Nao frame in the room (centre =
-    /// (0, 0)); cube (x, y) or (x, y, colour) with colour blue|red|green|yellow; None = random
-    /// (as TrialSetup.random). `params`: the control parameters' TOML file used by
+    /// (0, 0)); cube (x, y) or (x, y, colour) with colour blue|red|green|yellow, or a list of
+    /// them (an empty list: no cube); None = random (as TrialSetup.random). Any scene on the
+    /// floor is allowed; a cube in a wall or under the robot's feet is a ValueError. `params`: the control parameters' TOML file used by
     /// `run_trial` (None: the thesis's values); `sim_params`: the simulator's (the form of
     /// assets/sim.toml; None: its defaults).
     #[new]
@@ -208,18 +210,15 @@ impl PySimulation {
             for (v, n) in [(x, "robot_pose.x"), (y, "robot_pose.y"), (th, "robot_pose.theta")] {
                 finite(v, n)?;
             }
-            if x.abs() > 0.9 || y.abs() > 0.9 {
-                return Err(value_error("robot_pose must lie inside the room (|x|, |y| <= 0.9 m)"));
-            }
             setup.robot_pose = [x, y, th];
         }
-        if let Some(c) = cube {
+        let one = |c: &Bound<'_, PyAny>| -> PyResult<(f64, f64, String)> {
             let (x, y, colour): (f64, f64, String) = if let Ok((x, y)) = c.extract::<(f64, f64)>() {
                 (x, y, "blue".into())
             } else if let Ok(t) = c.extract::<(f64, f64, String)>() {
                 t
             } else {
-                return Err(value_error("cube must be (x, y) or (x, y, colour)"));
+                return Err(value_error("a cube must be (x, y) or (x, y, colour)"));
             };
             finite(x, "cube.x")?;
             finite(y, "cube.y")?;
@@ -228,15 +227,21 @@ impl PySimulation {
                     "cube colour must be blue, red, green or yellow, got {colour:?}"
                 )));
             }
-            if x.abs() > 0.7 || y.abs() > 0.7 {
-                return Err(value_error("cube must lie at least 0.30 m from the border (|x|, |y| <= 0.7 m)"));
+            Ok((x, y, colour))
+        };
+        let cubes: Vec<(f64, f64, String)> = match cube {
+            None => vec![setup.cube.clone()],
+            // a list of cubes (possibly empty: no cube in the room)
+            Some(c) if c.is_instance_of::<pyo3::types::PyList>() => {
+                c.try_iter()?.map(|item| one(&item?)).collect::<PyResult<_>>()?
             }
-            setup.cube = (x, y, colour);
-        }
+            Some(c) => vec![one(c)?],
+        };
         if let Some(p) = physics {
             sim.physics = p.parse::<PhysicsMode>().map_err(value_error)?;
         }
-        let world = world_of(&setup, &sim).map_err(|e| value_error(e.to_string()))?;
+        let world = world_of_scene(seed, kind, setup.robot_pose, &cubes, &sim)
+            .map_err(|e| value_error(e.to_string()))?;
         Ok(Self { world, params: control })
     }
     /// The physics of the robot's body: "kinematic" or "dynamic".

@@ -125,6 +125,12 @@ pub enum WorldError {
     /// The rigid-body robot could not be built.
     #[error("dynamic robot: {0}")]
     Dynamic(#[from] crate::dynamic::DynamicError),
+    /// The robot's pose is not on the floor.
+    #[error("robot pose: {why}")]
+    Robot {
+        /// What is wrong.
+        why: &'static str,
+    },
     /// A cube lies outside the floor or inside the robot.
     #[error("cube {index} at ({x:.3}, {y:.3}): {why}")]
     Cube {
@@ -186,6 +192,21 @@ impl World {
             if !finite || x.abs() > half - r || y.abs() > half - r {
                 return Err(WorldError::Cube { index, x, y, why: "must lie on the floor, inside the walls" });
             }
+            // the standing robot's footprint in its Nao frame (the feet, NAO_FACTS §5: x from
+            // −0.047 to 0.110 m, y within ±0.1 m), widened by the cube's half edge
+            let (dx, dy) = (x - robot_pose[0], y - robot_pose[1]);
+            let (s, c) = robot_pose[2].sin_cos();
+            let (fx, fy) = (c * dx + s * dy, -s * dx + c * dy);
+            if (-0.047 - r..=0.110 + r).contains(&fx) && fy.abs() <= 0.1 + r {
+                return Err(WorldError::Cube { index, x, y, why: "intersects the robot's feet" });
+            }
+        }
+        let margin = 0.12;
+        let finite_pose = robot_pose.iter().all(|v| v.is_finite());
+        if !finite_pose || robot_pose[0].abs() > half - margin || robot_pose[1].abs() > half - margin {
+            return Err(WorldError::Robot {
+                why: "the Nao frame must lie on the floor, 0.12 m inside the walls",
+            });
         }
         let model = RobotModel::nao_v33();
         let mut rng = ChaCha8Rng::seed_from_u64(seed);
