@@ -8,12 +8,15 @@
 //! The controller talks to a robot only through the [`robot::Robot`] trait, so the same code
 //! drives nao-sim or a real Nao. The machine's cycle is a pure step from one context to its
 //! outputs ([`PickUp::step`]: commands, transition, [`Event`]s with typed [`ControlError`]s);
-//! [`PickUp::cycle`] runs it on a robot. `#![no_std]`, no `alloc`; the `std` feature adds TOML
+//! [`PickUp::cycle`] runs it on a robot; [`executive::Controller`] runs it under the
+//! fixed-period executive, as the trials do. `#![no_std]`, no `alloc`; the `std` feature adds TOML
 //! loading of [`params::ControlParams`].
 #![no_std]
 #![deny(missing_docs)]
 #![deny(clippy::unwrap_used, clippy::expect_used)]
 
+pub mod budget;
+pub mod executive;
 pub mod ibvs;
 pub mod laws;
 pub mod machine;

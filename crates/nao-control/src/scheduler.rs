@@ -186,38 +186,23 @@ impl<const N: usize> Executive<N> {
     }
 }
 
-/// The default schedule of the pick-up loop at a 15 Hz camera tick: vision + head + walk
-/// every frame, IBVS every 300 ms (every 4.5 ticks rounds up to 5, i.e. 333 ms; with a 30 Hz
-/// tick it is exactly 9 ticks). Budgets in Geode cycles: vision 1.0 M instructions per frame
-/// measured by callgrind, doubled for a single-issue core without SSE2; the rest are small.
-pub fn pickup_schedule_30hz() -> Result<Schedule<4>, ScheduleError> {
-    Schedule::new(
-        [
-            TaskSpec { name: "vision", period_ticks: 2, offset_ticks: 0, budget_cycles: 2_500_000 },
-            TaskSpec { name: "head+walk", period_ticks: 2, offset_ticks: 0, budget_cycles: 200_000 },
-            TaskSpec { name: "ibvs", period_ticks: 9, offset_ticks: 1, budget_cycles: 300_000 },
-            TaskSpec { name: "state machine", period_ticks: 2, offset_ticks: 1, budget_cycles: 200_000 },
-        ],
-        1.0 / 30.0,
-        GEODE_HZ,
-    )
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::executive::{pickup_schedule, CONTROL, IBVS, VISION};
 
     #[test]
     fn default_schedule_is_feasible_and_runs_without_overrun() {
-        let s = pickup_schedule_30hz().unwrap();
+        let s = pickup_schedule(1).unwrap();
         assert!(s.utilization() < 0.5);
         let mut ex = Executive::new(s);
         for _ in 0..900 {
             ex.tick(|i| s.tasks()[i].budget_cycles / 2);
         }
         assert_eq!(ex.overrun_ticks(), 0);
-        assert_eq!(ex.stats(0).runs, 450);
-        assert_eq!(ex.stats(2).runs, 100);
+        assert_eq!(ex.stats(VISION).runs, 450);
+        assert_eq!(ex.stats(IBVS).runs, 100);
+        assert_eq!(ex.stats(CONTROL).runs, 900);
     }
 
     #[test]
@@ -237,17 +222,25 @@ mod tests {
 
     #[test]
     fn injected_overrun_is_detected_and_the_loop_goes_on() {
-        let s = pickup_schedule_30hz().unwrap();
+        let s = pickup_schedule(1).unwrap();
         let mut ex = Executive::new(s);
         let tick_cycles = s.tick_cycles();
+        let vision_budget = s.tasks()[VISION].budget_cycles;
         for k in 0..20u64 {
-            ex.tick(|i| if k == 4 && i == 0 { tick_cycles * 2 } else { 1000 });
+            ex.tick(|i| match (k, i) {
+                // over its budget but within the tick: an overrun, nothing dropped
+                (3, VISION) => vision_budget + 1,
+                // over the whole tick: an overrun, and the control step is dropped
+                (5, VISION) => tick_cycles * 2,
+                _ => 1000,
+            });
         }
         assert_eq!(ex.ticks(), 20);
-        assert_eq!(ex.stats(0).overruns, 1);
-        // At tick 4 the vision overran the whole tick, so head+walk was dropped, not run late.
-        assert_eq!(ex.stats(1).dropped, 1);
-        assert_eq!(ex.overrun_ticks(), 1);
-        assert_eq!(ex.stats(1).runs, 9);
+        assert_eq!(ex.stats(VISION).overruns, 2);
+        assert_eq!(ex.stats(VISION).worst_cycles, tick_cycles * 2);
+        // At tick 5 the vision overran the whole tick, so the control was dropped, not run late.
+        assert_eq!(ex.stats(CONTROL).dropped, 1);
+        assert_eq!(ex.stats(CONTROL).runs, 19);
+        assert_eq!(ex.overrun_ticks(), 2);
     }
 }

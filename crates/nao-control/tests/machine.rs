@@ -225,7 +225,7 @@ fn run(cube: [f64; 2], script: Script) -> (StateKind, u32, Fake) {
     let mut tracker = Box::new(Tracker::new(model, TrackerParams::default()));
     let mut labeller = Box::new(Labeller::new());
     let mut machine = PickUp::new(ControlParams::default(), BOTTOM_CAMERA_V33, Mode::Separable, 0.0);
-    for _ in 0..(20.0 * 60.0 / DT) as usize {
+    for i in 0..(20.0 * 60.0 / DT) as u64 {
         if std::env::var("FAKE_DEBUG").is_ok() && robot.seq.is_multiple_of(15) {
             let proj = robot.cube.and_then(|c| robot.project(Point3::new(c[0], c[1], 0.03)));
             let tr = YuyvFrame::new(&robot.frame).ok().and_then(|f| tracker.track(&f));
@@ -240,7 +240,10 @@ fn run(cube: [f64; 2], script: Script) -> (StateKind, u32, Fake) {
                 tr.map(|b| b.center)
             );
         }
-        if let Some(t) = machine.cycle(&mut robot, &mut tracker, &mut labeller) {
+        // one cycle per frame, two executive ticks: the IBVS is released when one of its
+        // 9-tick (300 ms) releases falls in this cycle's ticks
+        let ibvs = i == 0 || (2 * i) / 9 != (2 * i - 2) / 9;
+        if let Some(t) = machine.cycle(&mut robot, &mut tracker, &mut labeller, ibvs) {
             robot.transitions.push((t.from, t.to, t.attempt));
         }
         if machine.finished() {

@@ -1,8 +1,11 @@
-//! Trials and experiments: the pick-up state machine of nao-control driving the simulated
-//! world through the `Robot` trait, with results in the form of Tables 5.1–5.4.
+//! Trials and experiments: the pick-up state machine of nao-control, under its fixed-period
+//! executive, driving the simulated world through the `Robot` trait, with results in the
+//! form of Tables 5.1–5.4.
 
 use crate::world::{colour_rgb, Cube, SimEvent, SimParams, World};
 use nalgebra::Vector3;
+use nao_control::executive::{Clock, Controller, CostModel, Latency};
+use nao_control::machine::{apply_command, Commands};
 use nao_control::{ControlError, ControlParams, Event, FailureReason, PickUp, StateKind, Transition};
 use nao_geom::camera::BOTTOM_CAMERA_V33;
 use nao_vision::histogram::BINS;
@@ -211,6 +214,14 @@ pub struct TrialResult {
     /// Every control error the machine reported, with its robot time (s), for logs. What the
     /// machine did about each is documented on [`ControlError`].
     pub control_errors: Vec<(f64, ControlError)>,
+    /// Executive ticks run (1/30 s each).
+    pub ticks: u64,
+    /// Camera frames the vision task processed.
+    pub frames: u64,
+    /// Task runs that cost more than their declared budget.
+    pub overruns: u64,
+    /// Task runs dropped because their tick had run out of cycles (degraded mode).
+    pub dropped: u64,
 }
 
 /// An observer of a running trial (e.g. an MCAP recorder).
@@ -240,12 +251,48 @@ pub fn run_trial(
     run_trial_in(&mut world, params, observer, setup.time_limit)
 }
 
-/// Runs the pick-up machine on an existing world until it ends or `time_limit` (simulated s).
+/// How a trial's controller is timed: the delays of frames and commands, and the cost of
+/// each task on the Geode (the measured one, or an injected one).
+#[derive(Copy, Clone, Debug, PartialEq, Eq)]
+pub struct TrialTiming {
+    /// Frame and command delays.
+    pub latency: Latency,
+    /// The tasks' costs.
+    pub costs: CostModel,
+}
+
+impl Default for TrialTiming {
+    /// As on the robot: [`Latency::ROBOT`] and the measured costs.
+    fn default() -> Self {
+        Self { latency: Latency::ROBOT, costs: CostModel::MEASURED }
+    }
+}
+
+/// Runs the pick-up machine on an existing world until it ends or `time_limit` (simulated
+/// s), under its executive with the robot's delays ([`TrialTiming::default`]).
 pub fn run_trial_in(
     world: &mut World,
     params: &ControlParams,
     observer: Option<&mut dyn Observer>,
     time_limit: f64,
+) -> TrialResult {
+    run_trial_timed(world, params, observer, time_limit, &TrialTiming::default())
+}
+
+/// [`run_trial_in`] with this timing. The loop is the executive's: for tick k (see
+/// [`nao_control::executive`]) the world's physics is stepped, one `timing.dt` step at a time,
+/// to the step nearest k/30 s ([`Clock::nearest_step`]), applying the commands of earlier ticks
+/// at the step where they take effect; then the tick runs, its camera task rendering the bottom
+/// camera's frame at that instant (the world's own 70 ms frame timer is off during the trial).
+/// With [`Latency::commands`], a tick's commands take effect at the first physics step
+/// (the robot's 10 ms DCM cycle) after the tick's estimated Geode execution time; otherwise at
+/// once.
+pub fn run_trial_timed(
+    world: &mut World,
+    params: &ControlParams,
+    observer: Option<&mut dyn Observer>,
+    time_limit: f64,
+    timing: &TrialTiming,
 ) -> TrialResult {
     let mut hue = [0.0f32; BINS];
     hue[0] = 1.0;
@@ -254,23 +301,62 @@ pub fn run_trial_in(
     let mut tracker = Box::new(Tracker::new(placeholder, TrackerParams::default()));
     let mut labeller = Box::new(Labeller::new());
     let start = world.time();
-    let mut machine = PickUp::new(*params, BOTTOM_CAMERA_V33, Mode::Separable, start);
+    let machine = PickUp::new(*params, BOTTOM_CAMERA_V33, Mode::Separable, start);
+    let mut ctl =
+        Controller::new(machine, timing.latency, timing.costs).expect("the pick-up schedule is feasible");
     let mut transitions = Vec::new();
     let mut control_errors = Vec::new();
     let mut observer = observer;
-    let period = 1.0 / 15.0;
-    while world.time() - start < time_limit && !machine.finished() {
+    let dt = world.params.timing.dt;
+    let step_us = ((dt * 1e6).round() as u64).max(1);
+    let limit_us = (time_limit * 1e6).round() as u64;
+    let render = world.params.camera.render_frames;
+    world.params.camera.render_frames = false;
+    // (physics step at which they take effect, commands), in the order they were computed
+    let mut pending: std::collections::VecDeque<(u64, Commands)> = Default::default();
+    let mut steps = 0u64;
+    let apply_due = |world: &mut World, pending: &mut std::collections::VecDeque<(u64, Commands)>, steps| {
+        while pending.front().is_some_and(|(at, _)| *at <= steps) {
+            if let Some((_, commands)) = pending.pop_front() {
+                commands.iter().for_each(|c| apply_command(world, c));
+            }
+        }
+    };
+    for k in 0u64.. {
+        let target = Clock::nearest_step(k, step_us);
+        while steps < target {
+            apply_due(world, &mut pending, steps);
+            world.step(dt);
+            steps += 1;
+        }
+        apply_due(world, &mut pending, steps);
+        if Clock::tick_us(k) >= limit_us || ctl.machine().finished() {
+            break;
+        }
         let now = world.time();
-        let t = machine.cycle(world, &mut tracker, &mut labeller);
-        control_errors.extend(machine.events().iter().filter_map(Event::error).map(|e| (now, e)));
+        let out = ctl.tick(world, &mut tracker, &mut labeller, |w: &mut World| {
+            if render {
+                w.render_bottom();
+            }
+        });
+        if !out.stepped {
+            continue;
+        }
+        let at =
+            if timing.latency.commands { steps + out.execution_us().div_ceil(step_us).max(1) } else { steps };
+        pending.push_back((at, out.outputs.commands));
+        apply_due(world, &mut pending, steps);
+        control_errors.extend(out.outputs.events.iter().filter_map(Event::error).map(|e| (now, e)));
+        let t = out.outputs.transition;
         if let Some(obs) = observer.as_deref_mut() {
-            obs.cycle(world, &machine, t.as_ref());
+            obs.cycle(world, ctl.machine(), t.as_ref());
         }
         if let Some(t) = t {
             transitions.push(t);
         }
-        world.step(period);
     }
+    world.params.camera.render_frames = render;
+    let machine = ctl.machine();
     let failure = Failure::score(machine.state(), world.held_cube().is_some());
     TrialResult {
         success: failure.is_none(),
@@ -280,6 +366,10 @@ pub fn run_trial_in(
         duration_s: world.time() - start,
         transitions,
         control_errors,
+        ticks: ctl.ticks(),
+        frames: ctl.frames(),
+        overruns: ctl.overruns(),
+        dropped: ctl.dropped(),
     }
 }
 

@@ -9,12 +9,15 @@ use nao_vision::{find_saturated_blob, hand_check, BBox, Labeller, Tracker};
 impl PickUp {
     /// One control cycle on a robot: read it, run the vision the state asks for
     /// ([`PickUp::vision_request`]), step ([`PickUp::step`]), apply the commands in order.
-    /// Returns the transition taken, if any; the step's events are in [`PickUp::events`].
+    /// `ibvs`: the IBVS task is released in this cycle ([`CycleInputs::ibvs`]). Returns the
+    /// transition taken, if any; the step's events are in [`PickUp::events`]. The trials
+    /// run the machine under its executive instead ([`crate::executive::Controller`]).
     pub fn cycle<R: Robot>(
         &mut self,
         robot: &mut R,
         tracker: &mut Tracker,
         labeller: &mut Labeller,
+        ibvs: bool,
     ) -> Option<Transition> {
         if self.finished() {
             return None;
@@ -26,20 +29,20 @@ impl PickUp {
             let frame = image.map(|f| FrameInfo { timestamp: f.timestamp, sequence: f.sequence });
             let request = self.vision_request(time, &sensed, frame.as_ref());
             let vision = match image {
-                Some(f) => self.see(request, &f.image, tracker, labeller),
+                Some(f) => self.run_vision(request, &f.image, tracker, labeller),
                 None => Vision::None,
             };
             (frame, vision)
         };
-        let out = self.step(&CycleInputs { time, sensed, frame, vision });
+        let out = self.step(&CycleInputs { time, sensed, frame, vision, ibvs });
         for c in out.commands.iter() {
-            apply(robot, c);
+            apply_command(robot, c);
         }
         out.transition
     }
 
-    /// Runs the vision a state asked for.
-    fn see(
+    /// Runs the vision a state asked for ([`PickUp::vision_request`]) on a frame.
+    pub fn run_vision(
         &self,
         request: VisionRequest,
         image: &nao_vision::YuyvFrame<'_>,
@@ -67,7 +70,7 @@ impl PickUp {
 }
 
 /// Applies one command to the robot.
-fn apply<R: Robot>(robot: &mut R, c: &Command) {
+pub fn apply_command<R: Robot>(robot: &mut R, c: &Command) {
     match *c {
         Command::SetHead { yaw, pitch } => robot.set_head(yaw, pitch),
         Command::WalkVelocity { vx, vy, vtheta } => robot.walk_velocity(vx, vy, vtheta),

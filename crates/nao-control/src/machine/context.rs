@@ -115,6 +115,9 @@ pub struct CycleInputs {
     pub frame: Option<FrameInfo>,
     /// The answer to this cycle's [`VisionRequest`].
     pub vision: Vision,
+    /// True when the executive released the IBVS task in this cycle (every
+    /// `grasp.period_s`, §5.5): the grasp's servo takes one step only then.
+    pub ibvs: bool,
 }
 
 /// One robot command, as the [`Robot`](crate::robot::Robot) trait's methods.

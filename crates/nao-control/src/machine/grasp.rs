@@ -54,12 +54,11 @@ pub enum ServoStep {
         /// The thumb positions (p_x, p_y) they were recorded at, m.
         p: [[f64; 2]; 3],
     },
-    /// The servo loop, one step every `grasp.period_s`.
+    /// The servo loop: one step at every release of the executive's IBVS task
+    /// ([`CycleInputs::ibvs`], every `grasp.period_s`; the machine keeps no timer for it).
     Servo {
         /// L̂⁻¹ in use (estimated, or the parameters' after a failed estimate).
         l_inv: [[f64; 2]; 2],
-        /// Time of the next servo step, s.
-        next_at: f64,
     },
     /// Roll by −Φ, lift the support arm.
     Level,
@@ -226,14 +225,13 @@ impl GraspState {
                 }
                 let l_inv = interaction_inverse(s, p, &g, out);
                 servo.position = p[2];
-                *step = ServoStep::Servo { l_inv, next_at: now };
+                *step = ServoStep::Servo { l_inv };
                 None
             }
-            ServoStep::Servo { l_inv, next_at } => {
-                if now < *next_at {
+            ServoStep::Servo { l_inv } => {
+                if !ctx.ibvs {
                     return None;
                 }
-                *next_at = now + g.period_s;
                 let s = or_fail_attempt!(core, out, core.feature(sensed));
                 match servo.step(s, l_inv, g.lambda, g.period_s, g.error_threshold_px, g.max_steps) {
                     ServoOutcome::Move(xy) => {
@@ -357,7 +355,7 @@ mod tests {
         let servo = Servo::new([0.0, 0.0], [0.27, -0.01]);
         let l_inv = crate::params::ControlParams::default().grasp.interaction_inverse;
         let state = State::Grasp(GraspState {
-            phase: GraspPhase::Servoing { servo, step: ServoStep::Servo { l_inv, next_at: 0.0 } },
+            phase: GraspPhase::Servoing { servo, step: ServoStep::Servo { l_inv } },
         });
         let mut m = machine_in(state, 0.0);
         let mut sensed = bowed();

@@ -15,6 +15,7 @@
 //! types in [`context`], the robot adapter in `adapter`.
 
 mod adapter;
+pub use adapter::apply_command;
 pub mod approach;
 pub mod check;
 pub mod context;
@@ -342,6 +343,16 @@ impl PickUp {
         match &self.state {
             State::Grasp(g) => g.servo(),
             _ => None,
+        }
+    }
+    /// True while the grasp's servo loop runs: the state that uses the executive's IBVS
+    /// releases ([`CycleInputs::ibvs`]).
+    pub fn servoing(&self) -> bool {
+        match &self.state {
+            State::Grasp(g) => {
+                matches!(g.phase(), GraspPhase::Servoing { step: ServoStep::Servo { .. }, .. })
+            }
+            _ => false,
         }
     }
     /// The events of the last step.

@@ -18,7 +18,7 @@ pub(super) fn machine_in(state: State, now: f64) -> PickUp {
 
 /// The inputs of a cycle at `time` with a new frame `sequence` captured at `time`.
 pub(super) fn inputs(time: f64, sensed: SensedState, sequence: u64, vision: Vision) -> CycleInputs {
-    CycleInputs { time, sensed, frame: Some(FrameInfo { timestamp: time, sequence }), vision }
+    CycleInputs { time, sensed, frame: Some(FrameInfo { timestamp: time, sequence }), vision, ibvs: true }
 }
 
 /// A 30 × 30 px blob centred on (x, y) with this area.
