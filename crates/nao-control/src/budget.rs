@@ -1,11 +1,13 @@
 //! The executive's declared budgets, from measurement.
 //!
 //! Every `*_INSTRUCTIONS` constant is the instruction count of one run of a task on a 320x240
-//! frame, counted by valgrind's callgrind on the x86-64 release build
-//! (`scripts/instructions.sh`, which prints them as `NAME: N instructions`; the frames are
-//! representative ones: the room scene of `crates/nao-vision/benches/scene.rs`, a cube seen
-//! by the tracker, the hand-check region around the thumb). Re-run the script after changing
-//! a task and copy its figures here.
+//! frame, counted by valgrind 3.19's callgrind on the x86-64 release build (rustc 1.95,
+//! `scripts/instructions.sh`, which prints them as `NAME: N instructions`). The inputs are
+//! representative ones kept from a simulated first-attempt pick-up (trial 47 of the seed-2012
+//! experiment, `crates/nao-sim/examples/task_cost.rs`): the last Search frame (the cube in
+//! view), the first Specify frame, the 20th Walk frame, the first Check frame and its hand
+//! region, and the machine at the 10th step of every state and at its first IBVS release.
+//! Re-run the script after changing a task and copy its figures here.
 //!
 //! From instructions to Geode LX cycles ([`geode_cycles`]):
 //! - **32-bit code.** The Geode LX is a 32-bit x86 (i586-class, MMX and 3DNow!, no SSE2). The
@@ -17,33 +19,41 @@
 //!   double) and a fair one for the x87 maths.
 //! - **Cycles per instruction.** The Geode LX core is single-issue and in-order, at best one
 //!   instruction per clock, with a 64 KB + 64 KB L1 and a 128 KB L2 (AMD Geode LX data book,
-//!   pub. 33234; the core is the Geode GX / MediaGX lineage). We take [`CPI_TENTHS`] = 2.0
-//!   cycles per instruction, twice the ideal: it covers the multi-cycle multiplies and x87
-//!   operations, taken branches and the L2 misses of a 153.6 KB frame that streams through
-//!   a 128 KB L2 once per stage. It is a stated assumption, not a measurement on a Geode.
+//!   pub. 33234H §2.1.1: "a single issue 8-stage pipeline"). Measured on the OLPC XO's Geode
+//!   LX (wiki.laptop.org "Geode LX"): at most one instruction per clock, a taken branch 2
+//!   cycles, a mispredicted one 5–8; 7-cpu.com "AMD Geode LX": L1 latency 3, an L2 hit about
+//!   24 cycles, RAM about 70 ns, 13 cycles per 32-byte line from L2. We take [`CPI_TENTHS`] =
+//!   2.0 cycles per instruction, twice the ideal: it covers the multi-cycle multiplies and x87
+//!   operations, taken branches and the misses of a 153.6 KB frame that streams through a
+//!   128 KB L2 (≈ 4 800 lines × ≈ 50 cycles ≈ 0.25 M cycles per pass, against ≥ 2 M
+//!   instructions of a tracking pass). It is a stated assumption, not a measurement on a Geode.
 //!
 //! So one counted instruction is 4 Geode cycles; a declared budget is the measured cycles
 //! plus [`MARGIN_PERCENT`] (the worst case of the representative frames is not the worst
 //! case of every frame; the tracker's cost grows with its window).
 
-/// Callgrind: `Tracker::track` on the room scene with the cube in view.
-pub const TRACK_INSTRUCTIONS: u64 = 1_000_000;
+/// Callgrind: `Tracker::track` on a Walk frame with the cube in view.
+pub const TRACK_INSTRUCTIONS: u64 = 2_934_525;
 /// Callgrind: `find_saturated_blob` over the whole frame (Search, §5.1).
-pub const BLOB_INSTRUCTIONS: u64 = 1_000_000;
-/// Callgrind: the blob search plus `Tracker::specify` (Specify, §4.2).
-pub const SPECIFY_INSTRUCTIONS: u64 = 1_000_000;
+pub const BLOB_INSTRUCTIONS: u64 = 5_696_613;
+/// Callgrind: the blob search plus `Tracker::specify` (Specify, §4.2): the object model and
+/// the tracker's 131 072-cell table. A one-off, outside the periodic schedule.
+pub const SPECIFY_INSTRUCTIONS: u64 = 212_895_790;
 /// Callgrind: `hand_check` in the thumb's region (Check, §5.5).
-pub const HAND_CHECK_INSTRUCTIONS: u64 = 1_000_000;
+pub const HAND_CHECK_INSTRUCTIONS: u64 = 1_069_348;
 /// Callgrind: the head law (eq. 4.1) and the walk law (eq. 4.2–4.3) from a tracked blob.
-pub const LAWS_INSTRUCTIONS: u64 = 20_000;
-/// Callgrind: one IBVS step (the virtual thumb's pixel, eq. 3.4–3.10, and eq. 3.15–3.17).
-pub const IBVS_INSTRUCTIONS: u64 = 20_000;
-/// Callgrind: the most expensive state-machine step measured (Walk: its laws included).
-pub const MACHINE_INSTRUCTIONS: u64 = 50_000;
-/// Callgrind: taking a frame (the copy of a 153.6 KB YUYV buffer out of the driver's).
-pub const CAMERA_INSTRUCTIONS: u64 = 40_000;
+pub const LAWS_INSTRUCTIONS: u64 = 1_177;
+/// Callgrind: the machine's step at an IBVS release: the virtual thumb's pixel (eq. 3.4–3.10),
+/// eq. 3.15–3.17 and the hand target in the motion plane.
+pub const IBVS_INSTRUCTIONS: u64 = 13_678;
+/// Callgrind: the most expensive state-machine step measured (FinePosition: the floor
+/// intersection, §5.3.1; Walk's step with its laws is 1 400).
+pub const MACHINE_INSTRUCTIONS: u64 = 9_149;
+/// Callgrind: taking a frame (the copy of a 153.6 KB YUYV buffer out of the driver's; under
+/// valgrind `memcpy` is its byte-wise replacement, so this is an upper bound).
+pub const CAMERA_INSTRUCTIONS: u64 = 153_609;
 /// Callgrind: one tick of the executive's own bookkeeping, without its tasks.
-pub const EXECUTIVE_INSTRUCTIONS: u64 = 200;
+pub const EXECUTIVE_INSTRUCTIONS: u64 = 157;
 
 /// Geode (32-bit) instructions per counted x86-64 instruction (see the module docs).
 pub const X86_32_PER_X86_64: u64 = 2;
@@ -70,9 +80,10 @@ const fn max(a: u64, b: u64) -> u64 {
     }
 }
 
-/// The vision task's worst measured request, instructions.
+/// The vision task's worst measured periodic request, instructions (Specify's model build is
+/// a one-off outside the schedule; its blob search is [`BLOB_INSTRUCTIONS`]).
 pub const VISION_WORST_INSTRUCTIONS: u64 =
-    max(max(TRACK_INSTRUCTIONS, BLOB_INSTRUCTIONS), max(SPECIFY_INSTRUCTIONS, HAND_CHECK_INSTRUCTIONS));
+    max(max(TRACK_INSTRUCTIONS, BLOB_INSTRUCTIONS), HAND_CHECK_INSTRUCTIONS);
 
 /// The whole worst-case control cycle of one frame, instructions: a frame taken, the worst
 /// vision request, an IBVS step, the state machine, and the executive's two ticks.

@@ -23,9 +23,13 @@
 //!
 //! **Costs.** Each task's run reports a cost from the [`CostModel`] (the callgrind-measured
 //! cycles of [`crate::budget`], per vision request kind), which the executive compares with the
-//! declared budget: above it is an overrun; once a tick's cycles are used up the rest of its
-//! tasks are dropped (the degraded mode of [`Executive`]). A vision that overruns the tick thus
-//! drops that frame's control step; the loop stays on time.
+//! declared budget: above it is an overrun. Work that does not fit in its tick makes the next
+//! tasks start late; a task that could only start after its deadline (2 ticks, a frame period,
+//! for every task) is dropped (the degraded mode of [`Executive`]). A vision that runs past the
+//! deadline thus drops that frame's control step, and the next frames are dropped until the
+//! CPU has caught up; the loop stays on the clock. Specify's model build (the tracker's table,
+//! about 0.2 G instructions) is a one-off outside the schedule: it runs after its tick and the
+//! ticks it covers are dropped (the robot stands still in Specify).
 
 use crate::budget;
 use crate::machine::{CycleInputs, CycleOutputs, FrameInfo, PickUp, Vision, VisionRequest};
@@ -103,24 +107,28 @@ pub fn pickup_schedule(frame_ticks: u32) -> Result<Schedule<4>, ScheduleError> {
                 period_ticks: TICKS_PER_FRAME,
                 offset_ticks: 0,
                 budget_cycles: budget::budget(c.camera),
+                deadline_ticks: TICKS_PER_FRAME,
             },
             TaskSpec {
                 name: "vision",
                 period_ticks: TICKS_PER_FRAME,
                 offset_ticks: frame_ticks,
                 budget_cycles: budget::budget(budget::geode_cycles(budget::VISION_WORST_INSTRUCTIONS)),
+                deadline_ticks: TICKS_PER_FRAME,
             },
             TaskSpec {
                 name: "ibvs",
                 period_ticks: IBVS_TICKS,
                 offset_ticks: 0,
                 budget_cycles: budget::budget(c.ibvs),
+                deadline_ticks: TICKS_PER_FRAME,
             },
             TaskSpec {
                 name: "control",
                 period_ticks: 1,
                 offset_ticks: 0,
                 budget_cycles: budget::budget(c.control),
+                deadline_ticks: TICKS_PER_FRAME,
             },
         ],
         1.0 / TICKS_PER_SECOND as f64,
@@ -138,8 +146,12 @@ pub struct CostModel {
     pub track: u64,
     /// The saturated-blob search (Search).
     pub blob: u64,
-    /// The blob search and the object model (Specify).
+    /// The blob search of Specify, in its tick (as `blob`).
     pub specify: u64,
+    /// Building the object model and the tracker's table (Specify): a one-off run after the
+    /// tick, outside the schedule ([`Executive::add_work`]); the next ticks start that much
+    /// later and those it covers are dropped.
+    pub specify_model: u64,
     /// The hand check (Check).
     pub hand_check: u64,
     /// One IBVS step.
@@ -156,7 +168,8 @@ impl CostModel {
         camera: budget::geode_cycles(budget::CAMERA_INSTRUCTIONS),
         track: budget::geode_cycles(budget::TRACK_INSTRUCTIONS),
         blob: budget::geode_cycles(budget::BLOB_INSTRUCTIONS),
-        specify: budget::geode_cycles(budget::SPECIFY_INSTRUCTIONS),
+        specify: budget::geode_cycles(budget::BLOB_INSTRUCTIONS),
+        specify_model: budget::geode_cycles(budget::SPECIFY_INSTRUCTIONS - budget::BLOB_INSTRUCTIONS),
         hand_check: budget::geode_cycles(budget::HAND_CHECK_INSTRUCTIONS),
         ibvs: budget::geode_cycles(budget::IBVS_INSTRUCTIONS),
         control: budget::geode_cycles(budget::MACHINE_INSTRUCTIONS),
@@ -234,6 +247,7 @@ impl Controller {
         let sensed = robot.sensed();
         let mut delivered: Option<(FrameInfo, Vision)> = None;
         let mut ibvs = false;
+        let mut model_built = false;
         let mut out = TickOutput::default();
         out.cycles = exec.tick(|i| match i {
             CAMERA => {
@@ -250,6 +264,7 @@ impl Controller {
                 *frames += 1;
                 let request = machine.vision_request(time, &sensed, Some(&info));
                 delivered = Some((info, machine.run_vision(request, &f.image, tracker, labeller)));
+                model_built = request == VisionRequest::Specify;
                 costs.vision(request)
             }
             IBVS if machine.servoing() => {
@@ -267,6 +282,9 @@ impl Controller {
             }
             _ => 0,
         });
+        if model_built {
+            exec.add_work(costs.specify_model.saturating_mul(costs.vision_factor));
+        }
         out
     }
 
@@ -349,7 +367,8 @@ mod tests {
     fn the_pickup_schedule_is_feasible_and_its_budgets_cover_the_measured_costs() {
         for frame_ticks in [0, 1] {
             let s = pickup_schedule(frame_ticks).unwrap();
-            assert!(s.utilization() < 0.5, "{}", s.utilization());
+            // the declared budgets fill most of the Geode during Search (see crate::budget)
+            assert!(s.utilization() < 1.0, "{}", s.utilization());
             let c = CostModel::MEASURED;
             let worst = [c.track, c.blob, c.specify, c.hand_check].into_iter().max().unwrap();
             assert!(worst <= s.tasks()[VISION].budget_cycles);

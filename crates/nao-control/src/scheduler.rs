@@ -1,9 +1,12 @@
 //! A fixed-period cyclic executive (spec §5): tasks run at integer multiples of a base tick,
-//! each with a declared worst-case budget in CPU cycles of the target (a 500 MHz Geode LX).
-//! The schedule is checked before it runs (utilization and, for every tick of the
-//! hyperperiod, that the tasks released together fit in one tick); at run time each task's
-//! cost is measured, overruns are counted, and a tick that runs out of budget drops the rest
-//! of its work (degraded mode) so that the control loop stays on time.
+//! each with a declared worst-case budget in CPU cycles of the target (a 500 MHz Geode LX)
+//! and a deadline in ticks. Within a tick the released tasks run in declaration order, without
+//! preemption; work that does not fit in its tick runs on into the next ones (the next tick's
+//! tasks start late). The schedule is checked before it runs (utilization, and — running two
+//! hyperperiods at the declared budgets — that every task starts before its deadline); at run
+//! time each task's cost is measured, overruns (cost above budget) are counted, and a task that
+//! could only start after its deadline is dropped (degraded mode), so that the control loop
+//! stays on time.
 
 /// The Nao V3.3's CPU clock, Hz (AMD Geode LX, §1.1).
 pub const GEODE_HZ: f64 = 500e6;
@@ -19,20 +22,25 @@ pub struct TaskSpec {
     pub offset_ticks: u32,
     /// Declared worst-case cost, CPU cycles.
     pub budget_cycles: u64,
+    /// Deadline, ticks (≥ 1): the task must start within this many ticks of the start of its
+    /// release tick, or it is dropped.
+    pub deadline_ticks: u32,
 }
 
 /// Why a schedule was rejected.
 #[derive(Copy, Clone, Debug, PartialEq)]
 pub enum ScheduleError {
-    /// A task's period is 0, its offset not below its period, or the tick is not positive.
+    /// A task's period or deadline is 0, its offset not below its period, or the tick is not
+    /// positive.
     InvalidTask(&'static str),
     /// Total utilization exceeds 1 (payload: the utilization).
     Overloaded(f64),
-    /// At some tick the released tasks need more cycles than a tick has.
+    /// At some tick a released task could not start before its deadline at the declared
+    /// budgets.
     TickOverrun {
         /// The tick within the hyperperiod.
         tick: u32,
-        /// Cycles needed at that tick.
+        /// Cycles into the tick at which the task would have started.
         needed: u64,
     },
     /// The hyperperiod is too long to check (lcm of periods > 10,000 ticks).
@@ -65,7 +73,7 @@ impl<const N: usize> Schedule<N> {
         let mut hyper = 1u32;
         let mut util = 0.0;
         for t in tasks.iter() {
-            if t.period_ticks == 0 || t.offset_ticks >= t.period_ticks {
+            if t.period_ticks == 0 || t.offset_ticks >= t.period_ticks || t.deadline_ticks == 0 {
                 return Err(ScheduleError::InvalidTask(t.name));
             }
             hyper = hyper / gcd(hyper, t.period_ticks) * t.period_ticks;
@@ -77,13 +85,21 @@ impl<const N: usize> Schedule<N> {
         if util > 1.0 {
             return Err(ScheduleError::Overloaded(util));
         }
-        for tick in 0..hyper {
-            let needed: u64 = tasks.iter().filter(|t| Self::released(t, tick)).map(|t| t.budget_cycles).sum();
-            if needed > tick_cycles {
-                return Err(ScheduleError::TickOverrun { tick, needed });
+        // Two hyperperiods at the declared budgets: the second starts with the first's carry.
+        let s = Self { tasks, tick_cycles, hyperperiod: hyper };
+        let mut debt = 0u64;
+        for k in 0..2 * hyper {
+            let tick = k % hyper;
+            let mut used = debt;
+            for t in s.tasks.iter().filter(|t| Self::released(t, tick)) {
+                if used >= t.deadline_ticks as u64 * tick_cycles {
+                    return Err(ScheduleError::TickOverrun { tick, needed: used });
+                }
+                used += t.budget_cycles;
             }
+            debt = used.saturating_sub(tick_cycles);
         }
-        Ok(Self { tasks, tick_cycles, hyperperiod: hyper })
+        Ok(s)
     }
 
     fn released(t: &TaskSpec, tick: u32) -> bool {
@@ -131,29 +147,34 @@ pub struct Executive<const N: usize> {
     tick: u64,
     stats: [TaskStats; N],
     overrun_ticks: u64,
+    /// Cycles of earlier work still running when the next tick starts.
+    debt: u64,
 }
 
 impl<const N: usize> Executive<N> {
     /// An executive at tick 0.
     pub fn new(schedule: Schedule<N>) -> Self {
-        Self { schedule, tick: 0, stats: [TaskStats::default(); N], overrun_ticks: 0 }
+        Self { schedule, tick: 0, stats: [TaskStats::default(); N], overrun_ticks: 0, debt: 0 }
     }
 
     /// Runs the tasks released at this tick, in declaration order. `run(i)` executes task `i`
-    /// and returns the cycles it took (measured by the caller's clock). When the tick's
-    /// cycles are used up, the remaining released tasks are dropped (counted, not run).
-    /// Returns the cycles used in the tick.
+    /// and returns the cycles it took (measured by the caller's clock). The first task starts
+    /// after the work carried over from earlier ticks; a released task that could only start
+    /// after its deadline is dropped (counted, not run). Returns the cycles this tick's tasks
+    /// used.
     pub fn tick(&mut self, mut run: impl FnMut(usize) -> u64) -> u64 {
         let phase = (self.tick % self.schedule.hyperperiod as u64) as u32;
-        let mut used = 0u64;
-        let mut overran = false;
+        let tick_cycles = self.schedule.tick_cycles;
+        let mut used = self.debt;
+        let mut degraded = false;
         for (i, t) in self.schedule.tasks.iter().enumerate() {
             if !Schedule::<N>::released(t, phase) {
                 continue;
             }
             let s = &mut self.stats[i];
-            if used >= self.schedule.tick_cycles {
+            if used >= t.deadline_ticks as u64 * tick_cycles {
                 s.dropped += 1;
+                degraded = true;
                 continue;
             }
             let cost = run(i);
@@ -162,21 +183,34 @@ impl<const N: usize> Executive<N> {
             s.worst_cycles = s.worst_cycles.max(cost);
             if cost > t.budget_cycles {
                 s.overruns += 1;
-                overran = true;
+                degraded = true;
             }
         }
-        if overran || used > self.schedule.tick_cycles {
+        if degraded {
             self.overrun_ticks += 1;
         }
+        let spent = used - self.debt;
+        self.debt = used.saturating_sub(tick_cycles);
         self.tick += 1;
-        used
+        spent
+    }
+
+    /// Adds work outside the schedule that runs after this tick's tasks (e.g. a one-off
+    /// initialisation), `cycles` long: the next ticks start that much later.
+    pub fn add_work(&mut self, cycles: u64) {
+        self.debt = self.debt.saturating_add(cycles);
+    }
+
+    /// Cycles of earlier work still running at the start of the next tick.
+    pub fn carried_cycles(&self) -> u64 {
+        self.debt
     }
 
     /// Counters of task `i`.
     pub fn stats(&self, i: usize) -> TaskStats {
         self.stats[i]
     }
-    /// Ticks with at least one overrun.
+    /// Ticks with at least one overrun or dropped task.
     pub fn overrun_ticks(&self) -> u64 {
         self.overrun_ticks
     }
@@ -194,7 +228,7 @@ mod tests {
     #[test]
     fn default_schedule_is_feasible_and_runs_without_overrun() {
         let s = pickup_schedule(1).unwrap();
-        assert!(s.utilization() < 0.5);
+        assert!(s.utilization() < 1.0);
         let mut ex = Executive::new(s);
         for _ in 0..900 {
             ex.tick(|i| s.tasks()[i].budget_cycles / 2);
@@ -207,7 +241,13 @@ mod tests {
 
     #[test]
     fn infeasible_schedules_are_rejected() {
-        let t = |p, b| TaskSpec { name: "t", period_ticks: p, offset_ticks: 0, budget_cycles: b };
+        let t = |p, b| TaskSpec {
+            name: "t",
+            period_ticks: p,
+            offset_ticks: 0,
+            budget_cycles: b,
+            deadline_ticks: 1,
+        };
         assert!(matches!(
             Schedule::new([t(1, 900), t(2, 300)], 1e-6, 1e9),
             Err(ScheduleError::Overloaded(_))
@@ -238,7 +278,8 @@ mod tests {
         assert_eq!(ex.ticks(), 20);
         assert_eq!(ex.stats(VISION).overruns, 2);
         assert_eq!(ex.stats(VISION).worst_cycles, tick_cycles * 2);
-        // At tick 5 the vision overran the whole tick, so the control was dropped, not run late.
+        // At tick 5 the vision ran past the control's deadline, so the control was dropped, not
+        // run late; the next tick starts late (the carried cycles) but on its deadline.
         assert_eq!(ex.stats(CONTROL).dropped, 1);
         assert_eq!(ex.stats(CONTROL).runs, 19);
         assert_eq!(ex.overrun_ticks(), 2);

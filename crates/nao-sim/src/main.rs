@@ -58,6 +58,9 @@ enum Command {
         /// Simulator parameters (TOML, the form of assets/sim.toml); default: assets/sim.toml's values.
         #[arg(long)]
         sim_params: Option<std::path::PathBuf>,
+        /// Print the trial result as one JSON object instead of the log.
+        #[arg(long)]
+        json: bool,
     },
     /// Render the bottom camera's view of a seeded scene to a PNG.
     Render {
@@ -158,7 +161,7 @@ fn main() {
                 }
             }
         }
-        Command::Trial { seed, mcap, robot, params, sim_params } => {
+        Command::Trial { seed, mcap, robot, params, sim_params, json } => {
             let setup = TrialSetup::random(seed, robot);
             let mut world = world_of(&setup, &load_sim_params(sim_params.as_deref()));
             let params = load_params(params.as_deref());
@@ -177,11 +180,17 @@ fn main() {
                         eprintln!("error: {}: {e}", path.display());
                         std::process::exit(1);
                     }
-                    println!("recorded {}", path.display());
+                    if !json {
+                        println!("recorded {}", path.display());
+                    }
                     r
                 }
                 None => nao_sim::trial::run_trial_in(&mut world, &params, None, setup.time_limit),
             };
+            if json {
+                println!("{}", nao_sim::trial::result_json(&result));
+                return;
+            }
             for t in &result.transitions {
                 println!("{:7.2} s  {:?} -> {:?} (attempt {})", t.time, t.from, t.to, t.attempt);
             }

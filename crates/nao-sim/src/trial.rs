@@ -373,6 +373,27 @@ pub fn run_trial_timed(
     }
 }
 
+/// A trial result as a JSON object: `success`, `attempts`, `failure_reason` (its name, or
+/// null), `duration_s`, `ticks`, `frames`, `overruns`, `dropped`, and `transitions`
+/// (`[time, from, to, attempt]`).
+pub fn result_json(r: &TrialResult) -> serde_json::Value {
+    serde_json::json!({
+        "success": r.success,
+        "attempts": r.attempts,
+        "failure_reason": r.failure_reason.map(|f| f.name()),
+        "duration_s": r.duration_s,
+        "ticks": r.ticks,
+        "frames": r.frames,
+        "overruns": r.overruns,
+        "dropped": r.dropped,
+        "transitions": r
+            .transitions
+            .iter()
+            .map(|t| serde_json::json!([t.time, t.from.name(), t.to.name(), t.attempt]))
+            .collect::<Vec<_>>(),
+    })
+}
+
 /// Runs `trials` trials of an experiment in `threads` worker threads; trial `i` uses
 /// `TrialSetup::random(trial_seed(seed, i), robot)`. Results come back in trial order;
 /// `progress(done, total)` is called as trials finish.

@@ -46,3 +46,50 @@ fn robot_kinds_and_failures_parse_from_their_names_and_nothing_else() {
     }
     assert!("fell".parse::<Failure>().is_err());
 }
+
+fn timed(seed: u64, time_limit: f64, vision_factor: u64) -> nao_sim::trial::TrialResult {
+    use nao_control::executive::{CostModel, Latency};
+    let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../..");
+    let params = ControlParams::load(&root.join("assets/params_sim.toml")).unwrap();
+    let setup = TrialSetup::random(seed, RobotKind::Nominal);
+    let mut world = nao_sim::trial::world_of(&setup, &SimParams::default());
+    let timing = nao_sim::trial::TrialTiming {
+        latency: Latency::ROBOT,
+        costs: CostModel { vision_factor, ..CostModel::MEASURED },
+    };
+    nao_sim::trial::run_trial_timed(&mut world, &params, None, time_limit, &timing)
+}
+
+/// The executive's counters in a trial at the measured costs: one tick per 1/30 s of the
+/// trial, a frame processed every other tick except while Specify's one-off model build holds
+/// the CPU, no overrun.
+#[test]
+fn a_trial_carries_its_ticks_frames_and_overruns() {
+    let r = timed(trial_seed(2012, 47), 400.0, 1);
+    assert!(r.success, "{r:?}");
+    let ticks = (r.duration_s * 30.0).round() as u64;
+    assert!(r.ticks.abs_diff(ticks) <= 1, "{} ticks in {} s", r.ticks, r.duration_s);
+    assert_eq!(r.overruns, 0);
+    // Specify's model build (≈ 0.85 G Geode cycles, ≈ 51 ticks) drops the tasks of the ticks it covers
+    assert!(r.dropped > 50 && r.dropped < 200, "{}", r.dropped);
+    assert!(r.frames > r.ticks / 2 - 40 && r.frames <= r.ticks / 2 + 1, "{} frames", r.frames);
+}
+
+/// Degraded mode: vision made 3 times too slow (a tracked frame ≈ 35 M Geode cycles, more
+/// than its two-tick deadline) overruns its budget, the control steps that cannot start
+/// before their deadline are dropped, and the next ticks are dropped until the CPU has caught
+/// up; the loop stays on its clock (one tick per 1/30 s to the time limit) and ends.
+#[test]
+fn vision_too_slow_drops_work_and_the_loop_stays_on_time() {
+    let r = timed(trial_seed(2012, 47), 20.0, 3);
+    eprintln!("{} ticks {} frames {} overruns {} dropped", r.ticks, r.frames, r.overruns, r.dropped);
+    assert_eq!(r.ticks, 600, "20 s of ticks");
+    // every vision run that had work overran (the others: a state waiting on a motion)
+    assert!(r.overruns > r.frames * 9 / 10 && r.overruns <= r.frames, "{} overruns", r.overruns);
+    assert!(r.dropped > 100, "{}", r.dropped);
+    assert!(r.frames < 200, "frames are dropped: {}", r.frames);
+    assert_eq!(r.failure_reason, Some(Failure::TimeLimit));
+    let normal = timed(trial_seed(2012, 47), 20.0, 1);
+    assert_eq!(normal.overruns, 0);
+    assert!(normal.frames > 250, "{}", normal.frames);
+}

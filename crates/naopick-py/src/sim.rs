@@ -133,6 +133,26 @@ impl PyTrialResult {
     fn duration_s(&self) -> f64 {
         self.inner.duration_s
     }
+    /// Executive ticks run (1/30 s each).
+    #[getter]
+    fn ticks(&self) -> u64 {
+        self.inner.ticks
+    }
+    /// Camera frames the vision task processed.
+    #[getter]
+    fn frames(&self) -> u64 {
+        self.inner.frames
+    }
+    /// Task runs that cost more than their declared budget.
+    #[getter]
+    fn overruns(&self) -> u64 {
+        self.inner.overruns
+    }
+    /// Task runs dropped because they could not start before their deadline (degraded mode).
+    #[getter]
+    fn dropped(&self) -> u64 {
+        self.inner.dropped
+    }
     /// [(time, from, to, attempt)] of every state transition.
     #[getter]
     fn transitions(&self) -> Vec<(f64, String, String, u32)> {

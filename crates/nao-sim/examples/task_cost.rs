@@ -1,0 +1,255 @@
+//! Each controller task run `N` times on representative inputs from a simulated trial, for
+//! instruction counting under callgrind (`scripts/instructions.sh`, which counts only inside
+//! the `measure_*` functions and divides by `N`).
+//!
+//! `task_cost [setup seed]` (default: trial 47 of the seed-2012 experiment, a first-attempt
+//! pick-up). The trial runs under the executive's timing (frames at the 15 Hz instants, the
+//! IBVS every 300 ms) and keeps: the last Search frame (the cube in view: the blob search's
+//! worst case seen), the first Specify frame, the 20th Walk frame (tracking), the first Check frame with its hand region,
+//! the machine and its inputs at the 10th step with a frame in every state (the state
+//! machine) and at its first IBVS release (the IBVS step), and a tracked blob with its sensed
+//! head (the laws). Then every task runs `N` times on them.
+
+use nao_control::executive::{pickup_schedule, Clock, IBVS_TICKS, TICKS_PER_FRAME};
+use nao_control::laws::{apply_head, head_control, walk_velocity, StopCriterion};
+use nao_control::machine::{apply_command, CycleInputs, FrameInfo, Vision, VisionRequest};
+use nao_control::robot::{CameraId, Robot, SensedState};
+use nao_control::scheduler::Executive;
+use nao_control::{ControlParams, PickUp, StateKind};
+use nao_geom::camera::{Pixel, BOTTOM_CAMERA_V33};
+use nao_sim::trial::{trial_seed, world_of, RobotKind, TrialSetup};
+use nao_sim::world::SimParams;
+use nao_vision::frame::YUYV_BYTES;
+use nao_vision::histogram::BINS;
+use nao_vision::YuyvFrame;
+use nao_vision::{
+    find_saturated_blob, hand_check, BBox, Blob, Labeller, Mode, ObjectModel, Tracker, TrackerParams,
+};
+use std::hint::black_box;
+
+/// Runs of each task.
+const N: usize = 20;
+
+#[derive(Clone)]
+struct Snap {
+    machine: PickUp,
+    inputs: CycleInputs,
+}
+
+#[inline(never)]
+fn measure_track(tracker: &mut Tracker, frame: &[u8]) -> usize {
+    let frame = YuyvFrame::new(frame).expect("frame");
+    (0..N).map(|_| tracker.track(black_box(&frame)).map_or(0, |b| b.area as usize)).sum()
+}
+
+#[inline(never)]
+fn measure_blob(labeller: &mut Labeller, frame: &[u8], p: &ControlParams) -> usize {
+    let frame = YuyvFrame::new(frame).expect("frame");
+    let s = &p.search;
+    (0..N)
+        .map(|_| {
+            find_saturated_blob(black_box(&frame), BBox::FULL, s.min_saturation, s.min_area, labeller)
+                .ok()
+                .flatten()
+                .map_or(0, |b| b.area as usize)
+        })
+        .sum()
+}
+
+#[inline(never)]
+fn measure_hand_check(labeller: &mut Labeller, frame: &[u8], region: BBox, p: &ControlParams) -> usize {
+    let frame = YuyvFrame::new(frame).expect("frame");
+    let h = &p.hand_check;
+    (0..N)
+        .map(|_| {
+            hand_check(black_box(&frame), region, h.min_saturation, h.min_area, labeller)
+                .map_or(0, |c| c.held as usize)
+        })
+        .sum()
+}
+
+#[inline(never)]
+fn measure_specify(tracker: &mut Tracker, labeller: &mut Labeller, frame: &[u8], p: &ControlParams) -> usize {
+    let frame = YuyvFrame::new(frame).expect("frame");
+    let s = &p.search;
+    let mut n = 0;
+    for _ in 0..N {
+        if let Ok(Some(b)) =
+            find_saturated_blob(black_box(&frame), BBox::FULL, s.min_saturation, s.min_area, labeller)
+        {
+            n += tracker.specify(&frame, b.bbox, Mode::Separable).is_ok() as usize;
+        }
+    }
+    n
+}
+
+#[inline(never)]
+fn measure_laws(blob: &Blob, sensed: &SensedState, p: &ControlParams) -> f64 {
+    let mut stop = StopCriterion::default();
+    let mut acc = 0.0;
+    for _ in 0..N {
+        let b = black_box(blob);
+        let delta = head_control(&BOTTOM_CAMERA_V33, Pixel::new(b.center.0, b.center.1), &p.head)
+            .unwrap_or((0.0, 0.0));
+        let (yaw, pitch) = apply_head(sensed.head_yaw, sensed.head_pitch, delta, &p.head);
+        let (vx, vt) = walk_velocity(yaw, pitch, &p.walk);
+        acc += vx + vt + stop.update(vx, vt, &p.walk) as u8 as f64;
+    }
+    acc
+}
+
+fn steps(snaps: &mut [Snap]) -> usize {
+    snaps.iter_mut().map(|s| black_box(s.machine.step(black_box(&s.inputs))).commands.len()).sum()
+}
+
+#[inline(never)]
+fn measure_ibvs(snaps: &mut [Snap]) -> usize {
+    steps(snaps) + black_box(7)
+}
+
+// distinct bodies (the tag), so that the linker does not fold them into one function
+macro_rules! measure_state {
+    ($($f:ident $tag:literal),*) => {$(
+        #[inline(never)]
+        fn $f(snaps: &mut [Snap]) -> usize {
+            steps(snaps) + black_box($tag)
+        }
+    )*};
+}
+measure_state!(
+    measure_machine_search 1,
+    measure_machine_specify 2,
+    measure_machine_walk 3,
+    measure_machine_fineposition 4,
+    measure_machine_grasp 5,
+    measure_machine_check 6
+);
+
+#[inline(never)]
+fn measure_executive(ex: &mut Executive<4>) -> u64 {
+    (0..N).map(|_| ex.tick(|i| black_box(i as u64 * 1000))).sum()
+}
+
+#[inline(never)]
+fn measure_camera(from: &[u8], to: &mut [u8]) -> u8 {
+    for _ in 0..N {
+        to.copy_from_slice(black_box(from));
+    }
+    to[YUYV_BYTES / 2]
+}
+
+fn main() {
+    let seed = std::env::args().nth(1).and_then(|s| s.parse().ok()).unwrap_or(trial_seed(2012, 47));
+    let params = ControlParams::load(std::path::Path::new("assets/params_sim.toml")).unwrap_or_default();
+    let setup = TrialSetup::random(seed, RobotKind::Nominal);
+    let mut world = world_of(&setup, &SimParams::default());
+    world.params.camera.render_frames = false;
+    let mut hue = [0.0f32; BINS];
+    hue[0] = 1.0;
+    let placeholder =
+        ObjectModel::from_counts(hue, hue, [[1.0; BINS]; BINS], Mode::Separable).expect("model");
+    let mut tracker = Box::new(Tracker::new(placeholder, TrackerParams::default()));
+    let mut labeller = Box::new(Labeller::new());
+    let mut machine = PickUp::new(params, BOTTOM_CAMERA_V33, Mode::Separable, world.time());
+    let (mut search_frame, mut walk_frame, mut hand, mut specify_frame) = (None, None, None, None);
+    let mut laws = None;
+    let mut ibvs_snap = None;
+    let mut state_snaps: Vec<(StateKind, u32, Snap)> = Vec::new();
+    let step_us = (world.params.timing.dt * 1e6).round() as u64;
+    let mut done = 0u64;
+    let mut walk_frames = 0;
+    for k in 0u64..400 * 30 {
+        while done < Clock::nearest_step(k, step_us) {
+            world.step(world.params.timing.dt);
+            done += 1;
+        }
+        if machine.finished() {
+            break;
+        }
+        let frame_tick = Clock::released(k, TICKS_PER_FRAME, 0);
+        let ibvs = Clock::released(k, IBVS_TICKS, 0) && machine.servoing();
+        if !frame_tick && !ibvs {
+            continue;
+        }
+        let (time, sensed) = (world.time(), world.sensed());
+        let state = machine.state();
+        let (frame, vision) = if frame_tick {
+            world.render_bottom();
+            let bytes = world.frame().to_vec();
+            let f = world.camera_frame(CameraId::Bottom).expect("a frame");
+            let info = FrameInfo { timestamp: f.timestamp, sequence: f.sequence };
+            let request = machine.vision_request(time, &sensed, Some(&info));
+            match request {
+                VisionRequest::SaturatedBlob => search_frame = Some(bytes),
+                VisionRequest::Specify if specify_frame.is_none() => specify_frame = Some(bytes),
+                VisionRequest::Track if state == StateKind::Walk => {
+                    walk_frames += 1;
+                    if walk_frames == 20 {
+                        walk_frame = Some(bytes);
+                    }
+                }
+                VisionRequest::HandCheck(region) if hand.is_none() => hand = Some((bytes, region)),
+                _ => {}
+            }
+            (Some(info), machine.run_vision(request, &f.image, &mut tracker, &mut labeller))
+        } else {
+            (None, Vision::None)
+        };
+        let inputs = CycleInputs { time, sensed, frame, vision, ibvs };
+        if ibvs && ibvs_snap.is_none() {
+            ibvs_snap = Some(Snap { machine: machine.clone(), inputs });
+        }
+        if vision != Vision::None {
+            match state_snaps.iter_mut().find(|(s, _, _)| *s == state) {
+                Some((_, n, snap)) if *n < 10 => {
+                    *n += 1;
+                    *snap = Snap { machine: machine.clone(), inputs };
+                }
+                Some(_) => {}
+                None => state_snaps.push((state, 1, Snap { machine: machine.clone(), inputs })),
+            }
+        }
+        if let (StateKind::Walk, Vision::Tracked(Some(b)), 20) = (state, vision, walk_frames) {
+            laws = Some((b, sensed));
+        }
+        let out = machine.step(&inputs);
+        out.commands.iter().for_each(|c| apply_command(&mut world, c));
+    }
+    println!("trial seed {seed}: ended in {:?} after {:.1} s; N = {N}", machine.state(), world.time());
+    let mut sink = 0usize;
+    if let Some(f) = &walk_frame {
+        sink += measure_track(&mut tracker, f);
+    }
+    if let Some(f) = &search_frame {
+        sink += measure_blob(&mut labeller, f, &params);
+    }
+    if let Some((f, region)) = &hand {
+        sink += measure_hand_check(&mut labeller, f, *region, &params);
+    }
+    if let Some(f) = &specify_frame {
+        sink += measure_specify(&mut tracker, &mut labeller, f, &params);
+    }
+    if let Some((b, s)) = &laws {
+        black_box(measure_laws(b, s, &params));
+    }
+    if let Some(s) = &ibvs_snap {
+        sink += measure_ibvs(&mut vec![s.clone(); N]);
+    }
+    for (state, _, snap) in &state_snaps {
+        let mut v = vec![snap.clone(); N];
+        sink += match state {
+            StateKind::Search => measure_machine_search(&mut v),
+            StateKind::Specify => measure_machine_specify(&mut v),
+            StateKind::Walk => measure_machine_walk(&mut v),
+            StateKind::FinePosition => measure_machine_fineposition(&mut v),
+            StateKind::Grasp => measure_machine_grasp(&mut v),
+            StateKind::Check => measure_machine_check(&mut v),
+            _ => 0,
+        };
+    }
+    let mut ex = Executive::new(pickup_schedule(1).expect("feasible"));
+    black_box(measure_executive(&mut ex));
+    let mut to = vec![0u8; YUYV_BYTES];
+    black_box(measure_camera(world.frame(), &mut to));
+    black_box(sink);
+}
