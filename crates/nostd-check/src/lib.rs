@@ -18,3 +18,71 @@ pub extern "C" fn naopick_check_geom(u: f64, v: f64) -> f64 {
         Err(_) => 0.0,
     }
 }
+
+/// A robot that is only a frame and a clock, for linking the controller.
+struct Stub<'a> {
+    frame: &'a [u8; nao_vision::frame::YUYV_BYTES],
+    t: f64,
+}
+
+impl nao_control::Robot for Stub<'_> {
+    fn time(&self) -> f64 {
+        self.t
+    }
+    fn camera_frame(&self, _: nao_control::CameraId) -> Option<nao_control::CameraFrame<'_>> {
+        let image = nao_vision::YuyvFrame::from_array(self.frame);
+        Some(nao_control::CameraFrame { image, timestamp: self.t, sequence: (self.t * 15.0) as u64 })
+    }
+    fn sensed(&self) -> nao_control::SensedState {
+        use nao_geom::frames::Isometry;
+        nao_control::SensedState {
+            head_yaw: 0.0,
+            head_pitch: 0.0,
+            torso_from_bottom_camera: Isometry::identity(),
+            torso_from_hand: Isometry::identity(),
+            torso_from_right_leg: Isometry::identity(),
+            nao_from_torso: Isometry::identity(),
+            moving: false,
+            fallen: false,
+            last_hand_target_reachable: true,
+        }
+    }
+    fn set_head(&mut self, _: f64, _: f64) {}
+    fn walk_velocity(&mut self, _: f64, _: f64, _: f64) {}
+    fn walk_to(&mut self, _: f64, _: f64, _: f64) {}
+    fn move_hand_to(&mut self, _: nao_geom::frames::Point3<nao_geom::frames::Torso>) {}
+    fn roll_hand(&mut self, _: f64) {}
+    fn lift_support_arm(&mut self, _: f64) {}
+    fn set_hand_open(&mut self, _: bool) {}
+    fn play_motion(&mut self, _: nao_control::Motion) {}
+}
+
+/// Keeps the controller under its executive reachable: `ticks` ticks of the pick-up machine
+/// on one frame (the tracker and the labeller are the caller's: ≈ 620 KB and ≈ 420 KB).
+/// Returns the ticks run, or 0 when the schedule is rejected.
+#[no_mangle]
+#[allow(improper_ctypes_definitions)]
+pub extern "C" fn naopick_check_control(
+    tracker: &mut nao_vision::Tracker,
+    labeller: &mut nao_vision::Labeller,
+    frame: &[u8; nao_vision::frame::YUYV_BYTES],
+    ticks: u32,
+) -> u64 {
+    use nao_control::executive::{Clock, Controller, CostModel, Latency};
+    let machine = nao_control::PickUp::new(
+        nao_control::ControlParams::default(),
+        nao_geom::camera::BOTTOM_CAMERA_V33,
+        nao_vision::Mode::Separable,
+        0.0,
+    );
+    let Ok(mut ctl) = Controller::new(machine, Latency::ROBOT, CostModel::MEASURED) else { return 0 };
+    let mut robot = Stub { frame, t: 0.0 };
+    for k in 0..ticks as u64 {
+        robot.t = Clock::tick_s(k);
+        let out = ctl.tick(&mut robot, tracker, labeller, |_| {});
+        for c in out.outputs.commands.iter() {
+            nao_control::machine::apply_command(&mut robot, c);
+        }
+    }
+    ctl.ticks()
+}
