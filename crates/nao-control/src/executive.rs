@@ -226,7 +226,15 @@ pub struct Controller {
 
 impl Controller {
     /// A controller at tick 0 with the pick-up schedule for `latency` and these costs.
+    /// Refused when the machine's `grasp.period_s` (the Δt of eq. 3.17) is not the executive's
+    /// IBVS period ([`IBVS_TICKS`] ticks, 300 ms): the servo would integrate the wrong step.
     pub fn new(machine: PickUp, latency: Latency, costs: CostModel) -> Result<Self, ScheduleError> {
+        let ibvs_s = IBVS_TICKS as f64 / TICKS_PER_SECOND as f64;
+        if !((machine.params().grasp.period_s - ibvs_s).abs() < 1e-9) {
+            return Err(ScheduleError::InvalidTask(
+                "ibvs: grasp.period_s is not the executive's IBVS period",
+            ));
+        }
         let schedule = pickup_schedule(latency.frame_ticks)?;
         Ok(Self { machine, exec: Executive::new(schedule), costs, latency, frames: 0, last_seq: None })
     }
@@ -361,6 +369,19 @@ mod tests {
             assert!(step_us.abs_diff(Clock::tick_us(k)) <= 5_000, "frame {m}");
             assert_eq!(Clock::nearest_step(k + 30, 10_000) - Clock::nearest_step(k, 10_000), 100);
         }
+    }
+
+    #[test]
+    fn a_servo_period_other_than_the_executives_is_refused() {
+        let mut params = crate::ControlParams::default();
+        let machine =
+            |p| PickUp::new(p, nao_geom::camera::BOTTOM_CAMERA_V33, nao_vision::Mode::Separable, 0.0);
+        assert!(Controller::new(machine(params), Latency::ROBOT, CostModel::MEASURED).is_ok());
+        params.grasp.period_s = 0.35;
+        assert!(matches!(
+            Controller::new(machine(params), Latency::ROBOT, CostModel::MEASURED),
+            Err(ScheduleError::InvalidTask(_))
+        ));
     }
 
     #[test]

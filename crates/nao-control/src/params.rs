@@ -97,7 +97,8 @@ pub struct FinePositionParams {
 pub struct GraspParams {
     /// Gain λ (§5.5: 0.25).
     pub lambda: f64,
-    /// Control period = the integration step Δt of eq. 3.17, s (§5.5: 0.3 s).
+    /// Control period = the integration step Δt of eq. 3.17, s (§5.5: 0.3 s). The executive
+    /// releases the IBVS at this period (9 ticks), so it must be 0.3.
     pub period_s: f64,
     /// Converged when ‖e‖ ≤ this, px (§5.5: f_Th = 5).
     pub error_threshold_px: f64,
@@ -294,7 +295,11 @@ impl ControlParams {
             "grasp.lambda",
             "must be in (0, 1]",
         )?;
-        check(g.period_s.is_finite() && g.period_s > 0.0, "grasp.period_s", "must be > 0")?;
+        check(
+            (g.period_s - 0.3).abs() < 1e-9,
+            "grasp.period_s",
+            "must be 0.3: the executive releases the IBVS every 9 ticks of 1/30 s (executive::IBVS_TICKS)",
+        )?;
         check(
             g.error_threshold_px.is_finite() && g.error_threshold_px > 0.0,
             "grasp.error_threshold_px",
