@@ -4,7 +4,7 @@
 
 use crate::world::{colour_rgb, Cube, SimEvent, SimParams, World};
 use nalgebra::Vector3;
-use nao_control::executive::{Clock, Controller, CostModel, Latency};
+use nao_control::executive::{Clock, Controller, CostModel, Latency, TICKS_PER_FRAME};
 use nao_control::machine::{apply_command, Commands};
 use nao_control::{ControlError, ControlParams, Event, FailureReason, PickUp, StateKind, Transition};
 use nao_geom::camera::BOTTOM_CAMERA_V33;
@@ -226,7 +226,8 @@ pub struct TrialResult {
 
 /// An observer of a running trial (e.g. an MCAP recorder).
 pub trait Observer {
-    /// Called after every control cycle.
+    /// Called after every control step, and at least once a camera period (2 ticks) while
+    /// the machine does not step.
     fn cycle(&mut self, world: &World, machine: &PickUp, transition: Option<&Transition>);
 }
 
@@ -315,6 +316,7 @@ pub fn run_trial_timed(
     // (physics step at which they take effect, commands), in the order they were computed
     let mut pending: std::collections::VecDeque<(u64, Commands)> = Default::default();
     let mut steps = 0u64;
+    let mut observed = 0u64;
     let apply_due = |world: &mut World, pending: &mut std::collections::VecDeque<(u64, Commands)>, steps| {
         while pending.front().is_some_and(|(at, _)| *at <= steps) {
             if let Some((_, commands)) = pending.pop_front() {
@@ -340,8 +342,17 @@ pub fn run_trial_timed(
             }
         });
         if !out.stepped {
+            // the observer still sees the world once a frame period while the machine does
+            // not step (e.g. while Specify's model build holds the CPU)
+            if k >= observed + u64::from(TICKS_PER_FRAME) {
+                observed = k;
+                if let Some(obs) = observer.as_deref_mut() {
+                    obs.cycle(world, ctl.machine(), None);
+                }
+            }
             continue;
         }
+        observed = k;
         let at =
             if timing.latency.commands { steps + out.execution_us().div_ceil(step_us).max(1) } else { steps };
         pending.push_back((at, out.outputs.commands));

@@ -93,3 +93,33 @@ fn vision_too_slow_drops_work_and_the_loop_stays_on_time() {
     assert_eq!(normal.overruns, 0);
     assert!(normal.frames > 250, "{}", normal.frames);
 }
+
+/// The observer (the MCAP recorder) sees the world at least once a camera period, also while
+/// Specify's model build holds the CPU and the machine does not step.
+#[test]
+fn the_observer_sees_every_camera_period() {
+    struct Gaps(f64, f64, usize);
+    impl nao_sim::trial::Observer for Gaps {
+        fn cycle(
+            &mut self,
+            world: &nao_sim::world::World,
+            _: &nao_control::PickUp,
+            _: Option<&nao_control::Transition>,
+        ) {
+            self.1 = self.1.max(world.time() - self.0);
+            self.0 = world.time();
+            self.2 += 1;
+        }
+    }
+    let cube = nao_sim::world::Cube {
+        position: nalgebra::Vector3::new(0.5, 0.0, 0.03),
+        yaw: 0.0,
+        colour: nao_sim::world::colour_rgb("blue").unwrap(),
+    };
+    let mut world = nao_sim::world::World::new(11, [0.0; 3], vec![cube], SimParams::default(), false);
+    let mut gaps = Gaps(0.0, 0.0, 0);
+    let r = nao_sim::trial::run_trial_in(&mut world, &ControlParams::default(), Some(&mut gaps), 8.0);
+    assert!(r.dropped > 0, "Specify's model build was in the 8 s");
+    assert!(gaps.1 <= 0.071, "largest gap {} s", gaps.1);
+    assert!(gaps.2 >= 8 * 15 - 2, "{} calls", gaps.2);
+}
