@@ -38,6 +38,12 @@ pub struct TrialRecord {
     pub transitions: usize,
     /// Control errors reported by the machine.
     pub control_errors: usize,
+    /// Executive ticks run.
+    pub ticks: u64,
+    /// Camera frames processed.
+    pub frames: u64,
+    /// Task overruns the executive counted.
+    pub overruns: u64,
     /// The panic message, when the trial crashed (a bug: rerun the seed alone).
     pub error: Option<String>,
 }
@@ -58,6 +64,9 @@ impl TrialRecord {
             duration_s: r.duration_s,
             transitions: r.transitions.len(),
             control_errors: r.control_errors.len(),
+            ticks: r.ticks,
+            frames: r.frames,
+            overruns: r.overruns,
             error: None,
         }
     }
@@ -283,15 +292,7 @@ pub fn run_trials(
                                 .unwrap_or_else(|| "unknown panic".into()),
                             Ok(Ok(_)) => String::new(),
                         };
-                        let empty = TrialResult {
-                            success: false,
-                            attempts: 0,
-                            failure_reason: None,
-                            duration_s: 0.0,
-                            transitions: Vec::new(),
-                            events: Vec::new(),
-                            control_errors: Vec::new(),
-                        };
+                        let empty = TrialResult::default();
                         TrialRecord {
                             error: Some(msg),
                             ..TrialRecord::new(i, &setup, &spec.params_hash, &empty)

@@ -71,6 +71,9 @@ enum Command {
         /// idealisation, or the rigid-body robot (not yet walking or grasping).
         #[arg(long, value_enum)]
         physics: Option<PhysicsMode>,
+        /// Print the trial result as one JSON object instead of the log.
+        #[arg(long)]
+        json: bool,
     },
     /// Render the bottom camera's view of a seeded scene to a PNG.
     Render {
@@ -257,7 +260,7 @@ fn main() {
                 }
             }
         }
-        Command::Trial { seed, mcap, robot, params, sim_params, physics } => {
+        Command::Trial { seed, mcap, robot, params, sim_params, physics, json } => {
             let setup = TrialSetup::random(seed, robot);
             let mut sim = load_sim_params(sim_params.as_deref());
             if let Some(p) = physics {
@@ -280,11 +283,17 @@ fn main() {
                         eprintln!("error: {}: {e}", path.display());
                         std::process::exit(1);
                     }
-                    println!("recorded {}", path.display());
+                    if !json {
+                        println!("recorded {}", path.display());
+                    }
                     r
                 }
                 None => nao_sim::trial::run_trial_in(&mut world, &params, None, setup.time_limit),
             };
+            if json {
+                println!("{}", nao_sim::trial::result_json(&result));
+                return;
+            }
             for t in &result.transitions {
                 println!("{:7.2} s  {:?} -> {:?} (attempt {})", t.time, t.from, t.to, t.attempt);
             }

@@ -21,9 +21,7 @@ fn fake_trial(setup: &TrialSetup) -> Result<TrialResult, String> {
         attempts: 1 + (setup.seed % 3) as u32,
         failure_reason: setup.seed.is_multiple_of(3).then_some(nao_sim::trial::Failure::HandEmpty),
         duration_s: setup.seed as f64 % 17.0,
-        transitions: Vec::new(),
-        events: Vec::new(),
-        control_errors: Vec::new(),
+        ..TrialResult::default()
     })
 }
 
