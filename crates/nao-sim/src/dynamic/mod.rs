@@ -53,6 +53,7 @@
 pub mod body;
 pub mod motors;
 pub mod sensors;
+pub mod walker;
 
 use nalgebra::{Isometry3, Point3, Quaternion, Translation3, UnitQuaternion, Vector3};
 use rapier3d::prelude::*;

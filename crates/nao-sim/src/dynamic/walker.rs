@@ -1,0 +1,271 @@
+//! The walking driver: the nao-motion walking engine ([`nao_motion::walk::WalkEngine`]) on the
+//! rigid-body robot ([`DynamicNao`]).
+//!
+//! Each 10 ms [`Walker::cycle`]:
+//! 1. reads the robot's sensors as the real robot has them: the gyrometer (roll and pitch
+//!    rates), the accelerometer, and the measured ZMP, the centre of pressure of the eight
+//!    FSRs placed by the forward kinematics of the *encoders* and levelled by the inertial
+//!    unit's roll and pitch (the torso's ground frame the engine expects; no ground truth);
+//! 2. runs [`WalkEngine::cycle`] with the command;
+//! 3. maps its 12 leg targets by name to the model's joints (the HipYawPitch pair gets the one
+//!    value; the right is a mimic joint), adds the stance-hip roll compensation (see
+//!    [`WalkerParams::hip_roll_compensation`]), keeps the arms and head at the posture the
+//!    walker started from, lowers the swing leg's stiffness if asked, and
+//! 4. steps the robot one cycle ([`DynamicNao::cycle`]): physics decides the rest.
+//!
+//! For the first [`WalkerParams::settle`] seconds the walker ignores the command and blends
+//! from the robot's initial posture to the engine's standing posture (the engine's torso
+//! height), so a robot inserted in any standing posture starts walking from the engine's.
+
+use nalgebra::{UnitQuaternion, Vector3};
+use nao_motion::walk::{Pose2, Support, WalkCommand, WalkEngine, WalkError, WalkInput, WalkOutput, WalkParams};
+use rapier3d::prelude::PhysicsWorld;
+
+use super::{DynamicError, DynamicNao};
+use crate::model::{JointAngles, ModelError, RobotModel};
+
+/// A walker error.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum WalkerError {
+    /// The walking engine refused its parameters or could not reach the planned feet.
+    #[error("walking engine: {0:?}")]
+    Walk(WalkError),
+    /// The robot (physics) failed.
+    #[error(transparent)]
+    Dynamic(#[from] DynamicError),
+    /// The model lacks a joint or link the walker needs.
+    #[error(transparent)]
+    Model(#[from] ModelError),
+    /// A walker parameter is out of range; names it.
+    #[error("walker parameter {0}")]
+    Param(&'static str),
+}
+
+impl From<WalkError> for WalkerError {
+    fn from(e: WalkError) -> Self {
+        WalkerError::Walk(e)
+    }
+}
+
+/// Parameters of the walker: the engine's, and what the driver adds on the dynamic robot.
+#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct WalkerParams {
+    /// The walking engine's parameters.
+    pub walk: WalkParams,
+    /// Stance hip roll compensation, rad: added (outward-positive: +LHipRoll for the left
+    /// stance leg, −RHipRoll for the right) to the stance leg's hip roll in single support,
+    /// smoothly in and out over the step's single support, against the hip roll's sag under
+    /// the upper body's weight (the rapier motor is softer than its kp under load, see
+    /// [`super::DynamicParams::kp`]). Real Nao walks do the same (B-Human's hip roll
+    /// compensation).
+    pub hip_roll_compensation: f64,
+    /// Stiffness (0..1) of the swing leg's joints in single support; 1 = full.
+    pub swing_stiffness: f64,
+    /// Feed the gyrometer to the engine's balance feedback.
+    pub use_gyro: bool,
+    /// Feed the measured ZMP (FSR centre of pressure) to the engine's balance feedback.
+    pub use_zmp: bool,
+    /// Blend from the initial posture to the engine's standing posture, s.
+    pub settle: f64,
+    /// Least FSR total for a measured ZMP, N (below it the robot is not on its feet).
+    pub min_fsr: f64,
+}
+
+impl Default for WalkerParams {
+    fn default() -> Self {
+        Self {
+            walk: WalkParams::default(),
+            hip_roll_compensation: 0.0,
+            swing_stiffness: 1.0,
+            use_gyro: true,
+            use_zmp: true,
+            settle: 1.0,
+            min_fsr: 5.0,
+        }
+    }
+}
+
+/// What one walker cycle did.
+#[derive(Clone, Debug, PartialEq)]
+pub struct WalkerOutput {
+    /// The joint targets sent to the robot, indexed like the model's joints.
+    pub targets: JointAngles,
+    /// Whether a walk is under way.
+    pub walking: bool,
+    /// The engine's planned odometry (the torso's ground projection and yaw in the walk's frame:
+    /// the Nao frame of the robot when the walker was made, once settled).
+    pub odometry: Pose2,
+    /// Which feet the engine plans to carry the robot.
+    pub support: Support,
+    /// The measured ZMP fed to the engine, m, torso ground frame (None off the ground).
+    pub measured_zmp: Option<[f64; 2]>,
+    /// The engine's whole output.
+    pub engine: WalkOutput,
+    /// The robot's fall manager after the cycle.
+    pub fallen: bool,
+}
+
+/// The walking driver of a [`DynamicNao`].
+pub struct Walker {
+    params: WalkerParams,
+    engine: WalkEngine,
+    model: RobotModel,
+    /// Model joint index of each of the engine's 12 outputs.
+    legs: [usize; 12],
+    soles: [usize; 2],
+    initial: JointAngles,
+    base: JointAngles,
+    cycles: u64,
+}
+
+impl Walker {
+    /// A walker for a robot of `model` that stands at joint angles `initial` (its arms and head
+    /// stay there).
+    pub fn new(model: &RobotModel, params: WalkerParams, initial: &[f64]) -> Result<Self, WalkerError> {
+        let p = &params;
+        if !(p.hip_roll_compensation.is_finite() && p.hip_roll_compensation.abs() <= 0.2) {
+            return Err(WalkerError::Param("hip_roll_compensation"));
+        }
+        if !(p.swing_stiffness.is_finite() && (0.0..=1.0).contains(&p.swing_stiffness)) {
+            return Err(WalkerError::Param("swing_stiffness"));
+        }
+        if !(p.settle.is_finite() && p.settle >= 0.0) {
+            return Err(WalkerError::Param("settle"));
+        }
+        if !(p.min_fsr.is_finite() && p.min_fsr >= 0.0) {
+            return Err(WalkerError::Param("min_fsr"));
+        }
+        if initial.len() != model.joints().len() {
+            return Err(DynamicError::Length {
+                what: "initial joint angles",
+                expected: model.joints().len(),
+                got: initial.len(),
+            }
+            .into());
+        }
+        let engine = WalkEngine::new(params.walk)?;
+        let mut legs = [0; 12];
+        for (k, name) in WalkOutput::JOINT_NAMES.iter().enumerate() {
+            legs[k] = model.joint(name)?;
+        }
+        let soles = [model.link("l_sole")?, model.link("r_sole")?];
+        let initial = initial.to_vec();
+        Ok(Self {
+            params,
+            engine,
+            model: model.clone(),
+            legs,
+            soles,
+            base: initial.clone(),
+            initial,
+            cycles: 0,
+        })
+    }
+
+    /// The parameters.
+    pub fn params(&self) -> &WalkerParams {
+        &self.params
+    }
+
+    /// Whether the settling blend is over (commands are followed).
+    pub fn settled(&self) -> bool {
+        self.cycles as f64 * nao_motion::walk::CYCLE_TIME >= self.params.settle
+    }
+
+    /// The measured ZMP: the FSRs' centre of pressure in the torso's ground frame, placed by
+    /// the encoders' forward kinematics and levelled by the inertial unit (None below
+    /// [`WalkerParams::min_fsr`]).
+    pub fn measured_zmp(&self, nao: &DynamicNao) -> Option<[f64; 2]> {
+        let s = nao.sensors();
+        let total = s.fsr_total();
+        if total < self.params.min_fsr || s.encoders.len() != self.model.joints().len() {
+            return None;
+        }
+        let fk = self.model.forward(&s.encoders);
+        let level = UnitQuaternion::from_euler_angles(s.roll, s.pitch, 0.0);
+        let fsr = nao.bodies().fsr_positions();
+        let mut sum = Vector3::zeros();
+        for side in 0..2 {
+            let sole = level * fk[self.soles[side]];
+            for (p, f) in fsr[side].iter().zip(s.fsr[side]) {
+                sum += (sole * nalgebra::Point3::new(p.x, p.y, 0.0)).coords * f;
+            }
+        }
+        let c = sum / total;
+        Some([c.x, c.y])
+    }
+
+    /// One 10 ms cycle: sense, run the engine on `command`, set the robot's targets and step
+    /// its physics (the whole `world` steps).
+    pub fn cycle(
+        &mut self,
+        nao: &mut DynamicNao,
+        world: &mut PhysicsWorld,
+        command: WalkCommand,
+    ) -> Result<WalkerOutput, WalkerError> {
+        let settled = self.settled();
+        let s = nao.sensors();
+        let measured_zmp = self.measured_zmp(nao);
+        let input = WalkInput {
+            command: if settled { command } else { WalkCommand::default() },
+            gyro: self.params.use_gyro.then_some([s.gyro.x, s.gyro.y]),
+            accelerometer: Some([s.accel.x, s.accel.y, s.accel.z]),
+            measured_zmp: if self.params.use_zmp { measured_zmp } else { None },
+        };
+        let out = self.engine.cycle(&input)?;
+        let mut legs = out.joints();
+        // stance hip roll compensation, smooth over the single support
+        let c = self.params.hip_roll_compensation;
+        if c != 0.0 && out.support != Support::Double {
+            let lift = match out.support {
+                Support::Left => out.right_foot.lift,
+                _ => out.left_foot.lift,
+            };
+            let h = self.params.walk.steps.step_height.max(1e-6);
+            let w = (lift / h).clamp(0.0, 1.0).sqrt();
+            match out.support {
+                Support::Left => legs[1] += c * w,
+                _ => legs[7] -= c * w,
+            }
+        }
+        let mut targets = self.base.clone();
+        for (k, &j) in self.legs.iter().enumerate() {
+            targets[j] = legs[k];
+        }
+        if !settled {
+            let s = (self.cycles as f64 * nao_motion::walk::CYCLE_TIME / self.params.settle.max(1e-9))
+                .clamp(0.0, 1.0);
+            let s = 0.5 - 0.5 * (std::f64::consts::PI * s).cos();
+            for &j in &self.legs {
+                targets[j] = self.initial[j] + (targets[j] - self.initial[j]) * s;
+            }
+        }
+        nao.set_targets(&targets)?;
+        if self.params.swing_stiffness < 1.0 {
+            let swing = match out.support {
+                Support::Left => Some(6..12),
+                Support::Right => Some(1..6),
+                Support::Double => None,
+            };
+            for (k, &j) in self.legs.iter().enumerate() {
+                if k == 6 {
+                    continue; // RHipYawPitch: a mimic joint
+                }
+                let soft = swing.as_ref().is_some_and(|r| r.contains(&k));
+                nao.set_stiffness(j, if soft { self.params.swing_stiffness } else { 1.0 })?;
+            }
+        }
+        nao.cycle(world)?;
+        self.cycles += 1;
+        Ok(WalkerOutput {
+            targets,
+            walking: out.walking,
+            odometry: out.odometry,
+            support: out.support,
+            measured_zmp,
+            engine: out,
+            fallen: nao.fallen(),
+        })
+    }
+}
