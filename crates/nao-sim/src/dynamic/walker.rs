@@ -62,9 +62,17 @@ pub struct WalkerParams {
     pub hip_roll_compensation: f64,
     /// Stiffness (0..1) of the swing leg's joints in single support; 1 = full.
     pub swing_stiffness: f64,
-    /// Feed the gyrometer to the engine's balance feedback.
+    /// Feed the gyrometer to the engine's balance feedback. Ours, measured: off. With the
+    /// engine's default gains (0.05 rad per rad/s on both ankles) the straight 1 m walk
+    /// (`examples/walk_accuracy.rs`, 6 seeds) covers 0.883 ± 0.013 of the planned distance
+    /// with a heading spread of σ 0.166 rad, at 0.02 0.975 ± 0.009 / σ 0.082 rad, off
+    /// 0.974 ± 0.004 / σ 0.006 rad; and with it on the robot standing after a walk keeps
+    /// rocking (the torso moves 5.6 mm in 1 s, 2 s after the stop; off: < 2 mm). No fall in
+    /// any of these: the preview-controlled CoM alone keeps this robot up.
     pub use_gyro: bool,
-    /// Feed the measured ZMP (FSR centre of pressure) to the engine's balance feedback.
+    /// Feed the measured ZMP (FSR centre of pressure) to the engine's balance feedback (the
+    /// engine's ZMP gains are 0 by default, so this changes nothing unless they are set;
+    /// measured: gains 0.5 rad/m turn the straight walk 0.26 rad off course).
     pub use_zmp: bool,
     /// Blend from the initial posture to the engine's standing posture, s.
     pub settle: f64,
@@ -78,7 +86,7 @@ impl Default for WalkerParams {
             walk: WalkParams::default(),
             hip_roll_compensation: 0.0,
             swing_stiffness: 1.0,
-            use_gyro: true,
+            use_gyro: false,
             use_zmp: true,
             settle: 1.0,
             min_fsr: 5.0,

@@ -1,0 +1,154 @@
+//! The rigid-body Nao walks with the nao-motion engine ([`Walker`]): physics decides where it
+//! goes (no scripted base motion). Run in release (`cargo test --release -p nao-sim --test
+//! dynamic_walk`).
+//!
+//! `WALK_BREAK` (for checking that these tests can fail; unset normally) breaks the walker:
+//! `gyro` flips the gyro feedback's sign and raises it 6× (0.3 rad per rad/s), `height` lifts
+//! the swing foot 4 cm (the engine's limit) with 0.42 s steps, `settle` skips the settling blend
+//! and the stop's double support (the walk's start/stop double support 0.05 s).
+
+use nalgebra::{Isometry3, Vector3};
+use nao_motion::walk::{Pose2, WalkCommand};
+use nao_sim::dynamic::walker::{Walker, WalkerOutput, WalkerParams};
+use nao_sim::dynamic::{room_world, DynamicNao, DynamicParams};
+use nao_sim::model::RobotModel;
+use nao_sim::world::standing;
+use rapier3d::prelude::PhysicsWorld;
+
+fn params() -> WalkerParams {
+    let mut p = WalkerParams::default();
+    match std::env::var("WALK_BREAK").as_deref() {
+        Ok("gyro") => {
+            p.use_gyro = true;
+            p.walk.balance.ankle_pitch_per_pitch_rate = -0.3;
+            p.walk.balance.ankle_roll_per_roll_rate = -0.3;
+            p.walk.balance.max_correction = 0.3;
+        }
+        Ok("height") => {
+            p.walk.steps.step_height = 0.04;
+            p.walk.steps.step_period = 0.42;
+        }
+        Ok("settle") => {
+            p.settle = 0.0;
+            p.walk.steps.start_stop_double_support = 0.05;
+        }
+        _ => {}
+    }
+    p
+}
+
+struct Rig {
+    world: PhysicsWorld,
+    nao: DynamicNao,
+    walker: Walker,
+    start: Isometry3<f64>,
+}
+
+/// A robot settled in the engine's standing posture (1.5 s).
+fn rig(seed: u64) -> Rig {
+    let model = RobotModel::nao_v33();
+    let dp = DynamicParams::default();
+    let mut world = room_world(&dp, 5.0).unwrap();
+    let q = standing(&model);
+    let mut nao = DynamicNao::insert(&mut world, &model, dp, &q, &Isometry3::identity(), seed).unwrap();
+    let mut walker = Walker::new(&model, params(), &q).unwrap();
+    for _ in 0..150 {
+        walker.cycle(&mut nao, &mut world, WalkCommand::default()).unwrap();
+    }
+    let start = nao.torso_pose(&world).unwrap();
+    Rig { world, nao, walker, start }
+}
+
+impl Rig {
+    fn cycle(&mut self, c: WalkCommand) -> WalkerOutput {
+        let o = self.walker.cycle(&mut self.nao, &mut self.world, c).unwrap();
+        assert!(!self.nao.fallen(), "the robot fell at {:.2} s of the engine's time", o.engine.time);
+        o
+    }
+
+    /// The torso's ground pose relative to the start: (x, y, yaw).
+    fn moved(&self) -> (f64, f64, f64) {
+        let rel = self.start.inverse() * self.nao.torso_pose(&self.world).unwrap();
+        let x = rel.rotation * Vector3::x();
+        (rel.translation.x, rel.translation.y, x.y.atan2(x.x))
+    }
+
+    /// Stop and wait until the engine has stopped, plus `rest` s; the engine's final planned
+    /// odometry relative to `from`.
+    fn stop(&mut self, rest: f64, from: Pose2) -> Pose2 {
+        let mut k = 0;
+        let mut o = self.cycle(WalkCommand::default());
+        while o.walking {
+            k += 1;
+            assert!(k < 500, "the walk does not stop");
+            o = self.cycle(WalkCommand::default());
+        }
+        for _ in 0..(rest / 0.01) as usize {
+            self.cycle(WalkCommand::default());
+        }
+        from.inverse().compose(&o.odometry)
+    }
+}
+
+/// 1 m commanded straight ahead at vx = 1: never falls, and ends where the measured spread of
+/// `examples/walk_accuracy.rs` says (0.80–1.05 m forward, within 0.2 m sideways and 0.25 rad).
+#[test]
+fn straight_one_metre_never_falls() {
+    let mut r = rig(11);
+    let o0 = r.cycle(WalkCommand::new(1.0, 0.0, 0.0)).odometry;
+    loop {
+        let o = r.cycle(WalkCommand::new(1.0, 0.0, 0.0));
+        if o.odometry.x - o0.x >= 1.0 {
+            break;
+        }
+        assert!(o.engine.time < 20.0, "1 m takes too long");
+    }
+    let planned = r.stop(1.0, o0);
+    let (x, y, yaw) = r.moved();
+    eprintln!("straight: walked ({x:.4} {y:.4} {yaw:.4}), planned ({:.4} {:.4} {:.4})", planned.x, planned.y, planned.theta);
+    assert!((0.80..1.05).contains(&x), "walked {x:.3} m of 1 m commanded");
+    assert!(y.abs() < 0.2, "lateral drift {y:.3} m");
+    assert!(yaw.abs() < 0.25, "heading error {yaw:.3} rad");
+}
+
+/// Turning in place by 90° (vθ = 1, then stop: the closing step turns on): never falls, and
+/// turns what the engine planned within 0.35 rad.
+#[test]
+fn turning_in_place_90_degrees_never_falls() {
+    let mut r = rig(12);
+    let c = WalkCommand::new(0.0, 0.0, 1.0);
+    let o0 = r.cycle(c).odometry;
+    while r.cycle(c).odometry.theta - o0.theta < std::f64::consts::FRAC_PI_2 {}
+    let planned = r.stop(0.5, o0);
+    let (x, y, yaw) = r.moved();
+    eprintln!("turn: turned ({x:.4} {y:.4} {yaw:.4}), planned ({:.4} {:.4} {:.4})", planned.x, planned.y, planned.theta);
+    assert!((planned.theta - yaw).abs() < 0.35, "turned {yaw:.3} rad of {:.3} planned", planned.theta);
+    assert!(x.hypot(y) < 0.1, "moved {x:.3}, {y:.3} m while turning in place");
+}
+
+/// Walk, stop, and stand still afterwards: both feet carry the robot and the torso is at
+/// rest.
+#[test]
+fn stop_then_standing_still() {
+    let mut r = rig(13);
+    for _ in 0..300 {
+        r.cycle(WalkCommand::new(1.0, 0.3, 0.2));
+    }
+    r.stop(2.0, Pose2::default());
+    let before = r.nao.torso_pose(&r.world).unwrap();
+    for k in 0..100 {
+        let o = r.cycle(WalkCommand::default());
+        if k % 20 == 0 {
+            let t = r.nao.torso_pose(&r.world).unwrap();
+            eprintln!("still {k}: torso {:.4} {:.4} {:.4} com {:?} roll {:.4} pitch {:.4}", t.translation.x, t.translation.y, t.translation.z, o.engine.com, r.nao.sensors().roll, r.nao.sensors().pitch);
+        }
+        assert!(!o.walking);
+    }
+    let after = r.nao.torso_pose(&r.world).unwrap();
+    let moved = (after.translation.vector - before.translation.vector).norm();
+    assert!(moved < 0.002, "the torso moved {moved:.4} m in 1 s of standing");
+    let s = r.nao.sensors();
+    let share = s.foot_total(0) / s.fsr_total();
+    assert!((0.2..0.8).contains(&share), "left foot carries {share:.2} of the weight");
+    assert!(s.roll.abs() < 0.05 && s.pitch.abs() < 0.05, "tilted {:.3} {:.3}", s.roll, s.pitch);
+}
