@@ -4,8 +4,8 @@
 //!
 //! `WALK_BREAK` (for checking that these tests can fail; unset normally) breaks the walker:
 //! `gyro` flips the gyro feedback's sign and raises it 6× (0.3 rad per rad/s), `height` lifts
-//! the swing foot 4 cm (the engine's limit) with 0.42 s steps, `settle` skips the settling blend
-//! and the stop's double support (the walk's start/stop double support 0.05 s).
+//! the swing foot 4 cm (the engine's limit) with 0.42 s steps, `gyro_on` turns the engine's gyro
+//! feedback on at its default gains, `slip` lowers the feet's and the floor's friction to 0.03 (0.15 still passes).
 
 use nalgebra::{Isometry3, Vector3};
 use nao_motion::walk::{Pose2, WalkCommand};
@@ -28,10 +28,7 @@ fn params() -> WalkerParams {
             p.walk.steps.step_height = 0.04;
             p.walk.steps.step_period = 0.42;
         }
-        Ok("settle") => {
-            p.settle = 0.0;
-            p.walk.steps.start_stop_double_support = 0.05;
-        }
+        Ok("gyro_on") => p.use_gyro = true,
         _ => {}
     }
     p
@@ -47,7 +44,8 @@ struct Rig {
 /// A robot settled in the engine's standing posture (1.5 s).
 fn rig(seed: u64) -> Rig {
     let model = RobotModel::nao_v33();
-    let dp = DynamicParams::default();
+    let friction = if std::env::var("WALK_BREAK").as_deref() == Ok("slip") { 0.03 } else { 0.7 };
+    let dp = DynamicParams { friction, ..DynamicParams::default() };
     let mut world = room_world(&dp, 5.0).unwrap();
     let q = standing(&model);
     let mut nao = DynamicNao::insert(&mut world, &model, dp, &q, &Isometry3::identity(), seed).unwrap();
@@ -90,8 +88,10 @@ impl Rig {
     }
 }
 
-/// 1 m commanded straight ahead at vx = 1: never falls, and ends where the measured spread of
-/// `examples/walk_accuracy.rs` says (0.80–1.05 m forward, within 0.2 m sideways and 0.25 rad).
+/// 1 m commanded straight ahead at vx = 1 (then stop; the closing step adds to the plan):
+/// never falls, and ends where the measured spread of `examples/walk_accuracy.rs` says
+/// (0.974 ± 0.004 of the planned distance over 6 seeds; here 0.93–1.01, within 0.15 m
+/// sideways and 0.2 rad of heading).
 #[test]
 fn straight_one_metre_never_falls() {
     let mut r = rig(11);
@@ -106,9 +106,10 @@ fn straight_one_metre_never_falls() {
     let planned = r.stop(1.0, o0);
     let (x, y, yaw) = r.moved();
     eprintln!("straight: walked ({x:.4} {y:.4} {yaw:.4}), planned ({:.4} {:.4} {:.4})", planned.x, planned.y, planned.theta);
-    assert!((0.80..1.05).contains(&x), "walked {x:.3} m of 1 m commanded");
-    assert!(y.abs() < 0.2, "lateral drift {y:.3} m");
-    assert!(yaw.abs() < 0.25, "heading error {yaw:.3} rad");
+    let ratio = x / planned.x;
+    assert!((0.93..1.01).contains(&ratio), "walked {x:.3} m of {:.3} planned", planned.x);
+    assert!(y.abs() < 0.15, "lateral drift {y:.3} m");
+    assert!(yaw.abs() < 0.2, "heading error {yaw:.3} rad");
 }
 
 /// Turning in place by 90° (vθ = 1, then stop: the closing step turns on): never falls, and
