@@ -68,7 +68,8 @@ fn run(model: &RobotModel, cmd: WalkCommand, goal: f64, turn_goal: f64, seed: u6
         if nao.fallen() {
             return Run { fell: true, planned: [0.0; 3], actual: [0.0; 3] };
         }
-        if stopping.is_none() && (path >= goal && goal > 0.0 || (o.odometry.theta - odo0.theta).abs() >= turn_goal)
+        if stopping.is_none()
+            && (path >= goal && goal > 0.0 || (o.odometry.theta - odo0.theta).abs() >= turn_goal)
         {
             stopping = Some(k);
         }
@@ -134,7 +135,8 @@ fn main() {
         let (ay, sy) = col(&|r| r.actual[1]);
         let (pt, _) = col(&|r| r.planned[2]);
         let (at, st) = col(&|r| r.actual[2]);
-        let (ep, sep) = col(&|r| ((r.actual[0] - r.planned[0]).powi(2) + (r.actual[1] - r.planned[1]).powi(2)).sqrt());
+        let (ep, sep) =
+            col(&|r| ((r.actual[0] - r.planned[0]).powi(2) + (r.actual[1] - r.planned[1]).powi(2)).sqrt());
         let (et, set) = col(&|r| (r.actual[2] - r.planned[2]).abs());
         let (ratio, sratio) = col(&|r| {
             let d = |v: &[f64; 3]| (v[0] * v[0] + v[1] * v[1]).sqrt();

@@ -105,7 +105,10 @@ fn straight_one_metre_never_falls() {
     }
     let planned = r.stop(1.0, o0);
     let (x, y, yaw) = r.moved();
-    eprintln!("straight: walked ({x:.4} {y:.4} {yaw:.4}), planned ({:.4} {:.4} {:.4})", planned.x, planned.y, planned.theta);
+    eprintln!(
+        "straight: walked ({x:.4} {y:.4} {yaw:.4}), planned ({:.4} {:.4} {:.4})",
+        planned.x, planned.y, planned.theta
+    );
     let ratio = x / planned.x;
     assert!((0.93..1.01).contains(&ratio), "walked {x:.3} m of {:.3} planned", planned.x);
     assert!(y.abs() < 0.15, "lateral drift {y:.3} m");
@@ -122,7 +125,10 @@ fn turning_in_place_90_degrees_never_falls() {
     while r.cycle(c).odometry.theta - o0.theta < std::f64::consts::FRAC_PI_2 {}
     let planned = r.stop(0.5, o0);
     let (x, y, yaw) = r.moved();
-    eprintln!("turn: turned ({x:.4} {y:.4} {yaw:.4}), planned ({:.4} {:.4} {:.4})", planned.x, planned.y, planned.theta);
+    eprintln!(
+        "turn: turned ({x:.4} {y:.4} {yaw:.4}), planned ({:.4} {:.4} {:.4})",
+        planned.x, planned.y, planned.theta
+    );
     assert!((planned.theta - yaw).abs() < 0.35, "turned {yaw:.3} rad of {:.3} planned", planned.theta);
     assert!(x.hypot(y) < 0.1, "moved {x:.3}, {y:.3} m while turning in place");
 }
@@ -141,7 +147,15 @@ fn stop_then_standing_still() {
         let o = r.cycle(WalkCommand::default());
         if k % 20 == 0 {
             let t = r.nao.torso_pose(&r.world).unwrap();
-            eprintln!("still {k}: torso {:.4} {:.4} {:.4} com {:?} roll {:.4} pitch {:.4}", t.translation.x, t.translation.y, t.translation.z, o.engine.com, r.nao.sensors().roll, r.nao.sensors().pitch);
+            eprintln!(
+                "still {k}: torso {:.4} {:.4} {:.4} com {:?} roll {:.4} pitch {:.4}",
+                t.translation.x,
+                t.translation.y,
+                t.translation.z,
+                o.engine.com,
+                r.nao.sensors().roll,
+                r.nao.sensors().pitch
+            );
         }
         assert!(!o.walking);
     }

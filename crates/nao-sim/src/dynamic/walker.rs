@@ -18,7 +18,9 @@
 //! height), so a robot inserted in any standing posture starts walking from the engine's.
 
 use nalgebra::{UnitQuaternion, Vector3};
-use nao_motion::walk::{Pose2, Support, WalkCommand, WalkEngine, WalkError, WalkInput, WalkOutput, WalkParams};
+use nao_motion::walk::{
+    Pose2, Support, WalkCommand, WalkEngine, WalkError, WalkInput, WalkOutput, WalkParams,
+};
 use rapier3d::prelude::PhysicsWorld;
 
 use super::{DynamicError, DynamicNao};
