@@ -3,7 +3,7 @@
 //! `cargo run --release -p nao-sim --example walk_probe -- VX VY VT SECONDS [SEED]`
 //! (defaults 1 0 0 10 1). Tuning by environment (see `walker_params` in the source):
 //! `W_PERIOD`, `W_HIPROLL`, `W_SWING`, `W_GYRO_P`, `W_GYRO_R`, `W_ZMP_P`, `W_ZMP_R`, `W_COMX`,
-//! `W_KP`, `W_KD`, `W_IT`, `W_HEIGHT`, `W_TRACE` (print every 0.5 s), `W_PUSH` (σ of a random
+//! `W_KP`, `W_KD`, `W_IT`, `W_USE_GYRO` (set: gyro feedback on), `W_HEIGHT`, `W_TRACE` (print every 0.5 s), `W_PUSH` (σ of a random
 //! initial push, N·s).
 
 use nalgebra::{Isometry3, Vector3};
@@ -33,6 +33,7 @@ fn main() {
     wp.walk.steps.step_height = env("W_HEIGHT", wp.walk.steps.step_height);
     wp.hip_roll_compensation = env("W_HIPROLL", wp.hip_roll_compensation);
     wp.swing_stiffness = env("W_SWING", wp.swing_stiffness);
+    wp.use_gyro = std::env::var("W_USE_GYRO").is_ok();
     wp.walk.balance.ankle_pitch_per_pitch_rate = env("W_GYRO_P", wp.walk.balance.ankle_pitch_per_pitch_rate);
     wp.walk.balance.ankle_roll_per_roll_rate = env("W_GYRO_R", wp.walk.balance.ankle_roll_per_roll_rate);
     wp.walk.balance.hip_roll_per_roll_rate = env("W_GYRO_H", wp.walk.balance.hip_roll_per_roll_rate);

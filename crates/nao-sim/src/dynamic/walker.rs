@@ -16,6 +16,27 @@
 //! For the first [`WalkerParams::settle`] seconds the walker ignores the command and blends
 //! from the robot's initial posture to the engine's standing posture (the engine's torso
 //! height), so a robot inserted in any standing posture starts walking from the engine's.
+//!
+//! **What it took to walk** (measured, `examples/walk_probe.rs`, `examples/walk_accuracy.rs`):
+//! nothing beyond the engine's defaults (0.5 s steps, a third in double support, 2 cm lift,
+//! torso 0.315 m, CoM offset (0, 0, −0.065) m) and the dynamic robot's defaults (2 ms, 8
+//! iterations, kp 200, kd 0.1, friction 0.7). Open-loop single support failed in the static
+//! probe of `tests/dynamic.rs` (the CoM held over one foot); here the preview-controlled CoM
+//! swings laterally and its acceleration unloads the swing foot, so every step reaches single
+//! support without force feedback. The engine's gyro feedback is off (see
+//! [`WalkerParams::use_gyro`]: it spreads the heading and keeps the standing robot rocking);
+//! the ZMP feedback's gains stay 0; the stance hip roll compensation and a softer swing leg are
+//! available but unused (0 and 1). The real CoM of the settled robot, in the torso frame, is
+//! (+0.0098, 0, −0.0593) m against the engine's fixed (0, 0, −0.065); setting the engine's x to
+//! 0.0098 changed the 1 m walk by 2 cm and is not used.
+//!
+//! **Measured walks** (seed 1, no fall in any; ground truth against the engine's plan):
+//! vx = 1 for 14 s 1.090 of 1.121 m planned, 5 cm left of the line, heading −0.078 rad;
+//! vx = 0.5 0.528 of 0.561 m; vy = ±1 for 8 s 0.342 / 0.335 of 0.354 m; vx = −1 0.678 of
+//! 0.639 m; vx = vy = 1 (0.639, 0.333) of (0.641, 0.354) m; vθ = ±1 for 8 s 5.34 / 5.56 of
+//! 5.59 rad; vx = 1, vθ = 0.5 for 10 s 3.35 of 3.49 rad. Step period 0.42 s: 1.417 of 1.320
+//! m (the feet slip forward, heading +0.21 rad); 0.6 s: 0.853 of 0.921 m. A 1 N·s push before
+//! the walk does not topple it (with or without the gyro feedback); 2 N·s does, either way.
 
 use nalgebra::{UnitQuaternion, Vector3};
 use nao_motion::walk::{
