@@ -8,7 +8,27 @@
 //! torso's ground projection and (unwrapped) yaw in the start frame.
 //!
 //! Scenarios: straight 1 m at vx = 1 and 0.5; curves vx = 1 with vθ = 0.25 and 0.5 over a
-//! 1 m planned path; turning in place vθ = 1 by 90°.
+//! 1 m planned path; turning in place vθ = 1 by 90°. The plan ends beyond the goal: the
+//! closing step (and, turning, the rest of the step's turn) comes after the stop.
+//!
+//! Measured (20 seeds, push σ 0.3 N·s, friction ±20 %; no fall in 100 walks; mean ± σ):
+//!
+//! | scenario | planned (x, y, θ) | walked / planned distance | position error | heading error |
+//! |---|---|---|---|---|
+//! | straight vx = 1 | (1.122, −0.008, 0) | 0.975 ± 0.006 | 0.052 ± 0.002 m | 0.076 ± 0.011 rad |
+//! | straight vx = 0.5 | (1.062, 0.008, 0) | 0.941 ± 0.003 | 0.096 ± 0.004 m | 0.149 ± 0.012 rad |
+//! | curve vθ = 0.25 | (0.300, 0.818, 2.443) | 1.077 ± 0.014 | 0.145 ± 0.012 m | 0.326 ± 0.022 rad |
+//! | curve vθ = 0.5 | (−0.247, 0.187, 4.887) | 1.185 ± 0.009 | 0.064 ± 0.004 m | 0.195 ± 0.016 rad |
+//! | turn in place | (−0.003, −0.003, 2.443) | — | 0.008 ± 0.002 m | 0.127 ± 0.011 rad |
+//!
+//! Straight at vx = 1 the robot walks 1.093 ± 0.006 m (lateral −0.050 ± 0.005 m, always
+//! turning right, −0.076 rad); the kinematic world's 1 m walk gives 0.96 m, σ 0.013–0.02 m.
+//! The spread here is a third of the kinematic model's: the physics is deterministic but for
+//! the seeded noise, push and friction, and the walk uses no sensor. Turning makes it worse,
+//! as the thesis observed: the heading error per metre grows 0.076 → 0.33 rad on the
+//! vθ = 0.25 curve, the position error 5 % → 17 % of the distance; the robot under-turns
+//! (2.117 of 2.443 rad; in place 2.317). With 10 seeds, push σ 0.1 N·s, friction ±10 %: the
+//! same means, σ of the straight distance ratio 0.004.
 
 use nalgebra::{Isometry3, Vector3};
 use nao_motion::walk::{Pose2, WalkCommand};
