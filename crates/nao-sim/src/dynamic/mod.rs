@@ -55,6 +55,7 @@ pub mod motion;
 pub mod motors;
 pub mod sensors;
 pub mod support;
+pub mod walker;
 
 use nalgebra::{Isometry3, Point3, Quaternion, Translation3, UnitQuaternion, Vector3};
 use rapier3d::prelude::*;
