@@ -5,7 +5,7 @@
 //! `-- --ignored`).
 
 use nalgebra::Isometry3;
-use nao_sim::dynamic::motion::{self, bowed_report, Motion};
+use nao_sim::dynamic::motion::{self, bowed_report, bowed_report_in, Motion};
 use nao_sim::dynamic::support::{collider_link, Support};
 use nao_sim::dynamic::{room_world, DynamicNao, DynamicParams};
 use nao_sim::model::RobotModel;
@@ -270,4 +270,76 @@ fn bow_hold_sit_up_stand_up() {
     let moved = (end.translation.vector - start.translation.vector).xy().norm();
     assert!(sit.stray.is_empty() && stand.stray.is_empty(), "fell: {:?} {:?}", sit.stray, stand.stray);
     assert!(moved < 0.05, "moved {moved} m");
+}
+
+/// The links allowed on the floor in the kneeling bow: [`SUPPORT_LINKS`] and the shins.
+fn kneeling_allowed(p: &Phase) -> Vec<String> {
+    p.stray.iter().filter(|n| *n != "LTibia" && *n != "RTibia").cloned().collect()
+}
+
+/// The kneeling bow (§5.4): from standing onto the shins and the left hand, held 5 s. Nothing
+/// but the feet, the shins (LTibia/RTibia colliders) and the hands touches the floor; through
+/// the hold the CoM margin stays > 0 every 10 ms, the shins and the left arm carry load. Then
+/// by forward kinematics from the measured torso pose and joint angles (the room frame is the
+/// Nao frame standing before the bow): the torso's z axis is far from the floor (eq. 3.16),
+/// p_o and the right thumb are in the bottom camera's view, and the thumb reaches the motion
+/// plane around p_o.
+#[test]
+fn kneels_onto_the_shins_and_left_hand_and_holds() {
+    let mut r = setup(5, None);
+    let m = motion::kneel_down(&r.model, r.nao.setpoints());
+    let bow = phase(&mut r, &m, 0.5, 0.0);
+    let stray = kneeling_allowed(&bow);
+    eprintln!(
+        "kneel: worst margin {:.4} m at {:.2} s, {} cycles outside, stray {:?}",
+        bow.worst, bow.worst_at, bow.outside, stray
+    );
+    assert!(stray.is_empty(), "touched the floor: {stray:?}");
+    let before = r.nao.torso_pose(&r.world).unwrap();
+    let hold = phase(&mut r, &Motion::new(m.end().to_vec(), vec![]), 5.0, 0.0);
+    let after = r.nao.torso_pose(&r.world).unwrap();
+    let stray = kneeling_allowed(&hold);
+    let shins = load_on(&r, &hold.last, &["LTibia", "RTibia"]);
+    let left = left_arm_load(&r, &hold.last);
+    let w = weight(&r);
+    let creep = (after.translation.vector - before.translation.vector).norm();
+    eprintln!(
+        "kneeling hold 5 s: worst margin {:.4} m, shins {shins:.1} N, left arm {left:.1} N of {w:.1} N, creep {:.2} mm",
+        hold.worst,
+        creep * 1e3
+    );
+    assert!(stray.is_empty(), "touched the floor: {stray:?}");
+    assert!(hold.worst > 0.0, "CoM margin {} during the hold", hold.worst);
+    assert!(shins > 0.3 * w, "shins carry {shins} N of {w} N");
+    assert!(left > 0.1 * w, "left arm carries {left} N of {w} N");
+    assert!(creep < 0.005, "crept {:.2} mm", creep * 1e3);
+    let q = r.nao.joint_angles(&r.world).unwrap();
+    let rep = bowed_report_in(&r.model, &q, &after.inverse());
+    eprintln!("kneeling bow FK: {rep:?}");
+    assert!(rep.torso_z_to_floor > 0.4, "torso z {} rad from the floor", rep.torso_z_to_floor);
+    assert!(rep.po_pixel.is_some(), "p_o out of view: {rep:?}");
+    assert!(rep.thumb_pixel.is_some(), "thumb out of view: {rep:?}");
+    assert!(rep.reached >= 1, "the thumb reaches {} of 9 motion-plane points", rep.reached);
+}
+
+/// Sitting up and standing up from the kneeling bow, as designed so far. Known to fail
+/// (ignored): the hips do not raise the torso over the knees (the left hand stays on the
+/// floor, torso tilt 0.96 rad), and from the feet with the hands on the floor the CoM does not
+/// come back over the soles: standing up, the robot falls on its face. `-- --ignored`.
+#[test]
+#[ignore = "known failure: the robot falls forward standing up from the kneeling bow"]
+fn kneeling_bow_sit_up_stand_up() {
+    let mut r = setup(7, None);
+    let start = r.nao.torso_pose(&r.world).unwrap();
+    let m = motion::kneel_down(&r.model, r.nao.setpoints());
+    let bow = phase(&mut r, &m, 5.0, 0.0);
+    let m = motion::kneel_sit_up_stand_up(&r.model, r.nao.setpoints());
+    let up = phase(&mut r, &m, 1.0, 0.0);
+    let (sb, su) = (kneeling_allowed(&bow), kneeling_allowed(&up));
+    eprintln!("kneel {:.4} stray {sb:?}; up {:.4} at {:.2} s stray {su:?}", bow.worst, up.worst, up.worst_at);
+    let end = r.nao.torso_pose(&r.world).unwrap();
+    let moved = (end.translation.vector - start.translation.vector).xy().norm();
+    let tilt = (end.rotation * nalgebra::Vector3::z()).z.acos();
+    assert!(sb.is_empty() && su.is_empty(), "fell: {sb:?} {su:?}");
+    assert!(tilt < 0.2 && moved < 0.05, "tilt {tilt}, moved {moved} m");
 }

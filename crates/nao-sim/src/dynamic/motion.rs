@@ -84,6 +84,101 @@ pub const KEYFRAMES: &[(&str, &[(&str, f64)])] = &[
             ("HeadPitch", -0.3),
         ],
     ),
+    // the kneeling bow (§5.4 "down to the floor"): from the squat, leaning over the toes
+    (
+        "kn_tip",
+        &[
+            ("LHipPitch", -0.6),
+            ("RHipPitch", -0.6),
+            ("LKneePitch", 1.6),
+            ("RKneePitch", 1.6),
+            ("LAnklePitch", -1.18),
+            ("RAnklePitch", -1.18),
+            ("LShoulderPitch", 0.9),
+            ("RShoulderPitch", 0.9),
+        ],
+    ),
+    // tipping over the toes onto both hands (the CoM leaves the feet for ~0.3 s)
+    (
+        "kn_lean",
+        &[
+            ("LHipPitch", -1.3),
+            ("RHipPitch", -1.3),
+            ("LKneePitch", 1.5),
+            ("RKneePitch", 1.5),
+            ("LAnklePitch", -1.18),
+            ("RAnklePitch", -1.18),
+            ("LShoulderPitch", 0.3),
+            ("RShoulderPitch", 0.3),
+        ],
+    ),
+    // the ankles stretched to their limit lift the heels and lower the knees: the shins
+    // (LTibia, RTibia colliders) land on the floor, the hands in front
+    (
+        "kn_knees",
+        &[
+            ("LHipPitch", -1.3),
+            ("RHipPitch", -1.3),
+            ("LKneePitch", 2.0),
+            ("RKneePitch", 2.0),
+            ("LAnklePitch", 0.9),
+            ("RAnklePitch", 0.9),
+            ("LShoulderPitch", 0.3),
+            ("RShoulderPitch", 0.3),
+        ],
+    ),
+    // the kneeling bow: on the shins and the left hand, the right arm raised off the floor
+    (
+        "kneeling_bowed",
+        &[
+            ("LHipPitch", -1.3),
+            ("RHipPitch", -1.3),
+            ("LKneePitch", 2.0),
+            ("RKneePitch", 2.0),
+            ("LAnklePitch", 0.9),
+            ("RAnklePitch", 0.9),
+            ("LShoulderPitch", 0.3),
+            ("RShoulderPitch", 0.4),
+            ("RShoulderRoll", -0.25),
+            ("RElbowYaw", 1.5),
+            ("RElbowRoll", 0.6),
+            ("HeadPitch", -0.3),
+            ("HeadYaw", -0.3),
+        ],
+    ),
+    // sitting up on the knees (fails to raise the torso, see the module doc)
+    (
+        "kneeling_sit",
+        &[
+            ("LHipPitch", -0.5),
+            ("RHipPitch", -0.5),
+            ("LKneePitch", 2.0),
+            ("RKneePitch", 2.0),
+            ("LAnklePitch", 0.9),
+            ("RAnklePitch", 0.9),
+            ("LShoulderPitch", 0.9),
+            ("RShoulderPitch", 0.6),
+            ("RShoulderRoll", -0.05),
+            ("RElbowYaw", 1.5),
+            ("RElbowRoll", 0.9),
+            ("HeadPitch", -0.3),
+            ("HeadYaw", -0.35),
+        ],
+    ),
+    // back on the feet, hands on the floor (the reverse of kn_lean)
+    (
+        "kn_unkneel",
+        &[
+            ("LHipPitch", -1.3),
+            ("RHipPitch", -1.3),
+            ("LKneePitch", 1.5),
+            ("RKneePitch", 1.5),
+            ("LAnklePitch", -1.18),
+            ("RAnklePitch", -1.18),
+            ("LShoulderPitch", 0.3),
+            ("RShoulderPitch", 0.3),
+        ],
+    ),
 ];
 
 /// A named keyframe's angles for `model`: `[standing]` overridden by the keyframe's joints, or
@@ -287,9 +382,17 @@ pub fn sole_corners(model: &RobotModel, q: &[f64]) -> Vec<nalgebra::Point2<f64>>
 
 /// Forward-kinematics checks of a bowed posture `q` ([`BowedReport`]).
 pub fn bowed_report(model: &RobotModel, q: &[f64]) -> BowedReport {
+    bowed_report_in(model, q, &torso_from_nao(model, q))
+}
+
+/// [`bowed_report`] in a given floor frame `t` (torso-from-frame, the floor z = 0, p_o =
+/// [`P_O`] in it): for the kneeling bow, whose soles are not flat, the room frame with the
+/// torso's pose measured in the dynamics (the robot inserted at the room's origin, so the
+/// room frame is the Nao frame standing before the bow, where the controller measured p_o).
+pub fn bowed_report_in(model: &RobotModel, q: &[f64], t: &Isometry3<f64>) -> BowedReport {
     use super::support::{com_margin, support_polygon};
     use nalgebra::Point2;
-    let t = torso_from_nao(model, q);
+    let t = *t;
     let nao = t.inverse();
     let poses = model.forward(q);
     let (com_t, _) = fk_center_of_mass(model, q);
@@ -351,6 +454,48 @@ pub fn bowed_report(model: &RobotModel, q: &[f64]) -> BowedReport {
 pub fn bow_down(model: &RobotModel, start: Vec<f64>) -> Motion {
     Motion::named(model, start, &[(1.5, "crouch"), (1.0, "deep"), (1.5, "bowed")])
         .unwrap_or_else(|| Motion::new(vec![], vec![]))
+}
+
+/// The kneeling bow (§5.4) from `start` (standing): the squat, leaning over the toes onto both
+/// hands, the ankles stretched so the shins land on the floor, then the right arm raised: the
+/// robot on its shins and left hand (9 s).
+pub fn kneel_down(model: &RobotModel, start: Vec<f64>) -> Motion {
+    Motion::named(
+        model,
+        start,
+        &[
+            (1.5, "crouch"),
+            (1.0, "kn_tip"),
+            (1.0, "kn_tip"),
+            (1.0, "kn_lean"),
+            (1.5, "kn_lean"),
+            (1.5, "kn_knees"),
+            (1.5, "kn_knees"),
+            (1.0, "kneeling_bowed"),
+        ],
+    )
+    .unwrap_or_else(|| Motion::new(vec![], vec![]))
+}
+
+/// Sitting up on the knees and standing up from the kneeling bow (§5.5–5.6), as tried: the
+/// torso raised over the knees, back onto both hands, onto the feet, the deepest squat, the
+/// squat, standing (13.5 s). Known to fail (the robot falls on its face standing up).
+pub fn kneel_sit_up_stand_up(model: &RobotModel, start: Vec<f64>) -> Motion {
+    Motion::named(
+        model,
+        start,
+        &[
+            (1.5, "kneeling_sit"),
+            (1.0, "kneeling_sit"),
+            (1.5, "kn_knees"),
+            (1.5, "kn_unkneel"),
+            (1.5, "deep"),
+            (1.5, "crouch"),
+            (2.0, "standing"),
+            (1.0, "standing"),
+        ],
+    )
+    .unwrap_or_else(|| Motion::new(vec![], vec![]))
 }
 
 /// Sitting up (§5.5) from `start`: bending the knees to the deep squat (the centre of mass back
