@@ -5,6 +5,9 @@
 //! standing Nao frame) in the Nao frame bowed (1 s into the hold) less that standing — the Nao
 //! frame on the floor midway between the two soles (ground truth), x along the soles' mean
 //! heading. No noise is drawn on the result: what varies is the physics' response.
+//! `bow_slip n kneel` measures the kneeling bow ([`motion::kneel_down`]'s keyframes) instead;
+//! the soles point backwards then, so the bowed frame is the torso's floor frame (its x, y,
+//! the heading of its x axis) times the standing Nao frame in the standing torso's floor frame.
 //! Measured (50 bows): mean e (+5.2, +4.9) mm, σ (1.5, 5.8) mm; x 2.1..8.8 mm, y −7.1..15.7 mm.
 use nalgebra::{Isometry3, Point3, Translation3, UnitQuaternion, Vector3};
 use nao_sim::dynamic::motion::{self, Motion};
@@ -26,6 +29,7 @@ fn nao_frame(model: &RobotModel, poses: &[Isometry3<f64>]) -> Isometry3<f64> {
 
 fn main() {
     let n: usize = std::env::args().nth(1).and_then(|s| s.parse().ok()).unwrap_or(50);
+    let kneel = std::env::args().nth(2).as_deref() == Some("kneel");
     let model = RobotModel::nao_v33();
     let mut es = Vec::new();
     let mut worst_margin = f64::INFINITY;
@@ -40,12 +44,34 @@ fn main() {
         nao.set_fall_manager(false);
         motion::play(&mut world, &mut nao, &Motion::new(q.clone(), vec![]), 1.0, |_, _| {}).unwrap();
         let up = nao_frame(&model, &nao.link_poses(&world).unwrap());
+        // kneeling: the standing Nao frame in the standing torso's floor frame, carried along
+        let up_torso = {
+            let t = nao.torso_pose(&world).unwrap();
+            let x = (t.rotation * Vector3::x()).xy();
+            let tf = Isometry3::from_parts(
+                Translation3::new(t.translation.x, t.translation.y, 0.0),
+                UnitQuaternion::from_axis_angle(&Vector3::z_axis(), x.y.atan2(x.x)),
+            );
+            Some(tf.inverse() * up)
+        };
         let cube = up * Point3::new(0.35, -0.06, 0.0);
         let scale = 1.0 + rng.random_range(-0.02..0.02);
-        let frames: Vec<(f64, Vec<f64>)> = [(1.5, "crouch"), (1.0, "deep"), (1.5, "bowed")]
-            .iter()
-            .map(|(d, name)| (d * scale, motion::keyframe(&model, name).unwrap()))
-            .collect();
+        let names: &[(f64, &str)] = if kneel {
+            &[
+                (1.5, "crouch"),
+                (1.0, "kn_tip"),
+                (1.0, "kn_tip"),
+                (1.0, "kn_lean"),
+                (1.5, "kn_lean"),
+                (1.5, "kn_knees"),
+                (1.5, "kn_knees"),
+                (1.0, "kneeling_bowed"),
+            ]
+        } else {
+            &[(1.5, "crouch"), (1.0, "deep"), (1.5, "bowed")]
+        };
+        let frames: Vec<(f64, Vec<f64>)> =
+            names.iter().map(|(d, name)| (d * scale, motion::keyframe(&model, name).unwrap())).collect();
         let bow = Motion::new(nao.setpoints(), frames);
         let mut hold_worst = f64::INFINITY;
         let dur = bow.duration();
@@ -56,7 +82,19 @@ fn main() {
         })
         .unwrap();
         worst_margin = worst_margin.min(hold_worst);
-        let down = nao_frame(&model, &nao.link_poses(&world).unwrap());
+        let down = if kneel {
+            // the soles point backwards kneeling: the torso's floor frame instead (its x, y on
+            // the floor, the heading of its x axis); e's mean then holds a constant offset
+            let t = nao.torso_pose(&world).unwrap();
+            let x = (t.rotation * Vector3::x()).xy();
+            let up_t = up_torso.unwrap();
+            Isometry3::from_parts(
+                Translation3::new(t.translation.x, t.translation.y, 0.0),
+                UnitQuaternion::from_axis_angle(&Vector3::z_axis(), x.y.atan2(x.x)),
+            ) * up_t
+        } else {
+            nao_frame(&model, &nao.link_poses(&world).unwrap())
+        };
         let p_up = up.inverse() * cube;
         let p_down = down.inverse() * cube;
         let e = p_down - p_up;

@@ -295,12 +295,32 @@ fn kneels_onto_the_shins_and_left_hand_and_holds() {
         bow.worst, bow.worst_at, bow.outside, stray
     );
     assert!(stray.is_empty(), "touched the floor: {stray:?}");
+    // tipping onto the hands and dropping onto the shins: measured 51 cycles outside
+    assert!(bow.outside < 80, "{} cycles with the CoM outside the support", bow.outside);
     let before = r.nao.torso_pose(&r.world).unwrap();
     let hold = phase(&mut r, &Motion::new(m.end().to_vec(), vec![]), 5.0, 0.0);
     let after = r.nao.torso_pose(&r.world).unwrap();
     let stray = kneeling_allowed(&hold);
     let shins = load_on(&r, &hold.last, &["LTibia", "RTibia"]);
     let left = left_arm_load(&r, &hold.last);
+    let right = load_on(&r, &hold.last, &["r_fingers", "r_thumb"]);
+    let feet = load_on(&r, &hold.last, &["l_ankle", "r_ankle"]);
+    let rh: Vec<usize> = ["r_fingers", "r_thumb"].iter().map(|n| r.model.link(n).unwrap()).collect();
+    let pts: Vec<nalgebra::Point2<f64>> = hold
+        .last
+        .contacts
+        .iter()
+        .filter(|c| !collider_link(&r.world, &r.nao, c.collider).is_some_and(|l| rh.contains(&l)))
+        .map(|c| nalgebra::Point2::new(c.point.x, c.point.y))
+        .collect();
+    let c = hold.last.com;
+    let without_right = nao_sim::dynamic::support::com_margin(
+        &nao_sim::dynamic::support::support_polygon(&pts),
+        nalgebra::Point2::new(c.x, c.y),
+    );
+    eprintln!(
+        "kneeling hold: feet {feet:.1} N, right fingers {right:.1} N, margin without the right hand {without_right:.4} m"
+    );
     let w = weight(&r);
     let creep = (after.translation.vector - before.translation.vector).norm();
     eprintln!(
@@ -311,7 +331,8 @@ fn kneels_onto_the_shins_and_left_hand_and_holds() {
     assert!(stray.is_empty(), "touched the floor: {stray:?}");
     assert!(hold.worst > 0.0, "CoM margin {} during the hold", hold.worst);
     assert!(shins > 0.3 * w, "shins carry {shins} N of {w} N");
-    assert!(left > 0.1 * w, "left arm carries {left} N of {w} N");
+    assert!(left > 0.2 * w, "left arm carries {left} N of {w} N");
+    assert!(right < 1.0 && without_right > 0.01, "the right hand holds the robot up: {right} N");
     assert!(creep < 0.005, "crept {:.2} mm", creep * 1e3);
     let q = r.nao.joint_angles(&r.world).unwrap();
     let rep = bowed_report_in(&r.model, &q, &after.inverse());
@@ -319,13 +340,16 @@ fn kneels_onto_the_shins_and_left_hand_and_holds() {
     assert!(rep.torso_z_to_floor > 0.4, "torso z {} rad from the floor", rep.torso_z_to_floor);
     assert!(rep.po_pixel.is_some(), "p_o out of view: {rep:?}");
     assert!(rep.thumb_pixel.is_some(), "thumb out of view: {rep:?}");
-    assert!(rep.reached >= 1, "the thumb reaches {} of 9 motion-plane points", rep.reached);
+    assert!(rep.target_pixel.is_some(), "the thumb's target out of view: {rep:?}");
+    assert!(rep.reached == 9, "the thumb reaches {} of 9 motion-plane points", rep.reached);
 }
 
 /// Sitting up and standing up from the kneeling bow, as designed so far. Known to fail
-/// (ignored): the hips do not raise the torso over the knees (the left hand stays on the
-/// floor, torso tilt 0.96 rad), and from the feet with the hands on the floor the CoM does not
-/// come back over the soles: standing up, the robot falls on its face. `-- --ignored`.
+/// (ignored; see motion.rs): opening the hips does not raise the torso over the knees (its tilt
+/// stays 0.9–1.0 rad, the thighs turn instead and the body slides 5–8 cm forward on the shins,
+/// the left hand still loaded); back on the feet with the hands on the floor the CoM stays at
+/// the toes with the torso tilted 1.45 rad, and standing up the head hits the floor (measured
+/// at 10.3 s into the motion). `-- --ignored`.
 #[test]
 #[ignore = "known failure: the robot falls forward standing up from the kneeling bow"]
 fn kneeling_bow_sit_up_stand_up() {

@@ -26,6 +26,32 @@
 //!   leaves the floor as soon as the torso rises, the CoM still beyond the toes, and the robot
 //!   falls on its face (the ignored test `bow_hold_sit_up_stand_up`; a random search over two
 //!   sit-up keyframes, 41 tries, found none that works). A kneeling bow is the likely way out.
+//! - **The kneeling bow** ([`kneel_down`], 9 s; keyframes `crouch`, `kn_tip`, `kn_lean`,
+//!   `kn_knees`, `kneeling_bowed`): the squat, leaning over the toes onto both hands (the CoM
+//!   beyond the toes, 7 cm at worst), the ankles stretched to 0.9 rad so the heels rise and
+//!   the shins drop onto the floor (the LTibia/RTibia capsules collide with it and carry the
+//!   load; the feet end toes-down behind, unloaded), the right arm raised off the floor.
+//!   51 cycles with the CoM outside the support in all, 8.7 cm at worst as the shins land.
+//!   Held 5 s: margin ≥ 2.8 cm (shins 35.5 N, left arm 12.3 N of 49.4 N, the right hand and
+//!   the feet off the floor), creep 0.7 mm. By FK from the measured torso pose and joint
+//!   angles (the room frame = the Nao frame standing before the bow, where p_o was
+//!   measured): the torso's z axis is 0.48 rad from the floor (0.16 for the flat bow), p_o,
+//!   the right thumb and its target 75 mm above p_o are in the bottom camera's view (pixels
+//!   ≈ (129, 167), (223, 50), (167, 176) of 320 × 240), the thumb reaches all 9 motion-plane
+//!   points ±3 cm around p_o.
+//! - **Sitting up and standing up from the kneeling bow fail** ([`kneel_sit_up_stand_up`],
+//!   the ignored test `kneeling_bow_sit_up_stand_up`): opening the hips (3 N·m each) does not
+//!   raise the torso — the thighs turn over the knees instead, the body slides 5–8 cm forward
+//!   on the shins, the torso stays 0.9–1.0 rad from the vertical (five variants of knees,
+//!   hips, arms, timing tried with `examples/kneel_design.rs`). Getting back onto the feet
+//!   with the hands on the floor works (`kn_unkneel`), but there the CoM stays at the toes with
+//!   the torso tilted 1.45 rad: pushing with the arms (shoulders to 2.0 rad, 1.5 N·m) moves
+//!   it < 1 cm, and standing up the robot falls on its face. Not tried: one knee up first
+//!   (§5.6's right leg), moving the hands back towards the feet, a slower ramp of the hips.
+//! - **The kneeling bow's displacement** (`bow_slip 50 kneel`, the torso's floor frame since
+//!   the soles point backwards): σ (4.1, 6.7) mm, x −206..−188 mm, y +5..+18 mm, mean
+//!   (−197.6, +6.0) mm (the torso moves ~0.2 m forward: a constant the controller's frame
+//!   would absorb); worst hold margin 5.4 cm.
 //! - **The bow's displacement of the Nao frame** (`examples/bow_slip.rs`, 50 bows with
 //!   seeded ±0.01 rad starting joints and ±2 % timing): e = p_down − p_up has mean
 //!   (+5.2, +4.9) mm and σ (1.5, 5.8) mm, against the thesis's σ (7.7, 31.2) mm (Fig. 5.3).
@@ -138,7 +164,7 @@ pub const KEYFRAMES: &[(&str, &[(&str, f64)])] = &[
             ("LAnklePitch", 0.9),
             ("RAnklePitch", 0.9),
             ("LShoulderPitch", 0.3),
-            ("RShoulderPitch", 0.4),
+            ("RShoulderPitch", 0.2),
             ("RShoulderRoll", -0.25),
             ("RElbowYaw", 1.5),
             ("RElbowRoll", 0.6),
