@@ -8,6 +8,7 @@
 //! `bow_slip n kneel` measures the kneeling bow ([`motion::kneel_down`]'s keyframes) instead;
 //! the soles point backwards then, so the bowed frame is the torso's floor frame (its x, y,
 //! the heading of its x axis) times the standing Nao frame in the standing torso's floor frame.
+//! Measured kneeling (50 bows): σ (4.2, 6.7) mm, mean (−205.6, +4.8) mm (a constant offset).
 //! Measured (50 bows): mean e (+5.2, +4.9) mm, σ (1.5, 5.8) mm; x 2.1..8.8 mm, y −7.1..15.7 mm.
 use nalgebra::{Isometry3, Point3, Translation3, UnitQuaternion, Vector3};
 use nao_sim::dynamic::motion::{self, Motion};

@@ -347,9 +347,10 @@ fn kneels_onto_the_shins_and_left_hand_and_holds() {
 /// Sitting up and standing up from the kneeling bow, as designed so far. Known to fail
 /// (ignored; see motion.rs): opening the hips does not raise the torso over the knees (its tilt
 /// stays 0.9–1.0 rad, the thighs turn instead and the body slides 5–8 cm forward on the shins,
-/// the left hand still loaded); back on the feet with the hands on the floor the CoM stays at
-/// the toes with the torso tilted 1.45 rad, and standing up the head hits the floor (measured
-/// at 10.3 s into the motion). `-- --ignored`.
+/// the left hand still loaded); back to the bow, one knee up (the right foot, then the left)
+/// plants both feet with the hands still down, but the CoM stays 3 cm beyond the toes with the
+/// torso tilted 1.3 rad, and standing up the head hits the floor (measured at 12.5 s into the
+/// motion). `-- --ignored`.
 #[test]
 #[ignore = "known failure: the robot falls forward standing up from the kneeling bow"]
 fn kneeling_bow_sit_up_stand_up() {

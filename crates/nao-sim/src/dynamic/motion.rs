@@ -46,12 +46,15 @@
 //!   hips, arms, timing tried with `examples/kneel_design.rs`). Getting back onto the feet
 //!   with the hands on the floor works (`kn_unkneel`), but there the CoM stays at the toes with
 //!   the torso tilted 1.45 rad: pushing with the arms (shoulders to 2.0 rad, 1.5 N·m) moves
-//!   it < 1 cm, and standing up the robot falls on its face. Not tried: one knee up first
-//!   (§5.6's right leg), moving the hands back towards the feet, a slower ramp of the hips.
+//!   it < 1 cm, and standing up the robot falls on its face. One knee up first (§5.6's right
+//!   leg: `kn_rfoot`, then `kn_feet`) plants both feet with the hands still down (margin
+//!   ≥ 2.2 cm) but ends the same: the CoM 3 cm beyond the toes (x 0.157 m), the torso tilted
+//!   1.31 rad, and unbending to the squat pushes the body onto the hands and the face. Not
+//!   tried: moving the hands back towards the feet, a slower ramp of the hips.
 //! - **The kneeling bow's displacement** (`bow_slip 50 kneel`, the torso's floor frame since
-//!   the soles point backwards): σ (4.1, 6.7) mm, x −206..−188 mm, y +5..+18 mm, mean
-//!   (−197.6, +6.0) mm (the torso moves ~0.2 m forward: a constant the controller's frame
-//!   would absorb); worst hold margin 5.4 cm.
+//!   the soles point backwards): σ (4.2, 6.7) mm, x −214..−196 mm, y −7.8..+18.2 mm, mean
+//!   (−205.6, +4.8) mm (the torso moves ~0.2 m forward: a constant the controller's frame
+//!   would absorb); worst hold margin 2.75 cm.
 //! - **The bow's displacement of the Nao frame** (`examples/bow_slip.rs`, 50 bows with
 //!   seeded ±0.01 rad starting joints and ±2 % timing): e = p_down − p_up has mean
 //!   (+5.2, +4.9) mm and σ (1.5, 5.8) mm, against the thesis's σ (7.7, 31.2) mm (Fig. 5.3).
@@ -203,6 +206,45 @@ pub const KEYFRAMES: &[(&str, &[(&str, f64)])] = &[
             ("RAnklePitch", -1.18),
             ("LShoulderPitch", 0.3),
             ("RShoulderPitch", 0.3),
+        ],
+    ),
+    // one knee up (§5.6, the right leg first): the right foot planted under the hip, the left
+    // shin and the left hand still on the floor
+    (
+        "kn_rfoot",
+        &[
+            ("LHipPitch", -1.3),
+            ("RHipPitch", -1.53),
+            ("LKneePitch", 2.0),
+            ("RKneePitch", 2.1),
+            ("LAnklePitch", 0.9),
+            ("RAnklePitch", -1.0),
+            ("LShoulderPitch", 0.3),
+            ("RShoulderPitch", 0.3),
+            ("RShoulderRoll", -0.25),
+            ("RElbowYaw", 1.5),
+            ("RElbowRoll", 0.6),
+            ("HeadPitch", -0.3),
+            ("HeadYaw", -0.3),
+        ],
+    ),
+    // then the left foot: squatting on both feet, both hands on the floor
+    (
+        "kn_feet",
+        &[
+            ("LHipPitch", -1.53),
+            ("RHipPitch", -1.53),
+            ("LKneePitch", 2.1),
+            ("RKneePitch", 2.1),
+            ("LAnklePitch", -1.0),
+            ("RAnklePitch", -1.0),
+            ("LShoulderPitch", 0.3),
+            ("RShoulderPitch", 0.3),
+            ("RShoulderRoll", -0.25),
+            ("RElbowYaw", 1.5),
+            ("RElbowRoll", 0.6),
+            ("HeadPitch", -0.3),
+            ("HeadYaw", -0.3),
         ],
     ),
 ];
@@ -504,8 +546,8 @@ pub fn kneel_down(model: &RobotModel, start: Vec<f64>) -> Motion {
 }
 
 /// Sitting up on the knees and standing up from the kneeling bow (§5.5–5.6), as tried: the
-/// torso raised over the knees, back onto both hands, onto the feet, the deepest squat, the
-/// squat, standing (13.5 s). Known to fail (the robot falls on its face standing up).
+/// torso raised over the knees, back to the bow, the right foot planted (one knee up), the left,
+/// the deepest squat, the squat, standing (17 s). Known to fail (see the module doc).
 pub fn kneel_sit_up_stand_up(model: &RobotModel, start: Vec<f64>) -> Motion {
     Motion::named(
         model,
@@ -513,8 +555,11 @@ pub fn kneel_sit_up_stand_up(model: &RobotModel, start: Vec<f64>) -> Motion {
         &[
             (1.5, "kneeling_sit"),
             (1.0, "kneeling_sit"),
-            (1.5, "kn_knees"),
-            (1.5, "kn_unkneel"),
+            (1.5, "kneeling_bowed"),
+            (1.5, "kn_rfoot"),
+            (1.0, "kn_rfoot"),
+            (1.5, "kn_feet"),
+            (1.0, "kn_feet"),
             (1.5, "deep"),
             (1.5, "crouch"),
             (2.0, "standing"),
