@@ -26,6 +26,35 @@
 //!   leaves the floor as soon as the torso rises, the CoM still beyond the toes, and the robot
 //!   falls on its face (the ignored test `bow_hold_sit_up_stand_up`; a random search over two
 //!   sit-up keyframes, 41 tries, found none that works). A kneeling bow is the likely way out.
+//! - **The kneeling bow** ([`kneel_down`], 9 s; keyframes `crouch`, `kn_tip`, `kn_lean`,
+//!   `kn_knees`, `kneeling_bowed`): the squat, leaning over the toes onto both hands (the CoM
+//!   beyond the toes, 7 cm at worst), the ankles stretched to 0.9 rad so the heels rise and
+//!   the shins drop onto the floor (the LTibia/RTibia capsules collide with it and carry the
+//!   load; the feet end toes-down behind, unloaded), the right arm raised off the floor.
+//!   51 cycles with the CoM outside the support in all, 8.7 cm at worst as the shins land.
+//!   Held 5 s: margin ≥ 2.8 cm (shins 35.5 N, left arm 12.3 N of 49.4 N, the right hand and
+//!   the feet off the floor), creep 0.7 mm. By FK from the measured torso pose and joint
+//!   angles (the room frame = the Nao frame standing before the bow, where p_o was
+//!   measured): the torso's z axis is 0.48 rad from the floor (0.16 for the flat bow), p_o,
+//!   the right thumb and its target 75 mm above p_o are in the bottom camera's view (pixels
+//!   ≈ (129, 167), (223, 50), (167, 176) of 320 × 240), the thumb reaches all 9 motion-plane
+//!   points ±3 cm around p_o.
+//! - **Sitting up and standing up from the kneeling bow fail** ([`kneel_sit_up_stand_up`],
+//!   the ignored test `kneeling_bow_sit_up_stand_up`): opening the hips (3 N·m each) does not
+//!   raise the torso — the thighs turn over the knees instead, the body slides 5–8 cm forward
+//!   on the shins, the torso stays 0.9–1.0 rad from the vertical (five variants of knees,
+//!   hips, arms, timing tried with `examples/kneel_design.rs`). Getting back onto the feet
+//!   with the hands on the floor works (`kn_unkneel`), but there the CoM stays at the toes with
+//!   the torso tilted 1.45 rad: pushing with the arms (shoulders to 2.0 rad, 1.5 N·m) moves
+//!   it < 1 cm, and standing up the robot falls on its face. One knee up first (§5.6's right
+//!   leg: `kn_rfoot`, then `kn_feet`) plants both feet with the hands still down (margin
+//!   ≥ 2.2 cm) but ends the same: the CoM 3 cm beyond the toes (x 0.157 m), the torso tilted
+//!   1.31 rad, and unbending to the squat pushes the body onto the hands and the face. Not
+//!   tried: moving the hands back towards the feet, a slower ramp of the hips.
+//! - **The kneeling bow's displacement** (`bow_slip 50 kneel`, the torso's floor frame since
+//!   the soles point backwards): σ (4.2, 6.7) mm, x −214..−196 mm, y −7.8..+18.2 mm, mean
+//!   (−205.6, +4.8) mm (the torso moves ~0.2 m forward: a constant the controller's frame
+//!   would absorb); worst hold margin 2.75 cm.
 //! - **The bow's displacement of the Nao frame** (`examples/bow_slip.rs`, 50 bows with
 //!   seeded ±0.01 rad starting joints and ±2 % timing): e = p_down − p_up has mean
 //!   (+5.2, +4.9) mm and σ (1.5, 5.8) mm, against the thesis's σ (7.7, 31.2) mm (Fig. 5.3).
@@ -82,6 +111,140 @@ pub const KEYFRAMES: &[(&str, &[(&str, f64)])] = &[
             ("RShoulderPitch", 0.3),
             ("RShoulderRoll", -0.25),
             ("HeadPitch", -0.3),
+        ],
+    ),
+    // the kneeling bow (§5.4 "down to the floor"): from the squat, leaning over the toes
+    (
+        "kn_tip",
+        &[
+            ("LHipPitch", -0.6),
+            ("RHipPitch", -0.6),
+            ("LKneePitch", 1.6),
+            ("RKneePitch", 1.6),
+            ("LAnklePitch", -1.18),
+            ("RAnklePitch", -1.18),
+            ("LShoulderPitch", 0.9),
+            ("RShoulderPitch", 0.9),
+        ],
+    ),
+    // tipping over the toes onto both hands (the CoM leaves the feet for ~0.3 s)
+    (
+        "kn_lean",
+        &[
+            ("LHipPitch", -1.3),
+            ("RHipPitch", -1.3),
+            ("LKneePitch", 1.5),
+            ("RKneePitch", 1.5),
+            ("LAnklePitch", -1.18),
+            ("RAnklePitch", -1.18),
+            ("LShoulderPitch", 0.3),
+            ("RShoulderPitch", 0.3),
+        ],
+    ),
+    // the ankles stretched to their limit lift the heels and lower the knees: the shins
+    // (LTibia, RTibia colliders) land on the floor, the hands in front
+    (
+        "kn_knees",
+        &[
+            ("LHipPitch", -1.3),
+            ("RHipPitch", -1.3),
+            ("LKneePitch", 2.0),
+            ("RKneePitch", 2.0),
+            ("LAnklePitch", 0.9),
+            ("RAnklePitch", 0.9),
+            ("LShoulderPitch", 0.3),
+            ("RShoulderPitch", 0.3),
+        ],
+    ),
+    // the kneeling bow: on the shins and the left hand, the right arm raised off the floor
+    (
+        "kneeling_bowed",
+        &[
+            ("LHipPitch", -1.3),
+            ("RHipPitch", -1.3),
+            ("LKneePitch", 2.0),
+            ("RKneePitch", 2.0),
+            ("LAnklePitch", 0.9),
+            ("RAnklePitch", 0.9),
+            ("LShoulderPitch", 0.3),
+            ("RShoulderPitch", 0.2),
+            ("RShoulderRoll", -0.25),
+            ("RElbowYaw", 1.5),
+            ("RElbowRoll", 0.6),
+            ("HeadPitch", -0.3),
+            ("HeadYaw", -0.3),
+        ],
+    ),
+    // sitting up on the knees (fails to raise the torso, see the module doc)
+    (
+        "kneeling_sit",
+        &[
+            ("LHipPitch", -0.5),
+            ("RHipPitch", -0.5),
+            ("LKneePitch", 2.0),
+            ("RKneePitch", 2.0),
+            ("LAnklePitch", 0.9),
+            ("RAnklePitch", 0.9),
+            ("LShoulderPitch", 0.9),
+            ("RShoulderPitch", 0.6),
+            ("RShoulderRoll", -0.05),
+            ("RElbowYaw", 1.5),
+            ("RElbowRoll", 0.9),
+            ("HeadPitch", -0.3),
+            ("HeadYaw", -0.35),
+        ],
+    ),
+    // back on the feet, hands on the floor (the reverse of kn_lean)
+    (
+        "kn_unkneel",
+        &[
+            ("LHipPitch", -1.3),
+            ("RHipPitch", -1.3),
+            ("LKneePitch", 1.5),
+            ("RKneePitch", 1.5),
+            ("LAnklePitch", -1.18),
+            ("RAnklePitch", -1.18),
+            ("LShoulderPitch", 0.3),
+            ("RShoulderPitch", 0.3),
+        ],
+    ),
+    // one knee up (§5.6, the right leg first): the right foot planted under the hip, the left
+    // shin and the left hand still on the floor
+    (
+        "kn_rfoot",
+        &[
+            ("LHipPitch", -1.3),
+            ("RHipPitch", -1.53),
+            ("LKneePitch", 2.0),
+            ("RKneePitch", 2.1),
+            ("LAnklePitch", 0.9),
+            ("RAnklePitch", -1.0),
+            ("LShoulderPitch", 0.3),
+            ("RShoulderPitch", 0.3),
+            ("RShoulderRoll", -0.25),
+            ("RElbowYaw", 1.5),
+            ("RElbowRoll", 0.6),
+            ("HeadPitch", -0.3),
+            ("HeadYaw", -0.3),
+        ],
+    ),
+    // then the left foot: squatting on both feet, both hands on the floor
+    (
+        "kn_feet",
+        &[
+            ("LHipPitch", -1.53),
+            ("RHipPitch", -1.53),
+            ("LKneePitch", 2.1),
+            ("RKneePitch", 2.1),
+            ("LAnklePitch", -1.0),
+            ("RAnklePitch", -1.0),
+            ("LShoulderPitch", 0.3),
+            ("RShoulderPitch", 0.3),
+            ("RShoulderRoll", -0.25),
+            ("RElbowYaw", 1.5),
+            ("RElbowRoll", 0.6),
+            ("HeadPitch", -0.3),
+            ("HeadYaw", -0.3),
         ],
     ),
 ];
@@ -287,9 +450,17 @@ pub fn sole_corners(model: &RobotModel, q: &[f64]) -> Vec<nalgebra::Point2<f64>>
 
 /// Forward-kinematics checks of a bowed posture `q` ([`BowedReport`]).
 pub fn bowed_report(model: &RobotModel, q: &[f64]) -> BowedReport {
+    bowed_report_in(model, q, &torso_from_nao(model, q))
+}
+
+/// [`bowed_report`] in a given floor frame `t` (torso-from-frame, the floor z = 0, p_o =
+/// [`P_O`] in it): for the kneeling bow, whose soles are not flat, the room frame with the
+/// torso's pose measured in the dynamics (the robot inserted at the room's origin, so the
+/// room frame is the Nao frame standing before the bow, where the controller measured p_o).
+pub fn bowed_report_in(model: &RobotModel, q: &[f64], t: &Isometry3<f64>) -> BowedReport {
     use super::support::{com_margin, support_polygon};
     use nalgebra::Point2;
-    let t = torso_from_nao(model, q);
+    let t = *t;
     let nao = t.inverse();
     let poses = model.forward(q);
     let (com_t, _) = fk_center_of_mass(model, q);
@@ -351,6 +522,51 @@ pub fn bowed_report(model: &RobotModel, q: &[f64]) -> BowedReport {
 pub fn bow_down(model: &RobotModel, start: Vec<f64>) -> Motion {
     Motion::named(model, start, &[(1.5, "crouch"), (1.0, "deep"), (1.5, "bowed")])
         .unwrap_or_else(|| Motion::new(vec![], vec![]))
+}
+
+/// The kneeling bow (§5.4) from `start` (standing): the squat, leaning over the toes onto both
+/// hands, the ankles stretched so the shins land on the floor, then the right arm raised: the
+/// robot on its shins and left hand (9 s).
+pub fn kneel_down(model: &RobotModel, start: Vec<f64>) -> Motion {
+    Motion::named(
+        model,
+        start,
+        &[
+            (1.5, "crouch"),
+            (1.0, "kn_tip"),
+            (1.0, "kn_tip"),
+            (1.0, "kn_lean"),
+            (1.5, "kn_lean"),
+            (1.5, "kn_knees"),
+            (1.5, "kn_knees"),
+            (1.0, "kneeling_bowed"),
+        ],
+    )
+    .unwrap_or_else(|| Motion::new(vec![], vec![]))
+}
+
+/// Sitting up on the knees and standing up from the kneeling bow (§5.5–5.6), as tried: the
+/// torso raised over the knees, back to the bow, the right foot planted (one knee up), the left,
+/// the deepest squat, the squat, standing (17 s). Known to fail (see the module doc).
+pub fn kneel_sit_up_stand_up(model: &RobotModel, start: Vec<f64>) -> Motion {
+    Motion::named(
+        model,
+        start,
+        &[
+            (1.5, "kneeling_sit"),
+            (1.0, "kneeling_sit"),
+            (1.5, "kneeling_bowed"),
+            (1.5, "kn_rfoot"),
+            (1.0, "kn_rfoot"),
+            (1.5, "kn_feet"),
+            (1.0, "kn_feet"),
+            (1.5, "deep"),
+            (1.5, "crouch"),
+            (2.0, "standing"),
+            (1.0, "standing"),
+        ],
+    )
+    .unwrap_or_else(|| Motion::new(vec![], vec![]))
 }
 
 /// Sitting up (§5.5) from `start`: bending the knees to the deep squat (the centre of mass back
