@@ -15,7 +15,7 @@ fn dynamic_world(seed: u64) -> World {
 #[test]
 fn the_dynamic_robot_stands_in_the_world_and_its_camera_streams() {
     let mut w = dynamic_world(1);
-    w.step(0.5);
+    w.step(1.5); // the walking engine takes the legs to its stance in its first second
     let start = w.torso_in_room().translation.vector;
     let seq = w.camera_frame(CameraId::Bottom).unwrap().sequence;
     w.step(4.5);
@@ -70,4 +70,26 @@ fn the_kinematic_world_cannot_be_pushed_and_bad_parameters_are_errors() {
     let outside = Cube { position: Vector3::new(1.2, 0.0, 0.025), ..cube };
     let e = World::new(3, [0.0; 3], vec![outside], SimParams::default(), false).err().expect("off the floor");
     assert!(e.to_string().contains("cube 0"), "{e}");
+}
+
+#[test]
+fn the_world_robot_walks_on_its_walking_engine_when_commanded() {
+    let mut w = dynamic_world(4);
+    w.step(1.5); // the walking engine takes over the legs and settles
+    let start = w.robot_pose();
+    w.walk_velocity(1.0, 0.0, 0.0);
+    w.step(6.0);
+    w.walk_velocity(0.0, 0.0, 0.0);
+    w.step(2.0);
+    let end = w.robot_pose();
+    let (dx, dy) = (end[0] - start[0], end[1] - start[1]);
+    eprintln!("walked ({dx:.3}, {dy:.3}) m, heading {:.3} rad in 6 s at vx = 1", end[2] - start[2]);
+    assert!(!w.fallen(), "walking at full speed does not topple it");
+    assert!(dx > 0.3 && dx < 0.7, "about 0.0952 m/s for 6 s (plus the closing step): {dx}");
+    assert!(dy.abs() < 0.1, "mostly straight: {dy}");
+    // standing still after the stop
+    let before = w.torso_in_room().translation.vector;
+    w.step(1.0);
+    let moved = (w.torso_in_room().translation.vector - before).norm();
+    assert!(moved < 0.01, "stands after the stop: {moved}");
 }

@@ -199,6 +199,16 @@ impl Walker {
         &self.params
     }
 
+    /// Sets the targets of every joint but the legs' (head and arms: the controller's), which
+    /// the walker passes to the motors with its leg targets.
+    pub fn set_upper_body(&mut self, q: &[f64]) {
+        for (k, (b, v)) in self.base.iter_mut().zip(q).enumerate() {
+            if !self.legs.contains(&k) && v.is_finite() {
+                *b = *v;
+            }
+        }
+    }
+
     /// Whether the settling blend is over (commands are followed).
     pub fn settled(&self) -> bool {
         self.cycles as f64 * nao_motion::walk::CYCLE_TIME >= self.params.settle

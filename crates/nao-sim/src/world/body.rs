@@ -35,8 +35,10 @@ pub trait Body: Send {
     fn servo(&mut self, model: &RobotModel, dt: f64);
     /// The angles the joint servos hold, without the walking engine's leg animation.
     fn held_angles(&self) -> &[f64];
-    /// The walking engine's output this cycle (`None`: not walking) and its leg angles.
-    fn walk(&mut self, step: Option<&WalkStep>, legs: Option<JointAngles>);
+    /// The walk of this cycle (`None`: no walk command) and the kinematic walk's leg angles;
+    /// `standing`: the robot stands on its feet with no recorded motion playing (a walking
+    /// engine holds the legs then).
+    fn walk(&mut self, step: Option<&WalkStep>, legs: Option<JointAngles>, standing: bool);
     /// Moves the Nao frame on the floor by (x, y in the Nao frame, m) — a displacement the
     /// motion layer's idealisation asks for (a rigid-body robot ignores it).
     fn displace(&mut self, slip: [f64; 2]);
@@ -139,7 +141,7 @@ impl Body for KinematicBody {
     fn held_angles(&self) -> &[f64] {
         &self.q
     }
-    fn walk(&mut self, walk: Option<&WalkStep>, legs: Option<JointAngles>) {
+    fn walk(&mut self, walk: Option<&WalkStep>, legs: Option<JointAngles>, _standing: bool) {
         match walk {
             Some(w) => {
                 let th = self.base[2];

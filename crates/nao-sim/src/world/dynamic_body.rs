@@ -2,16 +2,24 @@
 //! sensors) living in the room's physics world, so its feet, hands and body meet the floor
 //! and the cubes through contacts, and its pose, falls and slips are what the physics does.
 //!
-//! What it does not do yet (the documented gaps of `--physics dynamic`): walk (the walking
-//! engine is not connected: walk commands leave the legs where they are), carry a cube (no
-//! finger joints yet: the held cube of the kinematic grasp is not carried), heat its motors.
+//! While it stands with no recorded motion playing, the legs belong to the walking engine
+//! ([`Walker`]: nao-motion's LIPM preview walk fed by the robot's gyro, accelerometer and foot
+//! sensors), which turns the walk command into leg targets; the head and arms keep the
+//! controller's targets. Recorded motions (bow, sit up, stand up) drive every joint.
+//!
+//! What it does not do yet (the documented gaps of `--physics dynamic`): a small walk-to is
+//! walked at its converted velocity (no footstep-exact walk-to), no cube is carried (no
+//! finger joints yet: the kinematic grasp's held cube is not carried), motors do not heat,
+//! and the bowed posture falls (see `crates/nao-sim/src/dynamic/motion.rs`).
 
 use super::body::{nao_from_torso_by_legs, pose2, Body, Tilt};
 use super::gait::WalkStep;
+use crate::dynamic::walker::{Walker, WalkerParams};
 use crate::dynamic::{DynamicError, DynamicNao, DynamicParams};
 use crate::model::{JointAngles, RobotModel};
 use crate::physics::Physics;
 use nalgebra::{Isometry3, Vector3};
+use nao_motion::walk::WalkCommand;
 
 /// The rigid-body robot as a world body.
 pub struct DynamicBody {
@@ -26,7 +34,12 @@ pub struct DynamicBody {
     /// Link indices of the soles, for the Nao frame on the floor.
     soles: (usize, usize),
     /// The last error the physics reported (the body then holds its last state).
-    error: Option<DynamicError>,
+    error: Option<String>,
+    /// The walking engine, holding the legs while the robot stands.
+    walker: Option<Walker>,
+    /// This cycle's walk command, and whether the walker holds the legs.
+    command: [f64; 3],
+    walking: bool,
 }
 
 impl DynamicBody {
@@ -46,6 +59,11 @@ impl DynamicBody {
         let nao_pose = pose2(nao[0], nao[1], nao[2]);
         let dynamic = DynamicNao::insert(world, model, params, &q, &nao_pose, seed)?;
         let soles = (model.link("l_sole").unwrap_or(0), model.link("r_sole").unwrap_or(0));
+        let walker = Walker::new(model, WalkerParams::default(), &q).map_err(|e| e.to_string());
+        let (walker, error) = match walker {
+            Ok(w) => (Some(w), None),
+            Err(e) => (None, Some(format!("no walking engine: {e}"))),
+        };
         let mut body = Self {
             nao: dynamic,
             targets: q.clone(),
@@ -55,7 +73,10 @@ impl DynamicBody {
             torso: Isometry3::identity(),
             com: Vector3::zeros(),
             soles,
-            error: None,
+            error,
+            walker,
+            command: [0.0; 3],
+            walking: false,
         };
         body.read(physics)?;
         Ok(body)
@@ -75,9 +96,9 @@ impl DynamicBody {
         self.nao.sensors()
     }
 
-    /// The last error the physics reported, if any.
-    pub fn error(&self) -> Option<&DynamicError> {
-        self.error.as_ref()
+    /// The last error the physics or the walking engine reported, if any.
+    pub fn error(&self) -> Option<&str> {
+        self.error.as_deref()
     }
 }
 
@@ -99,14 +120,18 @@ impl Body for DynamicBody {
         // motors aim at command − offset; they move during the physics step
         let aim: Vec<f64> = self.targets.iter().zip(&self.offsets).map(|(t, o)| t - o).collect();
         if let Err(e) = self.nao.set_targets(&aim) {
-            self.error = Some(e);
+            self.error = Some(e.to_string());
+        }
+        if let Some(w) = self.walker.as_mut() {
+            w.set_upper_body(&aim);
         }
     }
     fn held_angles(&self) -> &[f64] {
         &self.q
     }
-    fn walk(&mut self, _step: Option<&WalkStep>, _legs: Option<JointAngles>) {
-        // no walking engine connected yet: the legs keep their targets (see the module doc)
+    fn walk(&mut self, step: Option<&WalkStep>, _legs: Option<JointAngles>, standing: bool) {
+        self.command = step.map_or([0.0; 3], |s| s.command);
+        self.walking = standing && self.walker.is_some();
     }
     fn displace(&mut self, _slip: [f64; 2]) {
         // the physics moves the robot: nothing is displaced by decree
@@ -134,7 +159,24 @@ impl Body for DynamicBody {
         _links: &[Isometry3<f64>],
         _held: Option<(usize, Isometry3<f64>)>,
     ) {
-        let result = self.nao.cycle(physics.world_mut()).and_then(|_| self.read(physics));
+        let result = match (self.walking, self.walker.as_mut()) {
+            (true, Some(w)) => {
+                let [vx, vy, vt] = self.command;
+                match w.cycle(&mut self.nao, physics.world_mut(), WalkCommand::new(vx, vy, vt)) {
+                    Ok(out) => {
+                        // the legs' targets are the engine's: a recorded motion starts from them
+                        for (t, (o, a)) in self.targets.iter_mut().zip(self.offsets.iter().zip(&out.targets))
+                        {
+                            *t = a + o;
+                        }
+                        Ok(())
+                    }
+                    Err(e) => Err(e.to_string()),
+                }
+            }
+            _ => self.nao.cycle(physics.world_mut()).map_err(|e| e.to_string()),
+        };
+        let result = result.and_then(|_| self.read(physics).map_err(|e| e.to_string()));
         if let Err(e) = result {
             self.error = Some(e);
         }

@@ -36,6 +36,8 @@ pub struct WalkStep {
     pub phase: f64,
     /// True when the left leg swings.
     pub swing_left: bool,
+    /// The normalized command (vx, vy, vθ) of this cycle (a walk-to's converted).
+    pub command: [f64; 3],
 }
 
 /// The walk's state: the command, a pending walk-to, the current step and its slip.
@@ -132,6 +134,7 @@ impl Gait {
             stride: [base[0] * per_step, base[1] * per_step, base[2] * per_step],
             phase,
             swing_left: self.swing_left,
+            command: cmd,
         })
     }
 }

@@ -464,7 +464,8 @@ impl World {
             let h = self.params.gait.step_height;
             gait::walking_legs(&self.model, &self.legs, self.body.held_angles(), w, h)
         });
-        self.body.walk(walk.as_ref(), legs);
+        let standing = self.motions.posture() == Posture::Standing && !self.motions.playing();
+        self.body.walk(walk.as_ref(), legs, standing && !self.fallen());
         // 4. heat
         let bowed = self.motions.posture() == Posture::Bowed;
         self.hazards.heat(&self.params.hazards, dt, walk.is_some(), bowed);
