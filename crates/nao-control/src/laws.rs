@@ -32,8 +32,10 @@ pub fn walk_velocity(head_yaw: f64, head_pitch: f64, params: &WalkParams) -> (f6
         return (0.0, 0.0);
     }
     let vt = (params.c_theta * head_yaw * head_yaw * head_yaw).clamp(-1.0, 1.0);
-    let vx =
-        ((1.0 - libm::exp(-params.c_x * (-head_pitch + params.c_md))) * (1.0 - vt.abs())).clamp(-1.0, 1.0);
+    // the ramp is clamped before the product: far beyond the pitch limits it is -inf, and
+    // -inf · 0 (a saturated turn) would be NaN; within the limits it lies in (-0.6, 1)
+    let ramp = (1.0 - libm::exp(-params.c_x * (-head_pitch + params.c_md))).clamp(-1.0, 1.0);
+    let vx = (ramp * (1.0 - vt.abs())).clamp(-1.0, 1.0);
     (vx, vt)
 }
 
@@ -113,6 +115,16 @@ impl SearchPattern {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn walk_velocity_is_finite_for_any_finite_head_angles() {
+        let p = crate::params::ControlParams::default().walk;
+        for (yaw, pitch) in [(2.0, 143.0), (-2.0, 143.0), (1e3, -1e3), (0.0, 1e300), (5.0, -5.0)] {
+            let (vx, vt) = walk_velocity(yaw, pitch, &p);
+            assert!(vx.is_finite() && vt.is_finite(), "({yaw}, {pitch}) -> ({vx}, {vt})");
+            assert!(vx.abs() <= 1.0 && vt.abs() <= 1.0);
+        }
+    }
     use crate::params::ControlParams;
     use nao_geom::camera::BOTTOM_CAMERA_V33;
 
