@@ -25,6 +25,7 @@ pub mod balance;
 pub mod planner;
 pub mod preview;
 pub mod swing;
+pub mod types;
 
 use nalgebra::{Isometry3, Vector3};
 
