@@ -61,8 +61,8 @@ def test_simulation_renders_and_is_deterministic():
         a.camera_frame("left")
     with pytest.raises(ValueError, match="colour"):
         naopick.Simulation(1, cube=(0.1, 0.1, "purple"))
-    with pytest.raises(ValueError, match="border"):
-        naopick.Simulation(1, cube=(0.95, 0.0))
+    with pytest.raises(ValueError, match="inside the walls"):
+        naopick.Simulation(1, cube=(0.99, 0.0))
     with pytest.raises(ValueError):
         a.step(float("nan"))
 
@@ -181,7 +181,7 @@ def test_experiment_parameters_and_plot(tmp_path):
 def test_dynamic_robot_stands_falls_when_pushed_and_reports_its_truth():
     sim = naopick.Simulation(3, robot_pose=(0.0, 0.0, 0.0), cube=(0.5, 0.0), physics="dynamic")
     assert sim.physics == "dynamic"
-    sim.step(0.5)
+    sim.step(1.5)  # the walking engine takes the legs to its stance in its first second
     t0 = sim.truth()
     assert set(t0) >= {"torso_position", "torso_rpy", "com", "fallen", "cube_held", "cubes"}
     assert not t0["fallen"] and not t0["cube_held"]
