@@ -103,31 +103,15 @@ enum Command {
 /// The control parameters of `path` (or the thesis's defaults); a bad file ends the program
 /// with the loader's message, which names the key.
 fn load_params(path: Option<&std::path::Path>) -> ControlParams {
-    match path {
-        Some(p) => match ControlParams::load(p) {
-            Ok(p) => p,
-            Err(e) => {
-                eprintln!("error: {}: {e}", p.display());
-                std::process::exit(2);
-            }
-        },
-        None => ControlParams::default(),
-    }
+    path.map_or_else(ControlParams::default, |p| or_exit(ControlParams::load(p)))
 }
 
 /// The simulator parameters of `path` (or the defaults of assets/sim.toml); a bad file ends
 /// the program with a message naming the key.
 fn load_sim_params(path: Option<&std::path::Path>) -> SimParams {
-    match path {
-        Some(p) => match SimParams::load(p) {
-            Ok(p) => p,
-            Err(e) => {
-                eprintln!("error: {}: {e}", p.display());
-                std::process::exit(2);
-            }
-        },
-        None => SimParams::default(),
-    }
+    path.map_or_else(SimParams::default, |p| {
+        or_exit(SimParams::load(p).map_err(|e| format!("{}: {e}", p.display())))
+    })
 }
 
 /// A new results folder under `runs/`: the seed and the start time.
