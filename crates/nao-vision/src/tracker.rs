@@ -11,15 +11,21 @@
 //! pixels of ambiguous cells are evaluated exactly, so the fast path is **exact**.
 //!
 //! A frame costs:
-//! 1. one branch-free pass of one table look-up per pixel keeping each row's largest entry
-//!    (no full-frame intermediate). An odd row maximum `2v + 1` is the row's exact maximum
-//!    `v` (every ambiguous entry of the row is smaller, so bounded by `v`); an even one is an
-//!    upper bound, and the row is rescanned exactly only if that bound exceeds the frame's
-//!    best exact maximum so far — rare, because a cell of the object's core is exact;
-//! 2. a second look-up per pixel only on the rows whose bound reaches the threshold, emitting
-//!    runs straight into the labeller.
+//! 1. one branch-free pass of **one look-up per pixel pair** in a second, coarse table (the
+//!    pair's two lumas to 3 and 4 bits, U and V to 4 bits each; 32 Ki entries, indexed in
+//!    five 32-bit operations, see [`PAIR_LEN`]): the OR of the thermometer codes of the
+//!    fine cells either pixel can fall in (an upper bound of the row's highest level) and
+//!    of the codes certainly present (pixels whose coarse band holds a single code). When
+//!    the two agree, the row's highest level is known; a level ≥ 2 stands for one entry,
+//!    and an odd one `2v + 1` is the row's exact maximum `v` (every other entry of the row
+//!    is smaller, so bounded by `v`). Otherwise the bound is only an upper one, and the row
+//!    is rescanned exactly (fine table) only if it exceeds the frame's best exact maximum
+//!    so far — rare, because the object's core and the background are decided pairs;
+//! 2. on the rows whose bound reaches the threshold, the same pair look-up skips pairs that
+//!    cannot reach it, and the others get the fine look-up per pixel, emitting runs
+//!    straight into the labeller.
 //!
-//! A scene touches few cells of the table, so its working set stays in a Geode's 64 KiB L1.
+//! A scene touches few cells of the tables, so its working set stays in a Geode's 64 KiB L1.
 //!
 //! [`Tracker::track_reference`] runs the OpenCV-equal chain (HSY → back projection →
 //! threshold → labelling); the tests compare the two on every YUV triple and on many
@@ -43,6 +49,17 @@ const EXACT: u16 = 1;
 /// Levels of the pass-1 thermometer code: 0 (value 0), 1 (every other entry), and one
 /// level for each of the 14 largest distinct entries.
 const LEVELS: usize = 16;
+/// Entries of the pass-1 pair table, indexed by a pixel pair's coarse cell: the top 3 bits
+/// of its first luma (index bits 0..3), the top 4 of its second luma (3..7), of U (7..11) and
+/// of V (11..15) — the layout two shifts and two masks make of the pair's word (see
+/// [`pair_cell`]).
+pub const PAIR_LEN: usize = 1 << 15;
+/// Fine luma cells (of [`LUT_Y_BITS`]) in a coarse band of the first pixel (3 bits) and of
+/// the second (4 bits).
+const BAND0: usize = 1 << (LUT_Y_BITS - 3);
+const BAND1: usize = 1 << (LUT_Y_BITS - 4);
+/// Fine chroma cells (of [`LUT_UV_BITS`]) along U and V in a coarse chroma cell (4 bits).
+const CHROMA4: usize = 1 << (LUT_UV_BITS - 4);
 /// Base hue/saturation margin (8-bit units) added to the range seen at a cell's corners; it
 /// grows for dark and weakly coloured cells, where one unit of R, G or B moves H and S most
 /// (H by ≈ 30 / spread, S by ≈ 255 / V), to cover rounding and clipping inside the cell.
@@ -84,16 +101,30 @@ fn pair_indices(w: u32) -> (usize, usize) {
     ((((w << 9) & 0x1F000) | uv) as usize, (((w >> 7) & 0x1F000) | uv) as usize)
 }
 
+/// The pair table's index of a pixel pair from its little-endian word
+/// `Y0 | U << 8 | Y1 << 16 | V << 24`: Y0's top 3 bits, Y1's, U's and V's top 4, side by side
+/// in five 32-bit operations. Kept, the four fields sit at bits 5..8, 20..24, 12..16 and
+/// 28..32; a copy 12 bits up puts Y0 at 17..20 and U at 24..28, in the gaps around Y1 and V
+/// and clear of every kept field, so bits 17..32 are the index (no carries, no mask).
+#[inline(always)]
+fn pair_cell(w: u32) -> usize {
+    let a = w & 0xF0F0_F0E0;
+    ((a | (a << 12)) >> 17) as usize
+}
+
 /// The tracker: an object model, its fast-path table and the labelling workspace.
 ///
-/// About 0.97 MB (`size_of`, see the README "Performance" section); build it once (in a
+/// About 0.84 MB (`size_of`, see the README "Performance" section); build it once (in a
 /// `Box` or a `static`) and reuse it every frame.
 pub struct Tracker {
     model: ObjectModel,
     params: TrackerParams,
     lut: [u16; LUT_LEN],
-    /// Thermometer code `(1 << level) - 1` of every cell's entry (see [`Tracker::track`]).
-    levels: [u16; LUT_LEN],
+    /// Per coarse pair cell (see [`PAIR_LEN`]): in the low half, the OR of the thermometer
+    /// codes `(1 << level) - 1` of every fine cell either pixel can fall in (an upper bound
+    /// of the pair's levels); in the high half, the OR of the codes of the pixels whose band
+    /// holds one code only (levels the pair certainly has). See [`Tracker::track`].
+    pairs: [u32; PAIR_LEN],
     /// The largest entry of each level (levels ≥ 2 hold exactly one entry).
     level_entry: [u16; LEVELS],
 
@@ -108,7 +139,7 @@ impl Tracker {
             model,
             params,
             lut: [0; LUT_LEN],
-            levels: [0; LUT_LEN],
+            pairs: [0; PAIR_LEN],
             level_entry: [0; LEVELS],
             row_bound: [0; HEIGHT],
             labeller: Labeller::new(),
@@ -179,38 +210,83 @@ impl Tracker {
                 self.level_entry[1] = self.level_entry[1].max(e as u16);
             }
         }
-        for (code, &e) in self.levels.iter_mut().zip(self.lut.iter()) {
-            *code = (1u16 << level_of[e as usize & 511]) - 1;
+        self.rebuild_pairs(&level_of);
+    }
+
+    /// The thermometer codes of the fine cells of one coarse luma band (`n` fine luma cells
+    /// from `yq`) and coarse chroma cell (`u4`, `v4`): their OR and whether they are all equal.
+    fn band_code(&self, level_of: &[u8; 512], yq: usize, n: usize, u4: usize, v4: usize) -> (u16, bool) {
+        let code = |y: usize, u: usize, v: usize| {
+            let e = self.lut[(y << (2 * LUT_UV_BITS) | u << LUT_UV_BITS | v) & (LUT_LEN - 1)];
+            (1u16 << (level_of[e as usize & 511] & 15)) - 1
+        };
+        let first = code(yq, u4 * CHROMA4, v4 * CHROMA4);
+        let (mut or, mut same) = (0u16, true);
+        for y in yq..yq + n {
+            for u in u4 * CHROMA4..(u4 + 1) * CHROMA4 {
+                for v in v4 * CHROMA4..(v4 + 1) * CHROMA4 {
+                    let c = code(y, u, v);
+                    or |= c;
+                    same &= c == first;
+                }
+            }
+        }
+        (or, same)
+    }
+
+    /// Fills the pair table from the fine table's levels.
+    fn rebuild_pairs(&mut self, level_of: &[u8; 512]) {
+        for i in 0..PAIR_LEN {
+            let (y0, y1, u4, v4) = (i & 7, (i >> 3) & 15, (i >> 7) & 15, i >> 11);
+            let (or0, same0) = self.band_code(level_of, y0 * BAND0, BAND0, u4, v4);
+            let (or1, same1) = self.band_code(level_of, y1 * BAND1, BAND1, u4, v4);
+            let sure = if same0 { or0 } else { 0 } | if same1 { or1 } else { 0 };
+            self.pairs[i] = (or0 | or1) as u32 | (sure as u32) << 16;
         }
     }
 
-    /// The OR of the thermometer codes of one row: its highest level. Branch-free, and
-    /// SWAR: the four table indices of two pixel pairs are computed side by side in the two
-    /// 32-bit halves of one 64-bit word (13 instead of 16 operations a pair on x86-64; a
-    /// 32-bit machine splits them back into two 32-bit halves at the same cost as before).
+    /// The OR of the pair-table entries of one row: in the low half an upper bound of the
+    /// row's highest level, in the high half levels the row certainly has. One look-up per
+    /// pixel pair, branch-free; [`pair_cell`] on each 32-bit pair word (5 operations, a load
+    /// and an OR a pair: what a 32-bit machine runs).
     #[inline(always)]
-    fn row_level(levels: &[u16; LUT_LEN], row: &[u8; 2 * WIDTH]) -> u16 {
-        // `pair_indices` in each 32-bit half: U (bits 10..15) to 6..11, V (26..31) to 0..5,
-        // Y0 (3..7) and Y1 (19..23) to 12..16 (a unit test checks they agree)
-        const U_MASK: u64 = 0x0000_0FC0_0000_0FC0;
-        const V_MASK: u64 = 0x0000_003F_0000_003F;
-        const Y_MASK: u64 = 0x0001_F000_0001_F000;
-        let (mut m0, mut m1) = (0u16, 0u16);
-        let at = |i: u64| levels[i as usize & (LUT_LEN - 1)];
-        let indices = |c: &[u8; 8]| {
-            let w = u64::from_le_bytes(*c);
-            let uv = ((w >> 4) & U_MASK) | ((w >> 26) & V_MASK);
-            (((w << 9) & Y_MASK) | uv, ((w >> 7) & Y_MASK) | uv)
-        };
-        // four pixel pairs a step
-        for c in row.as_chunks::<16>().0 {
-            let (a0, a1) = c.split_at(8);
-            let (i0, i1) = indices(a0.try_into().unwrap_or(&[0; 8]));
-            let (j0, j1) = indices(a1.try_into().unwrap_or(&[0; 8]));
-            m0 |= at(i0 & 0xFFFF_FFFF) | at(i0 >> 32) | at(j0 & 0xFFFF_FFFF) | at(j0 >> 32);
-            m1 |= at(i1 & 0xFFFF_FFFF) | at(i1 >> 32) | at(j1 & 0xFFFF_FFFF) | at(j1 >> 32);
+    #[cfg_attr(target_pointer_width = "64", allow(dead_code))]
+    fn row_levels_32(pairs: &[u32; PAIR_LEN], row: &[u8; 2 * WIDTH]) -> u32 {
+        let (mut m0, mut m1) = (0u32, 0u32);
+        let at = |c: &[u8; 4]| pairs[pair_cell(u32::from_le_bytes(*c))];
+        for c in row.as_chunks::<8>().0 {
+            let (a, b) = c.split_at(4);
+            m0 |= at(a.try_into().unwrap_or(&[0; 4]));
+            m1 |= at(b.try_into().unwrap_or(&[0; 4]));
         }
-        16 - (m0 | m1).leading_zeros() as u16
+        m0 | m1
+    }
+
+    /// [`Tracker::row_levels_32`] with two pairs a 64-bit word: [`pair_cell`]'s mask, copy
+    /// and fold act on both halves at once (the low pair's copied U and V land at bits 32..36
+    /// and 40..44, clear of the high pair's fields and of its index at 49..64), so the indices
+    /// cost 9 operations for two pairs instead of 10 (x86-64; the result is the same).
+    #[inline(always)]
+    #[cfg_attr(not(target_pointer_width = "64"), allow(dead_code))]
+    fn row_levels_64(pairs: &[u32; PAIR_LEN], row: &[u8; 2 * WIDTH]) -> u32 {
+        const MASK: u64 = 0xF0F0_F0E0_F0F0_F0E0;
+        let (mut m0, mut m1) = (0u32, 0u32);
+        for c in row.as_chunks::<8>().0 {
+            let a = u64::from_le_bytes(*c) & MASK;
+            let t = a | (a << 12);
+            m0 |= pairs[(t >> 17) as usize & (PAIR_LEN - 1)];
+            m1 |= pairs[(t >> 49) as usize & (PAIR_LEN - 1)];
+        }
+        m0 | m1
+    }
+
+    /// The row's pair-table OR, the variant the target's word size runs best.
+    #[inline(always)]
+    fn row_levels(pairs: &[u32; PAIR_LEN], row: &[u8; 2 * WIDTH]) -> u32 {
+        #[cfg(target_pointer_width = "64")]
+        return Self::row_levels_64(pairs, row);
+        #[cfg(not(target_pointer_width = "64"))]
+        return Self::row_levels_32(pairs, row);
     }
 
     /// The row's maximum where it exceeds `best`: the largest of `best` and the exact values
@@ -332,17 +408,21 @@ impl Tracker {
     /// The per-frame path (§4.3.1): the largest blob of pixels at the frame's maximum back
     /// projection (≥ max − δ), or `None` when the maximum is 0 or no blob reaches `min_area`.
     pub fn track(&mut self, frame: &YuyvFrame<'_>) -> Option<Blob> {
-        // Pass 1: every row's highest level. A level ≥ 2 stands for one table entry, so an
-        // exact one gives the row's exact maximum.
+        // Pass 1: every row's highest level, from the pair table. When the level the row
+        // certainly has equals its upper bound, the row's highest level is known; a level
+        // ≥ 2 stands for one table entry, so an exact one gives the row's exact maximum.
         let mut global = 0u8;
         for y in 0..HEIGHT {
-            let level = match frame.row(y).try_into() {
-                Ok(row) => Self::row_level(&self.levels, row),
+            let m = match frame.row(y).try_into() {
+                Ok(row) => Self::row_levels(&self.pairs, row),
                 Err(_) => 0,
-            } as usize;
+            };
+            let level = (16 - (m as u16).leading_zeros()) as usize;
+            let sure = (16 - ((m >> 16) as u16).leading_zeros()) as usize;
             let e = self.level_entry[level & (LEVELS - 1)];
-            // Level 1 mixes entries: only an upper bound (even) is known.
-            let b = if level == 1 { e & !EXACT } else { e };
+            // Level 1 mixes entries, and a level not certainly reached bounds the row only:
+            // an upper bound (even) is all that is known.
+            let b = if level == 1 || sure != level { e & !EXACT } else { e };
             self.row_bound[y] = b;
             if b & EXACT != 0 {
                 global = global.max((b >> 1) as u8);
@@ -367,6 +447,7 @@ impl Tracker {
         // Pass 2: runs of the rows that can reach the threshold, straight into the labeller.
         // An entry e is on when odd and ≥ 2t + 1, off when below 2t, exact-evaluated otherwise.
         let t2 = (threshold as u16) << 1;
+        let reach = self.reach_bit(t2);
         self.labeller.reset();
         for y in 0..HEIGHT {
             if self.row_bound[y] < t2 {
@@ -376,51 +457,74 @@ impl Tracker {
                 Ok(r) => r,
                 Err(_) => continue,
             };
-            self.scan_row(row, y as u16, threshold);
+            self.scan_row(row, y as u16, threshold, reach);
         }
         self.labeller.largest(self.params.min_area)
     }
 
+    /// The pair-table bit that a pixel able to reach `t2 = 2 threshold` sets: bit `l − 1`
+    /// of the thermometer code, `l` the lowest level holding an entry ≥ `t2` (levels are
+    /// ordered by entry, so every such pixel is at level `l` or above).
+    fn reach_bit(&self, t2: u16) -> u32 {
+        let l = (1..LEVELS).find(|&l| self.level_entry[l] >= t2).unwrap_or(1);
+        1 << (l - 1)
+    }
+
     /// Pass 2 of one row: its runs of pixels at or above `threshold`, into the labeller.
+    /// Outside a run, two pixel pairs whose pair-table bound lacks `reach` (see
+    /// [`Tracker::reach_bit`]) are skipped with one look-up each.
     #[inline(always)]
-    fn scan_row(&mut self, row: &[u8; 2 * WIDTH], y: u16, threshold: u8) {
-        let t2 = (threshold as u16) << 1;
+    fn scan_row(&mut self, row: &[u8; 2 * WIDTH], y: u16, threshold: u8, reach: u32) {
         self.labeller.begin_row(y);
-        let mut open = false;
-        let mut start = 0u16;
-        for (pair, c) in row.as_chunks::<4>().0.iter().enumerate() {
-            let (i0, i1) = pair_indices(u32::from_le_bytes(*c));
-            let (e0, e1) = (self.lut[i0 & (LUT_LEN - 1)], self.lut[i1 & (LUT_LEN - 1)]);
-            // The common case: both off outside a run.
-            if !open && e0 < t2 && e1 < t2 {
+        let (mut open, mut start) = (false, 0u16);
+        for (quad, c) in row.as_chunks::<8>().0.iter().enumerate() {
+            let (a, b) = c.split_at(4);
+            let (a, b) = (a.try_into().unwrap_or(&[0; 4]), b.try_into().unwrap_or(&[0; 4]));
+            // The common case: no pixel of the two pairs can be on, outside a run.
+            let bound =
+                self.pairs[pair_cell(u32::from_le_bytes(*a))] | self.pairs[pair_cell(u32::from_le_bytes(*b))];
+            if !open && bound & reach == 0 {
                 continue;
             }
-            let on = |e: u16, luma: u8| -> bool {
-                if e < t2 {
-                    false
-                } else if e & EXACT != 0 {
-                    true
-                } else {
-                    let (h, s) = hue_saturation(luma, &Chroma::new(c[1], c[3]));
-                    self.model.value(h, s) >= threshold
-                }
-            };
-            let x = 2 * pair as u16;
-            for (k, (e, luma)) in [(e0, c[0]), (e1, c[2])].into_iter().enumerate() {
-                let on = on(e, luma);
-                if on != open {
-                    let xk = x + k as u16;
-                    if on {
-                        start = xk;
-                    } else {
-                        self.labeller.push_run(start, xk - 1);
-                    }
-                    open = on;
-                }
-            }
+            let x = 4 * quad as u16;
+            self.pair_runs(a, x, threshold, &mut open, &mut start);
+            self.pair_runs(b, x + 2, threshold, &mut open, &mut start);
         }
         if open {
             self.labeller.push_run(start, (WIDTH - 1) as u16);
+        }
+    }
+
+    /// The two pixels of the pair `c` at column `x` in pass 2: opens and closes runs.
+    #[inline(always)]
+    fn pair_runs(&mut self, c: &[u8; 4], x: u16, threshold: u8, open: &mut bool, start: &mut u16) {
+        let t2 = (threshold as u16) << 1;
+        let (i0, i1) = pair_indices(u32::from_le_bytes(*c));
+        let (e0, e1) = (self.lut[i0 & (LUT_LEN - 1)], self.lut[i1 & (LUT_LEN - 1)]);
+        if !*open && e0 < t2 && e1 < t2 {
+            return;
+        }
+        let on = |e: u16, luma: u8| -> bool {
+            if e < t2 {
+                false
+            } else if e & EXACT != 0 {
+                true
+            } else {
+                let (h, s) = hue_saturation(luma, &Chroma::new(c[1], c[3]));
+                self.model.value(h, s) >= threshold
+            }
+        };
+        for (k, (e, luma)) in [(e0, c[0]), (e1, c[2])].into_iter().enumerate() {
+            let on = on(e, luma);
+            if on != *open {
+                let xk = x + k as u16;
+                if on {
+                    *start = xk;
+                } else {
+                    self.labeller.push_run(*start, xk - 1);
+                }
+                *open = on;
+            }
         }
     }
 
@@ -515,27 +619,72 @@ mod tests {
     }
 
     #[test]
-    fn swar_row_level_equals_the_scalar_or() {
-        // a table whose codes single out bits of the index, so a wrong index shows
-        let levels: Box<[u16; LUT_LEN]> = vec![0u16; LUT_LEN].into_boxed_slice().try_into().unwrap();
-        let mut levels = levels;
-        for (i, code) in levels.iter_mut().enumerate() {
-            let level = (i.wrapping_mul(0x9E37_79B9) >> 7) % LEVELS;
-            *code = ((1u32 << level) - 1) as u16;
+    fn pair_cell_keeps_the_top_bits() {
+        for w in words(100_000) {
+            let [y0, u, y1, v] = w.to_le_bytes();
+            let want = (y0 >> 5) as usize
+                | ((y1 >> 4) as usize) << 3
+                | ((u >> 4) as usize) << 7
+                | ((v >> 4) as usize) << 11;
+            assert_eq!(pair_cell(w), want, "{w:#010x}");
+        }
+    }
+
+    /// A separable model from a deterministic generator (many distinct values).
+    fn rich_model(seed: u32) -> ObjectModel {
+        let mut w = words(3 * BINS * BINS).map(move |x| (x ^ seed) % 1000);
+        let mut next = || w.next().unwrap_or(1) as f32;
+        let (mut hue, mut sat, mut joint) = ([0f32; BINS], [0f32; BINS], [[0f32; BINS]; BINS]);
+        for b in 0..BINS {
+            hue[b] = next();
+            sat[b] = next();
+            joint[b].iter_mut().for_each(|c| *c = next());
+        }
+        ObjectModel::from_counts(hue, sat, joint, Mode::Separable).unwrap()
+    }
+
+    #[test]
+    fn row_levels_64_equals_32() {
+        let mut pairs: Box<[u32; PAIR_LEN]> = vec![0u32; PAIR_LEN].into_boxed_slice().try_into().unwrap();
+        // entries that single out their index's bits, so a wrong index shows
+        for (i, p) in pairs.iter_mut().enumerate() {
+            *p = 1u32 << ((i.wrapping_mul(0x9E37_79B9) >> 7) % 32);
         }
         let mut row = [0u8; 2 * WIDTH];
         let mut source = words(usize::MAX);
-        for _ in 0..2000 {
+        for _ in 0..3000 {
             for c in row.chunks_exact_mut(4) {
-                // mostly low levels, now and then any word: the top level varies per row
                 let w = source.next().unwrap_or(0);
-                c.copy_from_slice(&(if w.is_multiple_of(97) { w } else { w & 0x0303_0303 }).to_le_bytes());
+                c.copy_from_slice(&(if w.is_multiple_of(61) { w } else { w & 0x8181_8181 }).to_le_bytes());
             }
-            let or = row.chunks_exact(4).fold(0u16, |m, c| {
-                let (i0, i1) = pair_indices(u32::from_le_bytes([c[0], c[1], c[2], c[3]]));
-                m | levels[i0] | levels[i1]
-            });
-            assert_eq!(Tracker::row_level(&levels, &row), 16 - or.leading_zeros() as u16);
+            assert_eq!(Tracker::row_levels_64(&pairs, &row), Tracker::row_levels_32(&pairs, &row));
         }
+    }
+
+    #[test]
+    fn pair_table_bounds_the_fine_levels() {
+        let t = Box::new(Tracker::new(rich_model(7), TrackerParams::default()));
+        // the fine codes, and where each level's entry sits
+        let level = |e: u16| t.level_entry.iter().rposition(|&x| x == e).unwrap_or(1);
+        let code = |y: u8, u: u8, v: u8| {
+            let e = t.lut[lut_index(y, lut_uv(u, v))];
+            (1u32 << level(e)) - 1
+        };
+        let (mut sure_pairs, mut sure_pixels) = (0, 0);
+        for w in words(200_000) {
+            let [y0, u, y1, v] = w.to_le_bytes();
+            let (c0, c1) = (code(y0, u, v), code(y1, u, v));
+            let p = t.pairs[pair_cell(w)];
+            let (upper, sure) = (p & 0xFFFF, p >> 16);
+            assert_eq!((c0 | c1) & !upper, 0, "{w:#010x}: the upper bound misses a level");
+            assert_eq!(sure & !(c0 | c1), 0, "{w:#010x}: a level the pair does not have");
+            // a sure level is the code of one of the two pixels
+            assert!(sure == 0 || sure == c0 || sure == c1 || sure == c0 | c1, "{w:#010x}");
+            sure_pairs += (sure == upper) as usize;
+            sure_pixels += (sure != 0) as usize;
+        }
+        // the table must decide most pairs, or pass 1 rescans most rows
+        assert!(sure_pairs > 100_000, "{sure_pairs} of 200000 pairs decided");
+        assert!(sure_pixels > 0);
     }
 }
