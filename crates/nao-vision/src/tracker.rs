@@ -51,8 +51,8 @@ const EXACT: u16 = 1;
 const LEVELS: usize = 16;
 /// Entries of the pass-1 pair table, indexed by a pixel pair's coarse cell: the top 3 bits
 /// of its first luma (index bits 0..3), the top 4 of its second luma (3..7), of U (7..11) and
-/// of V (11..15) — the layout two shifts and two masks make of the pair's word (see
-/// [`pair_cell`]).
+/// of V (11..15) — the layout a mask, a copy shifted 12 bits up, an OR and a shift make of
+/// the pair's word (`Y0 | U << 8 | Y1 << 16 | V << 24`).
 pub const PAIR_LEN: usize = 1 << 15;
 /// Fine luma cells (of [`LUT_Y_BITS`]) in a coarse band of the first pixel (3 bits) and of
 /// the second (4 bits).
