@@ -112,6 +112,45 @@ fn pair_cell(w: u32) -> usize {
     ((a | (a << 12)) >> 17) as usize
 }
 
+/// The multiplier of [`two_cells`]'s 64-bit fold, `1 + (1 << 12)`, hidden from the
+/// optimiser, which would split the multiply back into a copy, a shift and an add.
+#[inline(always)]
+fn fold_constant() -> u64 {
+    core::hint::black_box(0x1001)
+}
+
+/// The pair-table indices of the two pixel pairs of an 8-byte chunk, on a 32-bit machine:
+/// [`pair_cell`] on each pair word (5 operations a pair).
+#[inline(always)]
+#[cfg_attr(target_pointer_width = "64", allow(dead_code))]
+fn two_cells_32(c: &[u8; 8], _fold: u64) -> (usize, usize) {
+    let (a, b) = c.split_at(4);
+    let word = |h: &[u8]| u32::from_le_bytes(h.try_into().unwrap_or([0; 4]));
+    (pair_cell(word(a)), pair_cell(word(b)))
+}
+
+/// [`two_cells_32`] on a 64-bit machine: [`pair_cell`]'s mask, copy and fold on both pairs
+/// of one 64-bit word at once, the fold `a | (a << 12) = a * 0x1001` as one multiply (the
+/// low pair's copied Y1 and V land at bits 32..36 and 40..44, clear of the high pair's fields
+/// and of its index at 49..64; no field overlaps another, so there are no carries). Five
+/// operations for two pairs; the same indices (a unit test checks).
+#[inline(always)]
+#[cfg_attr(not(target_pointer_width = "64"), allow(dead_code))]
+fn two_cells_64(c: &[u8; 8], fold: u64) -> (usize, usize) {
+    let t = (u64::from_le_bytes(*c) & 0xF0F0_F0E0_F0F0_F0E0).wrapping_mul(fold);
+    ((t >> 17) as usize & (PAIR_LEN - 1), (t >> 49) as usize & (PAIR_LEN - 1))
+}
+
+/// The pair-table indices of an 8-byte chunk's two pixel pairs, as the target's word size
+/// computes them best (`fold` from [`fold_constant`]).
+#[inline(always)]
+fn two_cells(c: &[u8; 8], fold: u64) -> (usize, usize) {
+    #[cfg(target_pointer_width = "64")]
+    return two_cells_64(c, fold);
+    #[cfg(not(target_pointer_width = "64"))]
+    return two_cells_32(c, fold);
+}
+
 /// The tracker: an object model, its fast-path table and the labelling workspace.
 ///
 /// About 0.84 MB (`size_of`, see the README "Performance" section); build it once (in a
@@ -247,46 +286,17 @@ impl Tracker {
 
     /// The OR of the pair-table entries of one row: in the low half an upper bound of the
     /// row's highest level, in the high half levels the row certainly has. One look-up per
-    /// pixel pair, branch-free; [`pair_cell`] on each 32-bit pair word (5 operations, a load
-    /// and an OR a pair: what a 32-bit machine runs).
-    #[inline(always)]
-    #[cfg_attr(target_pointer_width = "64", allow(dead_code))]
-    fn row_levels_32(pairs: &[u32; PAIR_LEN], row: &[u8; 2 * WIDTH]) -> u32 {
-        let (mut m0, mut m1) = (0u32, 0u32);
-        let at = |c: &[u8; 4]| pairs[pair_cell(u32::from_le_bytes(*c))];
-        for c in row.as_chunks::<8>().0 {
-            let (a, b) = c.split_at(4);
-            m0 |= at(a.try_into().unwrap_or(&[0; 4]));
-            m1 |= at(b.try_into().unwrap_or(&[0; 4]));
-        }
-        m0 | m1
-    }
-
-    /// [`Tracker::row_levels_32`] with two pairs a 64-bit word: [`pair_cell`]'s mask, copy
-    /// and fold act on both halves at once (the low pair's copied U and V land at bits 32..36
-    /// and 40..44, clear of the high pair's fields and of its index at 49..64), so the indices
-    /// cost 9 operations for two pairs instead of 10 (x86-64; the result is the same).
-    #[inline(always)]
-    #[cfg_attr(not(target_pointer_width = "64"), allow(dead_code))]
-    fn row_levels_64(pairs: &[u32; PAIR_LEN], row: &[u8; 2 * WIDTH]) -> u32 {
-        const MASK: u64 = 0xF0F0_F0E0_F0F0_F0E0;
-        let (mut m0, mut m1) = (0u32, 0u32);
-        for c in row.as_chunks::<8>().0 {
-            let a = u64::from_le_bytes(*c) & MASK;
-            let t = a | (a << 12);
-            m0 |= pairs[(t >> 17) as usize & (PAIR_LEN - 1)];
-            m1 |= pairs[(t >> 49) as usize & (PAIR_LEN - 1)];
-        }
-        m0 | m1
-    }
-
-    /// The row's pair-table OR, the variant the target's word size runs best.
+    /// pixel pair, branch-free, two pairs a step (see [`two_cells`]).
     #[inline(always)]
     fn row_levels(pairs: &[u32; PAIR_LEN], row: &[u8; 2 * WIDTH]) -> u32 {
-        #[cfg(target_pointer_width = "64")]
-        return Self::row_levels_64(pairs, row);
-        #[cfg(not(target_pointer_width = "64"))]
-        return Self::row_levels_32(pairs, row);
+        let fold = fold_constant();
+        let (mut m0, mut m1) = (0u32, 0u32);
+        for c in row.as_chunks::<8>().0 {
+            let (i0, i1) = two_cells(c, fold);
+            m0 |= pairs[i0];
+            m1 |= pairs[i1];
+        }
+        m0 | m1
     }
 
     /// The row's maximum where it exceeds `best`: the largest of `best` and the exact values
@@ -477,15 +487,15 @@ impl Tracker {
     fn scan_row(&mut self, row: &[u8; 2 * WIDTH], y: u16, threshold: u8, reach: u32) {
         self.labeller.begin_row(y);
         let (mut open, mut start) = (false, 0u16);
+        let fold = fold_constant();
         for (quad, c) in row.as_chunks::<8>().0.iter().enumerate() {
-            let (a, b) = c.split_at(4);
-            let (a, b) = (a.try_into().unwrap_or(&[0; 4]), b.try_into().unwrap_or(&[0; 4]));
             // The common case: no pixel of the two pairs can be on, outside a run.
-            let bound =
-                self.pairs[pair_cell(u32::from_le_bytes(*a))] | self.pairs[pair_cell(u32::from_le_bytes(*b))];
-            if !open && bound & reach == 0 {
+            let (i0, i1) = two_cells(c, fold);
+            if !open && (self.pairs[i0] | self.pairs[i1]) & reach == 0 {
                 continue;
             }
+            let (a, b) = c.split_at(4);
+            let (a, b) = (a.try_into().unwrap_or(&[0; 4]), b.try_into().unwrap_or(&[0; 4]));
             let x = 4 * quad as u16;
             self.pair_runs(a, x, threshold, &mut open, &mut start);
             self.pair_runs(b, x + 2, threshold, &mut open, &mut start);
@@ -644,20 +654,14 @@ mod tests {
     }
 
     #[test]
-    fn row_levels_64_equals_32() {
-        let mut pairs: Box<[u32; PAIR_LEN]> = vec![0u32; PAIR_LEN].into_boxed_slice().try_into().unwrap();
-        // entries that single out their index's bits, so a wrong index shows
-        for (i, p) in pairs.iter_mut().enumerate() {
-            *p = 1u32 << ((i.wrapping_mul(0x9E37_79B9) >> 7) % 32);
-        }
-        let mut row = [0u8; 2 * WIDTH];
+    fn two_cells_64_equals_32() {
         let mut source = words(usize::MAX);
-        for _ in 0..3000 {
-            for c in row.chunks_exact_mut(4) {
-                let w = source.next().unwrap_or(0);
-                c.copy_from_slice(&(if w.is_multiple_of(61) { w } else { w & 0x8181_8181 }).to_le_bytes());
-            }
-            assert_eq!(Tracker::row_levels_64(&pairs, &row), Tracker::row_levels_32(&pairs, &row));
+        for _ in 0..200_000 {
+            let (a, b) = (source.next().unwrap_or(0), source.next().unwrap_or(0));
+            let c = (a as u64 | (b as u64) << 32).to_le_bytes();
+            let want = (pair_cell(a), pair_cell(b));
+            assert_eq!(two_cells_64(&c, fold_constant()), want, "{a:#010x} {b:#010x}");
+            assert_eq!(two_cells_32(&c, fold_constant()), want);
         }
     }
 
