@@ -606,7 +606,6 @@ mod tests {
     extern crate std;
     use super::*;
     use std::boxed::Box;
-    use std::vec;
 
     /// A small deterministic generator (xorshift) for test words.
     fn words(n: usize) -> impl Iterator<Item = u32> {
