@@ -462,25 +462,14 @@ pub fn run_trial_faulted(
     }
 }
 
-/// The vision's fixed buffers (the tracker's tables, 1.0 MB; the labeller's, 0.4 MB), built
-/// on the heap. They are built on a helper thread with a large stack: constructed by value
-/// (nao-vision has no allocator), they would overflow the 2 MB stack of a test or worker
-/// thread on their way into the box.
+/// The vision's fixed buffers (the tracker's tables, 0.84 MB; the labeller's, 0.4 MB), built
+/// in place on the heap (`new_boxed`), so no thread needs a large stack.
 fn vision_workspace() -> (Box<Tracker>, Box<Labeller>) {
-    let build = || {
-        let mut hue = [0.0f32; BINS];
-        hue[0] = 1.0;
-        let placeholder = ObjectModel::from_counts(hue, hue, [[1.0; BINS]; BINS], Mode::Separable)
-            .expect("a one-bin histogram is a valid model");
-        (Box::new(Tracker::new(placeholder, TrackerParams::default())), Box::new(Labeller::new()))
-    };
-    let worker = std::thread::Builder::new().stack_size(16 << 20).spawn(build);
-    match worker.map(|h| h.join()) {
-        Ok(Ok(buffers)) => buffers,
-        Ok(Err(panic)) => std::panic::resume_unwind(panic),
-        // no thread to be had: build them here
-        Err(_) => build(),
-    }
+    let mut hue = [0.0f32; BINS];
+    hue[0] = 1.0;
+    let placeholder = ObjectModel::from_counts(hue, hue, [[1.0; BINS]; BINS], Mode::Separable)
+        .expect("a one-bin histogram is a valid model");
+    (Tracker::new_boxed(placeholder, TrackerParams::default()), Labeller::new_boxed())
 }
 
 /// A trial result as a JSON object: `success`, `attempts`, `failure_reason` (its name, or

@@ -8,6 +8,8 @@
 //! `np.argmax` picks from `cv2.connectedComponentsWithStats`' areas.
 
 use crate::frame::{BBox, HEIGHT, WIDTH};
+use core::mem::MaybeUninit;
+use core::ptr::addr_of_mut;
 
 /// Worst-case number of runs in a 320x240 image.
 pub const MAX_RUNS: usize = WIDTH / 2 * HEIGHT;
@@ -64,6 +66,39 @@ impl Labeller {
             row_start: 0,
             row_y: u16::MAX,
         }
+    }
+
+    /// Initialises an empty workspace in place in `slot` (no 0.4 MB value on the stack; see
+    /// [`crate::Tracker::init_in`]) and returns it.
+    pub fn init_in(slot: &mut MaybeUninit<Labeller>) -> &mut Labeller {
+        let p = slot.as_mut_ptr();
+        // SAFETY: `p` comes from a `&mut MaybeUninit<Labeller>`, so it is valid and aligned
+        // for writes of one `Labeller`; `addr_of_mut!` takes each field's address without
+        // reading it. The integer arrays are zeroed in place (all-zero bytes are a valid
+        // integer array, and `new` sets them to zero too); every other field is written whole.
+        unsafe {
+            addr_of_mut!((*p).runs).write_bytes(0, 1);
+            addr_of_mut!((*p).run_y).write_bytes(0, 1);
+            addr_of_mut!((*p).parent).write_bytes(0, 1);
+            addr_of_mut!((*p).area).write_bytes(0, 1);
+            addr_of_mut!((*p).len).write(0);
+            addr_of_mut!((*p).saturation).write(crate::saturation::SatCells::new());
+            addr_of_mut!((*p).prev_start).write(0);
+            addr_of_mut!((*p).row_start).write(0);
+            addr_of_mut!((*p).row_y).write(u16::MAX);
+        }
+        // SAFETY: every field of the slot was initialised above.
+        unsafe { slot.assume_init_mut() }
+    }
+
+    /// An empty workspace on the heap, built in place ([`Labeller::init_in`]): no 0.4 MB
+    /// temporary on the stack.
+    #[cfg(feature = "alloc")]
+    pub fn new_boxed() -> alloc::boxed::Box<Labeller> {
+        let mut slot = alloc::boxed::Box::<Labeller>::new_uninit();
+        Self::init_in(&mut slot);
+        // SAFETY: `init_in` initialised every field.
+        unsafe { slot.assume_init() }
     }
 
     /// The saturated-blob search's cached luma windows.

@@ -6,7 +6,9 @@
 //!
 //! `#![no_std]`, no `alloc`: all buffers are fixed-size, owned by the caller or by a
 //! pre-sized workspace ([`Labeller`], [`Tracker`]). Bad input is a [`VisionError`], never a
-//! panic.
+//! panic. The optional `alloc` feature adds heap constructors that build the large
+//! workspaces in place (`Tracker::new_boxed`, `Labeller::new_boxed`); without it,
+//! [`Tracker::init_in`] and [`Labeller::init_in`] fill a caller's slot (a `static`, a box).
 //!
 //! ```
 //! use nao_vision::{frame::{YuyvFrame, BBox, YUYV_BYTES}, histogram::{Mode, ObjectModel}, Tracker, TrackerParams};
@@ -19,13 +21,18 @@
 //! }}
 //! let frame = YuyvFrame::new(&bytes).unwrap();
 //! let model = ObjectModel::from_patch(&frame, BBox::new(100, 100, 40, 40), Mode::Separable).unwrap();
-//! let mut tracker = Box::new(Tracker::new(model, TrackerParams::default()));
+//! let mut slot = Box::new_uninit();
+//! let tracker = Tracker::init_in(&mut slot, model, TrackerParams::default());
 //! let blob = tracker.track(&frame).unwrap();
 //! assert_eq!(blob.bbox, BBox::new(100, 100, 40, 40));
 //! ```
 #![no_std]
 #![deny(missing_docs)]
 #![deny(clippy::unwrap_used, clippy::expect_used)]
+
+// `alloc` only for the optional heap constructors (`Tracker::new_boxed`, `Labeller::new_boxed`)
+#[cfg(feature = "alloc")]
+extern crate alloc;
 
 pub mod blob;
 pub mod color;

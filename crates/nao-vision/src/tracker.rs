@@ -36,6 +36,8 @@ use crate::color::{hue_saturation, Chroma};
 use crate::error::VisionError;
 use crate::frame::{BBox, YuyvFrame, HEIGHT, PIXELS, WIDTH};
 use crate::histogram::{Mode, ObjectModel, BINS, HUE_BIN};
+use core::mem::MaybeUninit;
+use core::ptr::addr_of_mut;
 
 /// Luma bits of the fast-path table.
 pub const LUT_Y_BITS: u32 = 5;
@@ -173,18 +175,67 @@ pub struct Tracker {
 
 impl Tracker {
     /// A tracker for `model`. Builds the fast-path table (≈ 1 M evaluations of the exact chain).
+    ///
+    /// The value is 0.84 MB: moved into a `Box` it may pass through the stack, so prefer
+    /// [`Tracker::init_in`] (a `static` or a heap slot) or, with the `alloc` feature,
+    /// `Tracker::new_boxed`.
     pub fn new(model: ObjectModel, params: TrackerParams) -> Self {
-        let mut t = Self {
-            model,
-            params,
-            lut: [0; LUT_LEN],
-            pairs: [0; PAIR_LEN],
-            level_entry: [0; LEVELS],
-            row_bound: [0; HEIGHT],
-            labeller: Labeller::new(),
-        };
+        let mut slot = MaybeUninit::uninit();
+        Self::init_in(&mut slot, model, params);
+        // SAFETY: `init_in` initialised every field.
+        unsafe { slot.assume_init() }
+    }
+
+    /// Initialises a tracker for `model` in place in `slot` and returns it: the tables are
+    /// filled where they lie, so no 0.84 MB value passes through the stack (its deepest
+    /// frame is the table build's, a few kilobytes; a test builds one on a 64 KiB thread). `slot` can be a
+    /// `Box::<Tracker>::new_uninit()` (see `Tracker::new_boxed`) or, on the robot, a
+    /// `static` in `.bss`:
+    ///
+    /// ```
+    /// use core::mem::MaybeUninit;
+    /// use nao_vision::{histogram::{BINS, Mode}, ObjectModel, Tracker, TrackerParams};
+    /// let mut hue = [0.0f32; BINS];
+    /// hue[0] = 1.0;
+    /// let model = ObjectModel::from_counts(hue, hue, [[1.0; BINS]; BINS], Mode::Separable).unwrap();
+    /// let mut slot = Box::<Tracker>::new_uninit();
+    /// let tracker: &mut Tracker = Tracker::init_in(&mut slot, model, TrackerParams::default());
+    /// assert_eq!(tracker.params(), TrackerParams::default());
+    /// ```
+    pub fn init_in(
+        slot: &mut MaybeUninit<Tracker>,
+        model: ObjectModel,
+        params: TrackerParams,
+    ) -> &mut Tracker {
+        let p = slot.as_mut_ptr();
+        // SAFETY: `p` comes from a `&mut MaybeUninit<Tracker>`, so it is valid and aligned
+        // for writes of one `Tracker`; `addr_of_mut!` takes each field's address without
+        // reading it. The two integer tables are zeroed in place (all-zero bytes are a valid
+        // integer array; `rebuild_table` fills them below), the labeller is initialised in
+        // place, and every other field is written whole.
+        unsafe {
+            addr_of_mut!((*p).model).write(model);
+            addr_of_mut!((*p).params).write(params);
+            addr_of_mut!((*p).lut).write_bytes(0, 1);
+            addr_of_mut!((*p).pairs).write_bytes(0, 1);
+            addr_of_mut!((*p).level_entry).write([0; LEVELS]);
+            addr_of_mut!((*p).row_bound).write([0; HEIGHT]);
+            Labeller::init_in(&mut *addr_of_mut!((*p).labeller).cast::<MaybeUninit<Labeller>>());
+        }
+        // SAFETY: every field of the slot was initialised above.
+        let t = unsafe { slot.assume_init_mut() };
         t.rebuild_table();
         t
+    }
+
+    /// A tracker for `model` on the heap, built in place ([`Tracker::init_in`]): no thread
+    /// with a large stack is needed. Needs the `alloc` feature.
+    #[cfg(feature = "alloc")]
+    pub fn new_boxed(model: ObjectModel, params: TrackerParams) -> alloc::boxed::Box<Tracker> {
+        let mut slot = alloc::boxed::Box::<Tracker>::new_uninit();
+        Self::init_in(&mut slot, model, params);
+        // SAFETY: `init_in` initialised every field.
+        unsafe { slot.assume_init() }
     }
 
     /// Replaces the model in place (no allocation) and rebuilds the table.
