@@ -7,7 +7,8 @@ The file's channels (``crates/nao-sim/src/record.rs``, schemas in ``crates/nao-s
 - ``/tf`` — ``foxglove.FrameTransforms``, every control cycle: the robot's frames, the Nao floor
   frame and the cubes, each in the ``room`` frame;
 - ``/state`` — ``naopick.State``, every control cycle: the state, the attempt, the IBVS error
-  (pixels, while servoing) and the simulator's truth (temperature, cube 0's centre);
+  (pixels, while servoing), the commanded walk, the blob, the robot's estimates (walk odometry,
+  the controller's cube position) and the simulator's truth (temperature, cube 0's centre);
 - ``/events`` — ``naopick.Transition``, the state machine's transitions;
 - ``/sim/events`` — ``naopick.SimEvent``, contacts, grasp checks and falls.
 """
@@ -51,6 +52,10 @@ class Recording:
     ``attempt``, ``servo_error_px`` (the IBVS error, while servoing), ``temperature_c``,
     ``cube_x/y/z``, ``walk_vx``/``walk_vy``/``walk_vtheta`` (the commanded walk velocity,
     normalized to [-1, 1]), ``blob.x/y/w/h/area`` (the blob vision last found, NaN when none);
+    the robot's own estimates (not the truth): ``odometry.x/y/theta`` (m, rad; the walk's planned
+    odometry since the trial began, in the start Nao frame: the commanded walk without its slip)
+    and ``cube_estimate.x/y`` (m; the cube on the floor in the Nao frame as the controller
+    measures it from the tracked blob, in Walk and FinePosition, NaN elsewhere);
     and ``head_yaw``/``head_pitch`` (rad): the true head angles, derived from
     the recorded torso and bottom-camera frames (see :func:`head_angles`)."""
     transitions: list[dict] = field(default_factory=list)

@@ -49,7 +49,8 @@ def test_read_mcap_frames_transforms_signals_and_events(recorded):
     assert rec.state_times.shape == rec.state.shape == (m,)
     assert rec.state[0] == "Search"
     for key in ("attempt", "servo_error_px", "temperature_c", "cube_x", "head_yaw", "head_pitch",
-                "walk_vx", "walk_vy", "walk_vtheta"):
+                "walk_vx", "walk_vy", "walk_vtheta", "odometry.x", "odometry.y", "odometry.theta",
+                "cube_estimate.x", "cube_estimate.y"):
         assert rec.signals[key].shape == (m,) and rec.signals[key].dtype == np.float64
     # the commanded walk: within its normalized range, and the robot walked towards the cube
     for key in ("walk_vx", "walk_vy", "walk_vtheta"):
@@ -95,7 +96,8 @@ def test_read_mcap_rejects_what_is_not_a_recording(tmp_path):
 def test_foxglove_layout_names_the_recorded_topics():
     layout = json.loads((ROOT / "docs" / "foxglove_layout.json").read_text())
     text = json.dumps(layout["configById"])
-    for topic in ("/camera/bottom", "/tf", "/state.state", "/state.servo_error_px", "/events", "/sim/events"):
+    for topic in ("/camera/bottom", "/tf", "/state.state", "/state.servo_error_px", "/events", "/sim/events",
+                  "/state.odometry.x", "/state.cube_estimate.x"):
         assert topic in text
     # every panel the mosaic names is configured
     def leaves(node):
@@ -135,12 +137,49 @@ def test_figures_script_draws_every_figure(tmp_path):
     assert _count(img, "#2ca02c") > 300, "the p2 walk (green) is drawn"
     img = _png_pixels(tmp_path / "fig4_10.png")
     assert _count(img, red) > 300 and _count(img, blue) > 100, "head positions and cubes"
+    purple, cyan = "#9467bd", "#17becf"  # tab:purple, tab:cyan: the robot's estimate
+    assert _count(img, purple) > 100, "the estimated path (walk odometry) is drawn"
+    assert _count(img, cyan) > 20, "the controller's cube estimates are drawn"
     img = _png_pixels(tmp_path / "fig5_2.png")
     assert _count(img, red) + _count(img, blue) > 100, "bow-down positions are drawn"
     for name in ("table5_1", "table5_2", "table5_3", "table5_4"):
         assert _count(_png_pixels(tmp_path / f"{name}.png"), "#dbe6f4", 6) > 2000, f"{name}: the simulated column"
     with pytest.raises(SystemExit):
         main(["--out", str(tmp_path), "--trials", "0"])
+
+
+def test_fig4_10_refuses_a_recording_without_the_estimate(recorded, tmp_path):
+    from naopick.figures import draw, runs
+
+    rec = naopick.read_mcap(recorded[0], frames=False)
+    trial = runs.Trial(11, recorded[1], rec)
+    draw.fig4_10([trial], tmp_path / "ok.png")
+    for key in runs.ESTIMATE_SIGNALS:
+        del rec.signals[key]
+        with pytest.raises(ValueError, match="no controller estimate"):
+            draw.fig4_10([trial], tmp_path / "no.png")
+
+
+def test_the_recorded_estimates_are_the_robots_not_the_truth(recorded):
+    from naopick.figures import runs
+
+    rec = naopick.read_mcap(recorded[0], frames=False)
+    seg = runs.walk_segment(rec)
+    assert seg is not None, "the trial walks"
+    p = runs.walk_paths(rec, seg)
+    # the odometry starts at the true pose and follows the walk, but slip makes it differ
+    walked = np.linalg.norm(p.true_nao[-1] - p.true_nao[0])
+    assert walked > 0.05
+    off = np.linalg.norm(p.estimated_nao - p.true_nao, axis=1)
+    assert off[0] < 1e-9 and 1e-4 < off[-1] < 0.3 * walked, (off[-1], walked)
+    # the controller sees the cube in most walk frames, within a few cm of where it is
+    ok = ~np.isnan(p.estimated_cube).any(axis=1)
+    assert ok.mean() > 0.5
+    err = np.linalg.norm(p.estimated_cube[ok] - p.true_cube, axis=1)
+    assert np.median(err) < 0.08 and err.min() > 0.0, np.median(err)
+    # outside Walk and FinePosition there is no cube estimate
+    search = rec.state == "Search"
+    assert search.any() and np.isnan(rec.signals["cube_estimate.x"][search]).all()
 
 
 def test_figures_attempts_come_from_the_recorded_grasps():

@@ -1,7 +1,8 @@
 //! MCAP recording of a trial, readable by the `mcap` tools and Foxglove: camera frames as
 //! `foxglove.RawImage` (`yuv422_yuy2`, the Nao's YUYV byte order), the robot's frames as
 //! `foxglove.FrameTransforms`, and the controller's state and transitions as JSON whose numeric
-//! fields plot directly. Messages are JSON-encoded (bytes as base64, as Foxglove expects for
+//! fields plot directly (among them the robot's own estimates, not the truth: the walk's
+//! planned odometry and the controller's cube position in the Nao frame). Messages are JSON-encoded (bytes as base64, as Foxglove expects for
 //! JSON); the file is zstd-compressed. The recorder is an [`Observer`] of the trial loop —
 //! logging never lives in the core crates.
 
@@ -140,12 +141,15 @@ impl Observer for McapRecorder {
         let bbox = machine
             .last_blob()
             .map(|b| json!({"x": b.bbox.x, "y": b.bbox.y, "w": b.bbox.w, "h": b.bbox.h, "area": b.area}));
+        let [ox, oy, otheta] = world.odometry();
+        let estimate = machine.cube_estimate().map(|c| json!({"x": c[0], "y": c[1]}));
         self.write(
             self.state,
             t,
             &json!({"t": t, "state": machine.state().name(), "attempt": machine.attempt(), "servo_error_px": err,
                     "temperature_c": world.temperature(), "cube_x": cube.x, "cube_y": cube.y, "cube_z": cube.z,
-                    "walk_vx": vx, "walk_vy": vy, "walk_vtheta": vtheta, "blob": bbox}),
+                    "walk_vx": vx, "walk_vy": vy, "walk_vtheta": vtheta, "blob": bbox,
+                    "odometry": {"x": ox, "y": oy, "theta": otheta}, "cube_estimate": estimate}),
         );
         let new_events: Vec<serde_json::Value> =
             world.events().iter().skip(self.sim_events_written).map(sim_event_json).collect();

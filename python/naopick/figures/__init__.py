@@ -8,7 +8,8 @@ drawn like the thesis's with the thesis's numbers beside the simulated ones wher
 - ``fig4_7``: the tracked object's pixel under head control (eq. 4.1) against the target;
 - ``fig4_8``: the walk laws f_θ and f_x (eq. 4.2, 4.3);
 - ``fig4_9``: head angles and walk velocities while walking to p1, p2, p3 (§4.4);
-- ``fig4_10``: a top view of the experiment's walks (true head positions, the cube);
+- ``fig4_10``: a top view of the experiment's walks: the truth (head positions, path, cube) and the
+  robot's estimate (the walk odometry's path, dashed; the controller's floor-projected cube);
 - ``fig5_2``: the cube's position relative to Nao at each bow-down, by grasp outcome (the
   experiment's trials plus trials whose fine-positioning target is moved around p_o);
 - ``fig5_3``: the bow-down displacement e = p_down − p_up with its σ beside the thesis's;

@@ -104,36 +104,58 @@ def fig4_9(walks, path):
     return _save(fig, path)
 
 
+ESTIMATE_PATH = "tab:purple"
+"""Fig. 4.10's estimated walk (dashed)."""
+ESTIMATE_CUBE = "tab:cyan"
+"""Fig. 4.10's estimated cube positions."""
+
+
 def fig4_10(trials, path, max_walks=8):
-    """Fig. 4.10: top view of walks to the cube: the head's position at each camera frame
-    (red ellipses, as the thesis's video marks), the cube (blue square)."""
-    fig, ax = plt.subplots(figsize=(7, 7))
+    """Fig. 4.10: top view of walks to the cube: the true walk (the head's position every 0.5 s
+    as red ellipses, as the thesis's video marks, and the Nao frame's path, solid), the robot's
+    estimate of it (the walk's planned odometry anchored at the walk's start, dashed), where the
+    controller believed the cube was (its floor-projected blob placed by that estimate, crosses)
+    and the true cube (blue square). Raises ``ValueError`` when a recording lacks the estimate."""
+    fig, ax = plt.subplots(figsize=(7, 7.4))
     ax.add_patch(Rectangle((-1, -1), 2, 2, fill=False, lw=2, color="k"))
     drawn = 0
+    errors = []
     for tr in trials:
         seg = runs.walk_segment(tr.rec)
         if seg is None or drawn >= max_walks:
             continue
+        paths = runs.walk_paths(tr.rec, seg)
+        first = drawn == 0
         drawn += 1
         rec = tr.rec
         k = (rec.tf_times >= seg[0]) & (rec.tf_times <= seg[1])
         cam = rec.transforms["CameraTop_frame"][k]
         step = max(1, int(round(0.5 / max(np.median(np.diff(rec.tf_times)), 1e-3))))  # every 0.5 s
-        for m in cam[::step]:
+        for n, m in enumerate(cam[::step]):
             heading = math.degrees(math.atan2(m[1, 0], m[0, 0]))
             ax.add_patch(Ellipse((m[0, 3], m[1, 3]), 0.06, 0.035, angle=heading + 90, fill=False,
-                                 color="tab:red", lw=1))
-        ax.plot(cam[:, 0, 3], cam[:, 1, 3], color="tab:red", lw=0.5, alpha=0.5)
-        c = rec.transforms["cube0"][int(np.argmax(k))][:3, 3]
-        ax.add_patch(Rectangle((c[0] - 0.025, c[1] - 0.025), 0.05, 0.05, color="tab:blue"))
+                                 color="tab:red", lw=1, label="true head, every 0.5 s" if first and n == 0 else None))
+        ax.plot(*paths.true_nao.T, color="tab:red", lw=1.2, alpha=0.8, label="true path (Nao frame)" if first else None)
+        ax.plot(*paths.estimated_nao.T, color=ESTIMATE_PATH, lw=1.6, ls="--", zorder=3,
+                label="estimated path (walk odometry)" if first else None)
+        ok = ~np.isnan(paths.estimated_cube).any(axis=1)
+        est = paths.estimated_cube[ok][::step]
+        ax.plot(est[:, 0], est[:, 1], "x", color=ESTIMATE_CUBE, ms=5, mew=1.5,
+                label="estimated cube, every 0.5 s" if first else None)
+        c = paths.true_cube
+        ax.add_patch(Rectangle((c[0] - 0.025, c[1] - 0.025), 0.05, 0.05, color="tab:blue",
+                               label="cube (true)" if first else None))
+        errors.append(float(np.linalg.norm(paths.estimated_nao[-1] - paths.true_nao[-1])))
     ax.set_xlim(-1.05, 1.05)
     ax.set_ylim(-1.05, 1.05)
     ax.set_aspect("equal")
     ax.set_xlabel("room x, m")
     ax.set_ylabel("room y, m")
     ax.grid(alpha=0.3)
-    ax.set_title(f"Fig. 4.10: {drawn} simulated walks: head every 0.5 s (red), cube (blue)\n"
-                 "true positions; the controller keeps no estimate of its own path")
+    if drawn:
+        ax.legend(fontsize=8, loc="upper left")
+    drift = f"\nthe odometry is off by {np.mean(errors) * 100:.1f} cm at the walks' end (mean)" if errors else ""
+    ax.set_title(f"Fig. 4.10: {drawn} simulated walks: the truth and the robot's estimate{drift}", fontsize=10)
     return _save(fig, path)
 
 

@@ -134,6 +134,53 @@ def walk_segment(rec: Recording) -> tuple[float, float] | None:
     return start, end
 
 
+ESTIMATE_SIGNALS = ("odometry.x", "odometry.y", "odometry.theta", "cube_estimate.x", "cube_estimate.y")
+"""The ``/state`` signals holding the robot's own estimates (``crates/nao-sim/src/record.rs``)."""
+
+
+@dataclass
+class WalkPaths:
+    """One walk in the room frame (x, y, m): the truth and the robot's estimate of it."""
+
+    t: np.ndarray
+    """(n,) time of each control cycle of the walk, s."""
+    true_nao: np.ndarray
+    """(n, 2) the true Nao floor frame's origin."""
+    estimated_nao: np.ndarray
+    """(n, 2) where the robot believes its Nao frame is: the walk's planned odometry, anchored at
+    the true pose at the walk's start (odometry is relative: it knows only how far it walked)."""
+    estimated_cube: np.ndarray
+    """(n, 2) where the controller believes the cube is: its floor-projected blob (Nao frame)
+    placed by the estimated pose; NaN where it had no estimate that cycle."""
+    true_cube: np.ndarray
+    """(2,) the true cube at the walk's start."""
+
+
+def walk_paths(rec: Recording, seg: tuple[float, float]) -> WalkPaths:
+    """The true and the estimated walk of ``rec`` between ``seg`` = (start, end) s. Raises
+    ``ValueError`` when the recording lacks the estimate signals (:data:`ESTIMATE_SIGNALS`)."""
+    missing = [k for k in ESTIMATE_SIGNALS if k not in rec.signals]
+    if missing:
+        raise ValueError(f"the recording has no controller estimate (missing /state signals {missing})")
+    k = np.flatnonzero((rec.state_times >= seg[0]) & (rec.state_times <= seg[1]))
+    if len(k) == 0:
+        raise ValueError(f"no /state message in the walk {seg}")
+    # /tf and /state come in the same cycles; sample the /tf at each /state time
+    j = np.clip(np.searchsorted(rec.tf_times, rec.state_times[k] + 1e-9, side="right") - 1, 0,
+                len(rec.tf_times) - 1)
+    room_from_nao = rec.transforms["nao_floor"][j]
+    sig = rec.signals
+    odo = np.stack([sig["odometry.x"][k], sig["odometry.y"][k], sig["odometry.theta"][k]], axis=1)
+    odom_poses = np.stack([np.linalg.inv(nao_from_room(p)) for p in odo])  # odometry frame <- Nao
+    room_from_odom = room_from_nao[0] @ np.linalg.inv(odom_poses[0])
+    est = np.einsum("ij,njk->nik", room_from_odom, odom_poses)
+    cube_nao = np.stack([sig["cube_estimate.x"][k], sig["cube_estimate.y"][k],
+                         np.zeros(len(k)), np.ones(len(k))], axis=1)
+    est_cube = np.einsum("nij,nj->ni", est, cube_nao)[:, :2]
+    return WalkPaths(t=rec.state_times[k], true_nao=room_from_nao[:, :2, 3], estimated_nao=est[:, :2, 3],
+                     estimated_cube=est_cube, true_cube=rec.transforms["cube0"][j[0]][:2, 3])
+
+
 def cube_in_nao(rec: Recording, t: float) -> np.ndarray:
     """The true cube 0 centre (x, y) in the robot's Nao floor frame at time t (the last /tf at
     or before t)."""

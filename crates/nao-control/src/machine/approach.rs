@@ -10,11 +10,13 @@ use nao_geom::object::object_position_in_nao;
 use nao_geom::plane::desired_plane;
 use nao_vision::Blob;
 
-/// The walk's data: the stop rule's run (§4.3.4) and the frames without the cube.
+/// The walk's data: the stop rule's run (§4.3.4), the frames without the cube and where the
+/// last frame put the cube.
 #[derive(Copy, Clone, Debug, Default, PartialEq)]
 pub struct WalkState {
     stop: StopCriterion,
     lost_frames: u32,
+    cube_in_nao: Option<[f64; 2]>,
 }
 
 /// Fine positioning's data (§5.3.2).
@@ -97,6 +99,14 @@ impl WalkState {
     pub fn lost_frames(&self) -> u32 {
         self.lost_frames
     }
+    /// The controller's estimate of the cube on the floor in the Nao frame (x, y, m) from the
+    /// last frame: the tracked blob's centre projected on the floor through the sensed head
+    /// and legs (§5.3.1, as fine positioning measures it). `None` when that frame had no
+    /// plausible blob or its ray missed the floor (the walk does not use it to steer: §4.3
+    /// steers by the head angles alone; it is kept for analysis, Fig. 4.10).
+    pub fn cube_in_nao(&self) -> Option<[f64; 2]> {
+        self.cube_in_nao
+    }
 
     pub(super) fn step(
         &mut self,
@@ -106,10 +116,12 @@ impl WalkState {
     ) -> Option<Next> {
         core.new_frame(ctx)?;
         let Some(blob) = core.plausible(&ctx.vision) else {
+            self.cube_in_nao = None;
             out.stop_walking();
             return core.lost(&mut self.lost_frames);
         };
         self.lost_frames = 0;
+        self.cube_in_nao = core.object_in_nao(&blob, &ctx.sensed).ok();
         let (yaw, pitch) = core.head_towards(&blob, &ctx.sensed, out);
         out.command(Command::SetHead { yaw, pitch });
         let (vx, vt) = walk_velocity(yaw, pitch, &core.params.walk);

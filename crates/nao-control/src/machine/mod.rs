@@ -347,6 +347,16 @@ impl PickUp {
             _ => None,
         }
     }
+    /// The controller's estimate of the cube on the floor in the Nao frame (x, y, m), from
+    /// its own sensors: in Walk, the last frame's ([`WalkState::cube_in_nao`]); in
+    /// FinePosition, the last look's ([`FineState::last_object`]); `None` in other states.
+    pub fn cube_estimate(&self) -> Option<[f64; 2]> {
+        match &self.state {
+            State::Walk(w) => w.cube_in_nao(),
+            State::FinePosition(f) => f.last_object(),
+            _ => None,
+        }
+    }
     /// True while the grasp's servo loop runs: the state that uses the executive's IBVS
     /// releases ([`CycleInputs::ibvs`]).
     pub fn servoing(&self) -> bool {

@@ -40,7 +40,8 @@ pub struct WalkStep {
     pub command: [f64; 3],
 }
 
-/// The walk's state: the command, a pending walk-to, the current step and its slip.
+/// The walk's state: the command, a pending walk-to, the current step and its slip, and the
+/// walk's planned odometry.
 #[derive(Clone, Debug)]
 pub struct Gait {
     command: [f64; 3],
@@ -48,11 +49,19 @@ pub struct Gait {
     step_slip: [f64; 2],
     next_step: f64,
     swing_left: bool,
+    odometry: [f64; 3],
 }
 
 impl Default for Gait {
     fn default() -> Self {
-        Self { command: [0.0; 3], walk_to: None, step_slip: [1.0, 0.0], next_step: 0.0, swing_left: false }
+        Self {
+            command: [0.0; 3],
+            walk_to: None,
+            step_slip: [1.0, 0.0],
+            next_step: 0.0,
+            swing_left: false,
+            odometry: [0.0; 3],
+        }
     }
 }
 
@@ -86,6 +95,15 @@ impl Gait {
     pub fn command(&self) -> [f64; 3] {
         self.command
     }
+    /// The walk's planned odometry (x, y, m; θ, rad) since the world began, in the frame of
+    /// the Nao frame at that time: the commanded velocities integrated without the slip, as
+    /// the robot's own walk reports its position without sensors (ALMotion's
+    /// `getRobotPosition(false)`, §4.1: the commanded walk is not the walked one). Recorded
+    /// motions, pushes and falls do not move it.
+    pub fn odometry(&self) -> [f64; 3] {
+        self.odometry
+    }
+
     /// True while the robot walks (a command or a walk-to).
     pub fn walking(&self) -> bool {
         self.walk_to.is_some() || self.command.iter().any(|v| v.abs() > 1e-6)
@@ -116,6 +134,11 @@ impl Gait {
             self.step_slip = [1.0 - p.shortfall + sigma * n1, p.turn_drift_sigma * turn * n2];
         }
         let v = [cmd[0] * p.max_vx, cmd[1] * p.max_vy, cmd[2] * p.max_vtheta];
+        let o = &mut self.odometry;
+        let (sin, cos) = o[2].sin_cos();
+        o[0] += (v[0] * cos - v[1] * sin) * dt;
+        o[1] += (v[0] * sin + v[1] * cos) * dt;
+        o[2] += v[2] * dt;
         let s = self.step_slip;
         let base = [
             v[0] * s[0] * dt,
@@ -221,5 +244,30 @@ mod tests {
         assert!(s.base[0] > 0.0 && s.base[2] == 0.0, "{s:?}");
         g.stop();
         assert!(g.advance(t + 0.02, 0.01, &p, &mut rng).is_none());
+    }
+
+    /// The odometry integrates the command (here 0.5 of max_vx for 10 s, then a quarter turn
+    /// at full rate) without the per-step slip, so it is not the walked displacement.
+    #[test]
+    fn the_odometry_is_the_commanded_walk_not_the_walked_one() {
+        let p = GaitParams::default();
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(3);
+        let mut g = Gait::default();
+        g.set_velocity(0.5, 0.0, 0.0);
+        let (mut t, mut walked) = (0.0, 0.0);
+        for _ in 0..1000 {
+            t += 0.01;
+            walked += g.advance(t, 0.01, &p, &mut rng).map_or(0.0, |s| s.base[0]);
+        }
+        let o = g.odometry();
+        assert!((o[0] - 0.5 * p.max_vx * 10.0).abs() < 1e-9 && o[1].abs() < 1e-12, "{o:?}");
+        assert!((walked - o[0]).abs() > 1e-3, "the slip makes the walked {walked} differ from {o:?}");
+        g.set_velocity(0.0, 0.0, 1.0);
+        let turn = core::f64::consts::FRAC_PI_2 / p.max_vtheta;
+        for _ in 0..(turn / 0.01).round() as usize {
+            t += 0.01;
+            g.advance(t, 0.01, &p, &mut rng);
+        }
+        assert!((g.odometry()[2] - core::f64::consts::FRAC_PI_2).abs() < 0.01 * p.max_vtheta);
     }
 }

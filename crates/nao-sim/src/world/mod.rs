@@ -308,6 +308,11 @@ impl World {
     pub fn walk_command(&self) -> [f64; 3] {
         self.gait.command()
     }
+    /// The walk's planned odometry (x, y, θ) since the world began ([`Gait::odometry`]): the
+    /// robot's own estimate of where its walk took it, not the truth.
+    pub fn odometry(&self) -> [f64; 3] {
+        self.gait.odometry()
+    }
     /// The robot's body.
     pub fn body(&self) -> &dyn Body {
         self.body.as_ref()
