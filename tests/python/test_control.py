@@ -54,3 +54,9 @@ def test_ibvs_step_formula():
     np.testing.assert_allclose(naopick.ibvs_step(s, t, L_INV, gain=1.0), -L_INV @ (s - t), atol=1e-15)
     with pytest.raises(ValueError):
         naopick.ibvs_step(s, t, np.zeros((3, 2)))
+    # the core refuses a step that overflows (finite inputs, inf out) or a non-finite input
+    big = np.finfo(float).max / 2
+    with pytest.raises(ValueError, match="overflows"):
+        naopick.ibvs_step((big, -big), (-big, big), np.full((2, 2), big), gain=1.0)
+    with pytest.raises(ValueError, match="non-finite"):
+        naopick.ibvs_step((np.nan, 0.0), t, L_INV)

@@ -12,6 +12,9 @@ pub enum IbvsError {
     IllConditioned(f64),
     /// A non-finite number was given.
     NonFinite,
+    /// The step's result is not finite although its inputs are: the products of eq. 3.15
+    /// overflow `f64` (inputs near `f64::MAX`).
+    Overflow,
 }
 
 impl core::fmt::Display for IbvsError {
@@ -24,6 +27,7 @@ impl core::fmt::Display for IbvsError {
                 write!(f, "feature changes are singular or ill-conditioned (rcond {r:e})")
             }
             IbvsError::NonFinite => write!(f, "non-finite input"),
+            IbvsError::Overflow => write!(f, "the IBVS step overflows: its inputs are too large"),
         }
     }
 }
@@ -63,10 +67,29 @@ pub fn estimate_interaction_inverse(dv: &[[f64; 2]], ds: &[[f64; 2]]) -> Result<
     Ok([[l[(0, 0)], l[(0, 1)]], [l[(1, 0)], l[(1, 1)]]])
 }
 
-/// Eq. 3.15: `v = −λ L̂⁻¹ (s − s*)`.
-pub fn ibvs_step(s: [f64; 2], s_star: [f64; 2], l_inv: &[[f64; 2]; 2], gain: f64) -> [f64; 2] {
+/// Eq. 3.15: `v = −λ L̂⁻¹ (s − s*)`. A non-finite input is [`IbvsError::NonFinite`]; finite
+/// inputs so large that the result overflows are [`IbvsError::Overflow`]: an `Ok` step is
+/// always finite.
+pub fn ibvs_step(
+    s: [f64; 2],
+    s_star: [f64; 2],
+    l_inv: &[[f64; 2]; 2],
+    gain: f64,
+) -> Result<[f64; 2], IbvsError> {
+    let inputs = s.iter().chain(&s_star).chain(l_inv.iter().flatten()).chain(core::iter::once(&gain));
+    if inputs.clone().any(|v| !v.is_finite()) {
+        return Err(IbvsError::NonFinite);
+    }
     let e = [s[0] - s_star[0], s[1] - s_star[1]];
-    [-gain * (l_inv[0][0] * e[0] + l_inv[0][1] * e[1]), -gain * (l_inv[1][0] * e[0] + l_inv[1][1] * e[1])]
+    let v = [
+        -gain * (l_inv[0][0] * e[0] + l_inv[0][1] * e[1]),
+        -gain * (l_inv[1][0] * e[0] + l_inv[1][1] * e[1]),
+    ];
+    if v.iter().all(|x| x.is_finite()) {
+        Ok(v)
+    } else {
+        Err(IbvsError::Overflow)
+    }
 }
 
 /// The servo's state across its 300 ms steps (§5.5).
@@ -91,6 +114,9 @@ pub enum ServoOutcome {
     Converged,
     /// The step bound was reached without converging.
     GaveUp,
+    /// The step could not be computed ([`ibvs_step`]'s error, or a thumb position that is no
+    /// longer finite): the thumb is not moved.
+    Failed(IbvsError),
 }
 
 impl Servo {
@@ -117,8 +143,15 @@ impl Servo {
         if self.steps >= max_steps || !self.last_error.is_finite() {
             return ServoOutcome::GaveUp;
         }
-        let v = ibvs_step(s, self.target, l_inv, gain);
-        self.position = [self.position[0] + v[0] * dt, self.position[1] + v[1] * dt];
+        let v = match ibvs_step(s, self.target, l_inv, gain) {
+            Ok(v) => v,
+            Err(e) => return ServoOutcome::Failed(e),
+        };
+        let position = [self.position[0] + v[0] * dt, self.position[1] + v[1] * dt];
+        if !position.iter().all(|p| p.is_finite()) {
+            return ServoOutcome::Failed(IbvsError::Overflow);
+        }
+        self.position = position;
         self.steps += 1;
         ServoOutcome::Move(self.position)
     }
@@ -212,7 +245,58 @@ mod tests {
     #[test]
     fn ibvs_step_is_eq_3_15() {
         let v = ibvs_step([170.0, 160.0], [160.0, 180.0], &[[1.0, 2.0], [3.0, 4.0]], 0.5);
-        assert_eq!(v, [15.0, 25.0]);
+        assert_eq!(v, Ok([15.0, 25.0]));
+    }
+
+    /// Finite but huge inputs overflow eq. 3.15's products: refused, never inf or NaN out; a
+    /// non-finite input is refused before any arithmetic.
+    #[test]
+    fn an_overflowing_or_non_finite_step_is_an_error() {
+        let big = f64::MAX / 2.0;
+        let l = [[big, big], [big, big]];
+        assert_eq!(ibvs_step([big, -big], [-big, big], &l, 1.0), Err(IbvsError::Overflow));
+        assert_eq!(
+            ibvs_step([1e300, 0.0], [0.0, 0.0], &[[1e10, 0.0], [0.0, 1.0]], 1.0),
+            Err(IbvsError::Overflow)
+        );
+        assert_eq!(ibvs_step([f64::NAN, 0.0], [0.0, 0.0], &L_INV, 0.25), Err(IbvsError::NonFinite));
+        assert_eq!(ibvs_step([0.0, 0.0], [0.0, 0.0], &L_INV, f64::INFINITY), Err(IbvsError::NonFinite));
+        // the servo does not move the thumb on such a step
+        let mut servo = Servo::new([0.0, 0.0], P0);
+        assert_eq!(
+            servo.step([1e300, 0.0], &[[1e10, 0.0], [0.0, 1.0]], 1.0, 0.3, 5.0, 40),
+            ServoOutcome::Failed(IbvsError::Overflow)
+        );
+        assert_eq!((servo.position, servo.steps), (P0, 0));
+    }
+
+    proptest::proptest! {
+        /// No finite input gives a non-finite step: it is finite or an error (over the whole
+        /// f64 range, where the products can overflow).
+        #[test]
+        fn a_step_is_finite_or_an_error(
+            s in proptest::array::uniform2(proptest::num::f64::NORMAL | proptest::num::f64::ZERO),
+            t in proptest::array::uniform2(proptest::num::f64::NORMAL | proptest::num::f64::ZERO),
+            l in proptest::array::uniform4(proptest::num::f64::NORMAL | proptest::num::f64::ZERO),
+            gain in proptest::num::f64::NORMAL | proptest::num::f64::ZERO,
+        ) {
+            match ibvs_step(s, t, &[[l[0], l[1]], [l[2], l[3]]], gain) {
+                Ok(v) => proptest::prop_assert!(v.iter().all(|x| x.is_finite()), "{v:?}"),
+                Err(e) => proptest::prop_assert_eq!(e, IbvsError::Overflow),
+            }
+        }
+
+        /// Moderate inputs (pixels, gains and L̂⁻¹ entries of a real servo) always give a step.
+        #[test]
+        fn a_moderate_step_is_computed(
+            s in proptest::array::uniform2(-1e4f64..1e4),
+            t in proptest::array::uniform2(-1e4f64..1e4),
+            l in proptest::array::uniform4(-1e3f64..1e3),
+            gain in 0.0f64..10.0,
+        ) {
+            let v = ibvs_step(s, t, &[[l[0], l[1]], [l[2], l[3]]], gain);
+            proptest::prop_assert!(v.is_ok_and(|v| v.iter().all(|x| x.is_finite())), "{v:?}");
+        }
     }
 
     /// L = [[100, 20], [−10, 50]] px per (m/s over one period), so by hand

@@ -57,7 +57,8 @@ pub fn estimate_interaction_inverse<'py>(
     rows_to_array(py, &l)
 }
 
-/// ibvs_step(s, s_star, l_inv, gain=0.25) -> (2,) v = -gain * l_inv (s - s_star), eq. 3.15.
+/// ibvs_step(s, s_star, l_inv, gain=0.25) -> (2,) v = -gain * l_inv (s - s_star), eq. 3.15;
+/// ValueError for a non-finite input or a step that overflows (the core's `IbvsError`).
 #[pyfunction]
 #[pyo3(signature = (s, s_star, l_inv, gain = 0.25))]
 pub fn ibvs_step<'py>(
@@ -73,9 +74,7 @@ pub fn ibvs_step<'py>(
     if s.len() != 1 || t.len() != 1 || l.len() != 2 {
         return Err(value_error("s and s_star must have shape (2,), l_inv (2, 2)"));
     }
-    let v = ibvs::ibvs_step(s[0], t[0], &[l[0], l[1]], finite(gain, "gain")?);
-    if !v.iter().all(|x| x.is_finite()) {
-        return Err(value_error("the IBVS step overflows: s, s_star, l_inv and gain are too large"));
-    }
+    let v = ibvs::ibvs_step(s[0], t[0], &[l[0], l[1]], finite(gain, "gain")?)
+        .map_err(|e| value_error(format!("ibvs_step: {e}")))?;
     Ok(PyArray1::from_vec(py, v.to_vec()))
 }

@@ -182,6 +182,9 @@ pub enum ControlError {
     ThumbFeature(GeomError),
     /// A hand target in the motion plane was not finite (eq. 3.16). Policy: the attempt fails.
     NonFiniteHandTarget,
+    /// The servo's step (eq. 3.15, 3.17) could not be computed: a non-finite or overflowing
+    /// step. Policy: the thumb is not moved, the attempt fails.
+    ServoStep(IbvsError),
     /// The robot could not reach the last hand target. Policy: the attempt fails.
     HandUnreachable,
     /// The arm roll Φ (§5.5) failed. Policy: the hand is not rolled; the grasp goes on.
@@ -205,6 +208,7 @@ impl core::fmt::Display for ControlError {
             ControlError::MotionPlane(e) => write!(f, "motion plane failed: {e:?}"),
             ControlError::ThumbFeature(e) => write!(f, "virtual thumb pixel failed: {e:?}"),
             ControlError::NonFiniteHandTarget => write!(f, "hand target not finite"),
+            ControlError::ServoStep(e) => write!(f, "servo step failed: {e}"),
             ControlError::HandUnreachable => write!(f, "hand target unreachable"),
             ControlError::ArmRoll(e) => write!(f, "arm roll failed: {e:?}"),
             ControlError::ThumbProjection(e) => write!(f, "thumb tip projection failed: {e:?}"),

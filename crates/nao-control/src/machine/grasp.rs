@@ -257,6 +257,7 @@ impl GraspState {
                         *step = ServoStep::Level;
                         None
                     }
+                    ServoOutcome::Failed(e) => Some(core.attempt_failed_by(ControlError::ServoStep(e), out)),
                     ServoOutcome::GaveUp => {
                         out.events
                             .push(Event::ServoGaveUp { steps: servo.steps, error_px: servo.last_error });
