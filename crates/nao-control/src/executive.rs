@@ -221,7 +221,10 @@ pub struct Controller {
     costs: CostModel,
     latency: Latency,
     frames: u64,
-    last_seq: Option<u64>,
+    /// The last frame the vision task processed: a frame is processed only when it is newer
+    /// in sequence and capture time ([`FrameInfo::is_newer_than`]), so a duplicated or late
+    /// delivery is neither run through the (stateful) tracker nor handed to the machine.
+    last_frame: Option<FrameInfo>,
 }
 
 impl Controller {
@@ -236,7 +239,7 @@ impl Controller {
             ));
         }
         let schedule = pickup_schedule(latency.frame_ticks)?;
-        Ok(Self { machine, exec: Executive::new(schedule), costs, latency, frames: 0, last_seq: None })
+        Ok(Self { machine, exec: Executive::new(schedule), costs, latency, frames: 0, last_frame: None })
     }
 
     /// Runs the tasks released at this tick on `robot`; `capture` takes a frame (the camera
@@ -250,7 +253,7 @@ impl Controller {
         labeller: &mut Labeller,
         mut capture: impl FnMut(&mut R),
     ) -> TickOutput {
-        let Self { machine, exec, costs, frames, last_seq, .. } = self;
+        let Self { machine, exec, costs, frames, last_frame, .. } = self;
         let time = robot.time();
         let sensed = robot.sensed();
         let mut delivered: Option<(FrameInfo, Vision)> = None;
@@ -265,10 +268,10 @@ impl Controller {
             VISION => {
                 let Some(f) = robot.camera_frame(CameraId::Bottom) else { return 0 };
                 let info = FrameInfo { timestamp: f.timestamp, sequence: f.sequence };
-                if *last_seq == Some(info.sequence) {
+                if !info.is_newer_than(last_frame.as_ref()) {
                     return 0;
                 }
-                *last_seq = Some(info.sequence);
+                *last_frame = Some(info);
                 *frames += 1;
                 let request = machine.vision_request(time, &sensed, Some(&info));
                 delivered = Some((info, machine.run_vision(request, &f.image, tracker, labeller)));

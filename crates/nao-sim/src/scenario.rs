@@ -153,10 +153,11 @@ pub const SCENARIOS: &[Scenario] = &[
     ),
     faulted(
         "duplicated-frames",
-        "20 frames while walking repeat the previous one (new sequence number) -> lost cube during walking",
+        "20 frames while walking repeat the previous one (new sequence number): not new observations, \
+         ignored like dropped frames -> picked up",
         202,
         &[in_walk(1.0, FaultKind::DuplicateFrames { count: 20 })],
-        Expected::Fails(Failure::LostCubeWhileWalking),
+        Expected::SuccessBy(3),
     ),
     faulted(
         "late-frames",

@@ -95,3 +95,34 @@ fn room_faults_act_on_the_physics_and_the_camera() {
     w.knock_over();
     assert!(w.fallen());
 }
+
+/// A duplicated delivery (the previous frame again, its time stamp under a new sequence
+/// number, through `FaultyRobot`) is no new observation: neither the executive's vision
+/// task nor the machine processes it, so 20 duplicated frames while walking give exactly
+/// the trial of 20 frames dropped there. (4 s into the walk: by then Specify's model build
+/// no longer holds the CPU, so the frame being repeated is one the controller processed; a
+/// repeat of a frame it never processed is a new observation, and processed once.)
+#[test]
+fn duplicated_frames_count_for_nothing_like_dropped_ones() {
+    use nao_control::StateKind;
+    use nao_sim::faults::{Fault, FaultKind, Trigger};
+    let params = scenario_params().unwrap();
+    let plain = find("cube-ahead").unwrap();
+    let run = |kind| {
+        let faults: &'static [Fault] =
+            Box::leak(Box::new([Fault { at: Trigger::After(StateKind::Walk, 4.0), kind }]));
+        let mut s = plain.clone();
+        s.faults = faults;
+        s.run(&params, &SimParams::default()).unwrap().result
+    };
+    let duplicated = run(FaultKind::DuplicateFrames { count: 20 });
+    let dropped = run(FaultKind::DropFrames { count: 20 });
+    assert_eq!(duplicated, dropped);
+    let base = plain.run(&params, &SimParams::default()).unwrap().result;
+    assert!(
+        duplicated.frames < base.frames,
+        "{} frames processed, {} without faults",
+        duplicated.frames,
+        base.frames
+    );
+}

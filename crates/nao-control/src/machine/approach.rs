@@ -228,7 +228,7 @@ impl FineState {
 #[cfg(test)]
 mod tests {
     use super::super::test_support::{blob_at, inputs, machine_in, standing};
-    use super::super::{Command, Event, StateKind};
+    use super::super::{Command, Event, PickUp, StateKind};
     use super::*;
 
     /// Walk with a hand-built blob at the head's target pixel (so the head holds) and the head
@@ -277,6 +277,39 @@ mod tests {
             out.transition.map(|t| t.to),
             Some(StateKind::Failed(FailureReason::LostCubeWhileWalking))
         );
+    }
+
+    /// A duplicated delivery (the last frame's time stamp under a new sequence number) and a
+    /// late one (an older time stamp) are not new observations: the walk neither steps nor
+    /// counts them as frames without the cube; the next frame captured later is.
+    #[test]
+    fn walk_ignores_duplicated_and_late_frames() {
+        let mut m = machine_in(State::Walk(WalkState::new()), 0.0);
+        let sensed = standing(0.0, 0.0);
+        let at = |timestamp: f64, sequence: u64| {
+            let mut i = inputs(timestamp + 0.01, sensed, sequence, Vision::Tracked(None));
+            i.frame = Some(FrameInfo { timestamp, sequence });
+            i
+        };
+        assert!(!m.step(&at(1.0, 5)).commands.is_empty(), "a new frame: the walk stops, the cube is missed");
+        let lost = |m: &PickUp| match m.current() {
+            State::Walk(w) => w.lost_frames(),
+            other => panic!("{other:?}"),
+        };
+        assert_eq!(lost(&m), 1);
+        let sensed_frame = |t, seq| Some(FrameInfo { timestamp: t, sequence: seq });
+        for (t, seq) in [(1.0, 6), (0.9, 7), (0.5, 8), (1.2, 4), (f64::NAN, 9)] {
+            assert_eq!(
+                m.vision_request(t + 0.01, &sensed, sensed_frame(t, seq).as_ref()),
+                VisionRequest::None
+            );
+            let out = m.step(&at(t, seq));
+            assert!(out.commands.is_empty() && out.transition.is_none(), "({t}, {seq}): {out:?}");
+        }
+        assert_eq!(lost(&m), 1, "no duplicated or late frame counted");
+        assert_eq!(m.vision_request(1.1, &sensed, sensed_frame(1.07, 10).as_ref()), VisionRequest::Track);
+        m.step(&at(1.07, 10));
+        assert_eq!(lost(&m), 2);
     }
 
     #[test]

@@ -71,6 +71,18 @@ pub struct FrameInfo {
     pub sequence: u64,
 }
 
+impl FrameInfo {
+    /// True when this frame is a new observation after `last`, the last frame processed:
+    /// both its sequence number and its capture time are later. A frame delivered again
+    /// (the same or an older time stamp under a new sequence number: a duplicated or late
+    /// delivery) or an older sequence number is not new, nor is a frame whose time stamp is
+    /// not a number. With no frame processed yet, every frame with a finite time stamp is new.
+    pub fn is_newer_than(&self, last: Option<&FrameInfo>) -> bool {
+        self.timestamp.is_finite()
+            && last.is_none_or(|l| self.sequence > l.sequence && self.timestamp > l.timestamp)
+    }
+}
+
 /// The vision work a state needs from this cycle's frame, asked by
 /// [`PickUp::vision_request`](super::PickUp::vision_request) before the step. The vision
 /// stages are stateful (the tracker's window, its model), so they run only when a state asks.
@@ -284,5 +296,23 @@ impl CycleOutputs {
     }
     pub(super) fn stop_walking(&mut self) {
         self.command(Command::WalkVelocity { vx: 0.0, vy: 0.0, vtheta: 0.0 });
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::FrameInfo;
+
+    #[test]
+    fn a_frame_is_new_only_when_later_in_sequence_and_time() {
+        let f = |timestamp, sequence| FrameInfo { timestamp, sequence };
+        let last = f(1.0, 10);
+        assert!(f(1.07, 11).is_newer_than(Some(&last)));
+        assert!(f(1.07, 11).is_newer_than(None));
+        assert!(!f(1.0, 10).is_newer_than(Some(&last)), "the same frame");
+        assert!(!f(1.0, 11).is_newer_than(Some(&last)), "duplicated: same time stamp, new sequence");
+        assert!(!f(0.8, 12).is_newer_than(Some(&last)), "late: an older time stamp");
+        assert!(!f(1.2, 9).is_newer_than(Some(&last)), "an older sequence");
+        assert!(!f(f64::NAN, 11).is_newer_than(Some(&last)) && !f(f64::NAN, 0).is_newer_than(None));
     }
 }

@@ -216,8 +216,9 @@ struct Core {
     /// The grasp attempt, 1-based.
     attempt: u32,
     wait: MotionWait,
-    /// Sequence number of the last frame a state used.
-    last_seq: u64,
+    /// The last frame a state used (a frame counts as new only when it is newer in both
+    /// sequence and capture time: [`FrameInfo::is_newer_than`]).
+    last_frame: Option<FrameInfo>,
     /// Area of the blob the object model was specified from (0 before Specify), px.
     specified_area: u32,
     /// The cube in the Nao frame at the last fine-positioning look (StandUp looks back at it).
@@ -254,15 +255,16 @@ impl Core {
         !self.waiting(ctx.time, &ctx.sensed)
     }
 
-    /// True when `frame` is one no state has used yet (no side effect).
+    /// True when `frame` is a new observation: later, in sequence and capture time, than
+    /// the last frame a state used (no side effect).
     fn is_new(&self, frame: Option<&FrameInfo>) -> bool {
-        frame.is_some_and(|f| f.sequence != self.last_seq)
+        frame.is_some_and(|f| f.is_newer_than(self.last_frame.as_ref()))
     }
 
-    /// This cycle's frame if no state has used it yet, marking it used.
+    /// This cycle's frame if it is a new observation ([`Core::is_new`]), marking it used.
     fn new_frame(&mut self, ctx: &CycleInputs) -> Option<FrameInfo> {
-        let f = ctx.frame.filter(|f| f.sequence != self.last_seq)?;
-        self.last_seq = f.sequence;
+        let f = ctx.frame.filter(|f| self.is_new(Some(f)))?;
+        self.last_frame = Some(f);
         Some(f)
     }
 
@@ -312,7 +314,7 @@ impl PickUp {
                 entered: now,
                 attempt: 1,
                 wait: MotionWait { until: now, busy: false },
-                last_seq: u64::MAX,
+                last_frame: None,
                 specified_area: 0,
                 last_cube: None,
             },
