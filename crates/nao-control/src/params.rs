@@ -142,6 +142,11 @@ pub struct MachineParams {
     pub max_attempts: u32,
     /// Frames without the cube before it counts as lost while walking (ours: 20, ≈ 1.3 s at 15 Hz).
     pub lost_frames: u32,
+    /// Searches (§5.1, from its first pose) after the cube is lost while walking; once they
+    /// are used up, a loss — or a search after one that finds no cube — fails the trial as
+    /// "lost cube during walking" (Table 5.2). Assumption (ours: 1): the thesis does not say
+    /// what its walk did on losing the cube; Table 5.2 only counts the trials it ended.
+    pub walk_searches: u32,
     /// Longest walk before the cube counts as pushed away — the thesis's "never ending walk" (ours: 90 s).
     pub walk_timeout_s: f64,
     /// Longest recorded motion (bow down, sit up, stand up) or walk-to step (ours: 20 s).
@@ -223,6 +228,7 @@ impl Default for ControlParams {
             machine: MachineParams {
                 max_attempts: 3,
                 lost_frames: 20,
+                walk_searches: 1,
                 walk_timeout_s: 90.0,
                 motion_timeout_s: 20.0,
                 search_timeout_s: 120.0,

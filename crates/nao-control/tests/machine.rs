@@ -19,6 +19,8 @@ struct Script {
     empty_room: bool,
     /// The cube vanishes after this time.
     vanish_at: Option<f64>,
+    /// The cube is hidden (not drawn) between these times.
+    hidden: Option<(f64, f64)>,
     /// The cube moves ahead of the robot as it walks (pushed).
     pushed: bool,
     /// Fall when bowing down.
@@ -118,7 +120,8 @@ impl Fake {
                 blob(x, y, (0.03 * 380.0 / z).max(8.0), &mut self.frame);
             }
         } else if let (false, Some(c)) = (self.sitting, self.cube) {
-            if self.script.vanish_at.is_none_or(|t| self.t < t) {
+            let hidden = self.script.hidden.is_some_and(|(a, b)| (a..b).contains(&self.t));
+            if self.script.vanish_at.is_none_or(|t| self.t < t) && !hidden {
                 if let Some((x, y, z)) = self.project(Point3::new(c[0], c[1], 0.03)) {
                     blob(x, y, (0.04 * 380.0 / z).max(6.0), &mut self.frame);
                 }
@@ -305,8 +308,32 @@ fn each_failure_reason() {
     for (script, reason) in cases {
         let (state, attempt, robot) = run([1.0, 0.1], script);
         assert_eq!(state, StateKind::Failed(reason), "{:?}", robot.transitions);
+        if reason == FailureReason::LostCubeWhileWalking {
+            assert!(
+                robot.transitions.contains(&(StateKind::Walk, StateKind::Search, 1)),
+                "lost only after a search: {:?}",
+                robot.transitions
+            );
+        }
         if reason == FailureReason::HandCheckFailed {
             assert_eq!(attempt, 3, "three attempts before giving up");
         }
     }
+}
+
+/// The cube hidden for 2 s while walking: the walk loses it, searches again (§5.1), finds it,
+/// specifies it anew and picks it up.
+#[test]
+fn a_cube_lost_while_walking_is_searched_for_and_picked_up() {
+    let (state, _, robot) =
+        run([1.0, 0.1], Script { hidden: Some((4.0, 6.0)), hold_on_close: Some(1), ..Script::default() });
+    assert_eq!(state, StateKind::Done, "{:?}", robot.transitions);
+    let walk_search =
+        robot.transitions.iter().position(|t| (t.0, t.1) == (StateKind::Walk, StateKind::Search));
+    let walk_search = walk_search.expect("the walk lost the cube and searched");
+    assert!(
+        robot.transitions[walk_search..].iter().any(|t| (t.0, t.1) == (StateKind::Specify, StateKind::Walk)),
+        "found and walked to again: {:?}",
+        robot.transitions
+    );
 }

@@ -161,10 +161,11 @@ pub const SCENARIOS: &[Scenario] = &[
     ),
     faulted(
         "late-frames",
-        "30 frames while walking arrive 4 frames (0.27 s) late -> lost cube during walking",
+        "30 frames while walking arrive 4 frames (0.27 s) late -> the walk loses the cube, searches \
+         again and picks it up",
         203,
         &[in_walk(1.0, FaultKind::LateFrames { count: 30, behind: 4 })],
-        Expected::Fails(Failure::LostCubeWhileWalking),
+        Expected::SuccessBy(3),
     ),
     faulted(
         "garbage-frame",
@@ -207,21 +208,21 @@ pub const SCENARIOS: &[Scenario] = &[
     ),
     faulted(
         "cube-occluded-mid-walk",
-        "a board hides the cube for 2 s while walking -> lost cube during walking",
+        "a board hides the cube for 2 s while walking -> lost, searched for again, picked up",
         209,
         &[in_walk(1.5, FaultKind::OccludeCube { cube: 0, seconds: 2.0 })],
-        Expected::Fails(Failure::LostCubeWhileWalking),
+        Expected::SuccessBy(3),
     ),
     faulted(
         "cube-moved-mid-walk",
-        "the cube is carried 0.5 m to the side while walking -> lost cube during walking",
+        "the cube is carried 0.5 m to the side while walking -> lost, found again by a search, picked up",
         210,
         &[in_walk(1.5, FaultKind::MoveCube { cube: 0, x: 0.4, y: 0.5 })],
-        Expected::Fails(Failure::LostCubeWhileWalking),
+        Expected::SuccessBy(3),
     ),
     faulted(
         "cube-removed-mid-walk",
-        "the cube is taken out of the room while walking -> lost cube during walking",
+        "the cube is taken out of the room while walking -> a search finds nothing: lost cube during walking",
         211,
         &[in_walk(1.5, FaultKind::RemoveCube { cube: 0 })],
         Expected::Fails(Failure::LostCubeWhileWalking),

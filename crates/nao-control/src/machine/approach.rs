@@ -2,7 +2,7 @@
 //! law and its stop rule, and the corrective steps to `p_o` measured on the floor.
 
 use super::context::{Command, ControlError, CycleInputs, CycleOutputs, FrameInfo, Vision, VisionRequest};
-use super::{Core, FailureReason, Next, State};
+use super::{Core, FailureReason, Next, SearchState, State};
 use crate::laws::{apply_head, head_control, walk_velocity, StopCriterion};
 use crate::robot::SensedState;
 use nao_geom::camera::Pixel;
@@ -78,7 +78,23 @@ impl Core {
         Ok([p.x(), p.y()])
     }
 
-    /// One more frame without the cube; lost after `machine.lost_frames` of them.
+    /// One more walk frame without the cube; after `machine.lost_frames` of them the cube is
+    /// lost: the machine searches again (§5.1, from its first pose) while it has
+    /// `machine.walk_searches` left, and fails as "lost cube during walking" after that.
+    fn lost_walking(&mut self, lost_frames: &mut u32) -> Option<Next> {
+        *lost_frames += 1;
+        if *lost_frames < self.params.machine.lost_frames {
+            return None;
+        }
+        if self.walk_searches < self.params.machine.walk_searches {
+            self.walk_searches += 1;
+            return Some(State::Search(SearchState::new()).into());
+        }
+        Some(State::Failed(FailureReason::LostCubeWhileWalking).into())
+    }
+
+    /// One more fine-positioning frame without the cube; lost after `machine.lost_frames` of
+    /// them (the robot stands next to where the cube was: no search).
     fn lost(&self, lost_frames: &mut u32) -> Option<Next> {
         *lost_frames += 1;
         (*lost_frames >= self.params.machine.lost_frames)
@@ -118,7 +134,7 @@ impl WalkState {
         let Some(blob) = core.plausible(&ctx.vision) else {
             self.cube_in_nao = None;
             out.stop_walking();
-            return core.lost(&mut self.lost_frames);
+            return core.lost_walking(&mut self.lost_frames);
         };
         self.lost_frames = 0;
         self.cube_in_nao = core.object_in_nao(&blob, &ctx.sensed).ok();
@@ -257,8 +273,11 @@ mod tests {
         assert_eq!(m.current(), &State::FinePosition(FineState::new()));
     }
 
+    /// `lost_frames` walk frames without the cube: the machine searches again (once, with the
+    /// default `walk_searches` = 1) from the search's first pose; the next walk that loses it
+    /// fails the trial.
     #[test]
-    fn walk_ignores_a_frame_it_has_seen_and_loses_the_cube_after_lost_frames() {
+    fn walk_ignores_a_frame_it_has_seen_and_searches_again_when_it_loses_the_cube() {
         let mut m = machine_in(State::Walk(WalkState::new()), 0.0);
         let sensed = standing(0.0, 0.0);
         let lost = crate::params::ControlParams::default().machine.lost_frames as u64;
@@ -273,10 +292,26 @@ mod tests {
                 .is_empty());
         }
         let out = m.step(&inputs(2.0, sensed, lost, Vision::Tracked(None)));
-        assert_eq!(
-            out.transition.map(|t| t.to),
-            Some(StateKind::Failed(FailureReason::LostCubeWhileWalking))
-        );
+        assert_eq!(out.transition.map(|t| (t.from, t.to)), Some((StateKind::Walk, StateKind::Search)));
+        assert_eq!(m.current(), &State::Search(SearchState::new()));
+        assert_eq!(m.walk_searches(), 1);
+        // found again (a later walk): the second loss fails the trial
+        let mut m2 = m.clone();
+        m2.enter(State::Walk(WalkState::new()).into(), 3.0);
+        let mut last = None;
+        for i in 1..=lost {
+            last = m2.step(&inputs(3.0 + i as f64 / 15.0, sensed, 100 + i, Vision::Tracked(None))).transition;
+        }
+        assert_eq!(last.map(|t| t.to), Some(StateKind::Failed(FailureReason::LostCubeWhileWalking)));
+        // with no searches allowed, the first loss fails (the thesis's Table 5.2 count)
+        let mut p = crate::params::ControlParams::default();
+        p.machine.walk_searches = 0;
+        let mut m3 = PickUp::new(p, nao_geom::camera::BOTTOM_CAMERA_V33, nao_vision::Mode::Separable, 0.0);
+        m3.enter(State::Walk(WalkState::new()).into(), 0.0);
+        for i in 1..=lost {
+            last = m3.step(&inputs(i as f64 / 15.0, sensed, i, Vision::Tracked(None))).transition;
+        }
+        assert_eq!(last.map(|t| t.to), Some(StateKind::Failed(FailureReason::LostCubeWhileWalking)));
     }
 
     /// A duplicated delivery (the last frame's time stamp under a new sequence number) and a

@@ -2,7 +2,8 @@
 //! entry function every transition goes through, the time bounds and the dispatch of a step.
 //!
 //! Search → Specify → Walk → FinePosition → BowDown → Grasp → SitUp → Check → (StandUp →
-//! FinePosition …) → Done | Failed(reason).
+//! FinePosition …) → Done | Failed(reason); a walk that loses the cube searches again
+//! (Walk → Search, at most `machine.walk_searches` times).
 //!
 //! Every state has a time bound, so the machine can never hang. A cycle is a pure step,
 //! [`PickUp::step`], from one [`CycleInputs`] (time, sensed state, frame, vision result) to
@@ -43,7 +44,8 @@ use nao_vision::{Blob, Mode};
 pub enum FailureReason {
     /// No saturated blob in any search pose of any sweep (§5.1).
     RoomEmpty,
-    /// The tracker lost the cube while walking (§5.7).
+    /// The tracker lost the cube while walking (§5.7), and the searches after it
+    /// (`machine.walk_searches`) did not find it again.
     LostCubeWhileWalking,
     /// The walk did not end (the thesis's symptom of a pushed cube), or the cube's measured
     /// position jumped away during fine positioning.
@@ -223,6 +225,8 @@ struct Core {
     specified_area: u32,
     /// The cube in the Nao frame at the last fine-positioning look (StandUp looks back at it).
     last_cube: Option<[f64; 2]>,
+    /// Searches started because the walk lost the cube (at most `machine.walk_searches`).
+    walk_searches: u32,
 }
 
 impl Core {
@@ -317,6 +321,7 @@ impl PickUp {
                 last_frame: None,
                 specified_area: 0,
                 last_cube: None,
+                walk_searches: 0,
             },
             mode,
             state: State::Search(SearchState::new()),
@@ -333,6 +338,10 @@ impl PickUp {
     /// The current state with its data.
     pub fn current(&self) -> &State {
         &self.state
+    }
+    /// Searches started so far because the walk lost the cube.
+    pub fn walk_searches(&self) -> u32 {
+        self.core.walk_searches
     }
     /// The current grasp attempt (1-based).
     pub fn attempt(&self) -> u32 {

@@ -97,6 +97,10 @@ impl SearchState {
                 core.start_motion(now);
                 None
             }
+            // a search after the walk lost the cube that finds none: the cube is lost (Table 5.2)
+            SearchStep::Exhausted if core.walk_searches > 0 => {
+                Some(State::Failed(FailureReason::LostCubeWhileWalking).into())
+            }
             SearchStep::Exhausted => Some(State::Failed(FailureReason::RoomEmpty).into()),
         }
     }
