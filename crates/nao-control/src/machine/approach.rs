@@ -2,7 +2,7 @@
 //! law and its stop rule, and the corrective steps to `p_o` measured on the floor.
 
 use super::context::{Command, ControlError, CycleInputs, CycleOutputs, FrameInfo, Vision, VisionRequest};
-use super::{Core, FailureReason, Next, State};
+use super::{Core, FailureReason, Next, SearchState, State};
 use crate::laws::{apply_head, head_control, walk_velocity, StopCriterion};
 use crate::robot::SensedState;
 use nao_geom::camera::Pixel;
@@ -10,11 +10,13 @@ use nao_geom::object::object_position_in_nao;
 use nao_geom::plane::desired_plane;
 use nao_vision::Blob;
 
-/// The walk's data: the stop rule's run (§4.3.4) and the frames without the cube.
+/// The walk's data: the stop rule's run (§4.3.4), the frames without the cube and where the
+/// last frame put the cube.
 #[derive(Copy, Clone, Debug, Default, PartialEq)]
 pub struct WalkState {
     stop: StopCriterion,
     lost_frames: u32,
+    cube_in_nao: Option<[f64; 2]>,
 }
 
 /// Fine positioning's data (§5.3.2).
@@ -76,7 +78,23 @@ impl Core {
         Ok([p.x(), p.y()])
     }
 
-    /// One more frame without the cube; lost after `machine.lost_frames` of them.
+    /// One more walk frame without the cube; after `machine.lost_frames` of them the cube is
+    /// lost: the machine searches again (§5.1, from its first pose) while it has
+    /// `machine.walk_searches` left, and fails as "lost cube during walking" after that.
+    fn lost_walking(&mut self, lost_frames: &mut u32) -> Option<Next> {
+        *lost_frames += 1;
+        if *lost_frames < self.params.machine.lost_frames {
+            return None;
+        }
+        if self.walk_searches < self.params.machine.walk_searches {
+            self.walk_searches += 1;
+            return Some(State::Search(SearchState::new()).into());
+        }
+        Some(State::Failed(FailureReason::LostCubeWhileWalking).into())
+    }
+
+    /// One more fine-positioning frame without the cube; lost after `machine.lost_frames` of
+    /// them (the robot stands next to where the cube was: no search).
     fn lost(&self, lost_frames: &mut u32) -> Option<Next> {
         *lost_frames += 1;
         (*lost_frames >= self.params.machine.lost_frames)
@@ -97,6 +115,14 @@ impl WalkState {
     pub fn lost_frames(&self) -> u32 {
         self.lost_frames
     }
+    /// The controller's estimate of the cube on the floor in the Nao frame (x, y, m) from the
+    /// last frame: the tracked blob's centre projected on the floor through the sensed head
+    /// and legs (§5.3.1, as fine positioning measures it). `None` when that frame had no
+    /// plausible blob or its ray missed the floor (the walk does not use it to steer: §4.3
+    /// steers by the head angles alone; it is kept for analysis, Fig. 4.10).
+    pub fn cube_in_nao(&self) -> Option<[f64; 2]> {
+        self.cube_in_nao
+    }
 
     pub(super) fn step(
         &mut self,
@@ -106,10 +132,12 @@ impl WalkState {
     ) -> Option<Next> {
         core.new_frame(ctx)?;
         let Some(blob) = core.plausible(&ctx.vision) else {
+            self.cube_in_nao = None;
             out.stop_walking();
-            return core.lost(&mut self.lost_frames);
+            return core.lost_walking(&mut self.lost_frames);
         };
         self.lost_frames = 0;
+        self.cube_in_nao = core.object_in_nao(&blob, &ctx.sensed).ok();
         let (yaw, pitch) = core.head_towards(&blob, &ctx.sensed, out);
         out.command(Command::SetHead { yaw, pitch });
         let (vx, vt) = walk_velocity(yaw, pitch, &core.params.walk);
@@ -216,7 +244,7 @@ impl FineState {
 #[cfg(test)]
 mod tests {
     use super::super::test_support::{blob_at, inputs, machine_in, standing};
-    use super::super::{Command, Event, StateKind};
+    use super::super::{Command, Event, PickUp, StateKind};
     use super::*;
 
     /// Walk with a hand-built blob at the head's target pixel (so the head holds) and the head
@@ -245,8 +273,11 @@ mod tests {
         assert_eq!(m.current(), &State::FinePosition(FineState::new()));
     }
 
+    /// `lost_frames` walk frames without the cube: the machine searches again (once, with the
+    /// default `walk_searches` = 1) from the search's first pose; the next walk that loses it
+    /// fails the trial.
     #[test]
-    fn walk_ignores_a_frame_it_has_seen_and_loses_the_cube_after_lost_frames() {
+    fn walk_ignores_a_frame_it_has_seen_and_searches_again_when_it_loses_the_cube() {
         let mut m = machine_in(State::Walk(WalkState::new()), 0.0);
         let sensed = standing(0.0, 0.0);
         let lost = crate::params::ControlParams::default().machine.lost_frames as u64;
@@ -261,10 +292,59 @@ mod tests {
                 .is_empty());
         }
         let out = m.step(&inputs(2.0, sensed, lost, Vision::Tracked(None)));
-        assert_eq!(
-            out.transition.map(|t| t.to),
-            Some(StateKind::Failed(FailureReason::LostCubeWhileWalking))
-        );
+        assert_eq!(out.transition.map(|t| (t.from, t.to)), Some((StateKind::Walk, StateKind::Search)));
+        assert_eq!(m.current(), &State::Search(SearchState::new()));
+        assert_eq!(m.walk_searches(), 1);
+        // found again (a later walk): the second loss fails the trial
+        let mut m2 = m.clone();
+        m2.enter(State::Walk(WalkState::new()).into(), 3.0);
+        let mut last = None;
+        for i in 1..=lost {
+            last = m2.step(&inputs(3.0 + i as f64 / 15.0, sensed, 100 + i, Vision::Tracked(None))).transition;
+        }
+        assert_eq!(last.map(|t| t.to), Some(StateKind::Failed(FailureReason::LostCubeWhileWalking)));
+        // with no searches allowed, the first loss fails (the thesis's Table 5.2 count)
+        let mut p = crate::params::ControlParams::default();
+        p.machine.walk_searches = 0;
+        let mut m3 = PickUp::new(p, nao_geom::camera::BOTTOM_CAMERA_V33, nao_vision::Mode::Separable, 0.0);
+        m3.enter(State::Walk(WalkState::new()).into(), 0.0);
+        for i in 1..=lost {
+            last = m3.step(&inputs(i as f64 / 15.0, sensed, i, Vision::Tracked(None))).transition;
+        }
+        assert_eq!(last.map(|t| t.to), Some(StateKind::Failed(FailureReason::LostCubeWhileWalking)));
+    }
+
+    /// A duplicated delivery (the last frame's time stamp under a new sequence number) and a
+    /// late one (an older time stamp) are not new observations: the walk neither steps nor
+    /// counts them as frames without the cube; the next frame captured later is.
+    #[test]
+    fn walk_ignores_duplicated_and_late_frames() {
+        let mut m = machine_in(State::Walk(WalkState::new()), 0.0);
+        let sensed = standing(0.0, 0.0);
+        let at = |timestamp: f64, sequence: u64| {
+            let mut i = inputs(timestamp + 0.01, sensed, sequence, Vision::Tracked(None));
+            i.frame = Some(FrameInfo { timestamp, sequence });
+            i
+        };
+        assert!(!m.step(&at(1.0, 5)).commands.is_empty(), "a new frame: the walk stops, the cube is missed");
+        let lost = |m: &PickUp| match m.current() {
+            State::Walk(w) => w.lost_frames(),
+            other => panic!("{other:?}"),
+        };
+        assert_eq!(lost(&m), 1);
+        let sensed_frame = |t, seq| Some(FrameInfo { timestamp: t, sequence: seq });
+        for (t, seq) in [(1.0, 6), (0.9, 7), (0.5, 8), (1.2, 4), (f64::NAN, 9)] {
+            assert_eq!(
+                m.vision_request(t + 0.01, &sensed, sensed_frame(t, seq).as_ref()),
+                VisionRequest::None
+            );
+            let out = m.step(&at(t, seq));
+            assert!(out.commands.is_empty() && out.transition.is_none(), "({t}, {seq}): {out:?}");
+        }
+        assert_eq!(lost(&m), 1, "no duplicated or late frame counted");
+        assert_eq!(m.vision_request(1.1, &sensed, sensed_frame(1.07, 10).as_ref()), VisionRequest::Track);
+        m.step(&at(1.07, 10));
+        assert_eq!(lost(&m), 2);
     }
 
     #[test]

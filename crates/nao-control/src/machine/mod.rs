@@ -2,7 +2,8 @@
 //! entry function every transition goes through, the time bounds and the dispatch of a step.
 //!
 //! Search → Specify → Walk → FinePosition → BowDown → Grasp → SitUp → Check → (StandUp →
-//! FinePosition …) → Done | Failed(reason).
+//! FinePosition …) → Done | Failed(reason); a walk that loses the cube searches again
+//! (Walk → Search, at most `machine.walk_searches` times).
 //!
 //! Every state has a time bound, so the machine can never hang. A cycle is a pure step,
 //! [`PickUp::step`], from one [`CycleInputs`] (time, sensed state, frame, vision result) to
@@ -43,7 +44,8 @@ use nao_vision::{Blob, Mode};
 pub enum FailureReason {
     /// No saturated blob in any search pose of any sweep (§5.1).
     RoomEmpty,
-    /// The tracker lost the cube while walking (§5.7).
+    /// The tracker lost the cube while walking (§5.7), and the searches after it
+    /// (`machine.walk_searches`) did not find it again.
     LostCubeWhileWalking,
     /// The walk did not end (the thesis's symptom of a pushed cube), or the cube's measured
     /// position jumped away during fine positioning.
@@ -216,12 +218,15 @@ struct Core {
     /// The grasp attempt, 1-based.
     attempt: u32,
     wait: MotionWait,
-    /// Sequence number of the last frame a state used.
-    last_seq: u64,
+    /// The last frame a state used (a frame counts as new only when it is newer in both
+    /// sequence and capture time: [`FrameInfo::is_newer_than`]).
+    last_frame: Option<FrameInfo>,
     /// Area of the blob the object model was specified from (0 before Specify), px.
     specified_area: u32,
     /// The cube in the Nao frame at the last fine-positioning look (StandUp looks back at it).
     last_cube: Option<[f64; 2]>,
+    /// Searches started because the walk lost the cube (at most `machine.walk_searches`).
+    walk_searches: u32,
 }
 
 impl Core {
@@ -254,15 +259,16 @@ impl Core {
         !self.waiting(ctx.time, &ctx.sensed)
     }
 
-    /// True when `frame` is one no state has used yet (no side effect).
+    /// True when `frame` is a new observation: later, in sequence and capture time, than
+    /// the last frame a state used (no side effect).
     fn is_new(&self, frame: Option<&FrameInfo>) -> bool {
-        frame.is_some_and(|f| f.sequence != self.last_seq)
+        frame.is_some_and(|f| f.is_newer_than(self.last_frame.as_ref()))
     }
 
-    /// This cycle's frame if no state has used it yet, marking it used.
+    /// This cycle's frame if it is a new observation ([`Core::is_new`]), marking it used.
     fn new_frame(&mut self, ctx: &CycleInputs) -> Option<FrameInfo> {
-        let f = ctx.frame.filter(|f| f.sequence != self.last_seq)?;
-        self.last_seq = f.sequence;
+        let f = ctx.frame.filter(|f| self.is_new(Some(f)))?;
+        self.last_frame = Some(f);
         Some(f)
     }
 
@@ -312,9 +318,10 @@ impl PickUp {
                 entered: now,
                 attempt: 1,
                 wait: MotionWait { until: now, busy: false },
-                last_seq: u64::MAX,
+                last_frame: None,
                 specified_area: 0,
                 last_cube: None,
+                walk_searches: 0,
             },
             mode,
             state: State::Search(SearchState::new()),
@@ -332,6 +339,10 @@ impl PickUp {
     pub fn current(&self) -> &State {
         &self.state
     }
+    /// Searches started so far because the walk lost the cube.
+    pub fn walk_searches(&self) -> u32 {
+        self.core.walk_searches
+    }
     /// The current grasp attempt (1-based).
     pub fn attempt(&self) -> u32 {
         self.core.attempt
@@ -344,6 +355,16 @@ impl PickUp {
     pub fn servo(&self) -> Option<&Servo> {
         match &self.state {
             State::Grasp(g) => g.servo(),
+            _ => None,
+        }
+    }
+    /// The controller's estimate of the cube on the floor in the Nao frame (x, y, m), from
+    /// its own sensors: in Walk, the last frame's ([`WalkState::cube_in_nao`]); in
+    /// FinePosition, the last look's ([`FineState::last_object`]); `None` in other states.
+    pub fn cube_estimate(&self) -> Option<[f64; 2]> {
+        match &self.state {
+            State::Walk(w) => w.cube_in_nao(),
+            State::FinePosition(f) => f.last_object(),
             _ => None,
         }
     }
