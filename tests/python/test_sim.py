@@ -80,7 +80,8 @@ ROOT = __import__("pathlib").Path(__file__).resolve().parents[2]
 
 @pytest.mark.parametrize("params", [None, str(ROOT / "assets" / "params_sim.toml")])
 def test_trial_i_of_an_experiment_equals_that_trial_on_its_own(params):
-    exp = naopick.run_experiment(2, 5, params=params)
+    # independent trials (sessions of one trial); §5.7's sessions are tested below
+    exp = naopick.run_experiment(2, 5, params=params, session_length=1)
     assert len(exp.trials) == 2
     for i, t in enumerate(exp.trials):
         r = naopick.Simulation(naopick.trial_seed(5, i), params=params).run_trial()
@@ -96,6 +97,29 @@ def test_trial_i_of_an_experiment_equals_that_trial_on_its_own(params):
             assert 0.0 < r.plane_error_deg < 5.0 and 0.0 < r.thumb_error_mm < 30.0
     assert "Pick up was successful" in exp.table()
     assert exp.success_rate == sum(t.success for t in exp.trials) / 2
+
+
+def test_an_experiments_sessions_keep_one_robot_warm():
+    # §5.7: five trials a session, the joints warm from trial to trial, each session cool
+    exp = naopick.run_experiment(3, 5, session_length=2)
+    t = exp.trials
+    start = naopick.run_experiment(1, 5).trials[0].start_temperature_c
+    assert t[0].start_temperature_c == start == t[2].start_temperature_c, "a session starts cool"
+    assert start < t[1].start_temperature_c < t[0].end_temperature_c, "warm, cooled over the rest"
+    # a session's first trial is that trial on its own
+    alone = naopick.Simulation(naopick.trial_seed(5, 2)).run_trial()
+    assert alone.transitions == t[2].transitions
+    # a longer rest cools more
+    rested = naopick.run_experiment(2, 5, session_length=2, rest_s=600.0).trials
+    assert start < rested[1].start_temperature_c < t[1].start_temperature_c
+    for bad in ({"session_length": 0}, {"rest_s": -1.0}, {"rest_s": float("nan")}):
+        with pytest.raises(ValueError):
+            naopick.run_experiment(1, 5, **bad)
+    # the L̂⁻¹ the exploration moves estimated, in the thesis's convention (torso x, y)
+    for r in t:
+        if r.interaction_inverse is not None:
+            (a, b), (c, d) = r.interaction_inverse
+            assert all(abs(v) < 0.01 for v in (a, b, c, d)) and abs(a * d - b * c) > 0
 
 
 def test_failure_reasons_are_the_known_names():

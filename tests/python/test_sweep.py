@@ -42,7 +42,7 @@ def test_a_combination_is_the_experiment_with_those_parameters(tmp_path):
     assert naopick.params_hash(str(p)) == naopick.params_hash()
     rec = S.run_one(text, None, 1, 11, "nominal")
     assert set(rec) == RECORD_KEYS
-    ref = naopick.run_experiment(2, 11).trials[1]
+    ref = naopick.run_experiment(2, 11, session_length=1).trials[1]
     assert (rec["success"], rec["attempts"], rec["failure_reason"]) == (ref.success, ref.attempts, ref.failure_reason)
     assert rec["duration_s"] == pytest.approx(ref.duration_s)
     assert rec["seed"] == naopick.trial_seed(11, 1)
@@ -119,7 +119,7 @@ def test_sweep_on_a_local_ray_cluster_streams_and_resumes(tmp_path):
         assert rec["overrides"] == res.combos[rec["combo"]]
     # the thesis's own values (c_theta 0.8, offset (3, 40)) are the thesis's experiment
     k = res.combos.index({"walk.c_theta": 0.8, "grasp.target_offset_px": [3, 40]})
-    ref = naopick.run_experiment(2, 11).trials
+    ref = naopick.run_experiment(2, 11, session_length=1).trials
     mine = sorted((r for r in res.records if r["combo"] == k), key=lambda r: r["trial"])
     assert [(r["success"], r["attempts"]) for r in mine] == [(t.success, t.attempts) for t in ref]
     # interrupted: three trials lost, one cut off mid-line; the rerun runs only those three

@@ -1,11 +1,15 @@
-//! Experiments: many seeded trials in worker threads, each trial's record appended to
-//! `DIR/trials.jsonl` as it finishes (so an interrupted run loses nothing and resumes), a
-//! trial that panics reported as that trial's error, and the Tables 5.1–5.4 form.
+//! Experiments: many seeded trials in sessions of §5.7's protocol ([`crate::protocol`]), the
+//! sessions in worker threads, each trial's record appended to `DIR/trials.jsonl` as it
+//! finishes (so an interrupted run loses nothing and resumes), a trial that panics reported as
+//! that trial's error, and the Tables 5.1–5.4 form.
 
-use crate::trial::{
-    run_trial, run_trial_in, trial_seed, world_of, Failure, RobotKind, TrialResult, TrialSetup,
-};
-use crate::world::{SimParams, WorldError};
+mod table;
+
+pub use table::{table, Outcome};
+
+use crate::protocol::{Protocol, ProtocolError};
+use crate::trial::{run_trial, run_trial_in, world_of, Failure, RobotKind, TrialResult, TrialSetup};
+use crate::world::{SimParams, Temperatures, WorldError};
 use nao_control::ControlParams;
 use serde::{Deserialize, Serialize};
 use std::io::Write;
@@ -22,6 +26,10 @@ pub struct TrialRecord {
     pub seed: u64,
     /// The robot kind's name.
     pub robot: String,
+    /// The seed the robot was drawn from (its session's first trial's; None in older files:
+    /// `seed`). With `seed`, `start_temperature_c` and the rest it reruns the trial alone.
+    #[serde(default)]
+    pub robot_seed: Option<u64>,
     /// Hash of the parameters it ran with ([`ExperimentSpec::params_hash`]).
     pub params_hash: String,
     /// The Nao frame's start in the room (x, y, θ).
@@ -55,6 +63,22 @@ pub struct TrialRecord {
     /// The virtual thumb's distance to the true one when the first grasp started, mm.
     #[serde(default)]
     pub thumb_error_mm: Option<f64>,
+    /// The trial's session (§5.7's protocol; None: an independent trial, as older files).
+    #[serde(default)]
+    pub session: Option<usize>,
+    /// The trial's index in its session (0: the session's first, cool start).
+    #[serde(default)]
+    pub session_trial: Option<usize>,
+    /// The hottest joint's temperature at the trial's start, °C.
+    #[serde(default)]
+    pub start_temperature_c: Option<f64>,
+    /// The joints' temperatures at the trial's end (the next trial of the session starts from
+    /// them; a resumed run reads them here).
+    #[serde(default)]
+    pub end_temperatures: Option<Temperatures>,
+    /// The first estimated L̂⁻¹ in the thesis's convention ([`TrialResult::interaction_inverse`]).
+    #[serde(default)]
+    pub interaction_inverse: Option<[[f64; 2]; 2]>,
     /// The panic message, when the trial crashed (a bug: rerun the seed alone).
     pub error: Option<String>,
 }
@@ -66,6 +90,7 @@ impl TrialRecord {
             trial,
             seed: setup.seed,
             robot: setup.robot.name().to_string(),
+            robot_seed: Some(setup.robot_seed),
             params_hash: params_hash.to_string(),
             robot_pose: setup.robot_pose,
             cube: setup.cube.clone(),
@@ -81,6 +106,11 @@ impl TrialRecord {
             overruns: r.overruns,
             plane_error_deg: r.plane_error_deg,
             thumb_error_mm: r.thumb_error_mm,
+            session: setup.session.map(|s| s.0),
+            session_trial: setup.session.map(|s| s.1),
+            start_temperature_c: r.start_temperatures.as_ref().map(Temperatures::max),
+            end_temperatures: r.end_temperatures.clone(),
+            interaction_inverse: r.interaction_inverse,
             error: None,
         }
     }
@@ -104,13 +134,23 @@ pub struct ExperimentSpec {
     /// Whether every trial is recorded to an MCAP beside `trials.jsonl` (`--mcap`).
     #[serde(default)]
     pub mcap: bool,
+    /// How the trials are grouped into sessions (§5.7). A folder written before sessions
+    /// existed holds independent trials ([`Protocol::INDEPENDENT`]).
+    #[serde(default = "independent")]
+    pub protocol: Protocol,
+}
+
+fn independent() -> Protocol {
+    Protocol::INDEPENDENT
 }
 
 impl ExperimentSpec {
-    /// The spec of an experiment with these parameters.
+    /// The spec of an experiment with these parameters, in the thesis's sessions
+    /// ([`Protocol::THESIS`]; set `protocol` for others).
     pub fn new(trials: usize, seed: u64, robot: RobotKind, params: &ControlParams, sim: &SimParams) -> Self {
         let params_hash = Self::params_hash(params, sim);
-        Self { trials, seed, robot: robot.name().to_string(), params_hash, mcap: false }
+        let robot = robot.name().to_string();
+        Self { trials, seed, robot, params_hash, mcap: false, protocol: Protocol::THESIS }
     }
     /// FNV-1a (64 bit) of the parameters' TOML: equal parameters, equal hash.
     pub fn params_hash(params: &ControlParams, sim: &SimParams) -> String {
@@ -191,11 +231,13 @@ impl ResultsDir {
             if &found != spec {
                 let show = |s: &ExperimentSpec| {
                     format!(
-                        "{} trials, seed {}, robot {}, parameters {}{}",
+                        "{} trials, seed {}, robot {}, parameters {}, sessions of {} with {} s rests{}",
                         s.trials,
                         s.seed,
                         s.robot,
                         s.params_hash,
+                        s.protocol.session_length,
+                        s.protocol.rest_between_trials_s,
                         if s.mcap { ", with MCAPs" } else { "" }
                     )
                 };
@@ -285,12 +327,14 @@ pub struct Run {
     pub interrupted: bool,
 }
 
-/// Runs trials `0..spec.trials` not yet in `done` in `threads` workers, each set up by
-/// `TrialSetup::random(trial_seed(spec.seed, i), robot)` and run by `trial(i, setup)` (e.g.
-/// `|_, s| run_trial(s, &params, &sim, None)`); each finished trial goes to `on_record` (e.g.
-/// [`ResultsDir::append`]); a trial that panics becomes a record with its `error` and the
-/// others go on; workers stop taking trials once `stop` is set (the trials running then
-/// finish). `progress(done, total)` is called as trials finish.
+/// Runs trials `0..spec.trials` not yet in `done`, session by session (`spec.protocol`,
+/// [`Protocol::setup`]): the sessions in `threads` workers, the trials of a session in order,
+/// each starting from the previous one's end temperatures (a finished trial's from its record
+/// in `done`; after a trial that crashed, from the start temperature). Each trial is run by
+/// `trial(i, setup)` (e.g. `|_, s| run_trial(s, &params, &sim, None)`); each finished trial
+/// goes to `on_record` (e.g. [`ResultsDir::append`]); a trial that panics becomes a record with
+/// its `error` and the others go on; workers stop taking trials once `stop` is set (the trials
+/// running then finish). `progress(done, total)` is called as trials finish.
 #[allow(clippy::too_many_arguments)]
 pub fn run_trials(
     spec: &ExperimentSpec,
@@ -302,41 +346,35 @@ pub fn run_trials(
     on_record: &(dyn Fn(&TrialRecord) + Sync),
     progress: &(dyn Fn(usize, usize) + Sync),
 ) -> Run {
-    let todo: Vec<usize> = (0..spec.trials).filter(|i| !done.iter().any(|r| r.trial == *i)).collect();
+    let p = spec.protocol;
+    let finished_before = |i: usize| done.iter().find(|r| r.trial == i);
+    let todo: Vec<usize> = (0..p.sessions(spec.trials))
+        .filter(|&s| p.trials_of(s, spec.trials).any(|i| finished_before(i).is_none()))
+        .collect();
     let next = AtomicUsize::new(0);
     let finished = AtomicUsize::new(done.len());
     let records = Mutex::new(done.to_vec());
     std::thread::scope(|s| {
         for _ in 0..threads.max(1).min(todo.len().max(1)) {
-            s.spawn(|| loop {
-                if stop.load(Ordering::SeqCst) {
-                    break;
-                }
-                let Some(&i) = todo.get(next.fetch_add(1, Ordering::SeqCst)) else { break };
-                let setup = TrialSetup::random(trial_seed(spec.seed, i as u64), robot);
-                let outcome = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| trial(i, &setup)));
-                let record = match outcome {
-                    Ok(Ok(r)) => TrialRecord::new(i, &setup, &spec.params_hash, &r),
-                    failed => {
-                        let msg = match failed {
-                            Ok(Err(e)) => e,
-                            Err(e) => e
-                                .downcast_ref::<&str>()
-                                .map(|s| s.to_string())
-                                .or_else(|| e.downcast_ref::<String>().cloned())
-                                .unwrap_or_else(|| "unknown panic".into()),
-                            Ok(Ok(_)) => String::new(),
-                        };
-                        let empty = TrialResult::default();
-                        TrialRecord {
-                            error: Some(msg),
-                            ..TrialRecord::new(i, &setup, &spec.params_hash, &empty)
+            s.spawn(|| {
+                while let Some(&session) = todo.get(next.fetch_add(1, Ordering::SeqCst)) {
+                    let mut previous: Option<Temperatures> = None;
+                    for i in p.trials_of(session, spec.trials) {
+                        if let Some(r) = finished_before(i) {
+                            previous = r.end_temperatures.clone();
+                            continue;
                         }
+                        if stop.load(Ordering::SeqCst) {
+                            return;
+                        }
+                        let setup = p.setup(spec.seed, i, robot, previous.as_ref());
+                        let record = run_caught(i, &setup, &spec.params_hash, trial);
+                        previous = record.end_temperatures.clone();
+                        on_record(&record);
+                        records.lock().unwrap_or_else(|e| e.into_inner()).push(record);
+                        progress(finished.fetch_add(1, Ordering::SeqCst) + 1, spec.trials);
                     }
-                };
-                on_record(&record);
-                records.lock().unwrap_or_else(|e| e.into_inner()).push(record);
-                progress(finished.fetch_add(1, Ordering::SeqCst) + 1, spec.trials);
+                }
             });
         }
     });
@@ -344,6 +382,34 @@ pub fn run_trials(
     records.sort_by_key(|r| r.trial);
     let interrupted = records.len() < spec.trials;
     Run { records, interrupted }
+}
+
+/// Trial `i` run by `trial`, as its record: a panic or an error is the record's `error`.
+fn run_caught(
+    i: usize,
+    setup: &TrialSetup,
+    params_hash: &str,
+    trial: &(dyn Fn(usize, &TrialSetup) -> Result<TrialResult, String> + Sync),
+) -> TrialRecord {
+    let outcome = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| trial(i, setup)));
+    match outcome {
+        Ok(Ok(r)) => TrialRecord::new(i, setup, params_hash, &r),
+        failed => {
+            let msg = match failed {
+                Ok(Err(e)) => e,
+                Err(e) => e
+                    .downcast_ref::<&str>()
+                    .map(|s| s.to_string())
+                    .or_else(|| e.downcast_ref::<String>().cloned())
+                    .unwrap_or_else(|| "unknown panic".into()),
+                Ok(Ok(_)) => String::new(),
+            };
+            TrialRecord {
+                error: Some(msg),
+                ..TrialRecord::new(i, setup, params_hash, &TrialResult::default())
+            }
+        }
+    }
 }
 
 /// Runs one trial of an experiment: in memory, or recorded to the MCAP `mcap` (which then
@@ -366,10 +432,8 @@ pub fn run_experiment_trial(
     }
 }
 
-/// Runs `trials` trials of an experiment in `threads` worker threads, in memory; trial `i`
-/// uses `TrialSetup::random(trial_seed(seed, i), robot)`. Results come back in trial order;
-/// `progress(done, total)` is called as trials finish. A world that cannot be built (bad
-/// parameters) is an error; a trial that panics is not caught here (use [`run_trials`]).
+/// Runs `trials` trials of an experiment in memory, in the thesis's sessions
+/// ([`run_experiment_with`] with [`Protocol::THESIS`]).
 pub fn run_experiment(
     trials: usize,
     seed: u64,
@@ -378,138 +442,65 @@ pub fn run_experiment(
     sim: &SimParams,
     threads: usize,
     progress: &(dyn Fn(usize, usize) + Sync),
-) -> Result<Vec<TrialResult>, WorldError> {
-    sim.validate()?;
+) -> Result<Vec<TrialResult>, ExperimentError> {
+    run_experiment_with(trials, seed, robot, params, sim, &Protocol::THESIS, threads, progress)
+}
+
+/// Why an experiment could not run.
+#[derive(Debug, thiserror::Error)]
+pub enum ExperimentError {
+    /// A world could not be built (bad simulator parameters).
+    #[error(transparent)]
+    World(#[from] WorldError),
+    /// The protocol cannot be run with these parameters.
+    #[error("protocol: {0}")]
+    Protocol(#[from] ProtocolError),
+}
+
+/// Runs `trials` trials of an experiment in memory, session by session (`protocol`,
+/// [`Protocol::setup`]: trial `i` is `TrialSetup::random(trial_seed(seed, i), robot)` on its
+/// session's robot, from the previous trial's end temperatures), the sessions in `threads`
+/// worker threads. Results come back in trial order; `progress(done, total)` is called as
+/// trials finish. Bad parameters or protocol are an error; a trial that panics is not caught
+/// here (use [`run_trials`]).
+#[allow(clippy::too_many_arguments)]
+pub fn run_experiment_with(
+    trials: usize,
+    seed: u64,
+    robot: RobotKind,
+    params: &ControlParams,
+    sim: &SimParams,
+    protocol: &Protocol,
+    threads: usize,
+    progress: &(dyn Fn(usize, usize) + Sync),
+) -> Result<Vec<TrialResult>, ExperimentError> {
+    sim.validate().map_err(WorldError::from)?;
+    protocol.validate(sim)?;
+    let sessions = protocol.sessions(trials);
     let next = AtomicUsize::new(0);
     let done = AtomicUsize::new(0);
     let results = Mutex::new((0..trials).map(|_| None).collect::<Vec<_>>());
     std::thread::scope(|s| {
-        for _ in 0..threads.max(1).min(trials.max(1)) {
+        for _ in 0..threads.max(1).min(sessions.max(1)) {
             s.spawn(|| loop {
-                let i = next.fetch_add(1, Ordering::SeqCst);
-                if i >= trials {
+                let session = next.fetch_add(1, Ordering::SeqCst);
+                if session >= sessions {
                     break;
                 }
-                let setup = TrialSetup::random(trial_seed(seed, i as u64), robot);
-                let r = run_trial(&setup, params, sim, None);
-                if let Ok(mut v) = results.lock() {
-                    v[i] = Some(r);
+                let mut previous: Option<Temperatures> = None;
+                for i in protocol.trials_of(session, trials) {
+                    let setup = protocol.setup(seed, i, robot, previous.as_ref());
+                    let r = run_trial(&setup, params, sim, None);
+                    previous = r.as_ref().ok().and_then(|r| r.end_temperatures.clone());
+                    if let Ok(mut v) = results.lock() {
+                        v[i] = Some(r);
+                    }
+                    progress(done.fetch_add(1, Ordering::SeqCst) + 1, trials);
                 }
-                progress(done.fetch_add(1, Ordering::SeqCst) + 1, trials);
             });
         }
     });
     let results: Vec<Result<TrialResult, WorldError>> =
         results.into_inner().unwrap_or_default().into_iter().flatten().collect();
-    results.into_iter().collect()
-}
-
-/// The outcome of one trial, as the tables count it.
-pub trait Outcome {
-    /// Picked up.
-    fn success(&self) -> bool;
-    /// Grasp attempts.
-    fn attempts(&self) -> u32;
-    /// Why it failed.
-    fn failure(&self) -> Option<Failure>;
-    /// True when the trial crashed (counted apart).
-    fn crashed(&self) -> bool {
-        false
-    }
-    /// The (plane, virtual-thumb) errors at the first grasp's start, if a grasp started.
-    fn grasp_errors(&self) -> Option<(f64, f64)> {
-        None
-    }
-}
-
-impl Outcome for TrialResult {
-    fn success(&self) -> bool {
-        self.success
-    }
-    fn attempts(&self) -> u32 {
-        self.attempts
-    }
-    fn failure(&self) -> Option<Failure> {
-        self.failure_reason
-    }
-    fn grasp_errors(&self) -> Option<(f64, f64)> {
-        self.plane_error_deg.zip(self.thumb_error_mm)
-    }
-}
-
-impl Outcome for TrialRecord {
-    fn success(&self) -> bool {
-        self.success
-    }
-    fn attempts(&self) -> u32 {
-        self.attempts
-    }
-    fn failure(&self) -> Option<Failure> {
-        TrialRecord::failure(self)
-    }
-    fn crashed(&self) -> bool {
-        self.error.is_some()
-    }
-    fn grasp_errors(&self) -> Option<(f64, f64)> {
-        self.plane_error_deg.zip(self.thumb_error_mm)
-    }
-}
-
-/// Formats results as Tables 5.1/5.2.
-pub fn table<T: Outcome>(results: &[T]) -> String {
-    let n = results.len().max(1);
-    let ok: Vec<&T> = results.iter().filter(|r| r.success()).collect();
-    let pct = |a: usize, b: usize| if b == 0 { 0.0 } else { 100.0 * a as f64 / b as f64 };
-    let by = |k: u32| ok.iter().filter(|r| r.attempts() == k).count();
-    let mut s = String::new();
-    s.push_str("Outcome of the experiment                 Number  Percent\n");
-    s.push_str(&format!(
-        "Pick up was successful                    {:>6}  {:>6.1}\n",
-        ok.len(),
-        pct(ok.len(), n)
-    ));
-    for (k, name) in [
-        (1, "Nao grasped the cube the first time"),
-        (2, "Nao needed two trials"),
-        (3, "Nao needed three trials"),
-    ] {
-        s.push_str(&format!("  {:<39} {:>6}  {:>6.1}\n", name, by(k), pct(by(k), ok.len())));
-    }
-    let failed = results.len() - ok.len();
-    s.push_str(&format!(
-        "Pick up failed                            {:>6}  {:>6.1}\n\n",
-        failed,
-        pct(failed, n)
-    ));
-    s.push_str("Reasons for failing                       Number\n");
-    for f in Failure::ALL {
-        let c = results.iter().filter(|r| r.failure() == Some(f)).count();
-        if c > 0 {
-            s.push_str(&format!("{:<41} {c:>6}\n", f.name()));
-        }
-    }
-    let crashed = results.iter().filter(|r| r.crashed()).count();
-    if crashed > 0 {
-        s.push_str(&format!("{:<41} {crashed:>6}\n", "simulator error (see trials.jsonl)"));
-    }
-    let errors: Vec<(f64, f64)> = results.iter().filter_map(Outcome::grasp_errors).collect();
-    if !errors.is_empty() {
-        let (plane, thumb): (Vec<f64>, Vec<f64>) = errors.into_iter().unzip();
-        let (pm, ps) = mean_sd(&plane);
-        let (tm, ts) = mean_sd(&thumb);
-        s.push_str(&format!(
-            "\nAt the first grasp's start ({} trials): floor plane error {pm:.1}° ± {ps:.1}° \
-             (thesis 4.4° ± 1.9°), virtual thumb error {tm:.1} ± {ts:.1} mm\n",
-            plane.len()
-        ));
-    }
-    s
-}
-
-/// Mean and sample standard deviation (0 for fewer than two values).
-fn mean_sd(v: &[f64]) -> (f64, f64) {
-    let n = v.len().max(1) as f64;
-    let m = v.iter().sum::<f64>() / n;
-    let var = if v.len() > 1 { v.iter().map(|x| (x - m).powi(2)).sum::<f64>() / (n - 1.0) } else { 0.0 };
-    (m, var.sqrt())
+    Ok(results.into_iter().collect::<Result<Vec<_>, _>>()?)
 }

@@ -14,6 +14,7 @@ pub mod faults;
 pub mod fuzzing;
 pub mod model;
 pub mod physics;
+pub mod protocol;
 pub mod record;
 pub mod render;
 pub mod scenario;

@@ -9,6 +9,7 @@ use clap::{Parser, Subcommand};
 use nao_control::ControlParams;
 use nao_geom::camera::{Pixel, BOTTOM_CAMERA_V33, TOP_CAMERA_V33};
 use nao_sim::experiment::{run_experiment_trial, run_trials, ExperimentSpec, ResultsDir};
+use nao_sim::protocol::Protocol;
 use nao_sim::trial::{table, world_of, RobotKind, TrialSetup};
 use nao_sim::world::{PhysicsMode, SimParams};
 
@@ -53,6 +54,13 @@ enum Command {
         /// file is written as .part and renamed when finished).
         #[arg(long)]
         mcap: bool,
+        /// Trials per session on one robot, its joints warm from trial to trial (§5.7: "Nao
+        /// tried five times"); 1 gives independent trials.
+        #[arg(long, default_value_t = Protocol::THESIS.session_length)]
+        session_length: usize,
+        /// Rest between two trials of a session, s (the joints cool meanwhile).
+        #[arg(long, default_value_t = Protocol::THESIS.rest_between_trials_s)]
+        rest_s: f64,
     },
     /// One seeded trial, optionally recorded to MCAP (open it in Foxglove).
     Trial {
@@ -145,13 +153,30 @@ fn main() {
         physics: None,
         out: None,
         mcap: false,
+        session_length: Protocol::THESIS.session_length,
+        rest_s: Protocol::THESIS.rest_between_trials_s,
     }) {
-        Command::Experiment { trials, seed, robot, threads, params, sim_params, physics, out, mcap } => {
+        Command::Experiment {
+            trials,
+            seed,
+            robot,
+            threads,
+            params,
+            sim_params,
+            physics,
+            out,
+            mcap,
+            session_length,
+            rest_s,
+        } => {
             let (control, mut sim) = (load_params(params.as_deref()), load_sim_params(sim_params.as_deref()));
             if let Some(p) = physics {
                 sim.physics = p;
             }
-            let spec = ExperimentSpec { mcap, ..ExperimentSpec::new(trials, seed, robot, &control, &sim) };
+            let protocol = Protocol { session_length, rest_between_trials_s: rest_s, ..Protocol::THESIS };
+            or_exit(protocol.validate(&sim));
+            let spec =
+                ExperimentSpec { mcap, protocol, ..ExperimentSpec::new(trials, seed, robot, &control, &sim) };
             let out = out.unwrap_or_else(|| default_out_dir(seed));
             let dir = match ResultsDir::open(&out, &spec, &control, &sim) {
                 Ok(d) => d,
@@ -223,15 +248,19 @@ fn main() {
                 std::process::exit(130);
             }
             println!(
-                "Pick-up experiment (§5.7) in simulation: {trials} trials, seed {seed}, robot {robot}\n"
+                "Pick-up experiment (§5.7) in simulation: {trials} trials, seed {seed}, robot {robot}, \
+                 sessions of {session_length} ({rest_s} s rests)\n"
             );
             println!("{}", table(&run.records));
             let simulated: f64 = run.records.iter().map(|r| r.duration_s).sum();
             println!("simulated {simulated:.0} s in {:.1} s wall time", t0.elapsed().as_secs_f64());
             for r in &run.records {
                 println!(
-                    "trial {:>3}: {:<8} attempts {} duration {:>6.1} s {}{}",
+                    "trial {:>3} (session {:>2}.{}, start {:>4.1} °C): {:<8} attempts {} duration {:>6.1} s {}{}",
                     r.trial,
+                    r.session.unwrap_or(r.trial),
+                    r.session_trial.unwrap_or(0),
+                    r.start_temperature_c.unwrap_or(f64::NAN),
                     if r.success { "success" } else { "failed" },
                     r.attempts,
                     r.duration_s,

@@ -2,7 +2,7 @@
 //! executive, driving the simulated world through the `Robot` trait, with results in the
 //! form of Tables 5.1–5.4.
 
-use crate::world::{colour_rgb, Cube, SimEvent, SimParams, World, WorldError};
+use crate::world::{colour_rgb, Cube, SimEvent, SimParams, Temperatures, World, WorldError};
 use nalgebra::Vector3;
 use nao_control::executive::{Clock, Controller, CostModel, Latency, TICKS_PER_FRAME};
 use nao_control::machine::{apply_command, Commands};
@@ -177,6 +177,20 @@ pub struct TrialSetup {
     pub cube_yaw: Option<f64>,
     /// Simulated-time limit, s.
     pub time_limit: f64,
+    /// The seed the robot is drawn from ([`crate::world::variation`]): `seed` for a trial on
+    /// its own, the session's first trial's seed for the trials of one session of §5.7's
+    /// protocol ([`crate::protocol`]), which share one robot.
+    pub robot_seed: u64,
+    /// The joints' temperatures at the start (None: the simulator's start temperature,
+    /// `hazards.start_temperature` / `dynamic.thermal.start_temperature`): the previous
+    /// trial's end within a session, cooled over `rest_before_s` by the world.
+    pub start_temperatures: Option<Temperatures>,
+    /// The rest the joints had since `start_temperatures`, s: [`world_of`] cools them over
+    /// it ([`Temperatures::cooled`]).
+    pub rest_before_s: f64,
+    /// (session, index in it) when the trial is one of an experiment's sessions
+    /// ([`crate::protocol::Protocol::setup`]); None for a trial on its own.
+    pub session: Option<(usize, usize)>,
 }
 
 impl TrialSetup {
@@ -196,7 +210,18 @@ impl TrialSetup {
             }
         };
         let cube_yaw = Some(rng.random_range(0.0..std::f64::consts::FRAC_PI_2));
-        Self { seed, robot, robot_pose, cube, cube_yaw, time_limit: 400.0 }
+        Self {
+            seed,
+            robot,
+            robot_pose,
+            cube,
+            cube_yaw,
+            time_limit: 400.0,
+            robot_seed: seed,
+            start_temperatures: None,
+            rest_before_s: 0.0,
+            session: None,
+        }
     }
 }
 
@@ -234,6 +259,18 @@ pub struct TrialResult {
     /// (the thumb tip projected on its floor, eq. 3.4–3.9) and the true thumb tip projected
     /// on the true floor, mm. None if no grasp started.
     pub thumb_error_mm: Option<f64>,
+    /// The joints' temperatures when the trial started (None: not recorded, e.g. a trial
+    /// that could not run).
+    pub start_temperatures: Option<Temperatures>,
+    /// The joints' temperatures when the trial ended: the next trial of the session starts
+    /// from them ([`crate::protocol`]).
+    pub end_temperatures: Option<Temperatures>,
+    /// The first L̂⁻¹ the controller estimated from its exploration moves (eq. 2.29), in the
+    /// thesis's convention (the torso's x, y, eq. 3.16–3.17; [`Event::InteractionInverse`]),
+    /// (m/s) per px, row-major: the fingerprint of the bowed view's geometry, to compare with
+    /// the thesis's [[−0.001291, 0.0004441], [−0.0003545, −0.0007072]] (§5.5). None when no
+    /// estimate succeeded.
+    pub interaction_inverse: Option<[[f64; 2]; 2]>,
 }
 
 /// The errors of the controller's estimates at a grasp's start against the truth: (plane
@@ -269,7 +306,12 @@ pub fn world_of(setup: &TrialSetup, sim: &SimParams) -> Result<World, WorldError
     if let Some(yaw) = setup.cube_yaw {
         sim.cubes.setup_yaw = yaw;
     }
-    world_of_scene(setup.seed, setup.robot, setup.robot_pose, std::slice::from_ref(&setup.cube), &sim)
+    let cubes = std::slice::from_ref(&setup.cube);
+    let mut world = scene(setup.seed, setup.robot_seed, setup.robot, setup.robot_pose, cubes, &sim)?;
+    if let Some(t) = &setup.start_temperatures {
+        world.set_temperatures(&t.cooled(setup.rest_before_s, &sim))?;
+    }
+    Ok(world)
 }
 
 /// A world of any scene in the room: the robot at `robot_pose`, the cubes `(x, y, colour
@@ -277,6 +319,18 @@ pub fn world_of(setup: &TrialSetup, sim: &SimParams) -> Result<World, WorldError
 /// at the set-up's yaw). An unknown colour or a cube off the floor is an error.
 pub fn world_of_scene(
     seed: u64,
+    robot: RobotKind,
+    robot_pose: [f64; 3],
+    cubes: &[(f64, f64, String)],
+    sim: &SimParams,
+) -> Result<World, WorldError> {
+    scene(seed, seed, robot, robot_pose, cubes, sim)
+}
+
+/// [`world_of_scene`] with the robot drawn from `robot_seed`.
+fn scene(
+    seed: u64,
+    robot_seed: u64,
     robot: RobotKind,
     robot_pose: [f64; 3],
     cubes: &[(f64, f64, String)],
@@ -295,7 +349,7 @@ pub fn world_of_scene(
         };
         placed.push(Cube { position: Vector3::new(*x, *y, z), yaw: sim.cubes.setup_yaw, colour: rgb });
     }
-    World::new(seed, robot_pose, placed, sim.clone(), robot == RobotKind::Another)
+    World::with_robot_seed(seed, robot_seed, robot_pose, placed, sim.clone(), robot == RobotKind::Another)
 }
 
 /// Runs one trial to its end (or its time limit).
@@ -376,6 +430,8 @@ pub fn run_trial_faulted(
     let mut transitions = Vec::new();
     let mut control_errors = Vec::new();
     let mut grasp_errors = None;
+    let mut interaction_inverse = None;
+    let start_temperatures = world.temperatures();
     let mut observer = observer;
     let dt = world.params.timing.dt;
     let step_us = ((dt * 1e6).round() as u64).max(1);
@@ -428,10 +484,14 @@ pub fn run_trial_faulted(
         apply_due(world, &mut pending, steps);
         control_errors.extend(out.outputs.events.iter().filter_map(Event::error).map(|e| (now, e)));
         for e in out.outputs.events.iter() {
-            if let (Event::GraspStarted { floor_normal_in_torso, virtual_thumb_in_torso }, None) =
-                (e, grasp_errors)
-            {
-                grasp_errors = grasp_start_errors(world, *floor_normal_in_torso, *virtual_thumb_in_torso);
+            match (e, grasp_errors, interaction_inverse) {
+                (Event::GraspStarted { floor_normal_in_torso, virtual_thumb_in_torso }, None, _) => {
+                    grasp_errors = grasp_start_errors(world, *floor_normal_in_torso, *virtual_thumb_in_torso);
+                }
+                (Event::InteractionInverse { l_inv_torso_xy, estimated: true, .. }, _, None) => {
+                    interaction_inverse = Some(*l_inv_torso_xy);
+                }
+                _ => {}
             }
         }
         let t = out.outputs.transition;
@@ -459,6 +519,9 @@ pub fn run_trial_faulted(
         dropped: ctl.dropped(),
         plane_error_deg: grasp_errors.map(|e| e.0),
         thumb_error_mm: grasp_errors.map(|e| e.1),
+        start_temperatures: Some(start_temperatures),
+        end_temperatures: Some(world.temperatures()),
+        interaction_inverse,
     }
 }
 
@@ -485,7 +548,9 @@ fn vision_workspace() -> (Box<Tracker>, Box<Labeller>) {
 
 /// A trial result as a JSON object: `success`, `attempts`, `failure_reason` (its name, or
 /// null), `duration_s`, `ticks`, `frames`, `overruns`, `dropped`, `plane_error_deg` and
-/// `thumb_error_mm` (null when no grasp started), and `transitions`
+/// `thumb_error_mm` (null when no grasp started), `start_temperature_c` and
+/// `end_temperature_c` (the hottest joint), `interaction_inverse` (the first estimated L̂⁻¹ in
+/// the thesis's convention, or null), and `transitions`
 /// (`[time, from, to, attempt]`).
 pub fn result_json(r: &TrialResult) -> serde_json::Value {
     serde_json::json!({
@@ -499,6 +564,9 @@ pub fn result_json(r: &TrialResult) -> serde_json::Value {
         "dropped": r.dropped,
         "plane_error_deg": r.plane_error_deg,
         "thumb_error_mm": r.thumb_error_mm,
+        "start_temperature_c": r.start_temperatures.as_ref().map(Temperatures::max),
+        "end_temperature_c": r.end_temperatures.as_ref().map(Temperatures::max),
+        "interaction_inverse": r.interaction_inverse,
         "transitions": r
             .transitions
             .iter()

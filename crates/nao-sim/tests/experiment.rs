@@ -122,8 +122,10 @@ fn a_real_trial_record_matches_its_result() {
     let stop = AtomicBool::new(false);
     let run =
         run_trials(&spec, RobotKind::Nominal, &trial, 1, &[], &stop, &|r| dir.append(r).unwrap(), &|_, _| {});
-    let setup = TrialSetup::random(nao_sim::trial::trial_seed(3, 0), RobotKind::Nominal);
+    // a session's first trial is the trial of its seed alone, recorded with its session
+    let mut setup = TrialSetup::random(nao_sim::trial::trial_seed(3, 0), RobotKind::Nominal);
     let alone = run_trial(&setup, &p, &s, None).unwrap();
+    setup.session = Some((0, 0));
     assert_eq!(run.records[0], TrialRecord::new(0, &setup, &spec.params_hash, &alone));
     let on_disk = ResultsDir::open(&d, &spec, &p, &s).unwrap();
     assert_eq!(on_disk.finished(), &run.records[..]);

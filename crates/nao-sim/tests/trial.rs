@@ -4,6 +4,7 @@
 //! least sometimes.
 
 use nao_control::ControlParams;
+use nao_sim::protocol::Protocol;
 use nao_sim::trial::{run_experiment, run_trial, table, trial_seed, Failure, RobotKind, TrialSetup};
 use nao_sim::world::SimParams;
 
@@ -25,15 +26,13 @@ fn a_short_seeded_experiment_runs_to_the_end_and_picks_up_cubes() {
         assert!(!r.transitions.is_empty());
     }
     assert!(results.iter().any(|r| r.success), "at least one of six seeded trials picks the cube up");
-    // reproducible trial by trial
-    let again = run_trial(
-        &TrialSetup::random(trial_seed(7, 2), RobotKind::Nominal),
-        &params,
-        &SimParams::default(),
-        None,
-    )
-    .unwrap();
-    assert_eq!(again, results[2]);
+    // reproducible trial by trial: a session's first trial alone, a later one from the
+    // previous trial's end temperatures on the session's robot (§5.7's protocol)
+    let sim = SimParams::default();
+    let first = run_trial(&TrialSetup::random(trial_seed(7, 0), RobotKind::Nominal), &params, &sim, None);
+    assert_eq!(first.unwrap(), results[0]);
+    let setup = Protocol::THESIS.setup(7, 2, RobotKind::Nominal, results[1].end_temperatures.as_ref());
+    assert_eq!(run_trial(&setup, &params, &sim, None).unwrap(), results[2]);
 }
 
 #[test]

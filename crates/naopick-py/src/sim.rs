@@ -4,12 +4,11 @@ use crate::convert::{f64_rows, finite, value_error};
 use crate::geom::rows_to_array;
 use nao_control::robot::{CameraId, Motion, Robot};
 use nao_control::ControlParams;
+use nao_sim::experiment::run_experiment_with;
 use nao_sim::model::RobotModel;
-use nao_sim::trial::{
-    run_experiment as run_exp, run_trial_in, table, trial_seed, world_of_scene, RobotKind, TrialResult,
-    TrialSetup,
-};
-use nao_sim::world::{colour_rgb, PhysicsMode, SimParams, World};
+use nao_sim::protocol::Protocol;
+use nao_sim::trial::{run_trial_in, table, trial_seed, world_of_scene, RobotKind, TrialResult, TrialSetup};
+use nao_sim::world::{colour_rgb, PhysicsMode, SimParams, Temperatures, World};
 use numpy::{PyArray1, PyArray2, PyArrayMethods};
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
@@ -165,6 +164,25 @@ impl PyTrialResult {
     #[getter]
     fn thumb_error_mm(&self) -> Option<f64> {
         self.inner.thumb_error_mm
+    }
+    /// The hottest joint's temperature when the trial started, °C (a session's later trials
+    /// start warm, §5.7).
+    #[getter]
+    fn start_temperature_c(&self) -> Option<f64> {
+        self.inner.start_temperatures.as_ref().map(Temperatures::max)
+    }
+    /// The hottest joint's temperature when the trial ended, °C.
+    #[getter]
+    fn end_temperature_c(&self) -> Option<f64> {
+        self.inner.end_temperatures.as_ref().map(Temperatures::max)
+    }
+    /// The first L̂⁻¹ the controller estimated from its exploration moves, in the thesis's
+    /// convention (torso x, y, eq. 3.16–3.17), ((a, b), (c, d)) row by row, (m/s) per px; the
+    /// thesis measured ((−0.001291, 0.0004441), (−0.0003545, −0.0007072)) (§5.5). None when
+    /// no estimate succeeded.
+    #[getter]
+    fn interaction_inverse(&self) -> Option<((f64, f64), (f64, f64))> {
+        self.inner.interaction_inverse.map(|m| ((m[0][0], m[0][1]), (m[1][0], m[1][1])))
     }
     /// [(time, from, to, attempt)] of every state transition.
     #[getter]
@@ -480,12 +498,19 @@ impl PyExperimentResult {
     }
 }
 
-/// run_experiment(trials, seed, robot="nominal", threads=2, params=None, sim_params=None) -> ExperimentResult.
-/// Trial i equals Simulation(seed=trial_seed(seed, i)).run_trial() with trial_seed(s, i) = s * 1000003 + i.
+/// run_experiment(trials, seed, robot="nominal", threads=2, params=None, sim_params=None,
+/// session_length=5, rest_s=60.0) -> ExperimentResult.
+/// The trials run in sessions of `session_length` consecutive trials on one robot (§5.7: "Nao
+/// tried five times"), each trial starting from the previous one's joint temperatures cooled
+/// over `rest_s` seconds; each session starts cool. A session's first trial i equals
+/// Simulation(seed=trial_seed(seed, i)).run_trial() (trial_seed(s, i) = s * 1000003 + i); with
+/// session_length=1 every trial does (independent trials).
 /// `params` is a control-parameter TOML file (e.g. "assets/params_sim.toml"); None = the
-/// thesis's values (assets/params.toml).
+/// thesis's values (assets/params.toml). A session length of 0 or a negative rest is a
+/// ValueError.
 #[pyfunction]
-#[pyo3(signature = (trials, seed, robot = "nominal", threads = 2, params = None, sim_params = None))]
+#[pyo3(signature = (trials, seed, robot = "nominal", threads = 2, params = None, sim_params = None, session_length = Protocol::THESIS.session_length, rest_s = Protocol::THESIS.rest_between_trials_s))]
+#[allow(clippy::too_many_arguments)]
 pub fn run_experiment(
     py: Python<'_>,
     trials: usize,
@@ -494,6 +519,8 @@ pub fn run_experiment(
     threads: usize,
     params: Option<std::path::PathBuf>,
     sim_params: Option<std::path::PathBuf>,
+    session_length: usize,
+    rest_s: f64,
 ) -> PyResult<PyExperimentResult> {
     let kind = parse_robot(robot)?;
     if trials > 10_000 {
@@ -501,8 +528,10 @@ pub fn run_experiment(
     }
     let params = control_params(params.as_deref())?;
     let sim = self::sim_params(sim_params.as_deref())?;
+    let protocol = Protocol { session_length, rest_between_trials_s: rest_s, ..Protocol::THESIS };
+    protocol.validate(&sim).map_err(|e| value_error(e.to_string()))?;
     let results = py
-        .detach(|| run_exp(trials, seed, kind, &params, &sim, threads, &|_, _| {}))
+        .detach(|| run_experiment_with(trials, seed, kind, &params, &sim, &protocol, threads, &|_, _| {}))
         .map_err(|e| value_error(e.to_string()))?;
     Ok(PyExperimentResult { results })
 }

@@ -31,8 +31,10 @@ fn record_dict<'py>(py: Python<'py>, r: &TrialRecord) -> PyResult<Bound<'py, PyD
 }
 
 /// experiment_trial(trial, seed, robot="nominal", params=None, sim_params=None) -> dict:
-/// trial `trial` of the experiment `seed` (set up by `trial_seed(seed, trial)`), run as
-/// `naopick experiment` runs it (the GIL released meanwhile), as its `trials.jsonl` record: a
+/// trial `trial` of the experiment `seed` (set up by `trial_seed(seed, trial)`) as an
+/// independent trial, as `naopick experiment --session-length 1` runs it (a sweep schedules
+/// trials apart, so they do not share a robot or its warm joints; §5.7's sessions need
+/// `run_experiment`) (the GIL released meanwhile), as its `trials.jsonl` record: a
 /// dict with the keys trial, seed, robot, params_hash, robot_pose, cube, success, attempts,
 /// failure_reason, duration_s, transitions, control_errors, ticks, frames, overruns, error. A
 /// trial that panics comes back with its message in `error`; bad parameters are a ValueError.

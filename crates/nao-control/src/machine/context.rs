@@ -221,8 +221,13 @@ pub enum Event {
     /// The L̂⁻¹ the servo uses in this attempt: estimated from the exploration moves
     /// (eq. 2.29), or the thesis's measured matrix after a failed estimate.
     InteractionInverse {
-        /// L̂⁻¹, row-major.
+        /// L̂⁻¹, row-major, as the servo uses it: (m/s) per px, the velocity along the right
+        /// sole's x and y axes in the motion plane (see the grasp's `on_plane`).
         l_inv: [[f64; 2]; 2],
+        /// The same L̂⁻¹ in the thesis's convention (eq. 3.16–3.17): the velocity's torso x
+        /// and y components, `M L̂⁻¹` with `M` the torso-x, y rows of the sole's x, y axes (the
+        /// sensed `torso_from_right_leg`). Comparable with the thesis's measured matrix (§5.5).
+        l_inv_torso_xy: [[f64; 2]; 2],
         /// True when estimated, false when the parameters' matrix was used.
         estimated: bool,
     },

@@ -234,7 +234,7 @@ impl GraspState {
                     *k += 1;
                     return None;
                 }
-                let l_inv = interaction_inverse(s, p, &g, out);
+                let l_inv = interaction_inverse(s, p, &g, &sensed.torso_from_right_leg, out);
                 servo.position = p[2];
                 *step = ServoStep::Servo { l_inv };
                 None
@@ -301,6 +301,7 @@ fn interaction_inverse(
     s: &[[f64; 2]; 3],
     p: &[[f64; 2]; 3],
     g: &crate::params::GraspParams,
+    torso_from_sole: &nao_geom::frames::Isometry<RightLeg, Torso>,
     out: &mut CycleOutputs,
 ) -> [[f64; 2]; 2] {
     let dv = [1, 2].map(|i| [(p[i][0] - p[0][0]) / g.period_s, (p[i][1] - p[0][1]) / g.period_s]);
@@ -312,8 +313,22 @@ fn interaction_inverse(
             (g.interaction_inverse, false)
         }
     };
-    out.events.push(Event::InteractionInverse { l_inv, estimated });
+    let l_inv_torso_xy = in_torso_xy(&l_inv, torso_from_sole);
+    out.events.push(Event::InteractionInverse { l_inv, l_inv_torso_xy, estimated });
     l_inv
+}
+
+/// `l_inv` (velocities along the sole's x, y axes) in the thesis's convention (eq. 3.16–3.17,
+/// velocities along the torso's x, y): `M l_inv`, `M[r][c]` the torso-`r` component of the
+/// sole's axis `c`. A move in the motion plane is the same move either way; only its
+/// coordinates differ.
+fn in_torso_xy(
+    l_inv: &[[f64; 2]; 2],
+    torso_from_sole: &nao_geom::frames::Isometry<RightLeg, Torso>,
+) -> [[f64; 2]; 2] {
+    let r = torso_from_sole.rotation_matrix();
+    let m = |i: usize, j: usize| r[(i, 0)] * l_inv[0][j] + r[(i, 1)] * l_inv[1][j];
+    [[m(0, 0), m(0, 1)], [m(1, 0), m(1, 1)]]
 }
 
 #[cfg(test)]
@@ -352,13 +367,35 @@ mod tests {
             out.events.get(0),
             Some(&Event::Error(ControlError::InteractionEstimate(IbvsError::IllConditioned(0.0))))
         );
-        assert_eq!(out.events.get(1), Some(&Event::InteractionInverse { l_inv: thesis, estimated: false }));
+        let Some(&Event::InteractionInverse { l_inv, l_inv_torso_xy, estimated }) = out.events.get(1) else {
+            panic!("{:?}", out.events)
+        };
+        assert_eq!((l_inv, estimated), (thesis, false));
+        // the thesis's convention: the sole's axes' torso-x, y components times L̂⁻¹
+        assert_eq!(l_inv_torso_xy, in_torso_xy(&thesis, &sensed.torso_from_right_leg));
         assert_eq!(m.last_error(), Some(ControlError::InteractionEstimate(IbvsError::IllConditioned(0.0))));
         let State::Grasp(g) = m.current() else { panic!("{:?}", m.state()) };
         assert!(
             matches!(g.phase(), GraspPhase::Servoing { step: ServoStep::Servo { l_inv, .. }, .. } if *l_inv == thesis)
         );
         assert_eq!(g.servo().map(|s| s.position), Some([0.27, -0.01 + 0.02]));
+    }
+
+    /// Upright, the torso's x, y are the sole's: the matrix is unchanged. Bent forward by θ
+    /// about y, a move along the floor's x has only cos θ of it along the torso's x: the first
+    /// row shrinks by cos θ, the second (y) stays.
+    #[test]
+    fn the_thesis_convention_projects_the_moves_on_the_torsos_x_y() {
+        let l = [[-0.001, 0.0004], [-0.0003, -0.0007]];
+        let upright = nao_geom::frames::Isometry::<RightLeg, Torso>::from_xyz_rpy([0.0; 3], [0.0; 3]);
+        assert_eq!(in_torso_xy(&l, &upright), l);
+        let th = 1.2f64;
+        let bent = nao_geom::frames::Isometry::<RightLeg, Torso>::from_xyz_rpy([0.0; 3], [0.0, th, 0.0]);
+        let t = in_torso_xy(&l, &bent);
+        for j in 0..2 {
+            assert!((t[0][j] - th.cos() * l[0][j]).abs() < 1e-15, "{t:?}");
+            assert!((t[1][j] - l[1][j]).abs() < 1e-15, "{t:?}");
+        }
     }
 
     #[test]

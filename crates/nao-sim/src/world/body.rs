@@ -85,6 +85,17 @@ pub trait Body: Send {
     fn motor_temperature(&self) -> Option<f64> {
         None
     }
+    /// Every motor's temperature, °C, model-indexed (0 for joints without a motor), when the
+    /// body's motors heat (the rigid-body robot).
+    fn motor_temperatures(&self) -> Option<Vec<f64>> {
+        None
+    }
+    /// Sets every motor's temperature, °C, model-indexed (entries of joints without a motor
+    /// are ignored); a body without motor heating ignores it.
+    fn set_motor_temperatures(&mut self, temperatures: &[f64]) -> Result<(), crate::dynamic::DynamicError> {
+        let _ = temperatures;
+        Ok(())
+    }
     /// The torso's true pose in the room (the Nao frame follows the held legs: a stepping
     /// foot does not move the torso).
     fn room_from_torso(&self, model: &RobotModel, tilt: &Tilt) -> Isometry3<f64> {

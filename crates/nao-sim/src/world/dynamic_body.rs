@@ -254,4 +254,17 @@ impl Body for DynamicBody {
     fn motor_temperature(&self) -> Option<f64> {
         Some(self.nao.max_temperature())
     }
+    fn motor_temperatures(&self) -> Option<Vec<f64>> {
+        Some(self.nao.temperatures())
+    }
+    fn set_motor_temperatures(&mut self, temperatures: &[f64]) -> Result<(), crate::dynamic::DynamicError> {
+        for (joint, &t) in temperatures.iter().enumerate() {
+            match self.nao.set_temperature(joint, t) {
+                // a joint without a motor has no temperature to set
+                Ok(()) | Err(crate::dynamic::DynamicError::NoJoint(_)) => {}
+                Err(e) => return Err(e),
+            }
+        }
+        Ok(())
+    }
 }

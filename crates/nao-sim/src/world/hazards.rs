@@ -27,6 +27,10 @@ impl Hazards {
     pub fn temperature(&self) -> f64 {
         self.temperature
     }
+    /// Sets the joint temperature, °C (a robot that has worked before, [`super::Temperatures`]).
+    pub fn set_temperature(&mut self, temperature: f64) {
+        self.temperature = temperature;
+    }
     /// True once the robot has fallen (it then lies).
     pub fn fallen(&self) -> bool {
         self.fallen

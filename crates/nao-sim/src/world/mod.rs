@@ -27,12 +27,14 @@ mod interventions;
 pub mod motions;
 pub mod params;
 mod robot;
+mod temperatures;
 pub mod variation;
 
 pub use body::{encoder_reading, Body, KinematicBody, Tilt};
 pub use grasp::GraspCheck;
 pub use motions::{bowed, sitting, standing, Posture};
 pub use params::{PhysicsMode, SimParams, SimParamsError};
+pub use temperatures::Temperatures;
 pub use variation::{RobotVariation, VariationParams};
 
 use crate::model::{JointAngles, RobotModel};
@@ -141,6 +143,12 @@ pub enum WorldError {
         /// What is wrong.
         why: &'static str,
     },
+    /// A joint temperature state that does not fit this world ([`World::set_temperatures`]).
+    #[error("temperatures: {why}")]
+    Temperatures {
+        /// What is wrong.
+        why: &'static str,
+    },
     /// A cube lies outside the floor or inside the robot.
     #[error("cube {index} at ({x:.3}, {y:.3}): {why}")]
     Cube {
@@ -197,6 +205,20 @@ impl World {
         params: SimParams,
         another_robot: bool,
     ) -> Result<Self, WorldError> {
+        Self::with_robot_seed(seed, seed, robot_pose, cubes, params, another_robot)
+    }
+
+    /// [`World::new`] with the robot drawn from `robot_seed` instead of `seed` (the world's
+    /// other random numbers still come from `seed`): one robot for several worlds, as the
+    /// trials of one session of §5.7's protocol share it ([`crate::protocol`]).
+    pub fn with_robot_seed(
+        seed: u64,
+        robot_seed: u64,
+        robot_pose: [f64; 3],
+        cubes: Vec<Cube>,
+        params: SimParams,
+        another_robot: bool,
+    ) -> Result<Self, WorldError> {
         params.validate()?;
         let half = params.room.half_size;
         for (index, c) in cubes.iter().enumerate() {
@@ -226,7 +248,7 @@ impl World {
         let rng = ChaCha8Rng::seed_from_u64(seed);
         let another_sigma = params.body.another_joint_offset_sigma;
         let RobotVariation { model, joint_offsets: offsets, bottom_camera: true_camera, top_camera } =
-            RobotVariation::draw(&nominal, &params.variation, another_robot, another_sigma, seed);
+            RobotVariation::draw(&nominal, &params.variation, another_robot, another_sigma, robot_seed);
         let q = standing(&model);
         let room = params.room.clone();
         let poses: Vec<Isometry3<f64>> = cubes
