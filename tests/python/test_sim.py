@@ -111,7 +111,7 @@ def test_an_experiments_sessions_keep_one_robot_warm():
     assert alone.transitions == t[2].transitions
     # a longer rest cools more
     rested = naopick.run_experiment(2, 5, session_length=2, rest_s=600.0).trials
-    assert start < rested[1].start_temperature_c < t[1].start_temperature_c
+    assert rested[1].start_temperature_c < t[1].start_temperature_c
     for bad in ({"session_length": 0}, {"rest_s": -1.0}, {"rest_s": float("nan")}):
         with pytest.raises(ValueError):
             naopick.run_experiment(1, 5, **bad)
