@@ -3,9 +3,10 @@
 //! - No argument: renders 30 frames of the bowed view (for profiling with callgrind); with
 //!   `moving`, the room is re-rendered every frame as for a moving camera (no reuse).
 //! - `world [SECONDS]`: the whole dynamic world (`physics = "dynamic"`, the bottom camera
-//!   rendering at 15 fps), standing and then walking forward at full speed, one simulated
-//!   second at a time; prints the median, the fastest and the slowest wall-clock milliseconds
-//!   per simulated second of each (the target: ≤ 50 ms, 20× real time). The time is
+//!   rendering at 15 fps), standing, then walking forward at full speed, then kneeling in the
+//!   bow (after BowDown has played), one simulated second at a time; prints the median, the
+//!   fastest and the slowest milliseconds per simulated second of each, and how many of the
+//!   frames rendered the room anew (the target: ≤ 50 ms, 20× real time). The time is
 //!   the thread's CPU time (`/proc/thread-self/schedstat`, so a loaded machine does not
 //!   inflate it; wall-clock where that file is missing). `norender` turns the camera off.
 //!   `dt=S`, `it=N`, `pgs=N` override the step, the solver iterations and the PGS sweeps.
@@ -69,14 +70,31 @@ fn world_timing(seconds: usize, render: bool, args: &[String]) {
             })
             .collect::<Vec<_>>()
     };
-    let standing = time(&mut w);
     let what = if render { "rendering at 15 fps" } else { "no rendering" };
-    summary(&format!("standing (dynamic, {what})"), standing);
+    let phase = |w: &mut World, label: &str| {
+        let before = w.bottom_room_renders();
+        let ms = time(w);
+        let after = w.bottom_room_renders();
+        summary(&format!("{label} (dynamic, {what})"), ms);
+        println!("  room rendered for {} of {} frames", after.0 - before.0, after.1 - before.1);
+    };
+    phase(&mut w, "standing");
     w.walk_velocity(1.0, 0.0, 0.0);
     w.step(1.0);
-    let walking = time(&mut w);
-    summary(&format!("walking vx = 1 (dynamic, {what})"), walking);
+    phase(&mut w, "walking vx = 1");
     println!("fallen: {}, robot at {:?}", w.fallen(), w.robot_pose());
+    w.walk_velocity(0.0, 0.0, 0.0);
+    w.step(1.5);
+    w.play_motion(Motion::BowDown);
+    for _ in 0..3000 {
+        w.step(0.01);
+        if !w.sensed().moving {
+            break;
+        }
+    }
+    w.step(0.5);
+    phase(&mut w, "kneeling (bowed)");
+    println!("fallen: {}, posture {:?}", w.fallen(), w.posture());
 }
 
 fn main() {

@@ -6,6 +6,14 @@
 //! sensor: RGB → YUYV (BT.601 limited range, chroma averaged over each pixel pair), Gaussian
 //! noise, and optional motion blur (the average of the frame at the start and end of the
 //! exposure). All randomness comes from the caller's seeded generator.
+//!
+//! The room (floor and walls) is the costly part of a frame (about 60 %), and the solids are
+//! few: a [`Renderer`] keeps the room's image and reuses it while the camera has moved less
+//! than [`ROOM_REUSE_PX`] pixels since it was rendered, by a bound on every room point's
+//! reprojection derived from the pose change and the lens ([`RayTable::room_reprojection_bound`]);
+//! the solids are drawn from the current pose every frame. Measured
+//! (`examples/profile_step.rs world 6`, the dynamic robot, 2 ms / 8): standing, the room is
+//! rendered for 8 of 86 frames; kneeling in the bow 29 of 86; walking all of them.
 
 mod sensor;
 mod solids;
@@ -72,6 +80,10 @@ pub struct RayTable {
     camera: CameraModel,
     /// The lens model's monotonic normalized radius, found once (a bisection).
     max_radius: f64,
+    /// The smallest angle between the rays of two neighbouring pixels (a row's or a
+    /// column's), rad: its inverse bounds how many pixels an image point moves per radian
+    /// of its ray's turn (to first order), wherever it lies in the image.
+    min_pixel_angle: f64,
 }
 
 impl RayTable {
@@ -87,13 +99,64 @@ impl RayTable {
                 rays.push(r.cast::<f32>());
             }
         }
-        Self { rays, camera: *camera, max_radius: camera.distortion.monotonic_radius() }
+        let angle = |a: &Vector3<f32>, b: &Vector3<f32>| {
+            let (a, b) = (a.cast::<f64>(), b.cast::<f64>());
+            a.cross(&b).norm().atan2(a.dot(&b))
+        };
+        let mut min_pixel_angle = f64::INFINITY;
+        for v in 0..H {
+            for u in 0..W {
+                let r = &rays[v * W + u];
+                if u + 1 < W {
+                    min_pixel_angle = min_pixel_angle.min(angle(r, &rays[v * W + u + 1]));
+                }
+                if v + 1 < H {
+                    min_pixel_angle = min_pixel_angle.min(angle(r, &rays[(v + 1) * W + u]));
+                }
+            }
+        }
+        Self { rays, camera: *camera, max_radius: camera.distortion.monotonic_radius(), min_pixel_angle }
     }
     /// The camera this table was made for.
     pub fn camera(&self) -> &CameraModel {
         &self.camera
     }
+
+    /// An upper bound (to first order in the move) of how far, in pixels, the image of any
+    /// point of the room's floor and walls moves when the camera goes from pose `a` to pose
+    /// `b` (room-from-camera); infinite when the move is not small against the room.
+    ///
+    /// A room point `X` at distance `d` from the camera is seen along the ray `R⁻¹(X − o)`.
+    /// Turning the camera by the angle `θ` of `R_a⁻¹ R_b` turns every ray by at most `θ`;
+    /// moving its centre by `δ = |o_b − o_a|` turns the ray to `X` by at most `δ / (d − δ)`
+    /// (the arc `δ` seen from at least `d − δ` away). Every floor point lies at least the
+    /// camera's height above the floor away, every wall point at least the camera's distance
+    /// to that wall's plane, so `d ≥ d_min` = the least of the two poses' heights and wall
+    /// distances. An image point moves at most `1 / min_pixel_angle` pixels per radian its
+    /// ray turns (the lens's largest magnification, from the ray table): the bound is
+    /// `(θ + δ / (d_min − δ)) / min_pixel_angle`.
+    pub fn room_reprojection_bound(&self, a: &Isometry3<f64>, b: &Isometry3<f64>, room: &Room) -> f64 {
+        let theta = (a.rotation.inverse() * b.rotation).angle();
+        let delta = (b.translation.vector - a.translation.vector).norm();
+        let reach = |p: &Isometry3<f64>| {
+            let o = p.translation.vector;
+            o.z.min(room.half_size - o.x.abs()).min(room.half_size - o.y.abs())
+        };
+        let d_min = reach(a).min(reach(b));
+        if !(d_min > delta) || !theta.is_finite() {
+            return f64::INFINITY;
+        }
+        (theta + delta / (d_min - delta)) / self.min_pixel_angle
+    }
 }
+
+/// How far (pixels) the room's image may have moved for a [`Renderer`] to reuse it: a camera
+/// that moved less than this since the room was last rendered
+/// ([`RayTable::room_reprojection_bound`]) keeps that image (the solids are drawn anew every
+/// frame). Ours: 0.25 px, a quarter of a pixel, below the 0.5 px at which a point-sampled
+/// pixel centre can change which pixel a room point falls in by rounding; the dynamic robot's
+/// camera, standing or kneeling, jitters by far less than this from frame to frame.
+pub const ROOM_REUSE_PX: f64 = 0.25;
 
 /// Light direction (towards the light) and ambient share: a mostly diffuse room light.
 const LIGHT: [f32; 3] = [0.3, 0.2, 0.93];
@@ -244,11 +307,14 @@ pub struct Renderer {
     prev_pose: Option<Isometry3<f64>>,
     depth: Vec<f32>,
     /// The room alone (colour, depth) as last seen, and the camera pose and room it was
-    /// rendered for: a camera at rest (bowing, grasping) re-renders only the solids.
+    /// rendered for: a camera at rest (bowing, grasping) or moving less than
+    /// [`Renderer::set_room_tolerance`]'s pixels re-renders only the solids.
     room_rgb: Vec<f32>,
     room_depth: Vec<f32>,
     room_key: Option<(Isometry3<f64>, Room)>,
     reuse_room: bool,
+    room_tolerance_px: f64,
+    room_renders: u64,
 }
 
 impl Renderer {
@@ -266,7 +332,22 @@ impl Renderer {
             room_depth: vec![0.0; W * H],
             room_key: None,
             reuse_room: true,
+            room_tolerance_px: ROOM_REUSE_PX,
+            room_renders: 0,
         }
+    }
+
+    /// The largest move of the room's image, pixels, for which the image is reused (default
+    /// [`ROOM_REUSE_PX`]; 0 reuses it only for a bit-equal camera pose). A negative or
+    /// non-finite value is taken as 0.
+    pub fn set_room_tolerance(&mut self, px: f64) {
+        self.room_tolerance_px = if px.is_finite() { px.max(0.0) } else { 0.0 };
+        self.room_key = None;
+    }
+
+    /// How many times the room has been rendered (not reused) so far.
+    pub fn room_renders(&self) -> u64 {
+        self.room_renders
     }
 
     /// Whether a camera at rest reuses the room's image (default on; off re-renders the room
@@ -277,13 +358,21 @@ impl Renderer {
     }
 
     /// The room and the solids as seen from `room_from_camera` into `rgb`/`depth`, reusing
-    /// the room's image when the camera has not moved (bit-equal pose, same room).
+    /// the room's image when the camera has moved less than the tolerance since it was
+    /// rendered (same room; the pose it was rendered for stays the reference, so a slow drift
+    /// re-renders once it adds up to the tolerance).
     fn render_view(&mut self, room_from_camera: &Isometry3<f64>, room: &Room, solids: &[Solid], blur: bool) {
         let hit = self.reuse_room
-            && self.room_key.as_ref().is_some_and(|(pose, r)| pose == room_from_camera && r == room);
+            && self.room_key.as_ref().is_some_and(|(pose, r)| {
+                r == room
+                    && (pose == room_from_camera
+                        || self.table.room_reprojection_bound(pose, room_from_camera, room)
+                            < self.room_tolerance_px)
+            });
         if !hit {
             render_room(&self.table, room_from_camera, room, &mut self.room_rgb, &mut self.room_depth);
             self.room_key = Some((*room_from_camera, room.clone()));
+            self.room_renders += 1;
         }
         let rgb = if blur { &mut self.rgb_blur } else { &mut self.rgb };
         rgb.copy_from_slice(&self.room_rgb);
@@ -323,177 +412,4 @@ impl Renderer {
 }
 
 #[cfg(test)]
-mod tests {
-    use super::*;
-    use nalgebra::{Translation3, UnitQuaternion};
-    use nao_geom::camera::BOTTOM_CAMERA_V33;
-    use nao_vision::{find_saturated_blob, BBox, Labeller, YuyvFrame};
-    use rand::SeedableRng;
-
-    fn camera_pose(x: f64, y: f64, z: f64, pitch: f64, yaw: f64) -> Isometry3<f64> {
-        Isometry3::from_parts(Translation3::new(x, y, z), UnitQuaternion::from_euler_angles(0.0, pitch, yaw))
-    }
-
-    fn blue_cube(x: f64, y: f64) -> Solid {
-        Solid {
-            pose: Isometry3::translation(x, y, 0.025),
-            half: Vector3::new(0.025, 0.025, 0.025),
-            colour: [30.0, 60.0, 200.0],
-        }
-    }
-
-    /// A thin 5 cm tile: its silhouette's centroid is its projected centre (a cube's is not:
-    /// its top and side faces bias the centroid).
-    fn blue_tile(x: f64, y: f64) -> Solid {
-        Solid {
-            pose: Isometry3::translation(x, y, 0.001),
-            half: Vector3::new(0.025, 0.025, 0.001),
-            colour: [30.0, 60.0, 200.0],
-        }
-    }
-
-    #[test]
-    fn cube_renders_where_geometry_projects_it() {
-        let cam = BOTTOM_CAMERA_V33;
-        let mut r = Renderer::new(&cam);
-        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(1);
-        let mut labeller = Box::new(Labeller::new());
-        let pose = camera_pose(-0.5, 0.0, 0.45, 0.9, 0.0);
-        // centre of the image and near the corners (distortion matters there)
-        for (cx, cy) in [(0.0, 0.0), (-0.12, 0.09), (0.1, -0.1), (-0.04, 0.13), (0.12, 0.12)] {
-            let target = Vector3::new(-0.5 + 0.35 + cx, cy, 0.001);
-            let solids = [blue_tile(target.x, target.y)];
-            let mut out = vec![0u8; W * H * 2];
-            r.render(&pose, None, &Room::default(), &solids, 0.0, &mut rng, &mut out);
-            let f = YuyvFrame::new(&out).unwrap();
-            let blob =
-                find_saturated_blob(&f, BBox::FULL, 100, 20, &mut labeller).unwrap().expect("cube visible");
-            let b = blob.bbox;
-            assert!(
-                b.x > 0 && b.y > 0 && b.x + b.w < 320 && b.y + b.h < 240,
-                "test tile must not touch the border: {b:?}"
-            );
-            // the cube's visible centre: project its centre (the top face biases the blob slightly)
-            let p = pose.inverse() * Point3::from(target);
-            let px = cam
-                .project(&nao_geom::frames::Point3::<nao_geom::frames::Optical>::new(-p.y, -p.z, p.x))
-                .unwrap();
-            let d = ((blob.centroid.0 - px.x).powi(2) + (blob.centroid.1 - px.y).powi(2)).sqrt();
-            assert!(
-                d < 1.0,
-                "cube at {cx},{cy}: blob {:?} vs projected ({:.1},{:.1})",
-                blob.centroid,
-                px.x,
-                px.y
-            );
-        }
-    }
-
-    #[test]
-    fn same_seed_same_bytes_and_noise_differs() {
-        let mut r = Renderer::new(&BOTTOM_CAMERA_V33);
-        let pose = camera_pose(0.0, 0.0, 0.45, 0.7, 0.3);
-        let solids = [blue_cube(0.4, 0.1)];
-        let mut a = vec![0u8; W * H * 2];
-        let mut b = vec![0u8; W * H * 2];
-        let mut c = vec![0u8; W * H * 2];
-        r.render(
-            &pose,
-            None,
-            &Room::default(),
-            &solids,
-            2.0,
-            &mut rand_chacha::ChaCha8Rng::seed_from_u64(5),
-            &mut a,
-        );
-        r.render(
-            &pose,
-            None,
-            &Room::default(),
-            &solids,
-            2.0,
-            &mut rand_chacha::ChaCha8Rng::seed_from_u64(5),
-            &mut b,
-        );
-        r.render(
-            &pose,
-            None,
-            &Room::default(),
-            &solids,
-            2.0,
-            &mut rand_chacha::ChaCha8Rng::seed_from_u64(6),
-            &mut c,
-        );
-        assert_eq!(a, b);
-        assert_ne!(a, c);
-    }
-
-    #[test]
-    fn motion_blur_is_the_mean_of_the_exposure_start_and_end() {
-        let (start, end) = (camera_pose(0.0, 0.0, 0.45, 0.7, 0.30), camera_pose(0.0, 0.0, 0.45, 0.7, 0.36));
-        let solids = [blue_cube(0.4, 0.1)];
-        let rng = || rand_chacha::ChaCha8Rng::seed_from_u64(9);
-        let frame = |r: &mut Renderer, pose: &Isometry3<f64>, blur: Option<&Isometry3<f64>>| {
-            let mut out = vec![0u8; W * H * 2];
-            r.render(pose, blur, &Room::default(), &solids, 0.0, &mut rng(), &mut out);
-            out
-        };
-        // the start view rendered for this frame, or kept from the previous frame: the same
-        let fresh = frame(&mut Renderer::new(&BOTTOM_CAMERA_V33), &end, Some(&start));
-        let mut r = Renderer::new(&BOTTOM_CAMERA_V33);
-        let sharp_start = frame(&mut r, &start, None);
-        let reused = frame(&mut r, &end, Some(&start));
-        assert_eq!(fresh, reused);
-        // and it lies between the two sharp views, differing from both at the cube's edges
-        let sharp_end = frame(&mut Renderer::new(&BOTTOM_CAMERA_V33), &end, None);
-        let between = fresh
-            .iter()
-            .zip(&sharp_start)
-            .zip(&sharp_end)
-            .all(|((&m, &a), &b)| m as i32 >= a.min(b) as i32 - 1 && m as i32 <= a.max(b) as i32 + 1);
-        assert!(between, "a blurred byte outside its two views");
-        let differ =
-            |a: &[u8], b: &[u8]| a.iter().zip(b).filter(|(x, y)| (**x as i32 - **y as i32).abs() > 8).count();
-        assert!(
-            differ(&fresh, &sharp_end) > 100 && differ(&fresh, &sharp_start) > 100,
-            "blur smears the cube"
-        );
-    }
-
-    #[test]
-    fn floor_wall_boundary_where_geometry_says() {
-        // camera level at 0.3 m... looking at the wall at x = 1 from x = 0: the wall top
-        // (z = 0.3) is at the horizon; the wall foot at atan(0.3 / 1) below it.
-        let cam = BOTTOM_CAMERA_V33;
-        let mut r = Renderer::new(&cam);
-        let pose = camera_pose(0.0, 0.0, 0.3, 0.35, 0.0);
-        let mut out = vec![0u8; W * H * 2];
-        r.render(
-            &pose,
-            None,
-            &Room::default(),
-            &[],
-            0.0,
-            &mut rand_chacha::ChaCha8Rng::seed_from_u64(1),
-            &mut out,
-        );
-        // predicted row of the wall foot in the image column of the principal point
-        let foot = pose.inverse() * Point3::new(1.0, 0.0, 0.0);
-        let px = cam
-            .project(&nao_geom::frames::Point3::<nao_geom::frames::Optical>::new(-foot.y, -foot.z, foot.x))
-            .unwrap();
-        let col = px.x.round() as usize;
-        let luma = |v: usize| out[v * 640 + (col & !1) * 2] as f64;
-        // white wall above the foot, darker floor below
-        let row = px.y.round() as usize;
-        assert!(
-            luma(row - 2) > 145.0 && luma(row + 2) < 140.0,
-            "wall {} floor {}",
-            luma(row - 2),
-            luma(row + 2)
-        );
-        // and the boundary is within a pixel of the prediction
-        let edge = (row - 4..row + 4).find(|&v| luma(v) > 145.0 && luma(v + 1) < 140.0).expect("an edge");
-        assert!((edge as f64 + 0.5 - px.y).abs() <= 1.0, "edge {edge} vs {:.2}", px.y);
-    }
-}
+mod tests;

@@ -78,6 +78,10 @@ impl CameraStream {
     pub fn set_room_reuse(&mut self, on: bool) {
         self.renderer.set_room_reuse(on);
     }
+    /// How many times the room was rendered (not reused) for this camera.
+    pub fn room_renders(&self) -> u64 {
+        self.renderer.room_renders()
+    }
 }
 
 impl World {
@@ -118,11 +122,19 @@ impl World {
         );
     }
 
-    /// Whether the renderers reuse the room's image while a camera is at rest (default on;
-    /// the frames are the same either way).
+    /// Whether the renderers reuse the room's image while a camera is at rest or has moved
+    /// less than [`crate::render::ROOM_REUSE_PX`] (default on; a bit-equal pose gives the
+    /// same frame either way, a sub-threshold move a room image up to that many pixels stale).
     pub fn set_render_reuse(&mut self, on: bool) {
         self.bottom.set_room_reuse(on);
         self.top.set_room_reuse(on);
+    }
+
+    /// How many of the bottom camera's frames rendered the room anew (the others reused it,
+    /// the camera having moved less than [`crate::render::ROOM_REUSE_PX`]), and how many
+    /// frames it captured.
+    pub fn bottom_room_renders(&self) -> (u64, u64) {
+        (self.bottom.room_renders(), self.bottom.sequence())
     }
 
     /// Renders the bottom camera's view now (between its 15 Hz frames) and returns it; it
