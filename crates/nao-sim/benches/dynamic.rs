@@ -1,13 +1,14 @@
 //! The dynamic Nao's cost: one physics step of the standing robot (rapier's `step` of the
 //! world: 27 bodies, 26 impulse joints with motors, the floor), one 10 ms robot cycle (the
-//! substeps, the motors and the sensors), and one simulated second of standing.
+//! substeps, the motors and the sensors), one simulated second of standing, and one simulated
+//! second of the whole dynamic World standing with the bottom camera rendering at 15 fps.
 //! `cargo bench -p nao-sim --bench dynamic`.
 
 use criterion::{criterion_group, criterion_main, Criterion};
-use nalgebra::Isometry3;
+use nalgebra::{Isometry3, Vector3};
 use nao_sim::dynamic::{room_world, DynamicNao, DynamicParams};
 use nao_sim::model::RobotModel;
-use nao_sim::world::standing;
+use nao_sim::world::{colour_rgb, standing, Cube, PhysicsMode, SimParams, World};
 use std::hint::black_box;
 use std::time::Duration;
 
@@ -36,6 +37,12 @@ fn bench(c: &mut Criterion) {
             }
         })
     });
+    let p = SimParams { physics: PhysicsMode::Dynamic, ..SimParams::default() };
+    let cube =
+        Cube { position: Vector3::new(0.35, -0.06, 0.025), yaw: 0.0, colour: colour_rgb("blue").unwrap() };
+    let mut w = World::new(1, [0.0, 0.0, 0.0], vec![cube], p, false).expect("world");
+    w.step(1.0);
+    g.bench_function("world_stand_1s_rendering", |b| b.iter(|| black_box(&mut w).step(1.0)));
     g.finish();
 }
 
