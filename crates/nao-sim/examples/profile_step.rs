@@ -3,8 +3,8 @@
 //! - No argument: renders 30 frames of the bowed view (for profiling with callgrind); with
 //!   `moving`, the room is re-rendered every frame as for a moving camera (no reuse).
 //! - `world [SECONDS]`: the whole dynamic world (`physics = "dynamic"`, the bottom camera
-//!   rendering at 15 fps), standing, then walking forward at full speed, then kneeling in the
-//!   bow (after BowDown has played), one simulated second at a time; prints the median, the
+//!   rendering at 15 fps), standing, then walking forward at full speed, then (a fresh world)
+//!   kneeling in the bow after BowDown has played, one simulated second at a time; prints the median, the
 //!   fastest and the slowest milliseconds per simulated second of each, and how many of the
 //!   frames rendered the room anew (the target: ≤ 50 ms, 20× real time). The time is
 //!   the thread's CPU time (`/proc/thread-self/schedstat`, so a loaded machine does not
@@ -58,7 +58,7 @@ fn world_timing(seconds: usize, render: bool, args: &[String]) {
         "step {} s, {} iterations, {} PGS sweeps",
         p.dynamic.dt, p.dynamic.iterations, p.dynamic.pgs_iterations
     );
-    let mut w = World::new(1, [0.0, 0.0, 0.0], vec![cube()], p, false).unwrap();
+    let mut w = World::new(1, [0.0, 0.0, 0.0], vec![cube()], p.clone(), false).unwrap();
     w.step(1.0);
     let time = |w: &mut World| {
         (0..seconds)
@@ -83,7 +83,8 @@ fn world_timing(seconds: usize, render: bool, args: &[String]) {
     w.step(1.0);
     phase(&mut w, "walking vx = 1");
     println!("fallen: {}, robot at {:?}", w.fallen(), w.robot_pose());
-    w.walk_velocity(0.0, 0.0, 0.0);
+    // kneeling: a fresh world (the walk above ends near the wall the bow would reach)
+    let mut w = World::new(1, [0.0, 0.0, 0.0], vec![cube()], p, false).unwrap();
     w.step(1.5);
     w.play_motion(Motion::BowDown);
     for _ in 0..3000 {
