@@ -18,9 +18,10 @@ use crate::dynamic::hand::{grip, Grip, HandColliders};
 
 /// Material of the foam cubes and of the robot's parts (`[cubes]` in `assets/sim.toml`).
 ///
-/// The cubes are rigid: the foam's give is not modelled (rapier's contacts are stiff, with
-/// its default contact softness), and they do not bounce (restitution 0, rapier's default:
-/// foam absorbs an impact).
+/// The cubes are rigid boxes that give like foam under the rigid-body robot's contacts (the
+/// dynamic world steps with [`crate::dynamic::foam::FoamContacts`]; the kinematic world
+/// without, so there they stay rigid), and they do not bounce (restitution 0, rapier's
+/// default: foam absorbs an impact).
 #[derive(Clone, Copy, Debug)]
 pub struct Materials {
     /// Foam density, kg/m³ (ours: 100, a stiff packing foam such as polyethylene or EVA
@@ -29,11 +30,13 @@ pub struct Materials {
     /// Cube–floor and cube–robot Coulomb friction (ours: 0.7, foam on a carpet-like floor;
     /// foam on plastic lies in the same range; rapier averages the two colliders' values).
     pub friction: f64,
+    /// The foam's give ([`crate::dynamic::foam`]), carried by the cubes' colliders.
+    pub foam: crate::dynamic::foam::FoamParams,
 }
 
 impl Default for Materials {
     fn default() -> Self {
-        Self { cube_density: 100.0, friction: 0.7 }
+        Self { cube_density: 100.0, friction: 0.7, foam: crate::dynamic::foam::FoamParams::default() }
     }
 }
 
@@ -120,7 +123,10 @@ impl Physics {
                 let body = RigidBodyBuilder::dynamic().pose(to_pose(p)).ccd_enabled(true).can_sleep(false);
                 world.insert(
                     body,
-                    ColliderBuilder::cuboid(c, c, c).density(materials.cube_density as f32).friction(mu),
+                    crate::dynamic::foam::foam_collider(
+                        ColliderBuilder::cuboid(c, c, c).density(materials.cube_density as f32).friction(mu),
+                        &materials.foam,
+                    ),
                 )
             })
             .collect();

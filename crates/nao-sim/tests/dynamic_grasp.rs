@@ -1,199 +1,154 @@
 //! Grasping by contact with the rigid-body robot (issue 12, §3): the right hand's thumb and
 //! fingers are colliders, the fingers closed by a soft, torque-limited motor
-//! (`crates/nao-sim/src/dynamic/hand.rs`); a cube is held only by friction and squeeze.
+//! (`crates/nao-sim/src/dynamic/hand.rs`), the cubes soft foam that gives under them
+//! (`crates/nao-sim/src/dynamic/foam.rs`); a cube is held only by friction and squeeze.
 //!
-//! The rig: the standing robot holds its right arm straight forward, palm down; a table (a
-//! fixed box, the thesis's first set-up, §3.5) carries a cube placed at a chosen point of the
-//! open hand's `r_gripper` frame; the hand closes, then the thumb tip rises 5 cm (palm down,
-//! inverse kinematics, over 1 s). Run: `cargo test --release -p nao-sim --test dynamic_grasp`.
-//! `examples/hand_rig.rs` runs the same rig from the command line, for other placements.
+//! The rig ([`nao_sim::dynamic::rig`]): the standing robot holds its right arm straight
+//! forward, palm down; a table (a fixed box, the thesis's first set-up, §3.5) carries a cube
+//! placed at a chosen point of the open hand's `r_gripper` frame; the hand closes, then the
+//! thumb tip rises 5 cm (palm down, inverse kinematics, over 1 s). Run: `cargo test --release
+//! -p nao-sim --test dynamic_grasp`. `examples/hand_rig.rs` runs the same rig from the command
+//! line, for other placements.
 
-use nalgebra::{Isometry3, Point3, Vector3};
+use nalgebra::Vector3;
 use nao_control::robot::Robot;
-use nao_sim::dynamic::hand::{grip, Grip};
-use nao_sim::dynamic::{room_world, DynamicNao, DynamicParams};
-use nao_sim::model::{RobotModel, RIGHT_ARM};
-use nao_sim::world::{colour_rgb, standing, Cube, PhysicsMode, SimParams, World};
-use rapier3d::prelude::*;
+use nao_sim::dynamic::rig::{RigCube, TableRig};
+use nao_sim::dynamic::DynamicParams;
+use nao_sim::world::{colour_rgb, Cube, PhysicsMode, SimParams, World};
 
-struct Rig {
-    model: RobotModel,
-    world: PhysicsWorld,
-    nao: DynamicNao,
-    q: Vec<f64>,
-    cube: RigidBodyHandle,
-    collider: ColliderHandle,
-    start: Vector3<f64>,
-}
+/// Where the 5 cm cube sits in the open hand for a grasp, m (`r_gripper` frame): its near face
+/// against the thumb, its top 3 mm below the gripper frame (the thumb runs 39 mm down its side).
+const IN_HAND: [f64; 3] = [0.038, 0.0, -0.028];
 
-impl Rig {
-    /// The robot with its arm forward, hand open; after 1.5 s a table and a cube of edge
-    /// `size` m centred at `in_gripper` (m, the open hand's `r_gripper` frame); 0.3 s to settle.
-    fn new(in_gripper: [f64; 3], size: f64, params: DynamicParams) -> Self {
-        let model = RobotModel::nao_v33();
-        let mut q = standing(&model);
-        let j = |n: &str| model.joint(n).unwrap();
-        for (n, v) in [("RShoulderPitch", 0.0), ("RShoulderRoll", 0.0), ("RElbowYaw", 0.0)] {
-            q[j(n)] = v;
-        }
-        q[j("RElbowRoll")] = 0.05;
-        q[j("RWristYaw")] = 0.0;
-        q[j("RHand")] = 1.0;
-        let mut world = room_world(&params, 1.0).unwrap();
-        let mut nao = DynamicNao::insert(&mut world, &model, params, &q, &Isometry3::identity(), 3).unwrap();
-        nao.set_targets(&q).unwrap();
-        let mut rig = Self {
-            model,
-            world,
-            nao,
-            q,
-            cube: RigidBodyHandle::invalid(),
-            collider: ColliderHandle::invalid(),
-            start: Vector3::zeros(),
-        };
-        rig.run(1.5);
-        let g = rig.nao.link_poses(&rig.world).unwrap()[rig.model.link("r_gripper").unwrap()];
-        let c = g * Point3::from(Vector3::from(in_gripper));
-        let h = size / 2.0;
-        let top = (c.z - h) as f32;
-        rig.world.insert(
-            RigidBodyBuilder::fixed().translation(Vector::new(c.x as f32, c.y as f32, top / 2.0)),
-            ColliderBuilder::cuboid(0.07, 0.07, top / 2.0).friction(0.7),
-        );
-        // the cube's material as the world's: [cubes] density 100 kg/m³, friction 0.7
-        let (cube, collider) = rig.world.insert(
-            RigidBodyBuilder::dynamic().translation(Vector::new(c.x as f32, c.y as f32, c.z as f32)),
-            ColliderBuilder::cuboid(h as f32, h as f32, h as f32).density(100.0).friction(0.7),
-        );
-        rig.cube = cube;
-        rig.collider = collider;
-        rig.run(0.3);
-        rig.start = rig.cube_position();
-        rig
-    }
-
-    fn run(&mut self, seconds: f64) {
-        for _ in 0..(seconds / 0.01).round() as usize {
-            self.nao.cycle(&mut self.world).unwrap();
-        }
-    }
-
-    fn cube_position(&self) -> Vector3<f64> {
-        let t = self.world.bodies[self.cube].translation();
-        Vector3::new(t.x as f64, t.y as f64, t.z as f64)
-    }
-
-    fn cube_speed(&self) -> f64 {
-        self.world.bodies[self.cube].linvel().length() as f64
-    }
-
-    fn grip(&self) -> Grip {
-        grip(&self.world, self.nao.bodies().right_hand(), self.collider)
-    }
-
-    fn hand_angle(&self) -> f64 {
-        self.nao.joint_angles(&self.world).unwrap()[self.model.joint("RHand").unwrap()]
-    }
-
-    /// Closes the hand (RHand target 0) for 1 s; returns the cube's largest speed meanwhile.
-    fn close(&mut self) -> f64 {
-        self.q[self.model.joint("RHand").unwrap()] = 0.0;
-        self.nao.set_targets(&self.q).unwrap();
-        let mut fastest: f64 = 0.0;
-        for _ in 0..100 {
-            self.nao.cycle(&mut self.world).unwrap();
-            fastest = fastest.max(self.cube_speed());
-        }
-        fastest
-    }
-
-    /// Turns joint `name` by `by` rad over 1 s, then waits 1 s.
-    fn turn(&mut self, name: &str, by: f64) {
-        let i = self.model.joint(name).unwrap();
-        let from = self.q[i];
-        for k in 0..200 {
-            self.q[i] = from + by * ((k + 1) as f64 / 100.0).min(1.0);
-            self.nao.set_targets(&self.q).unwrap();
-            self.nao.cycle(&mut self.world).unwrap();
-        }
-    }
-
-    /// Moves the thumb tip by `shift` (m, torso frame) over 1 s, palm down, then waits 1 s.
-    fn move_thumb(&mut self, shift: Vector3<f64>) {
-        let fk = self.model.forward(&self.q);
-        let tip = fk[self.model.link("r_thumb_tip").unwrap()].translation.vector;
-        let goal = self.model.ik_right_thumb_oriented(tip + shift, Some(Vector3::z()), &self.q).unwrap();
-        let from = self.q.clone();
-        for k in 0..200 {
-            let s = ((k + 1) as f64 / 100.0).min(1.0);
-            for n in RIGHT_ARM {
-                let i = self.model.joint(n).unwrap();
-                self.q[i] = from[i] + s * (goal[i] - from[i]);
-            }
-            self.nao.set_targets(&self.q).unwrap();
-            self.nao.cycle(&mut self.world).unwrap();
-        }
-    }
-}
-
-/// A 2.5 cm cube between the thumb and the open fingers: the closing fingers squeeze it
-/// against the thumb without launching it, and it rises with the hand and stays there, held
-/// by friction alone (nothing fixed touches it).
-#[test]
-fn an_enclosed_cube_is_lifted_and_stays() {
-    let mut rig = Rig::new([0.022, 0.0, -0.031], 0.025, DynamicParams::default());
-    let fastest = rig.close();
+/// The rig with the 5 cm foam cube at `at`, closed, then lifted 5 cm: (closing's fastest cube
+/// speed, the grip after closing, the indentation after closing).
+fn close_and_lift(rig: &mut TableRig) -> (f64, nao_sim::dynamic::hand::Grip, f64) {
+    let fastest = rig.close().unwrap();
     let closed = rig.grip();
-    rig.move_thumb(Vector3::new(0.0, 0.0, 0.05));
-    let lifted = rig.grip();
-    let rise = rig.cube_position().z - rig.start.z;
+    let indentation = rig.indentation();
+    rig.move_thumb(Vector3::new(0.0, 0.0, 0.05), 1.0).unwrap();
+    (fastest, closed, indentation)
+}
+
+/// The 5 cm foam cube of the experiments between the thumb and the open fingers: the closing
+/// fingers sink into the foam and squeeze it against the thumb without launching it; it rises
+/// with the hand and stays there a second later, held by friction and squeeze alone (nothing
+/// fixed touches it).
+#[test]
+fn the_five_centimetre_foam_cube_is_lifted_and_stays() {
+    let mut rig = TableRig::new(IN_HAND, RigCube::foam(0.05), DynamicParams::default()).unwrap();
+    let (fastest, closed, indentation) = close_and_lift(&mut rig);
+    let (lifted, rise) = (rig.grip(), rig.rise());
     eprintln!(
-        "closing: fastest cube {fastest:.3} m/s, {closed:?}; lifted: {lifted:?}, rise {rise:.4} m, hand {:.3}",
-        rig.hand_angle()
+        "closing: fastest {fastest:.3} m/s, {closed:?}, indentation {indentation:.4} m, hand {:.3}; \
+         lifted: {lifted:?}, rise {rise:.4} m, indentation {:.4} m",
+        rig.hand_angle().unwrap(),
+        rig.indentation()
     );
-    assert!(closed.fingers && closed.wrist && closed.squeeze > 0.3, "squeezed: {closed:?}");
-    assert!(fastest < 0.3, "the fingers do not launch the cube: {fastest} m/s");
-    assert!(lifted.holds(), "held after the lift: {lifted:?}");
-    assert!(rise > 0.03, "the cube rose with the hand: {rise} m");
-    rig.run(1.0);
-    let (g, rise) = (rig.grip(), rig.cube_position().z - rig.start.z);
+    assert!(closed.fingers && closed.wrist && (3.0..15.0).contains(&closed.squeeze), "squeezed: {closed:?}");
+    assert!((0.002..=0.0101).contains(&indentation), "the fingers sink into the foam: {indentation} m");
+    assert!(fastest < 0.1, "the fingers do not launch the cube: {fastest} m/s");
+    assert!(lifted.holds() && rise > 0.03, "held after the lift: {lifted:?}, rise {rise} m");
+    rig.run(1.0).unwrap();
+    let (g, rise) = (rig.grip(), rig.rise());
     assert!(g.holds() && rise > 0.03, "and stays: {g:?}, rise {rise} m");
 }
 
-/// The 5 cm foam cube of the experiments, between thumb and fingers: the fingers stop on it
-/// and press with the spring's force (they yield rather than launch it), but it is wider
-/// than the hand's opening (thumb tip to finger tips about 46 mm, NAO_FACTS §5), so the
-/// fingers press on its top and it slips out when the arm rises: a rigid 5 cm cube is not
-/// picked up by this hand (the real foam gives; see `dynamic/hand.rs`).
+/// The same cube, rigid (the foam's give off): the fingers land on its top face, and it stays
+/// on the table when the hand rises — the rigid cube is wider than the hand's opening.
 #[test]
-fn the_five_centimetre_cube_stops_the_fingers_and_slips_out() {
-    let mut rig = Rig::new([0.034, 0.0, -0.030], 0.05, DynamicParams::default());
-    let fastest = rig.close();
-    let closed = rig.grip();
-    let hand = rig.hand_angle();
-    let moved = (rig.cube_position() - rig.start).norm();
-    rig.move_thumb(Vector3::new(0.0, 0.0, 0.05));
-    let rise = rig.cube_position().z - rig.start.z;
+fn a_rigid_five_centimetre_cube_slips_out() {
+    let mut cube = RigCube::foam(0.05);
+    cube.foam.enabled = false;
+    let mut rig = TableRig::new(IN_HAND, cube, DynamicParams::default()).unwrap();
+    let (_, closed, _) = close_and_lift(&mut rig);
+    eprintln!("closed {closed:?}; after the lift {:?}, rise {:.4} m", rig.grip(), rig.rise());
+    assert!(closed.fingers, "the fingers reach it: {closed:?}");
+    assert!(!rig.grip().holds() && rig.rise() < 0.005, "it slipped out: rise {} m", rig.rise());
+}
+
+/// A 2.5 cm foam cube between the thumb and the open fingers is squeezed, lifted and held.
+#[test]
+fn a_small_cube_is_lifted_and_stays() {
+    let mut rig =
+        TableRig::new([0.022, 0.0, -0.031], RigCube::foam(0.025), DynamicParams::default()).unwrap();
+    let (fastest, closed, _) = close_and_lift(&mut rig);
     eprintln!(
-        "fingers stop at {hand:.3}, {closed:?}, fastest {fastest:.3} m/s, moved {moved:.4} m; rise {rise:.4} m"
+        "closing: fastest {fastest:.3} m/s, {closed:?}; lifted {:?} rise {:.4} m",
+        rig.grip(),
+        rig.rise()
     );
-    assert!(hand > 0.2, "the cube stops the fingers: RHand {hand}");
-    assert!(closed.fingers && (1.0..6.0).contains(&closed.squeeze), "the spring presses: {closed:?}");
-    assert!(fastest < 0.1 && moved < 0.005, "not launched: {fastest} m/s, moved {moved} m");
-    assert!(!rig.grip().holds() && rise.abs() < 0.005, "slipped out: rise {rise} m");
+    assert!(closed.fingers && closed.wrist && closed.squeeze > 0.3, "squeezed: {closed:?}");
+    assert!(fastest < 0.3, "not launched: {fastest} m/s");
+    rig.run(1.0).unwrap();
+    assert!(rig.grip().holds() && rig.rise() > 0.03, "held: {:?}, rise {} m", rig.grip(), rig.rise());
+}
+
+/// The hand too high (the cube 37 mm lower in it: its top below the thumb tip): the fingers
+/// close onto its top face only, and it stays on the table.
+#[test]
+fn a_cube_under_a_hand_too_high_is_not_held() {
+    let mut rig = TableRig::new([0.038, 0.0, -0.065], RigCube::foam(0.05), DynamicParams::default()).unwrap();
+    let (_, closed, _) = close_and_lift(&mut rig);
+    eprintln!("closed {closed:?}; lifted {:?}, rise {:.4} m", rig.grip(), rig.rise());
+    assert!(closed.fingers && !closed.wrist, "the fingers press its top, the thumb misses: {closed:?}");
+    assert!(!rig.grip().holds() && rig.rise() < 0.005, "not held: rise {} m", rig.rise());
+}
+
+/// The hand 35 mm to the side of the cube: one finger catches its edge, the thumb misses it.
+#[test]
+fn a_cube_offset_sideways_is_not_held() {
+    let mut rig =
+        TableRig::new([0.038, 0.035, -0.028], RigCube::foam(0.05), DynamicParams::default()).unwrap();
+    close_and_lift(&mut rig);
+    eprintln!("lifted {:?}, rise {:.4} m", rig.grip(), rig.rise());
+    assert!(!rig.grip().holds() && rig.rise() < 0.015, "not held: rise {} m", rig.rise());
 }
 
 /// A cube 8 cm beside the hand: the fingers close fully on nothing, the cube stays.
 #[test]
 fn a_cube_beside_the_hand_is_not_lifted() {
-    let mut rig = Rig::new([0.034, 0.08, -0.030], 0.05, DynamicParams::default());
-    rig.close();
-    let hand = rig.hand_angle();
-    rig.move_thumb(Vector3::new(0.0, 0.0, 0.05));
+    let mut rig =
+        TableRig::new([0.034, 0.08, -0.030], RigCube::foam(0.05), DynamicParams::default()).unwrap();
+    rig.close().unwrap();
+    let hand = rig.hand_angle().unwrap();
+    rig.move_thumb(Vector3::new(0.0, 0.0, 0.05), 1.0).unwrap();
     let moved = (rig.cube_position() - rig.start).norm();
     eprintln!("fingers at {hand:.3}, cube moved {moved:.5} m, {:?}", rig.grip());
     assert!(hand < 0.05, "the fingers close fully: RHand {hand}");
     assert!(!rig.grip().holds() && !rig.grip().fingers && moved < 1e-3, "untouched: moved {moved} m");
+}
+
+/// Frictionless finger and thumb pads (rapier averages with the cube's 0.7): the closing
+/// fingers slide over the foam and push the cube out; it is not lifted.
+#[test]
+fn a_frictionless_hand_drops_the_cube() {
+    let mut p = DynamicParams::default();
+    p.hand.friction = 0.0;
+    let mut rig = TableRig::new(IN_HAND, RigCube::foam(0.05), p).unwrap();
+    close_and_lift(&mut rig);
+    eprintln!("lifted {:?}, rise {:.4} m", rig.grip(), rig.rise());
+    assert!(!rig.grip().holds() && rig.rise() < 0.015, "not held: rise {} m", rig.rise());
+}
+
+/// A weak hand (a finger spring of 0.05 instead of 0.3 N·m/rad) and a hot hand (the motor at
+/// 88 °C, derated by NAOqi's thermal protection to 14 % of its torque) do not squeeze enough:
+/// the cube stays on the table.
+#[test]
+fn a_weak_or_hot_hand_drops_the_cube() {
+    let mut weak = DynamicParams::default();
+    weak.hand.kp = 0.05;
+    let mut rig = TableRig::new(IN_HAND, RigCube::foam(0.05), weak).unwrap();
+    close_and_lift(&mut rig);
+    eprintln!("weak: lifted {:?}, rise {:.4} m", rig.grip(), rig.rise());
+    assert!(!rig.grip().holds() && rig.rise() < 0.02, "weak: not held, rise {} m", rig.rise());
+
+    let mut rig = TableRig::new(IN_HAND, RigCube::foam(0.05), DynamicParams::default()).unwrap();
+    let hand = rig.model.joint("RHand").unwrap();
+    rig.nao.set_temperature(hand, 88.0).unwrap();
+    close_and_lift(&mut rig);
+    eprintln!("hot: lifted {:?}, rise {:.4} m", rig.grip(), rig.rise());
+    assert!(!rig.grip().holds() && rig.rise() < 0.02, "hot: not held, rise {} m", rig.rise());
 }
 
 /// The closed hand sweeps sideways (the shoulder rolls inwards by 0.3 rad, about 7 cm at the
@@ -201,10 +156,10 @@ fn a_cube_beside_the_hand_is_not_lifted() {
 /// not held.
 #[test]
 fn a_sweeping_hand_pushes_a_cube() {
-    let mut rig = Rig::new([0.03, 0.05, -0.03], 0.05, DynamicParams::default());
-    rig.close();
+    let mut rig = TableRig::new([0.03, 0.05, -0.03], RigCube::foam(0.05), DynamicParams::default()).unwrap();
+    rig.close().unwrap();
     let untouched = (rig.cube_position() - rig.start).norm();
-    rig.turn("RShoulderRoll", 0.3);
+    rig.turn("RShoulderRoll", 0.3).unwrap();
     let moved = rig.cube_position() - rig.start;
     eprintln!("before the sweep {untouched:.5} m; swept: moved {moved:.4?}, {:?}", rig.grip());
     assert!(untouched < 1e-3, "the closing hand does not touch it");

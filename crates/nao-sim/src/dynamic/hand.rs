@@ -29,25 +29,39 @@
 //! snapping: a cube is held only by friction and the squeeze, and can be missed, pushed away
 //! or slip out.
 //!
-//! **Measured** (`tests/dynamic_grasp.rs`, `examples/hand_rig.rs`; the robot standing with
-//! its arm forward, a cube on a table in the open hand, defaults):
-//! - the 5 cm cube of the experiments stops the closing fingers at RHand ≈ 0.28, squeezed
-//!   with ≈ 5 N, its largest speed while the fingers close 0.02 m/s (moved 3 mm); but it is
-//!   wider than the hand's opening — from the thumb's front face (x ≈ 8 mm in the gripper
-//!   frame at its tip) to the finger tips' reach (x ≈ 54 mm) there are about 46 mm — so the
-//!   fingers land on its top face, press it down, and it slips out when the hand rises (and
-//!   falls when its table is taken away). With this rigid cube the dynamic hand does not pick
-//!   it up: the real foam gives under the fingers, which is not modelled;
-//! - a 2.5 cm cube between thumb and fingers is squeezed (≈ 0.74 N, its largest speed while
-//!   closing 0.13 m/s), lifted 4.9 cm and held (≈ 0.52 N; 0.82 N before the open-end
-//!   preload, which lands the closing fingers slightly differently) with nothing else
-//!   touching it;
+//! **Foam.** The experiment's cubes are soft foam (thesis §1, §5), and the hand only holds
+//! the 5 cm cube because the foam gives: the cube's collider carries the foam's material and
+//! the world steps with a contact hook that lets a finger, the thumb or the palm sink into it
+//! by a depth that grows with the contact force (a flat punch on soft polyurethane foam,
+//! `[cubes.foam]`), pushing back along the pressing face's normal ([`super::foam`]). This is
+//! the choice over curling phalanges (the body count stays the URDF's) and over a wider
+//! opening: NAO_FACTS §5's ROS finger frames were checked by forward kinematics (fingers
+//! straight at `Hand = 1` reach 92 mm forward of the wrist, the thumb 78 mm), and they do
+//! not give a wider gap than the URDF's boxes.
+//!
+//! **Measured** (`tests/dynamic_grasp.rs`, `examples/hand_rig.rs`; the rig of
+//! [`super::rig`]: the robot standing with its arm forward, a cube on a table in the open
+//! hand, defaults):
+//! - the 5 cm foam cube with its near face at the thumb and its top 3 mm below the gripper
+//!   frame (`hand_rig 38 0 -28`): the fingers stop at RHand ≈ 0.41 on it, squeezing ≈ 9 N
+//!   (the hand motor's 0.292 N·m at ≈ 3 cm), sunk 5 mm into the foam, the cube's largest
+//!   speed while closing 0.05 m/s; lifted 4.4 cm and held 1 s later (squeeze 7.5 N,
+//!   indentation 9 mm) with nothing else touching it; without the table it hangs in the hand.
+//!   The placements that hold it (a grid of 5 mm in the gripper frame): the cube's centre
+//!   32–44 mm ahead of the gripper origin and 20–30 mm below it; lower (the hand too high,
+//!   the thumb tip above the cube's top) the fingers press its top face only and it stays
+//!   on the table; 25 mm or more to the side, a frictionless hand or a finger spring of 0.05
+//!   instead of 0.3 N·m/rad do not lift it; nor does the same cube made rigid (the fingers
+//!   land on its top face: from the thumb's front face to the finger tips' reach there are
+//!   about 46 mm);
+//! - a 2.5 cm foam cube between thumb and fingers is squeezed (≈ 1.1 N), lifted 5 cm and
+//!   held;
 //! - rapier's contact recycling made a held cube drop the moment the hand stopped; the robot
 //!   turns it off while its right hand is closed
 //!   ([`super::DynamicParams::contact_recycling`]).
 //!
 //! Limits: one finger body (the real fingers have three phalanges each that curl around an
-//! object, NAO_FACTS §5); the left hand keeps the URDF's single finger box and the arm's stiff
+//! object, NAO_FACTS §5); the foam's model is one spring per contact patch ([`super::foam`]); the left hand keeps the URDF's single finger box and the arm's stiff
 //! motor (it is the support hand of the bow, §5.4); the grip force of the real hand is not
 //! known (NAO_FACTS §6), so [`HandParams::kp`] is an assumption.
 

@@ -75,9 +75,11 @@
 //! rapier's API is f32 glam; conversions to nalgebra's f64 happen in this module only.
 
 pub mod body;
+pub mod foam;
 pub mod hand;
 pub mod motion;
 pub mod motors;
+pub mod rig;
 pub mod sensors;
 pub mod support;
 pub mod thermal;
@@ -500,16 +502,23 @@ impl DynamicNao {
 
     /// One 10 ms robot cycle: [`DynamicParams::substeps`] physics steps of the whole world,
     /// the motors' setpoints advanced before each, then the sensors read and the fall manager
-    /// updated. The same as [`DynamicNao::before_step`], `world.step()` and
-    /// [`DynamicNao::after_step`] for each substep, then [`DynamicNao::end_cycle`], for an
-    /// owner that needs its own work between the substeps.
+    /// updated. The world steps with the foam cubes' contact hook ([`foam::FoamContacts`]).
+    /// The same as [`DynamicNao::before_step`], `world.step_with_events(&self.contact_hooks(),
+    /// &())` and [`DynamicNao::after_step`] for each substep, then [`DynamicNao::end_cycle`],
+    /// for an owner that needs its own work between the substeps.
     pub fn cycle(&mut self, world: &mut PhysicsWorld) -> Result<(), DynamicError> {
+        let hooks = self.contact_hooks();
         for _ in 0..self.params.substeps() {
             self.before_step(world)?;
-            world.step();
+            world.step_with_events(&hooks, &());
             self.after_step(world);
         }
         self.end_cycle(world)
+    }
+
+    /// The contact hooks the world steps with: the foam cubes' give ([`foam`]).
+    pub fn contact_hooks(&self) -> foam::FoamContacts {
+        foam::FoamContacts { dt: self.params.dt as f32 }
     }
 
     /// Before a physics step: the motors' setpoints advance by one step towards the targets

@@ -248,7 +248,11 @@ impl World {
                 }
             }
         }
-        let materials = Materials { cube_density: params.cubes.density, friction: params.cubes.friction };
+        let materials = Materials {
+            cube_density: params.cubes.density,
+            friction: params.cubes.friction,
+            foam: params.cubes.foam,
+        };
         let mut physics = Physics::new(
             room.half_size,
             room.wall_height,

@@ -217,11 +217,20 @@ pub struct CubeParams {
     pub friction: f64,
     /// Yaw of a cube placed by a trial's set-up, rad (ours: 0.3).
     pub setup_yaw: f64,
+    /// The foam's give under the rigid-body robot's fingers (`[cubes.foam]`; the kinematic
+    /// world's cubes stay rigid; [`crate::dynamic::foam`]).
+    pub foam: crate::dynamic::foam::FoamParams,
 }
 
 impl Default for CubeParams {
     fn default() -> Self {
-        Self { size: 0.05, density: 100.0, friction: 0.7, setup_yaw: 0.3 }
+        Self {
+            size: 0.05,
+            density: 100.0,
+            friction: 0.7,
+            setup_yaw: 0.3,
+            foam: crate::dynamic::foam::FoamParams::default(),
+        }
     }
 }
 
@@ -358,6 +367,7 @@ impl SimParams {
 
     /// Checks every value that must be positive, finite or a probability.
     pub fn validate(&self) -> Result<(), SimParamsError> {
+        self.cubes.foam.validate().map_err(|e| SimParamsError::Dynamic(format!("cubes.{e}")))?;
         self.dynamic.validate().map_err(|e| {
             SimParamsError::Dynamic(match e {
                 crate::dynamic::DynamicError::Param { field, why } => format!("dynamic.{field}: {why}"),
