@@ -159,3 +159,29 @@ fn hot_kneeling_bows() {
         );
     }
 }
+
+/// The kneeling bow (`[play] bow_down` of `assets/postures_dynamic.toml`, the robot on its
+/// shins and left hand), 5 s held, then sitting up (`[play] sit_up`), from 35 °C: the hands'
+/// motors heat only while they drive their fingers; the floor's load on the open left hand
+/// and the right hand's spring held on its stop are carried by the hands' self-locking gears
+/// (`dynamic/thermal.rs`, `ThermalParams::self_locking`), so neither hand gets hot.
+#[test]
+fn the_hands_stay_cool_through_a_kneeling_bow() {
+    let (model, mut world, mut nao) = setup(DynamicParams::default());
+    let play = &motion::dynamic_postures().play;
+    run(&mut nao, &mut world, 1.0);
+    for name in [&play.bow_down, &play.sit_up] {
+        let m = motion::recorded(&model, name, nao.setpoints()).expect("a recorded motion");
+        let hold = if name == &play.bow_down { 5.0 } else { 1.0 };
+        motion::play(&mut world, &mut nao, &m, hold, |_, _| {}).unwrap();
+    }
+    let t = nao.temperatures();
+    let (l, r) = (t[joint(&model, "LHand")], t[joint(&model, "RHand")]);
+    let hottest =
+        model.joints()[t.iter().enumerate().max_by(|a, b| a.1.total_cmp(b.1)).unwrap().0].name.clone();
+    eprintln!(
+        "after the bow and sitting up: LHand {l:.1} °C, RHand {r:.1} °C, hottest {hottest} {:.1} °C",
+        nao.max_temperature()
+    );
+    assert!(l < 45.0 && r < 45.0, "the hands stay cool: LHand {l:.1}, RHand {r:.1} °C");
+}

@@ -124,15 +124,14 @@ pub struct HandParams {
     /// with no force and folded under the floor contact of the kneeling bow (`BowDown` leans
     /// on both hands): the kneeling robot ended 2–4 cm to its right (torso y −0.039 m, seed 3)
     /// and `SitUp` left the thumb at 49 mm (`tests/dynamic_world_motions.rs`). Ours: 0.5
-    /// (0.15 N·m on the stop; seed 3: torso y −0.003 m, thumb 67 mm). Measured, not yet
-    /// robust: seeds 13, 19, 23 and the nominal robot (`variation.enabled = false`) still end
-    /// `SitUp` with the thumb at 44–49 mm, the torso at tilt ≈ 1.19 instead of ≈ 1.13 rad,
-    /// with the hottest motor at 81–87 °C (derated); with the thermal derating off they pass
-    /// (thumb 55–67 mm). The hot motors are the hands' (nominal robot after `SitUp`: LHand
-    /// 81.7 °C, RHand 76.1 °C, LElbowRoll 62.0 °C): their nominal torque is only 0.06 N·m
-    /// ([`super::thermal::ThermalParams::nominal_share`] of 0.292), so the support hand's
-    /// fingers carrying the bow and this spring stalled on its stop heat them within seconds. 1.0 (the stall torque) centres every kneel (13 seeds, y within 7 mm)
-    /// but heats the stalled hand motor faster, and then seed 3 fails too.
+    /// (0.15 N·m on the stop; seed 3: torso y −0.003 m, thumb 67 mm). Measured before the
+    /// hands' gears were self-locking in the heat model: seeds 13, 19, 23 and the nominal
+    /// robot (`variation.enabled = false`) ended `SitUp` with the thumb at 44–49 mm, the torso
+    /// at tilt ≈ 1.19 instead of ≈ 1.13 rad, the hottest motors the hands' (nominal robot:
+    /// LHand 81.7 °C, RHand 76.1 °C, derated): the support hand's fingers carrying the bow and
+    /// this spring stalled on its stop heated them within seconds. Since the hands' loads are
+    /// carried by their self-locking gears ([`super::thermal::ThermalParams::hand_self_locking`])
+    /// they stay at their start temperature through the bow (`tests/dynamic_heat.rs`).
     pub open_preload: f64,
     /// The hand motor's velocity gain, N·m·s/rad. Ours: 0.003, about critical damping of the
     /// 10 g finger body (about 6·10⁻⁶ kg·m² about its hinge) on the spring `kp`.

@@ -40,6 +40,10 @@ struct Motor {
     gains: Option<Gains>,
     /// Nominal (max. continuous) torque, N·m ([`ThermalParams::nominal_torque`]).
     nominal: f64,
+    /// Drives through a self-locking gear ([`ThermalParams::self_locking`]).
+    self_locking: bool,
+    /// The setpoint moved since the last cycle's heating.
+    driven: bool,
     /// Temperature, °C.
     temperature: f64,
     /// The torque the controller commanded over the last cycle, N·m.
@@ -81,6 +85,8 @@ impl Motors {
                 limits: part.limits,
                 gains: None,
                 nominal: thermal.nominal_torque(&j.name, part.effort),
+                self_locking: thermal.self_locking(&j.name),
+                driven: false,
                 temperature: thermal.start_temperature,
                 torque: 0.0,
                 derate: quantised(thermal.derate(thermal.start_temperature)),
@@ -159,6 +165,7 @@ impl Motors {
             let step = (m.target - m.setpoint).clamp(-max, max);
             m.setpoint += step;
             m.velocity = step / dt;
+            m.driven |= step != 0.0;
             let g = m.gains.unwrap_or(Gains { kp, kd, preload: 0.0, open_preload: 0.0 });
             let limit = m.effort * m.stiffness * m.derate;
             let want = [
@@ -189,7 +196,9 @@ impl Motors {
             let g = m.gains.unwrap_or(Gains { kp, kd, preload: 0.0, open_preload: 0.0 });
             let (aim, rate) = (g.aim(m.setpoint), m.velocity * g.scale());
             m.torque = (g.kp * (aim - angle) + g.kd * (rate - velocity)).clamp(-limit, limit);
-            m.temperature = thermal.step(m.temperature, m.torque, m.nominal, dt);
+            let heating = thermal.heating_torque(m.torque, m.driven, m.self_locking);
+            m.driven = false;
+            m.temperature = thermal.step(m.temperature, heating, m.nominal, dt);
             m.derate = quantised(thermal.derate(m.temperature));
         }
     }

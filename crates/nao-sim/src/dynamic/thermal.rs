@@ -29,6 +29,18 @@
 //! linearly to [`ThermalParams::very_hot_derate`] at [`ThermalParams::very_hot`] and to 0 at
 //! [`ThermalParams::critical`]. The temperatures where these statuses begin were not found in
 //! Aldebaran's documentation: they are our assumptions.
+//!
+//! **The hands** (`LHand`, `RHand`) drive their fingers through a 372:1 reduction (NAO_FACTS
+//! §5: motor type 4, reduction 372) that we take as self-locking
+//! ([`ThermalParams::hand_self_locking`]): a load on the fingers — the floor on the open
+//! support hand in the kneeling bow, a held cube pressing the closed fingers open, the finger
+//! spring wound against its stop — is carried by the gear train, not by motor current, and the
+//! motor draws current only while it drives (its setpoint moves). So a hand motor heats with
+//! its commanded torque while it opens or closes (the squeeze it builds, up to its stall
+//! torque) and not while it holds. Before this, the hands' small nominal torque (0.06 N·m,
+//! [`ThermalParams::nominal_share`] of 0.292) made them the hottest motors of the bow within
+//! seconds (`tests/dynamic_heat.rs`, the kneeling bow held 5 s and sitting up, seed 5:
+//! LHand 65.6 °C, RHand 54.1 °C before; see that test for after).
 
 use serde::{Deserialize, Serialize};
 
@@ -83,6 +95,12 @@ pub struct ThermalParams {
     /// Temperature of the "critically hot" status, °C, where the stiffness is set to 0
     /// (`JointStatuses`). Ours (an assumption): 90 °C.
     pub critical: f64,
+    /// The hands' motors drive through a self-locking gear: they heat only while their
+    /// setpoint moves (see the module documentation). Ours (an assumption: the hand's
+    /// back-drivability is not documented; a 372:1 reduction, NAO_FACTS §5, reflects a load of
+    /// the hand's whole 0.292 N·m as 0.8 mN·m at the motor, of the order of a small gearbox's
+    /// own friction): true.
+    pub hand_self_locking: bool,
 }
 
 impl Default for ThermalParams {
@@ -100,6 +118,7 @@ impl Default for ThermalParams {
             very_hot: 80.0,
             very_hot_derate: 0.7,
             critical: 90.0,
+            hand_self_locking: true,
         }
     }
 }
@@ -156,6 +175,23 @@ impl ThermalParams {
             "ShoulderPitch" | "ShoulderRoll" | "ElbowYaw" | "ElbowRoll" => self.nominal_arm,
             _ if name == "HeadYaw" || name == "HeadPitch" => self.nominal_arm,
             _ => (effort * self.nominal_share).max(1e-6),
+        }
+    }
+
+    /// Whether the motor of joint `name` drives through a self-locking gear (the hands, if
+    /// [`ThermalParams::hand_self_locking`]).
+    pub fn self_locking(&self, name: &str) -> bool {
+        self.hand_self_locking && (name == "LHand" || name == "RHand")
+    }
+
+    /// The torque that heats a motor, N·m: the `commanded` one, except for a self-locking
+    /// motor that did not drive (its setpoint did not move) over the cycle, whose load the gear
+    /// carries (0).
+    pub fn heating_torque(&self, commanded: f64, driving: bool, self_locking: bool) -> f64 {
+        if self_locking && !driving {
+            0.0
+        } else {
+            commanded
         }
     }
 
@@ -228,6 +264,10 @@ mod tests {
         assert!((p.nominal_torque("RHipYawPitch", 3.3) - 2.476).abs() < 1e-3);
         assert!((p.nominal_torque("HeadPitch", 1.5) - 0.511).abs() < 1e-3);
         assert!((p.nominal_torque("RHand", 0.292) - 0.292 * p.nominal_share).abs() < 1e-12);
+        assert!(p.self_locking("LHand") && p.self_locking("RHand") && !p.self_locking("RWristYaw"));
+        assert_eq!(p.heating_torque(0.2, false, true), 0.0);
+        assert_eq!(p.heating_torque(0.2, true, true), 0.2);
+        assert_eq!(p.heating_torque(0.2, false, false), 0.2);
         let bad = ThermalParams { critical: p.hot, ..p.clone() };
         assert!(bad.validate().is_err());
         let bad = ThermalParams { time_constant: 0.0, ..p };
