@@ -29,25 +29,39 @@
 //! snapping: a cube is held only by friction and the squeeze, and can be missed, pushed away
 //! or slip out.
 //!
-//! **Measured** (`tests/dynamic_grasp.rs`, `examples/hand_rig.rs`; the robot standing with
-//! its arm forward, a cube on a table in the open hand, defaults):
-//! - the 5 cm cube of the experiments stops the closing fingers at RHand ≈ 0.28, squeezed
-//!   with ≈ 5 N, its largest speed while the fingers close 0.02 m/s (moved 3 mm); but it is
-//!   wider than the hand's opening — from the thumb's front face (x ≈ 8 mm in the gripper
-//!   frame at its tip) to the finger tips' reach (x ≈ 54 mm) there are about 46 mm — so the
-//!   fingers land on its top face, press it down, and it slips out when the hand rises (and
-//!   falls when its table is taken away). With this rigid cube the dynamic hand does not pick
-//!   it up: the real foam gives under the fingers, which is not modelled;
-//! - a 2.5 cm cube between thumb and fingers is squeezed (≈ 0.74 N, its largest speed while
-//!   closing 0.13 m/s), lifted 4.9 cm and held (≈ 0.52 N; 0.82 N before the open-end
-//!   preload, which lands the closing fingers slightly differently) with nothing else
-//!   touching it;
+//! **Foam.** The experiment's cubes are soft foam (thesis §1, §5), and the hand only holds
+//! the 5 cm cube because the foam gives: the cube's collider carries the foam's material and
+//! the world steps with a contact hook that lets a finger, the thumb or the palm sink into it
+//! by a depth that grows with the contact force (a flat punch on soft polyurethane foam,
+//! `[cubes.foam]`), pushing back along the pressing face's normal ([`super::foam`]). This is
+//! the choice over curling phalanges (the body count stays the URDF's) and over a wider
+//! opening: NAO_FACTS §5's ROS finger frames were checked by forward kinematics (fingers
+//! straight at `Hand = 1` reach 92 mm forward of the wrist, the thumb 78 mm), and they do
+//! not give a wider gap than the URDF's boxes.
+//!
+//! **Measured** (`tests/dynamic_grasp.rs`, `examples/hand_rig.rs`; the rig of
+//! [`super::rig`]: the robot standing with its arm forward, a cube on a table in the open
+//! hand, defaults):
+//! - the 5 cm foam cube with its near face at the thumb and its top 3 mm below the gripper
+//!   frame (`hand_rig 38 0 -28`): the fingers stop at RHand ≈ 0.41 on it, squeezing ≈ 9 N
+//!   (the hand motor's 0.292 N·m at ≈ 3 cm), sunk 5 mm into the foam, the cube's largest
+//!   speed while closing 0.05 m/s; lifted 4.4 cm and held 1 s later (squeeze 7.5 N,
+//!   indentation 9 mm) with nothing else touching it; without the table it hangs in the hand.
+//!   The placements that hold it (a grid of 5 mm in the gripper frame): the cube's centre
+//!   32–44 mm ahead of the gripper origin and 20–30 mm below it; lower (the hand too high,
+//!   the thumb tip above the cube's top) the fingers press its top face only and it stays
+//!   on the table; 25 mm or more to the side, a frictionless hand or a finger spring of 0.05
+//!   instead of 0.3 N·m/rad do not lift it; nor does the same cube made rigid (the fingers
+//!   land on its top face: from the thumb's front face to the finger tips' reach there are
+//!   about 46 mm);
+//! - a 2.5 cm foam cube between thumb and fingers is squeezed (≈ 1.1 N), lifted 5 cm and
+//!   held;
 //! - rapier's contact recycling made a held cube drop the moment the hand stopped; the robot
 //!   turns it off while its right hand is closed
 //!   ([`super::DynamicParams::contact_recycling`]).
 //!
 //! Limits: one finger body (the real fingers have three phalanges each that curl around an
-//! object, NAO_FACTS §5); the left hand keeps the URDF's single finger box and the arm's stiff
+//! object, NAO_FACTS §5); the foam's model is one spring per contact patch ([`super::foam`]); the left hand keeps the URDF's single finger box and the arm's stiff
 //! motor (it is the support hand of the bow, §5.4); the grip force of the real hand is not
 //! known (NAO_FACTS §6), so [`HandParams::kp`] is an assumption.
 
@@ -110,15 +124,14 @@ pub struct HandParams {
     /// with no force and folded under the floor contact of the kneeling bow (`BowDown` leans
     /// on both hands): the kneeling robot ended 2–4 cm to its right (torso y −0.039 m, seed 3)
     /// and `SitUp` left the thumb at 49 mm (`tests/dynamic_world_motions.rs`). Ours: 0.5
-    /// (0.15 N·m on the stop; seed 3: torso y −0.003 m, thumb 67 mm). Measured, not yet
-    /// robust: seeds 13, 19, 23 and the nominal robot (`variation.enabled = false`) still end
-    /// `SitUp` with the thumb at 44–49 mm, the torso at tilt ≈ 1.19 instead of ≈ 1.13 rad,
-    /// with the hottest motor at 81–87 °C (derated); with the thermal derating off they pass
-    /// (thumb 55–67 mm). The hot motors are the hands' (nominal robot after `SitUp`: LHand
-    /// 81.7 °C, RHand 76.1 °C, LElbowRoll 62.0 °C): their nominal torque is only 0.06 N·m
-    /// ([`super::thermal::ThermalParams::nominal_share`] of 0.292), so the support hand's
-    /// fingers carrying the bow and this spring stalled on its stop heat them within seconds. 1.0 (the stall torque) centres every kneel (13 seeds, y within 7 mm)
-    /// but heats the stalled hand motor faster, and then seed 3 fails too.
+    /// (0.15 N·m on the stop; seed 3: torso y −0.003 m, thumb 67 mm). Measured before the
+    /// hands' gears were self-locking in the heat model: seeds 13, 19, 23 and the nominal
+    /// robot (`variation.enabled = false`) ended `SitUp` with the thumb at 44–49 mm, the torso
+    /// at tilt ≈ 1.19 instead of ≈ 1.13 rad, the hottest motors the hands' (nominal robot:
+    /// LHand 81.7 °C, RHand 76.1 °C, derated): the support hand's fingers carrying the bow and
+    /// this spring stalled on its stop heated them within seconds. Since the hands' loads are
+    /// carried by their self-locking gears ([`super::thermal::ThermalParams::hand_self_locking`])
+    /// they stay at their start temperature through the bow (`tests/dynamic_heat.rs`).
     pub open_preload: f64,
     /// The hand motor's velocity gain, N·m·s/rad. Ours: 0.003, about critical damping of the
     /// 10 g finger body (about 6·10⁻⁶ kg·m² about its hinge) on the spring `kp`.
