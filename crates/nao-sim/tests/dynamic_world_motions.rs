@@ -143,12 +143,9 @@ fn the_world_robot_kneels_holds_and_moves_its_hand_on_the_motion_plane() {
 }
 
 /// The whole §5.4–5.6 sequence in a dynamic World, then a walk: BowDown → SitUp → StandUp →
-/// 3 s of walking. Known to fail (ignored; see `dynamic/motion/mod.rs`): StandUp from the
-/// kneeling bow does not bring the centre of mass back over the feet, the robot ends in a
-/// tent on its feet and hands (or on its face) and the fall manager reports the fall.
-/// `-- --ignored`.
+/// 3 s of walking: StandUp (`kneel_stand_up`: the right foot, both feet, the frog squat, the
+/// push, the squat, standing) ends standing and the robot walks away.
 #[test]
-#[ignore = "known failure: StandUp from the kneeling bow does not stand"]
 fn the_world_robot_bows_sits_stands_and_walks() {
     let mut w = world(4);
     w.step(1.5);

@@ -1,0 +1,262 @@
+//! Searches the dynamic robot's stand-up from the kneeling bow (issue 12 §3): a seeded
+//! (1+1) evolution strategy (1/5 success rule) over the joint angles and durations of four
+//! keyframes between the kneeling bow and the squat, each candidate simulated in the rigid-body
+//! dynamics from standing: `kneel_down` and `kneel_look` of `assets/postures_dynamic.toml` (the
+//! bow and sit-up the World plays), then the candidate, then `crouch` → `standing` and a 2 s
+//! hold. The cost: a fall (the torso, head or upper arms on the floor, the torso tilted beyond
+//! 1.5 rad) 5, the end tilt from the vertical ×3, the end CoM margin against the feet's polygon
+//! below 1.5 cm ×30, the time with the CoM outside the support polygon ×0.5 per s, the worst
+//! margin below 0 ×5.
+//!
+//! - `standup_search search EVALS SEED [START]`: runs the search from the hand-designed start
+//!   (or a genome file written by an earlier search) and prints the best candidate's keyframes
+//!   as `[keyframes.*]` tables for `assets/postures_dynamic.toml`.
+//! - `standup_search log [MOTION] [TEMP]`: plays the recorded `kneel_down`, `kneel_look` and
+//!   MOTION (default `kneel_stand_up`) with every motor starting at TEMP °C, printing every
+//!   0.1 s the torso tilt, the CoM margin against the support polygon and the loaded links,
+//!   and the stand-up's worst margin and time outside the support.
+use std::collections::BTreeMap;
+
+use nalgebra::{Isometry3, Vector3};
+use nao_sim::dynamic::motion::{self, Motion};
+use nao_sim::dynamic::support::{collider_link, com_margin, support, support_polygon};
+use nao_sim::dynamic::{room_world, DynamicNao, DynamicParams};
+use nao_sim::model::RobotModel;
+use nao_sim::world::standing;
+
+/// Genes of one keyframe: duration, HipYawPitch, hip roll (left +, right −), hip, knee and
+/// ankle pitch left/right, ankle roll (left +, right −), both shoulders' pitch, elbow roll
+/// (left −, right +), head pitch.
+const GENES: [&str; 13] =
+    ["t", "HYP", "HipRoll", "LHP", "RHP", "LKP", "RKP", "LAP", "RAP", "AnkleRoll", "ShP", "ElR", "Head"];
+/// The search's step per gene (× the strategy's σ).
+const SCALE: [f64; 13] = [0.3, 0.15, 0.1, 0.15, 0.15, 0.15, 0.15, 0.15, 0.15, 0.08, 0.25, 0.2, 0.15];
+const K: usize = 4;
+
+/// The hand-designed start: the right foot forward (§5.6), both feet, a frog squat, the push.
+const START: [[f64; 13]; K] = [
+    [1.5, 0.0, 0.0, -1.3, -1.53, 2.0, 2.1, 0.9, -1.0, 0.0, 0.3, 0.4, -0.3],
+    [1.5, 0.0, 0.0, -1.53, -1.53, 2.1, 2.1, -1.0, -1.0, 0.0, 0.3, 0.4, -0.3],
+    [1.5, -0.8, 0.3, -1.53, -1.53, 2.1, 2.1, -1.0, -1.0, 0.0, 0.6, 0.4, 0.0],
+    [1.0, -0.5, 0.2, -1.53, -1.53, 2.05, 2.05, -1.18, -1.18, 0.0, 1.2, 0.4, 0.3],
+];
+
+fn frame(model: &RobotModel, g: &[f64]) -> (f64, BTreeMap<&'static str, f64>) {
+    let mut m = BTreeMap::new();
+    m.insert("LHipYawPitch", g[1]);
+    m.insert("LHipRoll", g[2]);
+    m.insert("RHipRoll", -g[2]);
+    m.insert("LHipPitch", g[3]);
+    m.insert("RHipPitch", g[4]);
+    m.insert("LKneePitch", g[5]);
+    m.insert("RKneePitch", g[6]);
+    m.insert("LAnklePitch", g[7]);
+    m.insert("RAnklePitch", g[8]);
+    m.insert("LAnkleRoll", g[9]);
+    m.insert("RAnkleRoll", -g[9]);
+    m.insert("LShoulderPitch", g[10]);
+    m.insert("RShoulderPitch", g[10]);
+    m.insert("LElbowRoll", -g[11]);
+    m.insert("RElbowRoll", g[11]);
+    m.insert("HeadPitch", g[12]);
+    for (j, v) in m.iter_mut() {
+        let (lo, hi) = model.limits(j).unwrap();
+        *v = v.clamp(lo, hi);
+    }
+    (g[0].clamp(0.3, 3.0), m)
+}
+
+fn angles(model: &RobotModel, joints: &BTreeMap<&'static str, f64>) -> Vec<f64> {
+    let mut q = standing(model);
+    for (j, v) in joints {
+        q[model.joint(j).unwrap()] = *v;
+    }
+    q
+}
+
+/// What a stand-up did.
+#[derive(Debug, Default)]
+struct Outcome {
+    fell: bool,
+    worst: f64,
+    outside_s: f64,
+    end_tilt: f64,
+    feet_margin: f64,
+    cost: f64,
+}
+
+/// Plays bow, sit-up and `up` (keyframes after `kneel_look`) on a fresh robot; `print` logs
+/// every 0.1 s of the stand-up.
+fn run(model: &RobotModel, up: &[(f64, Vec<f64>)], temp: f64, print: bool) -> Outcome {
+    let mut params = DynamicParams::default();
+    params.thermal.start_temperature = temp;
+    let mut world = room_world(&params, 2.0).unwrap();
+    let q = standing(model);
+    let mut nao = DynamicNao::insert(&mut world, model, params, &q, &Isometry3::identity(), 1).unwrap();
+    nao.set_fall_manager(false);
+    motion::play(&mut world, &mut nao, &Motion::new(q.clone(), vec![]), 1.0, |_, _| {}).unwrap();
+    for name in ["kneel_down", "kneel_look"] {
+        let m = motion::recorded(model, name, nao.setpoints()).unwrap();
+        motion::play(&mut world, &mut nao, &m, 0.5, |_, _| {}).unwrap();
+    }
+    let bad: Vec<usize> =
+        ["torso", "Head", "Neck", "LBicep", "RBicep", "LShoulder", "RShoulder", "LPelvis", "RPelvis"]
+            .iter()
+            .map(|n| model.link(n).unwrap())
+            .collect();
+    let feet: Vec<usize> = ["l_ankle", "r_ankle"].iter().map(|n| model.link(n).unwrap()).collect();
+    let link_of: std::collections::HashMap<_, usize> =
+        nao.bodies().colliders().iter().map(|&c| (c, collider_link(&world, &nao, c).unwrap())).collect();
+    let mut frames = up.to_vec();
+    frames.push((1.5, motion::keyframe(model, "crouch").unwrap()));
+    frames.push((2.0, motion::keyframe(model, "standing").unwrap()));
+    let m = Motion::new(nao.setpoints(), frames);
+    let mut o = Outcome { worst: f64::INFINITY, ..Outcome::default() };
+    let dt = nao.params().cycle;
+    let mut last = None;
+    motion::play(&mut world, &mut nao, &m, 2.0, |t, s| {
+        if s.margin < 0.0 {
+            o.outside_s += dt;
+        }
+        o.worst = o.worst.min(s.margin);
+        for c in &s.contacts {
+            if bad.contains(&link_of[&c.collider]) {
+                o.fell = true;
+            }
+        }
+        last = Some(s.clone());
+        if print && (t / dt).round() as usize % 10 == 0 {
+            let mut loads: BTreeMap<String, f64> = BTreeMap::new();
+            for c in &s.contacts {
+                let l = link_of[&c.collider];
+                *loads.entry(model.links()[l].name.clone()).or_default() += c.force;
+            }
+            let l: Vec<String> = loads.iter().map(|(k, v)| format!("{k}:{v:.0}")).collect();
+            println!("{t:5.2} margin {:+.4} com ({:+.3},{:+.3}) {}", s.margin, s.com.x, s.com.y, l.join(" "));
+        }
+    })
+    .unwrap();
+    let p = nao.torso_pose(&world).unwrap();
+    o.end_tilt = (p.rotation * Vector3::z()).z.clamp(-1.0, 1.0).acos();
+    o.fell |= o.end_tilt > 0.75;
+    let s = last.unwrap();
+    let pts: Vec<_> = s
+        .contacts
+        .iter()
+        .filter(|c| feet.contains(&link_of[&c.collider]))
+        .map(|c| nalgebra::Point2::new(c.point.x, c.point.y))
+        .collect();
+    o.feet_margin = com_margin(&support_polygon(&pts), nalgebra::Point2::new(s.com.x, s.com.y)).max(-0.5);
+    o.cost = 5.0 * f64::from(o.fell as u8)
+        + 3.0 * o.end_tilt
+        + 30.0 * (0.015 - o.feet_margin).max(0.0)
+        + 0.5 * o.outside_s
+        + 5.0 * (-o.worst).clamp(0.0, 0.5);
+    o
+}
+
+fn frames_of(model: &RobotModel, x: &[f64]) -> Vec<(f64, Vec<f64>)> {
+    x.chunks(13)
+        .map(|g| {
+            let (t, m) = frame(model, g);
+            (t, angles(model, &m))
+        })
+        .collect()
+}
+
+/// A seeded xorshift with Box–Muller normals.
+struct Rng(u64);
+impl Rng {
+    fn uniform(&mut self) -> f64 {
+        self.0 ^= self.0 << 13;
+        self.0 ^= self.0 >> 7;
+        self.0 ^= self.0 << 17;
+        (self.0 >> 11) as f64 / (1u64 << 53) as f64
+    }
+    fn normal(&mut self) -> f64 {
+        let (u, v) = (self.uniform().max(1e-12), self.uniform());
+        (-2.0 * u.ln()).sqrt() * (std::f64::consts::TAU * v).cos()
+    }
+}
+
+fn print_toml(model: &RobotModel, x: &[f64]) {
+    for (k, g) in x.chunks(13).enumerate() {
+        let (t, m) = frame(model, g);
+        println!("# t = {t:.2}\n[keyframes.su_{}]", k + 1);
+        for (j, v) in &m {
+            println!("{j} = {v:.3}");
+        }
+    }
+    println!("genome: {:?}", x.iter().map(|v| (v * 1000.0).round() / 1000.0).collect::<Vec<_>>());
+}
+
+fn main() {
+    let args: Vec<String> = std::env::args().collect();
+    let model = RobotModel::nao_v33();
+    match args.get(1).map(String::as_str) {
+        Some("search") => {
+            let evals: usize = args.get(2).and_then(|s| s.parse().ok()).unwrap_or(200);
+            let seed: u64 = args.get(3).and_then(|s| s.parse().ok()).unwrap_or(1);
+            let mut x: Vec<f64> = match args.get(4) {
+                Some(f) => std::fs::read_to_string(f)
+                    .unwrap()
+                    .split(|c: char| !(c.is_ascii_digit() || c == '.' || c == '-'))
+                    .filter_map(|s| s.parse().ok())
+                    .collect(),
+                None => START.iter().flatten().copied().collect(),
+            };
+            let scale: Vec<f64> = (0..x.len()).map(|i| SCALE[i % 13]).collect();
+            let mut rng = Rng(seed.wrapping_mul(0x9E37_79B9_7F4A_7C15) | 1);
+            let mut best = run(&model, &frames_of(&model, &x), 35.0, false);
+            println!("start: {best:?}");
+            let mut sigma = 1.0;
+            for e in 0..evals {
+                let y: Vec<f64> = x.iter().zip(&scale).map(|(v, s)| v + sigma * s * rng.normal()).collect();
+                let o = run(&model, &frames_of(&model, &y), 35.0, false);
+                if o.cost < best.cost {
+                    x = y;
+                    best = o;
+                    sigma = (sigma * 1.5).min(2.0);
+                    println!("eval {e}: σ {sigma:.2} {best:?}");
+                    println!(
+                        "genome: {:?}",
+                        x.iter().map(|v| (v * 1000.0).round() / 1000.0).collect::<Vec<_>>()
+                    );
+                } else {
+                    sigma = (sigma * 1.5f64.powf(-0.25)).max(0.05);
+                }
+            }
+            println!("best: {best:?}");
+            print_toml(&model, &x);
+        }
+        Some("genome") => {
+            // log a genome file's candidate
+            let text = std::fs::read_to_string(args.get(2).expect("genome FILE")).unwrap();
+            let x: Vec<f64> = text
+                .split(|c: char| !(c.is_ascii_digit() || c == '.' || c == '-'))
+                .filter_map(|s| s.parse().ok())
+                .collect();
+            let temp: f64 = args.get(3).and_then(|s| s.parse().ok()).unwrap_or(35.0);
+            let o = run(&model, &frames_of(&model, &x), temp, true);
+            println!("genome at {temp} °C: {o:?}");
+            print_toml(&model, &x);
+        }
+        Some("log") => {
+            let name = args.get(2).map(String::as_str).unwrap_or("kneel_stand_up");
+            let temp: f64 = args.get(3).and_then(|s| s.parse().ok()).unwrap_or(35.0);
+            let frames = motion::motion_frames(name).expect("no such motion");
+            // the recorded motion minus its last two keyframes if they are crouch → standing
+            let mut up: Vec<(f64, Vec<f64>)> =
+                frames.iter().map(|(t, n)| (*t, motion::keyframe(&model, n).unwrap())).collect();
+            if frames.len() >= 2
+                && frames[frames.len() - 2].1 == "crouch"
+                && frames[frames.len() - 1].1 == "standing"
+            {
+                up.truncate(up.len() - 2);
+            }
+            let o = run(&model, &up, temp, true);
+            println!("{name} at {temp} °C: {o:?}");
+        }
+        _ => eprintln!("standup_search search EVALS SEED [GENOME_FILE] | log [MOTION] [TEMP]"),
+    }
+}
