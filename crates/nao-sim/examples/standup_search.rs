@@ -23,6 +23,7 @@ use nao_sim::dynamic::support::{collider_link, com_margin, support, support_poly
 use nao_sim::dynamic::{room_world, DynamicNao, DynamicParams};
 use nao_sim::model::RobotModel;
 use nao_sim::world::standing;
+use nao_sim::world::variation::{RobotVariation, VariationParams};
 
 /// Genes of one keyframe: duration, HipYawPitch, hip roll (left +, right −), hip, knee and
 /// ankle pitch left/right, ankle roll (left +, right −), both shoulders' pitch, elbow roll
@@ -31,7 +32,7 @@ const GENES: [&str; 13] =
     ["t", "HYP", "HipRoll", "LHP", "RHP", "LKP", "RKP", "LAP", "RAP", "AnkleRoll", "ShP", "ElR", "Head"];
 /// The search's step per gene (× the strategy's σ).
 const SCALE: [f64; 13] = [0.3, 0.15, 0.1, 0.15, 0.15, 0.15, 0.15, 0.15, 0.15, 0.08, 0.25, 0.2, 0.15];
-const K: usize = 4;
+const K: usize = 5;
 
 /// The hand-designed start: the right foot forward (§5.6), both feet, a frog squat, the push.
 const START: [[f64; 13]; K] = [
@@ -39,6 +40,7 @@ const START: [[f64; 13]; K] = [
     [1.5, 0.0, 0.0, -1.53, -1.53, 2.1, 2.1, -1.0, -1.0, 0.0, 0.3, 0.4, -0.3],
     [1.5, -0.8, 0.3, -1.53, -1.53, 2.1, 2.1, -1.0, -1.0, 0.0, 0.6, 0.4, 0.0],
     [1.0, -0.5, 0.2, -1.53, -1.53, 2.05, 2.05, -1.18, -1.18, 0.0, 1.2, 0.4, 0.3],
+    [0.8, -0.5, 0.2, -1.53, -1.53, 2.05, 2.05, -1.18, -1.18, 0.0, 1.2, 0.4, 0.3],
 ];
 
 fn frame(model: &RobotModel, g: &[f64]) -> (f64, BTreeMap<&'static str, f64>) {
@@ -78,6 +80,7 @@ fn angles(model: &RobotModel, joints: &BTreeMap<&'static str, f64>) -> Vec<f64> 
 #[derive(Debug, Default)]
 struct Outcome {
     fell: bool,
+    max_tilt: f64,
     worst: f64,
     outside_s: f64,
     end_tilt: f64,
@@ -87,18 +90,69 @@ struct Outcome {
 
 /// Plays bow, sit-up and `up` (keyframes after `kneel_look`) on a fresh robot; `print` logs
 /// every 0.1 s of the stand-up.
-fn run(model: &RobotModel, up: &[(f64, Vec<f64>)], temp: f64, print: bool) -> Outcome {
+/// `draw` 0: the nominal robot; 1..=1000 as `tests/dynamic_motions.rs` draws it: the starting
+/// joints uniform ±0.01 rad around standing and each motion's durations scaled by 1 ± 2 %
+/// (ChaCha8 seeded by `draw`); above 1000 the robot of World seed `draw − 1000`
+/// ([`RobotVariation::draw`]: its link lengths and encoder offsets).
+fn run(
+    nominal: &RobotModel,
+    up: &[(f64, Vec<f64>)],
+    temp: f64,
+    variant: usize,
+    draw: u64,
+    print: bool,
+) -> Outcome {
+    use rand::{Rng, SeedableRng};
+    let var = if draw > 1000 {
+        RobotVariation::draw(nominal, &VariationParams::default(), false, 0.01, draw - 1000)
+    } else {
+        RobotVariation::nominal(nominal)
+    };
+    let model = &var.model;
+    // the World aims each joint at its target less the encoder's offset
+    let off = var.joint_offsets.clone();
+    let aim = move |q: Vec<f64>| -> Vec<f64> { q.iter().zip(&off).map(|(a, o)| a - o).collect() };
+    let draw = if draw > 1000 { 0 } else { draw };
+    let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(draw);
     let mut params = DynamicParams::default();
     params.thermal.start_temperature = temp;
     let mut world = room_world(&params, 2.0).unwrap();
-    let q = standing(model);
-    let mut nao = DynamicNao::insert(&mut world, model, params, &q, &Isometry3::identity(), 1).unwrap();
+    let mut q = standing(model);
+    let mut scale = [1.0; 3];
+    if draw > 0 {
+        q.iter_mut().for_each(|v| *v += rng.random_range(-0.01..0.01));
+        scale.iter_mut().for_each(|v| *v += rng.random_range(-0.02..0.02));
+    }
+    let scaled = |name: &str, k: usize, from: Vec<f64>| {
+        let f = motion::motion_frames(name).unwrap();
+        Motion::new(
+            from,
+            f.iter().map(|(t, n)| (t * scale[k], aim(motion::keyframe(model, n).unwrap()))).collect(),
+        )
+    };
+    let mut nao =
+        DynamicNao::insert(&mut world, model, params, &q, &Isometry3::identity(), draw.max(1)).unwrap();
     nao.set_fall_manager(false);
     motion::play(&mut world, &mut nao, &Motion::new(q.clone(), vec![]), 1.0, |_, _| {}).unwrap();
-    for name in ["kneel_down", "kneel_look"] {
-        let m = motion::recorded(model, name, nao.setpoints()).unwrap();
-        motion::play(&mut world, &mut nao, &m, 0.5, |_, _| {}).unwrap();
+    let m = scaled("kneel_down", 0, nao.setpoints());
+    motion::play(&mut world, &mut nao, &m, 1.0, |_, _| {}).unwrap();
+    if variant == 1 {
+        // as after a grasp: the support arm lifted (the robot tips forward), the right arm
+        // reaching forward with the hand closed, held 2 s
+        let mut q = motion::keyframe(model, "kneeling_bowed").unwrap();
+        for (j, v) in [
+            ("LShoulderPitch", env_or("GRASP_LSP", -0.1)),
+            ("RShoulderPitch", env_or("GRASP_RSP", 0.0)),
+            ("RElbowRoll", 0.3),
+            ("RHand", 0.0),
+        ] {
+            q[model.joint(j).unwrap()] = v;
+        }
+        let grasp = Motion::new(nao.setpoints(), vec![(1.0, aim(q))]);
+        motion::play(&mut world, &mut nao, &grasp, 2.0, |_, _| {}).unwrap();
     }
+    let m = scaled("kneel_look", 1, nao.setpoints());
+    motion::play(&mut world, &mut nao, &m, 1.0, |_, _| {}).unwrap();
     let bad: Vec<usize> =
         ["torso", "Head", "Neck", "LBicep", "RBicep", "LShoulder", "RShoulder", "LPelvis", "RPelvis"]
             .iter()
@@ -107,14 +161,21 @@ fn run(model: &RobotModel, up: &[(f64, Vec<f64>)], temp: f64, print: bool) -> Ou
     let feet: Vec<usize> = ["l_ankle", "r_ankle"].iter().map(|n| model.link(n).unwrap()).collect();
     let link_of: std::collections::HashMap<_, usize> =
         nao.bodies().colliders().iter().map(|&c| (c, collider_link(&world, &nao, c).unwrap())).collect();
-    let mut frames = up.to_vec();
-    frames.push((1.5, motion::keyframe(model, "crouch").unwrap()));
-    frames.push((2.0, motion::keyframe(model, "standing").unwrap()));
+    let mut frames: Vec<(f64, Vec<f64>)> = up.iter().map(|(t, q)| (t * scale[2], aim(q.clone()))).collect();
+    frames.push((1.5 * scale[2], aim(motion::keyframe(model, "crouch").unwrap())));
+    frames.push((2.0 * scale[2], aim(motion::keyframe(model, "standing").unwrap())));
     let m = Motion::new(nao.setpoints(), frames);
     let mut o = Outcome { worst: f64::INFINITY, ..Outcome::default() };
     let dt = nao.params().cycle;
     let mut last = None;
-    motion::play(&mut world, &mut nao, &m, 2.0, |t, s| {
+    let n = ((m.duration() + 2.0) / dt).round() as usize;
+    for k in 1..=n {
+        let t = k as f64 * dt;
+        nao.set_targets(&m.targets(t)).unwrap();
+        nao.cycle(&mut world).unwrap();
+        let s = support(&world, &nao).unwrap();
+        let p = nao.torso_pose(&world).unwrap();
+        o.max_tilt = o.max_tilt.max((p.rotation * Vector3::z()).z.clamp(-1.0, 1.0).acos());
         if s.margin < 0.0 {
             o.outside_s += dt;
         }
@@ -132,10 +193,16 @@ fn run(model: &RobotModel, up: &[(f64, Vec<f64>)], temp: f64, print: bool) -> Ou
                 *loads.entry(model.links()[l].name.clone()).or_default() += c.force;
             }
             let l: Vec<String> = loads.iter().map(|(k, v)| format!("{k}:{v:.0}")).collect();
-            println!("{t:5.2} margin {:+.4} com ({:+.3},{:+.3}) {}", s.margin, s.com.x, s.com.y, l.join(" "));
+            println!(
+                "{t:5.2} tilt {:.3} margin {:+.4} com ({:+.3},{:+.3}) {}",
+                (p.rotation * Vector3::z()).z.clamp(-1.0, 1.0).acos(),
+                s.margin,
+                s.com.x,
+                s.com.y,
+                l.join(" ")
+            );
         }
-    })
-    .unwrap();
+    }
     let p = nao.torso_pose(&world).unwrap();
     o.end_tilt = (p.rotation * Vector3::z()).z.clamp(-1.0, 1.0).acos();
     o.fell |= o.end_tilt > 0.75;
@@ -151,8 +218,13 @@ fn run(model: &RobotModel, up: &[(f64, Vec<f64>)], temp: f64, print: bool) -> Ou
         + 3.0 * o.end_tilt
         + 30.0 * (0.015 - o.feet_margin).max(0.0)
         + 0.5 * o.outside_s
-        + 5.0 * (-o.worst).clamp(0.0, 0.5);
+        + 5.0 * (-o.worst).clamp(0.0, 0.5)
+        + 20.0 * (o.max_tilt - 1.2).max(0.0);
     o
+}
+
+fn env_or(name: &str, default: f64) -> f64 {
+    std::env::var(name).ok().and_then(|s| s.parse().ok()).unwrap_or(default)
 }
 
 fn frames_of(model: &RobotModel, x: &[f64]) -> Vec<(f64, Vec<f64>)> {
@@ -197,6 +269,7 @@ fn main() {
         Some("search") => {
             let evals: usize = args.get(2).and_then(|s| s.parse().ok()).unwrap_or(200);
             let seed: u64 = args.get(3).and_then(|s| s.parse().ok()).unwrap_or(1);
+            let draws: u64 = std::env::var("DRAWS").ok().and_then(|s| s.parse().ok()).unwrap_or(3);
             let mut x: Vec<f64> = match args.get(4) {
                 Some(f) => std::fs::read_to_string(f)
                     .unwrap()
@@ -205,15 +278,32 @@ fn main() {
                     .collect(),
                 None => START.iter().flatten().copied().collect(),
             };
-            let scale: Vec<f64> = (0..x.len()).map(|i| SCALE[i % 13]).collect();
+            // FROM=k: keep the first k keyframes as they are, search the rest
+            let from: usize = std::env::var("FROM").ok().and_then(|s| s.parse().ok()).unwrap_or(0);
+            let scale: Vec<f64> =
+                (0..x.len()).map(|i| if i / 13 < from { 0.0 } else { SCALE[i % 13] }).collect();
             let mut rng = Rng(seed.wrapping_mul(0x9E37_79B9_7F4A_7C15) | 1);
-            let mut best = run(&model, &frames_of(&model, &x), 35.0, false);
+            let eval = |x: &[f64]| {
+                let f = frames_of(&model, x);
+                // the worst of the nominal robot after a grasp and `draws` drawn robots
+                let mut w = run(&model, &f, 35.0, 1, 1003, false);
+                for (v, d) in [(1, 1005)].into_iter().chain((1..=draws).map(|d| (0, d))) {
+                    let o = run(&model, &f, 35.0, v, d, false);
+                    if o.cost > w.cost {
+                        w = o;
+                    }
+                }
+                w
+            };
+            let mut best = eval(&x);
+            let mut stuck = 0;
             println!("start: {best:?}");
             let mut sigma = 1.0;
             for e in 0..evals {
                 let y: Vec<f64> = x.iter().zip(&scale).map(|(v, s)| v + sigma * s * rng.normal()).collect();
-                let o = run(&model, &frames_of(&model, &y), 35.0, false);
+                let o = eval(&y);
                 if o.cost < best.cost {
+                    stuck = 0;
                     x = y;
                     best = o;
                     sigma = (sigma * 1.5).min(2.0);
@@ -224,6 +314,11 @@ fn main() {
                     );
                 } else {
                     sigma = (sigma * 1.5f64.powf(-0.25)).max(0.05);
+                    stuck += 1;
+                    if stuck == 40 {
+                        // restart the step size
+                        (sigma, stuck) = (0.6, 0);
+                    }
                 }
             }
             println!("best: {best:?}");
@@ -237,13 +332,17 @@ fn main() {
                 .filter_map(|s| s.parse().ok())
                 .collect();
             let temp: f64 = args.get(3).and_then(|s| s.parse().ok()).unwrap_or(35.0);
-            let o = run(&model, &frames_of(&model, &x), temp, true);
+            let variant: usize = args.get(4).and_then(|s| s.parse().ok()).unwrap_or(0);
+            let draw: u64 = args.get(5).and_then(|s| s.parse().ok()).unwrap_or(0);
+            let o = run(&model, &frames_of(&model, &x), temp, variant, draw, true);
             println!("genome at {temp} °C: {o:?}");
             print_toml(&model, &x);
         }
         Some("log") => {
             let name = args.get(2).map(String::as_str).unwrap_or("kneel_stand_up");
             let temp: f64 = args.get(3).and_then(|s| s.parse().ok()).unwrap_or(35.0);
+            let variant: usize = args.get(4).and_then(|s| s.parse().ok()).unwrap_or(0);
+            let draw: u64 = args.get(5).and_then(|s| s.parse().ok()).unwrap_or(0);
             let frames = motion::motion_frames(name).expect("no such motion");
             // the recorded motion minus its last two keyframes if they are crouch → standing
             let mut up: Vec<(f64, Vec<f64>)> =
@@ -254,7 +353,7 @@ fn main() {
             {
                 up.truncate(up.len() - 2);
             }
-            let o = run(&model, &up, temp, true);
+            let o = run(&model, &up, temp, variant, draw, true);
             println!("{name} at {temp} °C: {o:?}");
         }
         _ => eprintln!("standup_search search EVALS SEED [GENOME_FILE] | log [MOTION] [TEMP]"),

@@ -6,7 +6,7 @@
 
 use nalgebra::Isometry3;
 use nao_sim::dynamic::motion::{self, bowed_report, bowed_report_in, Motion};
-use nao_sim::dynamic::support::{collider_link, Support};
+use nao_sim::dynamic::support::{collider_link, support, Support};
 use nao_sim::dynamic::{room_world, DynamicNao, DynamicParams};
 use nao_sim::model::RobotModel;
 use nao_sim::world::standing;
@@ -370,31 +370,182 @@ fn kneels_and_sits_up_to_look_at_the_hand() {
     assert!(rep.thumb_pixel.is_some(), "the thumb is out of view: {rep:?}");
 }
 
-/// Standing up from the kneeling bow (after sitting up, `kneel_look`), as designed so far
-/// (`kneel_stand_up`). Known to fail (ignored; see `dynamic/motion/mod.rs`): back to the bow,
-/// one knee up (the right foot, then the left) plants both feet with the hands still down, but
-/// the CoM stays 3 cm beyond the toes with the torso tilted 1.3 rad, and standing up the head
-/// hits the floor. `-- --ignored`.
-#[test]
-#[ignore = "known failure: the robot falls forward standing up from the kneeling bow"]
-fn kneeling_bow_sit_up_stand_up() {
-    let mut r = setup(7, None);
-    let start = r.nao.torso_pose(&r.world).unwrap();
-    let m = motion::kneel_down(&r.model, r.nao.setpoints());
-    let bow = phase(&mut r, &m, 5.0, 0.0);
-    let m = motion::recorded(&r.model, "kneel_look", r.nao.setpoints()).unwrap();
-    let sit = phase(&mut r, &m, 1.0, 0.0);
-    let m = motion::recorded(&r.model, "kneel_stand_up", r.nao.setpoints()).unwrap();
-    let up = phase(&mut r, &m, 1.0, 0.0);
-    let (sb, ss, su) = (kneeling_allowed(&bow), kneeling_allowed(&sit), kneeling_allowed(&up));
-    eprintln!(
-        "kneel {:.4} stray {sb:?}; sit {:.4} stray {ss:?}; up {:.4} at {:.2} s stray {su:?}",
-        bow.worst, sit.worst, up.worst, up.worst_at
+/// One seeded robot draw (§5.4–5.6 on the rigid body): the starting joint angles uniform
+/// ±0.01 rad around standing and every recorded motion's durations scaled by 1 ± 2 %, the
+/// motors starting at `temperature` °C.
+struct Draw {
+    seed: u64,
+    temperature: f64,
+}
+
+/// What bow → sit-up → stand-up did on one draw.
+#[derive(Debug)]
+#[allow(dead_code)] // worst and outside_s are logged through Debug
+struct StandUp {
+    /// Through the stand-up: the worst CoM margin against the support polygon, m, and the time
+    /// with the CoM outside it, s.
+    worst: f64,
+    outside_s: f64,
+    /// The largest torso tilt from the vertical through the stand-up, rad.
+    max_tilt: f64,
+    /// Links other than the feet, shins, thighs and arms below the elbow that touched the floor.
+    stray: Vec<String>,
+    /// At the end (1 s after the motion): the torso tilt, rad, and the CoM margin against the
+    /// feet's contacts alone, m.
+    end_tilt: f64,
+    feet_margin: f64,
+}
+
+impl StandUp {
+    /// On its feet and upright: nothing but the allowed links touched the floor, the torso
+    /// within 0.1 rad of the vertical and the CoM ≥ 1 cm inside the feet.
+    fn stood(&self) -> bool {
+        self.stray.is_empty() && self.end_tilt < 0.1 && self.feet_margin > 0.01
+    }
+}
+
+fn recorded_scaled(r: &Run, name: &str, scale: f64) -> Motion {
+    let m = motion::motion_frames(name).unwrap();
+    let frames = m.iter().map(|(t, n)| (t * scale, motion::keyframe(&r.model, n).unwrap())).collect();
+    Motion::new(r.nao.setpoints(), frames)
+}
+
+/// A fresh robot of a draw, standing 1 s.
+fn draw_robot(d: &Draw) -> (Run, rand_chacha::ChaCha8Rng) {
+    use rand::{Rng, SeedableRng};
+    let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(d.seed);
+    let model = RobotModel::nao_v33();
+    let q0: Vec<f64> = standing(&model).iter().map(|v| v + rng.random_range(-0.01..0.01)).collect();
+    let mut params = DynamicParams::default();
+    params.thermal.start_temperature = d.temperature;
+    let mut world = room_world(&params, 2.0).unwrap();
+    let mut nao =
+        DynamicNao::insert(&mut world, &model, params, &q0, &Isometry3::identity(), d.seed).unwrap();
+    nao.set_fall_manager(false);
+    motion::play(&mut world, &mut nao, &Motion::new(q0, vec![]), 1.0, |_, _| {}).unwrap();
+    (Run { model, world, nao }, rng)
+}
+
+/// Plays the World's BowDown, SitUp and StandUp (`[play]` of `assets/postures_dynamic.toml`)
+/// on a draw, skipping the stand-up's keyframes named in `skip`.
+fn bow_sit_stand(d: &Draw, skip: &[&str]) -> StandUp {
+    let (mut r, mut rng) = draw_robot(d);
+    cycle(&mut r, &mut rng, skip)
+}
+
+/// One bow → sit-up → stand-up of a standing robot, the durations scaled by 1 ± 2 %, then 1 s
+/// standing.
+fn cycle(r: &mut Run, rng: &mut rand_chacha::ChaCha8Rng, skip: &[&str]) -> StandUp {
+    use rand::Rng;
+    let play = &motion::dynamic_postures().play;
+    for name in [&play.bow_down, &play.sit_up] {
+        let m = recorded_scaled(r, name, 1.0 + rng.random_range(-0.02..0.02));
+        phase(r, &m, 1.0, 0.0);
+    }
+    let scale = 1.0 + rng.random_range(-0.02..0.02);
+    let frames: Vec<(f64, Vec<f64>)> = motion::motion_frames(&play.stand_up)
+        .unwrap()
+        .iter()
+        .filter(|(_, n)| !skip.contains(n))
+        .map(|(t, n)| (t * scale, motion::keyframe(&r.model, n).unwrap()))
+        .collect();
+    let m = Motion::new(r.nao.setpoints(), frames);
+    let allowed: Vec<usize> = SUPPORT_LINKS
+        .iter()
+        .chain(&["LTibia", "RTibia", "LThigh", "RThigh"])
+        .map(|n| r.model.link(n).unwrap())
+        .collect();
+    let (mut worst, mut outside, mut max_tilt) = (f64::INFINITY, 0usize, 0.0f64);
+    let mut stray = Vec::new();
+    let mut last = None;
+    let dt = r.nao.params().cycle;
+    let Run { model, world, nao } = r;
+    for k in 1..=((m.duration() + 1.0) / dt).round() as usize {
+        nao.set_targets(&m.targets(k as f64 * dt)).unwrap();
+        nao.cycle(world).unwrap();
+        let s = support(world, nao).unwrap();
+        worst = worst.min(s.margin);
+        outside += usize::from(s.margin <= 0.0);
+        let pose = nao.torso_pose(world).unwrap();
+        max_tilt = max_tilt.max((pose.rotation * nalgebra::Vector3::z()).z.clamp(-1.0, 1.0).acos());
+        for c in &s.contacts {
+            let l = collider_link(world, nao, c.collider).unwrap();
+            if !allowed.contains(&l) {
+                stray.push(model.links()[l].name.clone());
+            }
+        }
+        last = Some(s);
+    }
+    stray.sort();
+    stray.dedup();
+    let s = last.unwrap();
+    let pose = nao.torso_pose(world).unwrap();
+    let feet: Vec<usize> = ["l_ankle", "r_ankle"].iter().map(|n| model.link(n).unwrap()).collect();
+    let pts: Vec<nalgebra::Point2<f64>> = s
+        .contacts
+        .iter()
+        .filter(|c| collider_link(world, nao, c.collider).is_some_and(|l| feet.contains(&l)))
+        .map(|c| nalgebra::Point2::new(c.point.x, c.point.y))
+        .collect();
+    let feet_margin = nao_sim::dynamic::support::com_margin(
+        &nao_sim::dynamic::support::support_polygon(&pts),
+        nalgebra::Point2::new(s.com.x, s.com.y),
     );
-    let end = r.nao.torso_pose(&r.world).unwrap();
-    let moved = (end.translation.vector - start.translation.vector).xy().norm();
-    let tilt = (end.rotation * nalgebra::Vector3::z()).z.acos();
-    eprintln!("end: tilt {tilt:.3} rad, moved {moved:.3} m");
-    assert!(sb.is_empty() && ss.is_empty() && su.is_empty(), "fell: {sb:?} {ss:?} {su:?}");
-    assert!(tilt < 0.2 && moved < 0.05, "tilt {tilt}, moved {moved} m");
+    StandUp {
+        worst,
+        outside_s: outside as f64 * dt,
+        max_tilt,
+        stray,
+        end_tilt: (pose.rotation * nalgebra::Vector3::z()).z.clamp(-1.0, 1.0).acos(),
+        feet_margin,
+    }
+}
+
+/// Bow → sit-up → stand-up as the World plays them (`kneel_down`, `kneel_look`,
+/// `kneel_stand_up`: the right foot planted, the left, the frog squat, the push, the squat,
+/// standing) on three seeded draws at the nominal temperature: each ends standing (the torso
+/// within 0.1 rad of the vertical, the CoM ≥ 1 cm inside the feet's contacts), nothing but the
+/// feet, legs and forearms/hands on the floor, the torso never beyond the World's 1.5 rad fall
+/// tilt; the CoM margin through the stand-up is logged. Without the frog squat and the push
+/// (`su_frog`, `su_push`, `su_rise` skipped: from both feet straight to the squat) the robot
+/// falls on its face.
+#[test]
+fn kneels_sits_up_and_stands_up_on_seeded_draws() {
+    for seed in [1, 2, 3] {
+        let o = bow_sit_stand(&Draw { seed, temperature: 35.0 }, &[]);
+        eprintln!("draw {seed}: {o:?}");
+        assert!(o.stood(), "draw {seed} did not stand: {o:?}");
+        assert!(o.max_tilt < 1.5, "draw {seed}: the torso tilted {} rad", o.max_tilt);
+    }
+    let o = bow_sit_stand(&Draw { seed: 1, temperature: 35.0 }, &["su_frog", "su_push", "su_rise"]);
+    eprintln!("without the frog squat: {o:?}");
+    assert!(!o.stood(), "stands without the frog squat: {o:?}");
+}
+
+/// A hot robot (every motor starting at 75 °C, above `[dynamic.thermal] hot`: its torque
+/// derated) falls standing up where the nominal one (35 °C) stands, on the same draws.
+#[test]
+fn a_hot_robot_falls_standing_up_more_often() {
+    let (mut nominal, mut hot) = (0, 0);
+    for seed in [4, 5] {
+        let a = bow_sit_stand(&Draw { seed, temperature: 35.0 }, &[]);
+        let b = bow_sit_stand(&Draw { seed, temperature: 75.0 }, &[]);
+        eprintln!("draw {seed}: 35 °C stood {} ({a:?}); 75 °C stood {} ({b:?})", a.stood(), b.stood());
+        nominal += usize::from(!a.stood());
+        hot += usize::from(!b.stood());
+    }
+    assert!(hot > nominal, "falls: {hot} hot, {nominal} nominal");
+}
+
+/// Bow → sit-up → stand-up 20 times in a row on one robot starting at the nominal temperature
+/// (the count; the motors heat from cycle to cycle; ignored: ~40 s). `-- --ignored`.
+#[test]
+#[ignore = "slow: 20 bow-sit-stand cycles"]
+fn kneels_sits_and_stands_twenty_times() {
+    let (mut r, mut rng) = draw_robot(&Draw { seed: 100, temperature: 35.0 });
+    for c in 0..20 {
+        let o = cycle(&mut r, &mut rng, &[]);
+        eprintln!("cycle {c}: stood {}, hottest motor {:.1} °C, {o:?}", o.stood(), r.nao.max_temperature());
+        assert!(o.stood(), "cycle {c} fell: {o:?}");
+    }
 }

@@ -168,3 +168,54 @@ fn the_world_robot_bows_sits_stands_and_walks() {
     assert!(!w.fallen(), "walks after standing up");
     assert!(end[0] - start[0] > 0.1, "walked {:?} → {:?}", start, end);
 }
+
+/// The CoM's margin against the soles' outline (both soles' corners, their convex hull), m.
+fn feet_margin(w: &World) -> f64 {
+    use nao_sim::dynamic::support::{com_margin, support_polygon};
+    let links = w.links_in_room();
+    let [(x0, x1), (y0, y1)] = nao_sim::dynamic::body::LEFT_SOLE_OUTLINE;
+    let mut pts = Vec::new();
+    for (side, name) in ["l_sole", "r_sole"].iter().enumerate() {
+        let l = w.model.link(name).unwrap();
+        let (y0, y1) = if side == 0 { (y0, y1) } else { (-y1, -y0) };
+        for (x, y) in [(x0, y0), (x0, y1), (x1, y0), (x1, y1)] {
+            let p = links[l] * Point3::new(x, y, 0.0);
+            pts.push(nalgebra::Point2::new(p.x, p.y));
+        }
+    }
+    let c = w.center_of_mass();
+    com_margin(&support_polygon(&pts), nalgebra::Point2::new(c.x, c.y))
+}
+
+/// The closed loop's kneeling sequence on three seeded World robots (each its own encoder
+/// offsets and sensor noise): BowDown, the thumb to a motion-plane point, the support arm
+/// lifted 25 mm (§5.5, the robot tips forward), SitUp, StandUp. Each robot stands up without
+/// a fall reported, the torso within 0.1 rad of the vertical and the CoM inside the soles.
+#[test]
+fn seeded_world_robots_kneel_grasp_sit_up_and_stand_up() {
+    for seed in [3, 5, 6] {
+        let mut w = world(seed);
+        w.step(1.5);
+        play(&mut w, Motion::BowDown);
+        let s = w.sensed();
+        w.move_hand_to(
+            s.torso_from_right_leg * frames::Point3::<frames::RightLeg>::new(0.27, -0.01, MOTION_PLANE),
+        );
+        w.step(1.5);
+        w.lift_support_arm(0.025);
+        w.step(1.5);
+        let bowed_tilt = tilt(&w);
+        play(&mut w, Motion::SitUp);
+        w.step(0.5);
+        let worst = play(&mut w, Motion::StandUp);
+        w.step(1.0);
+        let (t, m) = (tilt(&w), feet_margin(&w));
+        eprintln!(
+            "seed {seed}: grasping tilt {bowed_tilt:.3} rad; standing up the largest tilt {worst:.3} rad; end tilt {t:.3} rad, CoM {m:.4} m inside the soles, fallen {}",
+            w.fallen()
+        );
+        assert!(!w.fallen(), "seed {seed}: fell standing up (largest tilt {worst})");
+        assert_eq!(w.posture(), Posture::Standing);
+        assert!(t < 0.1 && m > 0.01, "seed {seed}: tilt {t}, CoM margin {m}");
+    }
+}

@@ -1,0 +1,108 @@
+//! Traces a closed-loop trial in `--physics dynamic` through the bow, sit-up and stand-up:
+//! `standup_trial SEED [PARAMS]` prints every 0.1 s from BowDown on the state, the torso's true
+//! tilt and position, the cube, and whether the World reports a fall.
+use nalgebra::Vector3;
+use nao_control::{ControlParams, PickUp, Transition};
+use nao_sim::trial::{run_trial_in, world_of, Observer, RobotKind, TrialSetup};
+use nao_sim::world::{PhysicsMode, SimParams, World};
+
+struct Trace(f64, bool);
+impl Observer for Trace {
+    fn cycle(&mut self, w: &World, m: &PickUp, t: Option<&Transition>) {
+        if let Some(t) = t {
+            println!("{:7.2} {:?} -> {:?}", t.time, t.from, t.to);
+        }
+        let s = m.state().name();
+        self.1 |= s == "BowDown";
+        if self.1 && w.time() - self.0 >= 0.1 {
+            self.0 = w.time();
+            let p = w.torso_in_room();
+            let tilt = (p.rotation * Vector3::z()).z.clamp(-1.0, 1.0).acos();
+            let c = w.cube_position(0).unwrap_or_default();
+            println!(
+                "{:6.2} {s:<10} tilt {tilt:.3} torso ({:+.3},{:+.3},{:.3}) cube ({:+.3},{:+.3},{:.3}) fallen {}",
+                w.time(),
+                p.translation.x,
+                p.translation.y,
+                p.translation.z,
+                c.x,
+                c.y,
+                c.z,
+                nao_control::robot::Robot::sensed(w).fallen
+            );
+        }
+    }
+}
+
+/// `standup_trial world SEED`: the World's robot at the room's origin, the cube at p_o:
+/// BowDown, the thumb to a motion-plane point, the support arm lifted 25 mm, SitUp, StandUp,
+/// printing the torso's tilt every 0.1 s.
+fn world_sequence(seed: u64) {
+    use nao_control::robot::{Motion, Robot};
+    use nao_geom::frames;
+    use nao_sim::dynamic::motion::{MOTION_PLANE, P_O};
+    let mut p = SimParams { physics: PhysicsMode::Dynamic, ..SimParams::default() };
+    p.camera.render_frames = false;
+    let cube = nao_sim::world::Cube {
+        position: Vector3::new(P_O[0], P_O[1], 0.025),
+        yaw: 0.0,
+        colour: nao_sim::world::colour_rgb("blue").unwrap(),
+    };
+    let mut w = World::new(seed, [0.0, 0.0, 0.0], vec![cube], p, false).unwrap();
+    w.step(1.5);
+    let tilt = |w: &World| (w.torso_in_room().rotation * Vector3::z()).z.clamp(-1.0, 1.0).acos();
+    let run = |w: &mut World, m: Motion| {
+        w.play_motion(m);
+        let t0 = w.time();
+        for k in 0..3000 {
+            w.step(0.01);
+            if k % 10 == 0 {
+                let p = w.torso_in_room().translation;
+                println!(
+                    "{m:?} {:5.2} tilt {:.3} torso ({:+.3},{:+.3},{:.3}) fallen {}",
+                    w.time() - t0,
+                    tilt(w),
+                    p.x,
+                    p.y,
+                    p.z,
+                    w.fallen()
+                );
+            }
+            if !w.sensed().moving {
+                break;
+            }
+        }
+    };
+    run(&mut w, Motion::BowDown);
+    let s = w.sensed();
+    w.move_hand_to(
+        s.torso_from_right_leg * frames::Point3::<frames::RightLeg>::new(0.27, -0.01, MOTION_PLANE),
+    );
+    w.step(1.5);
+    w.lift_support_arm(0.025);
+    w.step(1.5);
+    println!("grasping: tilt {:.3}", tilt(&w));
+    run(&mut w, Motion::SitUp);
+    w.step(0.5);
+    run(&mut w, Motion::StandUp);
+    w.step(1.0);
+    println!("end: tilt {:.3} fallen {}", tilt(&w), w.fallen());
+}
+
+fn main() {
+    if std::env::args().nth(1).as_deref() == Some("world") {
+        world_sequence(std::env::args().nth(2).and_then(|s| s.parse().ok()).unwrap_or(3));
+        return;
+    }
+    let seed: u64 = std::env::args().nth(1).and_then(|s| s.parse().ok()).unwrap_or(5);
+    let params = std::env::args()
+        .nth(2)
+        .map(|p| ControlParams::load(std::path::Path::new(&p)).expect("parameters"))
+        .unwrap_or_default();
+    let setup = TrialSetup::random(seed, RobotKind::Nominal);
+    let mut sim = SimParams { physics: PhysicsMode::Dynamic, ..SimParams::default() };
+    sim.camera.render_frames = true;
+    let mut w = world_of(&setup, &sim).unwrap();
+    let r = run_trial_in(&mut w, &params, Some(&mut Trace(0.0, false)), setup.time_limit);
+    println!("success {} reason {:?}", r.success, r.failure_reason);
+}
