@@ -66,4 +66,36 @@ echo "specify (one-off, outside the schedule): $(geode "$(get specify)") geode c
 track_cycle=$(( $(get camera) + $(get track) + $(get ibvs) + machine + 2 * $(get executive) ))
 echo "tracking cycle (Walk, FinePosition, Grasp): $track_cycle instructions, $(pct $track_cycle) % of the geode at 15 frames/s"
 echo "geode cycles per worst-case frame (x2 for 32-bit code, CPI 2.0): $(geode $cycle)"
+# The vision on a 32-bit build, for the x2 above: crates/nao-vision/count32 (the same harness for
+# both targets) on benches/compare_opencv.py's scene, built for x86-64 and for i586 with LLVM's
+# "geode" CPU (32-bit, x87, no SSE/SSE2, no cmov). Needs `rustup target add
+# i586-unknown-linux-gnu`, a 32-bit C library (apt-get install gcc-multilib) and numpy (the
+# scene; the venv's python if there is one); skipped without the target.
+if rustup target list --installed 2>/dev/null | grep -qx i586-unknown-linux-gnu; then
+  c32=crates/nao-vision/count32/Cargo.toml
+  frames=$(mktemp -d)
+  trap 'rm -rf "$dir" "$frames"' EXIT
+  py=python3; [ -x .venv/bin/python ] && py=.venv/bin/python
+  "$py" - "$frames" <<'PY' >&2 || true
+import sys; sys.path.insert(0, "tests/python")
+from scenes import scene
+f0, rects = scene(7, 2); open(sys.argv[1] + "/m.yuyv", "wb").write(f0.tobytes())
+open(sys.argv[1] + "/f.yuyv", "wb").write(scene(1007, 2)[0].tobytes())
+open(sys.argv[1] + "/box", "w").write(" ".join(map(str, rects[0])))
+PY
+  if [ -s "$frames/box" ] &&
+    cargo build --release --manifest-path $c32 --target-dir target/count32 >&2 &&
+    RUSTFLAGS="-C target-cpu=geode" cargo build --release --manifest-path $c32 \
+      --target i586-unknown-linux-gnu --target-dir target/count32 >&2; then
+    export NAOPICK_FRAMES="$frames/m.yuyv $(cat "$frames/box") $frames/f.yuyv"
+    collected() { valgrind --tool=callgrind --callgrind-out-file=/dev/null "$@" 2>&1 | sed -n 's/.*Collected : \([0-9]*\).*/\1/p'; }
+    per_frame() { echo $(( ($(collected "$1" "$2" 11) - $(collected "$1" "$2" 1)) / 10 )); }
+    for t in track blob; do
+      n64=$(per_frame target/count32/release/vision-count32 $t)
+      n32=$(per_frame target/count32/i586-unknown-linux-gnu/release/vision-count32 $t)
+      echo "$t (compare_opencv scene): $n64 instructions x86-64, $n32 instructions 32-bit geode build" \
+        "($(echo "scale=2; $n32 / $n64" | bc -l) Geode instructions per x86-64 one; the conversion takes 2)"
+    done
+  fi
+fi
 echo "geode: $(pct $cycle) %"

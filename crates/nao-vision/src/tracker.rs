@@ -303,35 +303,45 @@ impl Tracker {
         self.rebuild_pairs(&level_of);
     }
 
-    /// The thermometer codes of the fine cells of one coarse luma band (`n` fine luma cells
-    /// from `yq`) and coarse chroma cell (`u4`, `v4`): their OR and whether they are all equal.
-    fn band_code(&self, level_of: &[u8; 512], yq: usize, n: usize, u4: usize, v4: usize) -> (u16, bool) {
-        let code = |y: usize, u: usize, v: usize| {
-            let e = self.lut[(y << (2 * LUT_UV_BITS) | u << LUT_UV_BITS | v) & (LUT_LEN - 1)];
-            (1u16 << (level_of[e as usize & 511] & 15)) - 1
-        };
-        let first = code(yq, u4 * CHROMA4, v4 * CHROMA4);
-        let (mut or, mut same) = (0u16, true);
-        for y in yq..yq + n {
-            for u in u4 * CHROMA4..(u4 + 1) * CHROMA4 {
-                for v in v4 * CHROMA4..(v4 + 1) * CHROMA4 {
-                    let c = code(y, u, v);
-                    or |= c;
-                    same &= c == first;
+    /// Fills the pair table from the fine table's levels, one coarse chroma cell (a block
+    /// of 128 entries: every pair of luma bands) at a time: first each fine luma cell's
+    /// codes over the coarse cell's 4 × 4 fine chroma cells (their OR, and whether they are
+    /// all equal), then each band's from those.
+    fn rebuild_pairs(&mut self, level_of: &[u8; 512]) {
+        const FINE_LUMA: usize = 1 << LUT_Y_BITS;
+        for c4 in 0..256usize {
+            let (u4, v4) = (c4 & 15, c4 >> 4);
+            let mut column = [(0u16, true); FINE_LUMA];
+            for (y, col) in column.iter_mut().enumerate() {
+                let code = |u: usize, v: usize| {
+                    let e = self.lut[(y << (2 * LUT_UV_BITS) | u << LUT_UV_BITS | v) & (LUT_LEN - 1)];
+                    (1u16 << (level_of[e as usize & 511] & 15)) - 1
+                };
+                let first = code(u4 * CHROMA4, v4 * CHROMA4);
+                let (mut or, mut same) = (0u16, true);
+                for u in u4 * CHROMA4..(u4 + 1) * CHROMA4 {
+                    for v in v4 * CHROMA4..(v4 + 1) * CHROMA4 {
+                        let c = code(u, v);
+                        or |= c;
+                        same &= c == first;
+                    }
+                }
+                *col = (or, same);
+            }
+            // a band's OR, and whether it holds one code only
+            let band = |y: usize, n: usize| {
+                let cols = &column[(y * n).min(FINE_LUMA - n)..][..n];
+                let or = cols.iter().fold(0, |m, c| m | c.0);
+                (or, cols.iter().all(|c| c.1 && c.0 == or))
+            };
+            for y1 in 0..16 {
+                for y0 in 0..8 {
+                    let ((or0, same0), (or1, same1)) = (band(y0, BAND0), band(y1, BAND1));
+                    let sure = if same0 { or0 } else { 0 } | if same1 { or1 } else { 0 };
+                    self.pairs[(c4 << 7 | y1 << 3 | y0) & (PAIR_LEN - 1)] =
+                        (or0 | or1) as u32 | (sure as u32) << 16;
                 }
             }
-        }
-        (or, same)
-    }
-
-    /// Fills the pair table from the fine table's levels.
-    fn rebuild_pairs(&mut self, level_of: &[u8; 512]) {
-        for i in 0..PAIR_LEN {
-            let (y0, y1, u4, v4) = (i & 7, (i >> 3) & 15, (i >> 7) & 15, i >> 11);
-            let (or0, same0) = self.band_code(level_of, y0 * BAND0, BAND0, u4, v4);
-            let (or1, same1) = self.band_code(level_of, y1 * BAND1, BAND1, u4, v4);
-            let sure = if same0 { or0 } else { 0 } | if same1 { or1 } else { 0 };
-            self.pairs[i] = (or0 | or1) as u32 | (sure as u32) << 16;
         }
     }
 
