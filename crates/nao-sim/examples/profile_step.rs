@@ -4,12 +4,14 @@
 //!   `moving`, the room is re-rendered every frame as for a moving camera (no reuse).
 //! - `world [SECONDS]`: the whole dynamic world (`physics = "dynamic"`, the bottom camera
 //!   rendering at 15 fps), standing, then walking forward at full speed, then (a fresh world)
-//!   kneeling in the bow after BowDown has played, one simulated second at a time; prints the median, the
-//!   fastest and the slowest milliseconds per simulated second of each, and how many of the
-//!   frames rendered the room anew (the target: ≤ 50 ms, 20× real time). The time is
-//!   the thread's CPU time (`/proc/thread-self/schedstat`, so a loaded machine does not
-//!   inflate it; wall-clock where that file is missing). `norender` turns the camera off.
-//!   `dt=S`, `it=N`, `pgs=N` override the step, the solver iterations and the PGS sweeps.
+//!   kneeling in the bow after BowDown has played, one simulated second at a time; prints the
+//!   median, the fastest and the slowest milliseconds per simulated second of each (the
+//!   issue's target: ≤ 50 ms, 20× real time) and how many frames rendered the room anew.
+//!   The time is the thread's CPU time (`/proc/thread-self/schedstat`, so a loaded machine
+//!   does not inflate it much; wall-clock where that file is missing). `norender` turns the
+//!   camera off; `noreuse` never reuses the room's image (as before the renderer's pose
+//!   tolerance: the dynamic robot's camera never rests bit-exactly). `dt=S`, `it=N`, `pgs=N`
+//!   override the step, the solver iterations and the PGS sweeps.
 //!   `cargo run --release -p nao-sim --example profile_step -- world 10 [norender] [dt=0.005]`.
 use nalgebra::Vector3;
 use nao_control::robot::{Motion, Robot};
@@ -58,7 +60,9 @@ fn world_timing(seconds: usize, render: bool, args: &[String]) {
         "step {} s, {} iterations, {} PGS sweeps",
         p.dynamic.dt, p.dynamic.iterations, p.dynamic.pgs_iterations
     );
+    let reuse = !args.iter().any(|a| a == "noreuse");
     let mut w = World::new(1, [0.0, 0.0, 0.0], vec![cube()], p.clone(), false).unwrap();
+    w.set_render_reuse(reuse);
     w.step(1.0);
     let time = |w: &mut World| {
         (0..seconds)
@@ -85,6 +89,7 @@ fn world_timing(seconds: usize, render: bool, args: &[String]) {
     println!("fallen: {}, robot at {:?}", w.fallen(), w.robot_pose());
     // kneeling: a fresh world (the walk above ends near the wall the bow would reach)
     let mut w = World::new(1, [0.0, 0.0, 0.0], vec![cube()], p, false).unwrap();
+    w.set_render_reuse(reuse);
     w.step(1.5);
     w.play_motion(Motion::BowDown);
     for _ in 0..3000 {
