@@ -27,27 +27,36 @@
 //!   iterations: 79 / 113 / 147 / 212 µs for 4 / 6 / 8 / 12 at 2 ms, and about the same per
 //!   step at 5 ms (measured at load ~3 on this machine; 2 ms / 8 is 13× real time, 5 ms / 12
 //!   about 24×).
-//! - **Cost of the whole world** (`examples/profile_step.rs world`, the dynamic World with
-//!   the bottom camera at 15 fps, the thread's CPU time per simulated second, median of 6,
-//!   this shared 2-core machine at load 3–8): **2 ms / 8 (the default): standing 93 ms
-//!   (10.8× real time), walking at full speed 100 ms (10.0×)**; without rendering 68 / 77 ms:
-//!   the physics steps are ~90 % of it, the renderer ~25 ms (15 frames; the dynamic robot's
-//!   camera never rests bit-exactly, so the room is re-rendered every frame). Cheaper
-//!   settings, physics only: 5 ms / 8: 28 / 33 ms, but the walking tests fall
-//!   (`tests/dynamic_walk.rs`, `tests/dynamic_world.rs`); 5 ms / 12: 41 / 47.5 ms, the
-//!   standing (60 s drift ≤ 1 mm), push and walking tests pass, but the kneeling bow's hold
-//!   (`tests/dynamic_motions.rs`) leaves the centre of mass 8 mm outside the support (with or
-//!   without motor heating), so it is not the default; 10 ms / 12: 20 / 24 ms, falls walking;
-//!   2 ms / 6 (~23 % cheaper than 8 by the step costs above): the 1 m walk overshoots (1.110
-//!   of 1.082 m planned, the test allows ≤ 1.01×); 2 ms / 4: 38 / 43.5 ms, not checked
-//!   against the tests. The 20× (≤ 50 ms with
-//!   rendering) is not reached. Candidates not done: a pose tolerance in the renderer's room
-//!   reuse (`render/mod.rs`), and making the kneeling bow hold at 5 ms / 12. Where the time
-//!   goes (callgrind, `valgrind --tool=callgrind target/release/examples/profile_step world
-//!   1`, inclusive instructions): rapier's step 80 % — building the 26 joints' constraints
-//!   anew at each of the 8 solver substeps 42 %, the solve 24 %, collision detection a few
-//!   %; the renderer 17 % (the room 10 %); the walking engine
-//!   (preview controller, IK), the sensors, the heat model and the link poses < 1 % each.
+//! - **Cost of the whole world** (`examples/profile_step.rs world 8`, the dynamic World with
+//!   the bottom camera at 15 fps, the thread's CPU time per simulated second, median of 8,
+//!   this shared 2-core machine at load 3–5): **2 ms / 8 (the default): standing 66–72 ms
+//!   (14–15× real time), walking at full speed 82–89 ms (11–12×), kneeling in the bow 72 ms
+//!   (14×)**; re-rendering the room every frame (`noreuse`, as before the renderer's pose
+//!   tolerance) 72–76 / 82–86 / 81 ms: the room is now rendered for 10 of 114 frames standing
+//!   and 12 of 114 kneeling, every frame walking. Without rendering 67 / 77 / 64 ms. Where
+//!   the time goes (callgrind, `valgrind --tool=callgrind target/release/examples/profile_step
+//!   world 1`, 17.4 G instructions for ~14 simulated s, inclusive): rapier's step 81.6 % —
+//!   building the 26 joints' constraint rows anew at each of the 8 solver substeps 42.6 %
+//!   (`JointConstraintBuilder::update`: the rows and their Gram–Schmidt orthogonalisation;
+//!   rapier has no cheaper path for motorised joints: its SIMD joint path takes no motors in
+//!   3D and only colours of ≥ 64 joints), the solve 24.9 %, collision detection a few %; the
+//!   renderer 15.6 % (the room 7.3 %, the YUYV conversion 4.7 %, the solids 1.9 %); the
+//!   walking engine, the motors, the sensors and the link poses ≤ 0.2 % each (so caching the
+//!   world's link poses would not show). The cost is thus ~linear in the substeps per
+//!   simulated second (dt⁻¹ × iterations). Cheaper settings against all dynamic tests
+//!   (`cargo test --release -p nao-sim --test dynamic --test dynamic_walk --test
+//!   dynamic_world --test dynamic_world_motions --test dynamic_motions --test dynamic_grasp
+//!   --test dynamic_heat`): **2 ms / 7 passes** (11.4 % fewer instructions in rapier);
+//!   every larger step tried fails the 1 m walk (it overshoots: the test allows 1.01× of the
+//!   1.082 m planned) and a kneeling test: 2.5 ms / 6, 7, 8 walk 1.124 / 1.123 / 1.101 m
+//!   (and at 6 and 7 the kneeling bow leaves the thumb's target out of view, at 8 the world's
+//!   kneeling hand lifts off the floor; at 6 the 5 cm cube test of `dynamic_grasp` fails
+//!   too); 5 ms / 12, 14, 16 walk 1.11–1.12 m and the kneeling bow leaves p_o out of view or
+//!   its hold fails; 2 ms / 6 walks 1.110 m; 5 ms / 8 and 10 ms / 12 fall walking. (The
+//!   substep count is not the whole story: 2.5 ms / 8, 3200 substeps a second, fails where
+//!   2 ms / 7, 3500, passes.) The 20× (≤ 50 ms with rendering)
+//!   is not reached: it needs about 2000 substeps a second at today's cost per substep, and
+//!   every such setting fails the walk and the kneeling tests.
 //! - **Motors** ([`motors`]): one position motor per joint (`MotorModel::ForceBased`, gains
 //!   [`DynamicParams::kp`], [`DynamicParams::kd`]), torque limited to the URDF effort times the
 //!   joint's stiffness (NAOqi `setStiffnesses`), setpoints rate-limited to the joint's velocity
