@@ -6,6 +6,11 @@
 //! `cargo run --release -p nao-sim --example hand_rig -- CX CY CZ [LIFT] [HAND_FRICTION]
 //! [SIZE] [HAND_KP] [CUBE_FRICTION] [DESCEND] [DROP] [FOAM_MODULUS]` (Pa; 0 makes the
 //! cube rigid).
+//!
+//! Measured 2026-12-16 (defaults): `38 0 -28` (the 5 cm foam cube) stops the fingers at
+//! RHand 0.36 with 8.7 N of squeeze and 6 mm of indentation, is lifted 4.1 cm and held (4.3 cm
+//! 1 s later); `... 0 0 0` (rigid) slips out; `38 0 -65` (the hand too high) and `38 35 -28`
+//! (sideways) are not held; with DROP the foam cube hangs in the hand.
 
 use nalgebra::Vector3;
 use nao_sim::dynamic::rig::{RigCube, RigError, TableRig};

@@ -43,9 +43,9 @@
 //! [`super::rig`]: the robot standing with its arm forward, a cube on a table in the open
 //! hand, defaults):
 //! - the 5 cm foam cube with its near face at the thumb and its top 3 mm below the gripper
-//!   frame (`hand_rig 38 0 -28`): the fingers stop at RHand ≈ 0.41 on it, squeezing ≈ 9 N
-//!   (the hand motor's 0.292 N·m at ≈ 3 cm), sunk 5 mm into the foam, the cube's largest
-//!   speed while closing 0.05 m/s; lifted 4.4 cm and held 1 s later (squeeze 7.5 N,
+//!   frame (`hand_rig 38 0 -28`): the fingers stop at RHand ≈ 0.36 on it, squeezing ≈ 8.7 N
+//!   (the hand motor's 0.292 N·m at ≈ 3 cm), sunk 6 mm into the foam, the cube's largest
+//!   speed while closing 0.07 m/s; lifted 4.1 cm and held 1 s later (4.3 cm, squeeze 7.8 N,
 //!   indentation 9 mm) with nothing else touching it; without the table it hangs in the hand.
 //!   The placements that hold it (a grid of 5 mm in the gripper frame): the cube's centre
 //!   32–44 mm ahead of the gripper origin and 20–30 mm below it; lower (the hand too high,
