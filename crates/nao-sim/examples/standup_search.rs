@@ -186,7 +186,7 @@ fn run(
             }
         }
         last = Some(s.clone());
-        if print && (t / dt).round() as usize % 10 == 0 {
+        if print && ((t / dt).round() as usize).is_multiple_of(10) {
             let mut loads: BTreeMap<String, f64> = BTreeMap::new();
             for c in &s.contacts {
                 let l = link_of[&c.collider];
@@ -252,6 +252,7 @@ impl Rng {
 }
 
 fn print_toml(model: &RobotModel, x: &[f64]) {
+    println!("# genes per keyframe: {}", GENES.join(" "));
     for (k, g) in x.chunks(13).enumerate() {
         let (t, m) = frame(model, g);
         println!("# t = {t:.2}\n[keyframes.su_{}]", k + 1);

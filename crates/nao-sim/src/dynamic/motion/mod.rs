@@ -27,83 +27,91 @@
 //! 25 mm ([`design::support_arm_lift`]: LShoulderPitch by an FK scan) tilts the robot forward
 //! 1.081 → 1.186 rad (its torso 7 mm lower), as §5.5 says; SitUp (`kneel_look`) raises the
 //! right hand off the floor (thumb 66 mm up) into the camera's view at pixel (210, 74), the
-//! CoM margin ≥ 2.75 cm through it, and holds. StandUp falls (below). An arm move counts as
-//! done on target or `[arm] settle_s` after the command (a contact can block the arm: in
-//! `naopick trial --seed 6 --physics dynamic` the right shoulder roll stalled 0.045 rad short
-//! against the kneeling body and the grasp waited until its timeout). With it, closed-loop
-//! trials get through the kneeling grasp: seed 5 BowDown → Grasp → SitUp → Check ("hand check
-//! false positive": no contact grasp yet), seed 6 → StandUp → Failed(Fell).
+//! CoM margin ≥ 2.75 cm through it, and holds. An arm move counts as done on target or
+//! `[arm] settle_s` after the command (a contact can block the arm).
+//!
+//! **Standing up from the kneeling bow** (`kneel_stand_up`, 11.8 s; keyframes `su_rfoot`,
+//! `su_feet`, `su_frog`, `su_push`, `su_rise`, then `crouch`, `standing`): the right foot
+//! planted forward under the hip, the left shin and both hands still down (§5.6: "supported
+//! by the right leg"); then the left foot, squatting on both feet with the hands down, the
+//! elbows straight and the shoulders pushing so the torso stays below the fall tilt; then a
+//! **frog squat**: HipYawPitch −0.7 turns the thighs outwards and the hips roll them apart, so
+//! the pelvis sinks between the knees and the body comes back over the feet (the CoM from
+//! ~0.18 m to ~0.09 m, room x) while the hands still carry load; then the arms swing off the
+//! floor with the shins over the feet (ankles at their limit), a hold, and the rise through the
+//! squat to standing. Found by hand (the frog squat was the untried idea of the earlier
+//! sessions) and refined by a seeded search (`examples/standup_search.rs`, below). Measured:
+//! - `tests/dynamic_motions.rs` (`kneels_sits_up_and_stands_up_on_seeded_draws`, draws 1–3:
+//!   starting joints ±0.01 rad, durations ±2 %): each ends standing, the torso 0.008–0.009 rad
+//!   from the vertical, the CoM 4.2 cm inside the feet's contacts, only feet, shins and hands
+//!   on the floor, the torso ≤ 1.33 rad on the way. The CoM against the support polygon
+//!   through the whole stand-up: worst margin −2.2 … −4.6 cm, outside the support 0.35–0.45 s
+//!   in all (while the hands leave the floor and the feet alone take the body: a short
+//!   dynamic phase the robot recovers from). Skipping the frog squat and the push (`su_frog`,
+//!   `su_push`, `su_rise`) the robot falls on its head.
+//! - Hot (`a_hot_robot_falls_standing_up_more_often`): every motor starting at 75 °C (above
+//!   `[dynamic.thermal] hot`, the torque derated) the same draws fall on the head (2 of 2;
+//!   nominal 0 of 2); from 92 °C the robot cannot even hold the squat.
+//! - In the World after a grasp (`seeded_world_robots_kneel_grasp_sit_up_and_stand_up`, seeds
+//!   3, 5, 6: the thumb moved to the motion plane, the support arm lifted 25 mm, SitUp,
+//!   StandUp): the grasp leaves the kneeling robot tipped to 1.18 rad, the stand-up tilts it
+//!   to 1.41–1.48 rad at most (below the 1.5 rad fall tilt), it ends 0.002–0.005 rad from the
+//!   vertical with the CoM 5.8–6.0 cm inside the soles, and walks (`the_world_robot_bows_sits_
+//!   stands_and_walks`).
+//! - Closed loop (`naopick trial --seed 5 --physics dynamic --params assets/params_sim.toml`):
+//!   BowDown → Grasp → SitUp → Check ("hand empty") → StandUp → FinePosition for the second
+//!   attempt (then the cube is lost while walking); seed 3 ends at Check (a hand-check false
+//!   positive), seed 6 fails its fine positioning before the bow.
+//!
+//! **The search** (`cargo run --release -p nao-sim --example standup_search -- search EVALS
+//! SEED [GENOME]`): a (1+1) evolution strategy with the 1/5 success rule and step restarts
+//! over the five keyframes' duration and 12 joint genes each (HipYawPitch, hip roll, hip, knee
+//! and ankle pitch per leg, ankle roll, shoulder pitch, elbow roll, head pitch), within the
+//! joint limits, the motors as they are. Each candidate is simulated from standing (bow,
+//! sit-up, candidate, squat, standing, 2 s hold); its cost is the worst over a nominal draw
+//! and two World robots (`RobotVariation` of seeds 3 and 5: link lengths, encoder offsets)
+//! after an emulated grasp (the support arm lifted, the right arm forward): 5 for a fall (torso,
+//! head, pelvis or upper arms on the floor, or the end tilt > 0.75 rad), 3 × end tilt, 30 × the
+//! feet margin below 1.5 cm, 0.5 × s outside the support, 5 × the worst margin below 0,
+//! 20 × the largest tilt beyond 1.2 rad. `standup_search log [MOTION] [TEMP] [VARIANT] [DRAW]`
+//! logs a recorded motion every 0.1 s (tilt, CoM margin, loaded links); `genome FILE` a
+//! candidate. How `kneel_stand_up` came about: the hand design (the frog squat) stood at once
+//! on the nominal robot; 300 evaluations (`search 300 1`, nominal only, 4 keyframes) cut its
+//! time outside the support 0.17 → 0.10 s; its log showed the push phase failing on some
+//! draws, so a hold (`su_rise`) was added by hand, and after a grasp in the World the torso
+//! tilted to 1.58 rad while the feet came forward, fixed by hand with straight elbows and the
+//! shoulders at 0.6/0.8 rad (the version kept). A further search with the World robots and
+//! the grasp (`DRAWS=1 … search 150 4`, 75 evaluations) lowered its own worst largest tilt
+//! 1.50 → 1.40 rad, but in the World seed 5 then tilted to 1.54 rad and fell, so it was not
+//! adopted: the emulated grasp is not the World's (1.14–1.22 rad kneeling tilt for 1.18).
+//!
+//! **Earlier attempts that failed** (kept short): the flat-foot bow (`bow_down`, soles flat,
+//! the straight left arm reaching the floor only with the torso's z axis 0.16 rad from it; it
+//! holds, margin 3.5 cm, but sitting up from it falls: the hand leaves the floor with the CoM
+//! still 6 cm beyond the toes; the ignored `bow_hold_sit_up_stand_up`); from the kneeling bow,
+//! opening the hips to raise the torso (the legs pivot over the knees, the body slides
+//! forward on the shins), pushing with straight arms (the CoM moves < 1 cm), and standing up
+//! through the feet without the frog squat (a stable "tent" on feet and hands, the CoM 25 cm
+//! ahead of the feet, or a fall on the face). Sitting and standing from the squat works: margin
+//! ≥ 4.2 cm every cycle, 20 cycles, 0.2 mm drift.
 //!
 //! Measured (default [`super::DynamicParams`], full stiffness):
-//! - **The bow's geometry** (FK, soles flat): the straight left arm reaches the floor only when
-//!   the torso's z axis is within ~0.16 rad of the floor (a grid over hips, knees, ankles and
-//!   the left shoulder, `bow_design search`), and then the centre of mass is ≥ 5.6 cm beyond
-//!   the toes. So the bowed posture leans 1.41 rad (z axis 0.16 rad from the floor; eq. 3.16's
-//!   divisor sin 0.16 = 0.16) and the robot must tip onto its hand: during the bow the CoM is
-//!   outside the support for 0.67 s, 4.5 cm at worst, before the hand lands.
-//! - **The hold** (5 s): margin 3.5 cm (2.8 cm without the right fingers, which touch with
-//!   0.7 N), the left arm carries 33 of 49 N, the torso creeps 1.7 mm.
-//! - **Sitting and standing from the squat**: margin ≥ 4.2 cm every cycle, 20 cycles in a row,
-//!   0.2 mm drift.
-//! - **Sitting up from the bow fails**: the arm at its full reach cannot push — the hand
-//!   leaves the floor as soon as the torso rises, the CoM still beyond the toes, and the robot
-//!   falls on its face (the ignored test `bow_hold_sit_up_stand_up`; a random search over two
-//!   sit-up keyframes, 41 tries, found none that works). A kneeling bow is the likely way out.
-//! - **The kneeling bow** ([`kneel_down`], 9 s; keyframes `crouch`, `kn_tip`, `kn_lean`,
+//! - **The kneeling bow** ([`kneel_down`], 10 s; keyframes `crouch`, `kn_tip`, `kn_lean`,
 //!   `kn_knees`, `kneeling_bowed`): the squat, leaning over the toes onto both hands (the CoM
 //!   beyond the toes, 7 cm at worst), the ankles stretched to 0.9 rad so the heels rise and
-//!   the shins drop onto the floor (the LTibia/RTibia capsules collide with it and carry the
-//!   load; the feet end toes-down behind, unloaded), the right arm raised off the floor.
-//!   51 cycles with the CoM outside the support in all, 8.7 cm at worst as the shins land.
-//!   Held 5 s: margin ≥ 2.8 cm (shins 35.5 N, left arm 12.3 N of 49.4 N, the right hand and
-//!   the feet off the floor), creep 0.7 mm. By FK from the measured torso pose and joint
-//!   angles (the room frame = the Nao frame standing before the bow, where p_o was
-//!   measured): the torso's z axis is 0.48 rad from the floor (0.16 for the flat bow), p_o,
-//!   the right thumb and its target 75 mm above p_o are in the bottom camera's view (pixels
-//!   ≈ (129, 167), (223, 50), (167, 176) of 320 × 240), the thumb reaches all 9 motion-plane
+//!   the shins drop onto the floor (the LTibia/RTibia capsules carry the load; the feet end
+//!   toes-down behind, unloaded), the right arm raised off the floor. 51 cycles with the CoM
+//!   outside the support in all, 8.7 cm at worst as the shins land. Held 5 s: margin ≥ 2.8 cm
+//!   (shins 35.5 N, left arm 12.3 N of 49.4 N, the right hand and the feet off the floor),
+//!   creep 0.7 mm. By FK from the measured torso pose and joint angles: the torso's z axis is
+//!   0.48 rad from the floor (eq. 3.16 not degenerate), p_o, the right thumb and its target
+//!   75 mm above p_o are in the bottom camera's view, the thumb reaches all 9 motion-plane
 //!   points ±3 cm around p_o.
-//! - **Sitting up and standing up from the kneeling bow fail** ([`kneel_sit_up_stand_up`],
-//!   the ignored test `kneeling_bow_sit_up_stand_up`): opening the hips (3 N·m each) does not
-//!   raise the torso — the thighs turn over the knees instead, the body slides 5–8 cm forward
-//!   on the shins, the torso stays 0.9–1.0 rad from the vertical (five variants of knees,
-//!   hips, arms, timing tried with `examples/kneel_design.rs`). Getting back onto the feet
-//!   with the hands on the floor works (`kn_unkneel`), but there the CoM stays at the toes with
-//!   the torso tilted 1.45 rad: pushing with the arms (shoulders to 2.0 rad, 1.5 N·m) moves
-//!   it < 1 cm, and standing up the robot falls on its face. One knee up first (§5.6's right
-//!   leg: `kn_rfoot`, then `kn_feet`) plants both feet with the hands still down (margin
-//!   ≥ 2.2 cm) but ends the same: the CoM 3 cm beyond the toes (x 0.157 m), the torso tilted
-//!   1.31 rad, and unbending to the squat pushes the body onto the hands and the face. Not
-//!   tried: moving the hands back towards the feet, a slower ramp of the hips.
-//! - **Sitting up and standing up, second session** (`examples/kneel_design.rs`, files of
-//!   keyframes over the kneeling bow; the numbers are its log). Raising the torso over the
-//!   knees is limited by statics: the knees touch at x ≈ 0.14 m (room), the CoM is at 0.205,
-//!   and the hip torque that raises the upper body (≈ 3.9·sin θ N·m at a torso tilt θ) is
-//!   larger than what the legs' weight and the upper body's load on the hips resist about
-//!   the knees (≈ 1.5 N·m): the legs pivot forward over the knees (the shins lift, the thighs
-//!   land) unless the hands carry the rest. The straight arms reach the floor only while
-//!   θ ≳ 0.7 rad, but the CoM is behind the knees only for θ ≲ 0.57 (FK estimate). Tried:
-//!   the left arm alone pushing with a 6 s hip ramp (hips −1.3 → −0.6 → −0.1, shoulder 0.3 →
-//!   1.4): θ 1.10 → 0.93, the body slides 6 cm forward on the shins, the right thigh lands;
-//!   both hands down and pushing, the same slow ramp: θ 1.00 → 0.87 → 0.71, margin ≥ 2.3 cm
-//!   (holds, the right hand carrying 15–24 N), the torso 1.6 cm lower; then the arms swung back
-//!   (shoulders 2.0, hips +0.3, 3 s, or 0.3–0.8 s as a swing): θ 0.55–0.65 but resting on the
-//!   thighs' knee ends with the CoM 7 cm ahead of them and the right hand still loaded
-//!   (12–18 N) — no kneeling-upright posture is reached. Standing up through the feet: back on
-//!   the feet with the hands down (`kn_unkneel`), a fast leg extension (0.2–0.5 s) or the
-//!   standing targets end in a stable tent on the feet and hands (margin 5–10 cm, torso tilt
-//!   1.31–1.35 rad) with the feet's contacts at x ≈ −0.02 m and the hands' at 0.46–0.48 m: the
-//!   hands are 0.47 m ahead of the feet, the CoM (0.24) 25 cm ahead of them, so no arm push can
-//!   bring it over the feet while the hands carry load; lowering the heels (ankles −1.15) moves
-//!   the body 4 cm back (CoM 0.237 → 0.199) and the deep squat from there 2.6 cm more (0.173)
-//!   with the torso folded to 1.63 rad; folding further (hips −1.53, shoulders 2.0) puts the head
-//!   on the floor. Not tried: walking the hands back from the tent one at a time (the CoM must
-//!   first shift 3–5 cm sideways over the feet-and-one-hand triangle), a frog squat with the
-//!   HipYawPitch joints to bring the feet beside the hands, kneeling with the toes tucked.
 //! - **The kneeling bow's displacement** (`bow_slip 50 kneel`, the torso's floor frame since
 //!   the soles point backwards): σ (4.2, 6.7) mm, x −214..−196 mm, y −7.8..+18.2 mm, mean
 //!   (−205.6, +4.8) mm (the torso moves ~0.2 m forward: a constant the controller's frame
 //!   would absorb); worst hold margin 2.75 cm.
-//! - **The bow's displacement of the Nao frame** (`examples/bow_slip.rs`, 50 bows with
+//! - **The flat bow's displacement of the Nao frame** (`examples/bow_slip.rs`, 50 bows with
 //!   seeded ±0.01 rad starting joints and ±2 % timing): e = p_down − p_up has mean
 //!   (+5.2, +4.9) mm and σ (1.5, 5.8) mm, against the thesis's σ (7.7, 31.2) mm (Fig. 5.3).
 
@@ -192,12 +200,11 @@ pub fn kneel_down(model: &RobotModel, start: Vec<f64>) -> Motion {
     recorded_or_empty(model, "kneel_down", start)
 }
 
-/// Sitting up on the knees and standing up from the kneeling bow (§5.5–5.6), as first tried:
-/// the torso raised over the knees, back to the bow, the right foot planted (one knee up), the
-/// left, the deepest squat, the squat, standing (17 s; `kneel_sit_up_stand_up`). Known to
-/// fail (see the module doc).
-pub fn kneel_sit_up_stand_up(model: &RobotModel, start: Vec<f64>) -> Motion {
-    recorded_or_empty(model, "kneel_sit_up_stand_up", start)
+/// Standing up from the kneeling bow (§5.6) from `start` (kneeling, after `kneel_look`): the
+/// right foot planted, the left, the frog squat, the arms off the floor, the squat, standing
+/// (`kneel_stand_up`; see the module doc).
+pub fn kneel_stand_up(model: &RobotModel, start: Vec<f64>) -> Motion {
+    recorded_or_empty(model, "kneel_stand_up", start)
 }
 
 /// Sitting up (§5.5) from the flat bow: the deep squat (the centre of mass back over the
