@@ -273,7 +273,12 @@ impl World {
         let materials = Materials {
             cube_density: params.cubes.density,
             friction: params.cubes.friction,
-            foam: params.cubes.foam,
+            // the foam's give is modelled only under the rigid-body robot; the kinematic
+            // world's cubes are rigid (its grasp carries the cube kinematically)
+            foam: crate::dynamic::foam::FoamParams {
+                enabled: params.cubes.foam.enabled && dynamic,
+                ..params.cubes.foam
+            },
         };
         let mut physics = Physics::new(
             room.half_size,
