@@ -352,10 +352,13 @@ impl Tracker {
     fn row_levels(pairs: &[u32; PAIR_LEN], row: &[u8; 2 * WIDTH]) -> u32 {
         let fold = fold_constant();
         let (mut m0, mut m1) = (0u32, 0u32);
-        for c in row.as_chunks::<8>().0 {
-            let (i0, i1) = two_cells(c, fold);
-            m0 |= pairs[i0];
-            m1 |= pairs[i1];
+        // four chunks a step (a row is 80 of them): less loop overhead
+        for q in row.as_chunks::<32>().0 {
+            for c in q.as_chunks::<8>().0 {
+                let (i0, i1) = two_cells(c, fold);
+                m0 |= pairs[i0];
+                m1 |= pairs[i1];
+            }
         }
         m0 | m1
     }
