@@ -49,6 +49,12 @@
 //!   in all (while the hands leave the floor and the feet alone take the body: a short
 //!   dynamic phase the robot recovers from). Skipping the frog squat and the push (`su_frog`,
 //!   `su_push`, `su_rise`) the robot falls on its head.
+//! - 20 draws (the ignored `kneels_sits_and_stands_twenty_times`, draws 100–119, each from
+//!   35 °C): all 20 stand; worst margin −1.4 … −4.7 cm, 0.25–0.49 s outside the support,
+//!   torso ≤ 1.33 rad. **One robot cycling** heats: after bow–sit–stand cycles 1, 2, 3, 4 the
+//!   hottest motors are the hands (69 → 88 °C), the elbow rolls (52 → 85 °C) and the right
+//!   shoulder pitch (47 → 79 °C) — the arms carry the kneeling body — and the 4th stand-up
+//!   falls on the head (the derated arms): §5.7's "temperature of Nao's joints".
 //! - Hot (`a_hot_robot_falls_standing_up_more_often`): every motor starting at 75 °C (above
 //!   `[dynamic.thermal] hot`, the torque derated) the same draws fall on the head (2 of 2;
 //!   nominal 0 of 2); from 92 °C the robot cannot even hold the squat.
