@@ -538,10 +538,11 @@ fn a_hot_robot_falls_standing_up_more_often() {
 }
 
 /// Bow → sit-up → stand-up on 20 seeded draws, each starting at the nominal temperature (the
-/// issue's count; ignored: ~1 min). `-- --ignored`. Then the same robot cycling on: the
+/// issue's count; ignored: ~1 min; measured 19 of 20, draw 111 falls: see
+/// `dynamic/motion/mod.rs`). `-- --ignored`. Then the same robot cycling on: the
 /// motors heat from cycle to cycle (the hottest reported per cycle), and a hot robot falls.
 #[test]
-#[ignore = "slow: 20 bow-sit-stand cycles"]
+#[ignore = "slow: 20 bow-sit-stand cycles (measured 19 of 20 stand)"]
 fn kneels_sits_and_stands_twenty_times() {
     let mut falls = Vec::new();
     for seed in 100..120 {

@@ -45,13 +45,15 @@
 //!   starting joints ±0.01 rad, durations ±2 %): each ends standing, the torso 0.008–0.009 rad
 //!   from the vertical, the CoM 4.2 cm inside the feet's contacts, only feet, shins and hands
 //!   on the floor, the torso ≤ 1.33 rad on the way. The CoM against the support polygon
-//!   through the whole stand-up: worst margin −2.2 … −4.6 cm, outside the support 0.35–0.45 s
+//!   through the whole stand-up: worst margin −2.3 … −4.5 cm, outside the support 0.28–0.40 s
 //!   in all (while the hands leave the floor and the feet alone take the body: a short
 //!   dynamic phase the robot recovers from). Skipping the frog squat and the push (`su_frog`,
 //!   `su_push`, `su_rise`) the robot falls on its head.
 //! - 20 draws (the ignored `kneels_sits_and_stands_twenty_times`, draws 100–119, each from
-//!   35 °C): all 20 stand; worst margin −1.4 … −4.7 cm, 0.25–0.49 s outside the support,
-//!   torso ≤ 1.33 rad. **One robot cycling** heats: after bow–sit–stand cycles 1, 2, 3, 4 the
+//!   35 °C): **19 of 20 stand**, draw 111 falls on its head; the others: worst margin
+//!   −1.4 … −4.7 cm, 0.25–0.49 s outside the support, torso ≤ 1.33 rad. The motion is
+//!   marginal: with the joints at their exact limits instead of the file's 3 decimals (a
+//!   ≤ 0.001 rad change) all 20 stand but World seed 5 tilts to 1.52 rad (a fall). **One robot cycling** heats: after bow–sit–stand cycles 1, 2, 3, 4 the
 //!   hottest motors are the hands (69 → 88 °C), the elbow rolls (52 → 85 °C) and the right
 //!   shoulder pitch (47 → 79 °C) — the arms carry the kneeling body — and the 4th stand-up
 //!   falls on the head (the derated arms): §5.7's "temperature of Nao's joints".
@@ -61,8 +63,8 @@
 //! - In the World after a grasp (`seeded_world_robots_kneel_grasp_sit_up_and_stand_up`, seeds
 //!   3, 5, 6: the thumb moved to the motion plane, the support arm lifted 25 mm, SitUp,
 //!   StandUp): the grasp leaves the kneeling robot tipped to 1.18 rad, the stand-up tilts it
-//!   to 1.41–1.48 rad at most (below the 1.5 rad fall tilt), it ends 0.002–0.005 rad from the
-//!   vertical with the CoM 5.8–6.0 cm inside the soles, and walks (`the_world_robot_bows_sits_
+//!   to 1.41–1.48 rad at most (below the 1.5 rad fall tilt: a thin margin), it ends
+//!   0.002–0.006 rad from the vertical with the CoM 5.9–6.0 cm inside the soles, and walks (`the_world_robot_bows_sits_
 //!   stands_and_walks`).
 //! - Closed loop (`naopick trial --seed 5 --physics dynamic --params assets/params_sim.toml`):
 //!   BowDown → Grasp → SitUp → Check ("hand empty") → StandUp → FinePosition for the second
