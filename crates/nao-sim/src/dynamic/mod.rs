@@ -22,18 +22,14 @@
 //!   0.03–0.10 mm and end below 0.1 mm/s — as RUST_NOTES found (1.74 vs 0.17 ms).
 //! - **Step and iterations** (60 s standing, kp 200, kd 0.1, drift after the first second /
 //!   largest tilt): 1 ms / 8 it: 0.08 mm / 0.013 rad; 2 ms / 4: 0.35 mm / 0.018; 2 ms / 6:
-//!   0.24 mm; 2 ms / 7: 0.23 mm / 0.011 (**the default**, see the cost below); 2 ms / 8:
-//!   0.24 mm / 0.015; 2 ms / 12: 0.14 mm; 5 ms / 8:
+//!   0.24 mm; **2 ms / 8: 0.24 mm / 0.015, the default**; 2 ms / 12: 0.14 mm; 5 ms / 8:
 //!   0.73 mm / 0.020; 5 ms / 12: 0.26 mm. The cost a step grows about linearly with the
 //!   iterations: 79 / 113 / 147 / 212 µs for 4 / 6 / 8 / 12 at 2 ms, and about the same per
 //!   step at 5 ms (measured at load ~3 on this machine; 2 ms / 8 is 13× real time, 5 ms / 12
 //!   about 24×).
 //! - **Cost of the whole world** (`examples/profile_step.rs world 8`, the dynamic World with
 //!   the bottom camera at 15 fps, the thread's CPU time per simulated second, median of 8,
-//!   this shared 2-core machine at load 3–5): **2 ms / 7 (the default): standing 67–68 ms
-//!   (15×), walking 84 ms (12×), kneeling 77–78 ms (13×)** (without rendering 59 / 68 / 61 ms;
-//!   at this load the timings do not resolve the 9 % fewer instructions than 2 ms / 8);
-//!   2 ms / 8: standing 66–72 ms
+//!   this shared 2-core machine at load 3–5): **2 ms / 8 (the default): standing 66–72 ms
 //!   (14–15× real time), walking at full speed 82–89 ms (11–12×), kneeling in the bow 72 ms
 //!   (14×)**; re-rendering the room every frame (`noreuse`, as before the renderer's pose
 //!   tolerance) 72–76 / 82–86 / 81 ms: the room is now rendered for 10 of 114 frames standing
@@ -50,8 +46,7 @@
 //!   simulated second (dt⁻¹ × iterations). Cheaper settings against all dynamic tests
 //!   (`cargo test --release -p nao-sim --test dynamic --test dynamic_walk --test
 //!   dynamic_world --test dynamic_world_motions --test dynamic_motions --test dynamic_grasp
-//!   --test dynamic_heat`): **2 ms / 7 passes** (11.4 % fewer instructions in rapier, 9.3 % in
-//!   all; the walk then ends 1.070 m of 1.082 planned, 1.046 at 2 ms / 8);
+//!   --test dynamic_heat`): **2 ms / 7 passes** (11.4 % fewer instructions in rapier);
 //!   every larger step tried fails the 1 m walk (it overshoots: the test allows 1.01× of the
 //!   1.082 m planned) and a kneeling test: 2.5 ms / 6, 7, 8 walk 1.124 / 1.123 / 1.101 m
 //!   (and at 6 and 7 the kneeling bow leaves the thumb's target out of view, at 8 the world's
@@ -157,8 +152,7 @@ pub struct DynamicParams {
     /// report); 5 ms drifts 19 mm in 5 s. Must divide [`DynamicParams::cycle`].
     pub dt: f64,
     /// Solver iterations (rapier `num_solver_iterations`, its substeps). Ours, measured:
-    /// 7, the fewest at 2 ms that pass every dynamic test (6 overshoots the 1 m walk; 4 drifts
-    /// 11 mm in 5 s, RUST_NOTES); 8 was the default before, 11 % more instructions in rapier.
+    /// 8 (4 drifts 11 mm in 5 s, RUST_NOTES).
     pub iterations: usize,
     /// rapier `num_internal_pgs_iterations`: Gauss–Seidel sweeps per solver iteration. Ours,
     /// measured: 4 sweeps bring a motor's static stiffness to its kp (`examples/motor_rig.rs`)
@@ -241,7 +235,7 @@ impl Default for DynamicParams {
     fn default() -> Self {
         Self {
             dt: 0.002,
-            iterations: 7,
+            iterations: 8,
             pgs_iterations: 1,
             cycle: 0.010,
             kp: 200.0,
