@@ -56,6 +56,8 @@ pub struct DynamicBody {
     off_feet: Option<Isometry3<f64>>,
     /// A fall detected off the feet (latched).
     fell_off_feet: bool,
+    /// Cycles in a row the torso has been tilted beyond the off-feet fall threshold.
+    tilted_cycles: u32,
 }
 
 impl DynamicBody {
@@ -97,6 +99,7 @@ impl DynamicBody {
             walking: false,
             off_feet: None,
             fell_off_feet: false,
+            tilted_cycles: 0,
         };
         body.read(physics)?;
         Ok(body)
@@ -184,9 +187,15 @@ impl Body for DynamicBody {
         if self.off_feet.is_some() {
             let s = self.nao.sensors();
             let tilt = (s.roll.cos() * s.pitch.cos()).clamp(-1.0, 1.0).acos();
-            if tilt > crate::dynamic::motion::dynamic_postures().fall.tilt {
+            let fall = &crate::dynamic::motion::dynamic_postures().fall;
+            self.tilted_cycles = if tilt > fall.tilt { self.tilted_cycles.saturating_add(1) } else { 0 };
+            if f64::from(self.tilted_cycles) * self.nao.params().cycle >= fall.hold_s
+                && self.tilted_cycles > 0
+            {
                 self.fell_off_feet = true;
             }
+        } else {
+            self.tilted_cycles = 0;
         }
     }
     fn displace(&mut self, _slip: [f64; 2]) {

@@ -90,11 +90,18 @@ pub struct PlayNames {
 pub struct MotionFall {
     /// Torso tilt from the vertical beyond which a robot off its feet has fallen, rad.
     pub tilt: f64,
+    /// How long the tilt must stay beyond [`MotionFall::tilt`] before the fall is reported,
+    /// s. A robot that has fallen lies there; the stand-up's hands-and-feet posture passes
+    /// through 1.48–1.51 rad for a moment on some robot draws (`tests/dynamic_world_motions.rs`)
+    /// and is no fall. Ours: 0.3 s, an assumption (a fall detector debounced over a few IMU
+    /// cycles; NAOqi does not publish its own).
+    #[serde(default)]
+    pub hold_s: f64,
 }
 
 impl Default for MotionFall {
     fn default() -> Self {
-        Self { tilt: std::f64::consts::FRAC_PI_2 }
+        Self { tilt: std::f64::consts::FRAC_PI_2, hold_s: 0.0 }
     }
 }
 
