@@ -153,7 +153,10 @@ pub struct HazardParams {
     pub fall_base: f64,
     /// Added fall probability of a bow at high temperature (ours: 0.5).
     pub fall_hot: f64,
-    /// Temperature of half the added fall probability, °C (ours: 58).
+    /// Temperature of half the added fall probability, °C (ours: 68, calibrated so that
+    /// §5.7's sessions of five trials on one warming robot fall about as often as the thesis's
+    /// robot, once in 50 trials (Tables 5.2/5.4): 4 falls in 150 trials on seeds 2012, 77 and
+    /// 9001 with `params_sim.toml`; 58, set for independent trials, gave 15 in sessions).
     pub fall_mid_temperature: f64,
     /// Width of the fall probability's rise, °C (ours: 3).
     pub fall_width: f64,
@@ -170,7 +173,7 @@ impl Default for HazardParams {
             bow_heat: 4.0,
             fall_base: 0.003,
             fall_hot: 0.5,
-            fall_mid_temperature: 58.0,
+            fall_mid_temperature: 68.0,
             fall_width: 3.0,
         }
     }
