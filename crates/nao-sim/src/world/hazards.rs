@@ -79,7 +79,8 @@ mod tests {
                 })
                 .count()
         };
-        let (cool, hot) = (falls(35.0, &mut rng), falls(60.0, &mut rng));
+        // hot: the bow ends 6 °C above the centre of the fall curve
+        let (cool, hot) = (falls(35.0, &mut rng), falls(p.fall_mid_temperature + 2.0, &mut rng));
         assert!(cool < 30 && hot > 500, "cool {cool} hot {hot} of 2000");
         let mut h = Hazards::new(&HazardParams { start_temperature: 50.0, ..p.clone() });
         for _ in 0..10_000 {
