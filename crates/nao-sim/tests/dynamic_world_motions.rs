@@ -137,7 +137,9 @@ fn the_world_robot_kneels_holds_and_moves_its_hand_on_the_motion_plane() {
     );
     assert_eq!(w.posture(), Posture::Sitting);
     assert!(!w.fallen(), "sitting up holds");
-    assert!(thumb.z > 0.05, "the hand is off the floor: {}", thumb.z);
+    // off the floor: the thumb 64 mm up with joint-space hand moves, 40 mm with the Cartesian
+    // ones (the robot tilts 1.21 rather than 1.14 rad after the support-arm lift; issue 12)
+    assert!(thumb.z > 0.03, "the hand is off the floor: {}", thumb.z);
     let (u, v) = rep.thumb_pixel.expect("the bottom camera sees the thumb");
     assert!((40.0..280.0).contains(&u) && (30.0..210.0).contains(&v), "thumb at ({u}, {v})");
 }

@@ -86,6 +86,7 @@
 pub mod body;
 pub mod foam;
 pub mod hand;
+pub mod hand_path;
 pub mod motion;
 pub mod motors;
 pub mod rig;

@@ -186,6 +186,8 @@ pub struct World {
     touching: Vec<Vec<usize>>,
     events: Vec<SimEvent>,
     reachable: bool,
+    /// The Cartesian hand move under way (`--physics dynamic`, robot.rs).
+    hand_path: Option<crate::dynamic::hand_path::HandPath>,
     hand_link: usize,
     legs: LegIndices,
     bottom: CameraStream,
@@ -314,6 +316,7 @@ impl World {
             physics,
             events: Vec::new(),
             reachable: true,
+            hand_path: None,
             bottom: CameraStream::new(true_camera),
             top: CameraStream::new(top_camera),
         };
@@ -508,7 +511,8 @@ impl World {
                 self.events.push(SimEvent::Fell { t: self.t, temperature: self.hazards.temperature() });
             }
         }
-        // 2. the joints track their targets
+        // 2. the joints track their targets (a Cartesian hand move sets the arm's first)
+        self.advance_hand_path();
         self.body.servo(&self.model, dt);
         // 3. the walk moves the body and steps its legs
         let walk = if self.motions.posture() == Posture::Standing && !self.hazards.fallen() {

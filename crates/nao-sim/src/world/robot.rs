@@ -10,6 +10,7 @@
 //! robot stood, carried by the off-feet Nao frame (see `dynamic_body.rs`).
 
 use super::{encoder_reading, PhysicsMode, Posture, World};
+use crate::dynamic::hand_path::HandPath;
 use crate::model::RIGHT_ARM;
 use crate::world::motions::Motions;
 use nalgebra::{Isometry3, Vector3};
@@ -25,6 +26,54 @@ fn typed<A, B>(iso: Isometry3<f64>) -> Isometry<A, B> {
 }
 
 impl World {
+    /// The nominal model's inverse kinematics for the right thumb at `target` (torso frame),
+    /// the hand's z axis towards `up` where it can, seeded with the arm's targets.
+    fn hand_ik(&self, target: Vector3<f64>, up: Vector3<f64>) -> Result<Vec<f64>, crate::model::ModelError> {
+        self.nominal
+            .ik_right_thumb_oriented(target, Some(up), self.body.targets())
+            .or_else(|_| self.nominal.ik_right_thumb(target, self.body.targets()))
+    }
+
+    /// Sets the right arm's joint targets from `sol` (all joints).
+    fn set_right_arm(&mut self, sol: &[f64]) {
+        for n in RIGHT_ARM {
+            if let Ok(k) = self.model.joint(n) {
+                self.body.targets_mut()[k] = sol[k];
+            }
+        }
+    }
+
+    /// The right thumb in the torso frame as the robot senses it (the nominal model's forward
+    /// kinematics of the encoder readings).
+    fn sensed_thumb(&self) -> Vector3<f64> {
+        let read: Vec<f64> =
+            self.body.joint_angles().iter().zip(self.body.encoder_offsets()).map(|(q, o)| q + o).collect();
+        self.nominal
+            .link("r_thumb_tip")
+            .map(|l| self.nominal.forward(&read)[l].translation.vector)
+            .unwrap_or_else(|_| Vector3::zeros())
+    }
+
+    /// One control cycle of a Cartesian hand move: the arm's targets from the inverse
+    /// kinematics of the path's point now (a point the IK misses keeps the last targets); the
+    /// move counts as commanded until the path ends, then settles as any arm move. A recorded
+    /// motion playing ends the move (its keyframes own the arm).
+    pub(super) fn advance_hand_path(&mut self) {
+        if self.motions.playing() {
+            self.hand_path = None;
+        }
+        let Some(path) = self.hand_path.clone() else { return };
+        let (p, done) = path.point_at(self.t);
+        let up = self.room_from_torso().rotation.inverse() * Vector3::z();
+        if let Ok(sol) = self.hand_ik(p, up) {
+            self.set_right_arm(&sol);
+        }
+        self.motions.note_arm_command(self.t);
+        if done {
+            self.hand_path = None;
+        }
+    }
+
     /// True while a right-arm joint's reading is off its command (the arm still moving).
     fn arm_moving(&self) -> bool {
         let (targets, offsets, q) =
@@ -105,7 +154,10 @@ impl Robot for World {
             torso_from_hand: typed::<Hand, Torso>(link("r_gripper")),
             torso_from_right_leg: typed::<RightLeg, Torso>(torso_from_right_leg),
             nao_from_torso: typed::<Torso, Nao>(nao_from_torso),
-            moving: self.motions.playing() || self.gait.walking_to() || self.arm_moving(),
+            moving: self.motions.playing()
+                || self.gait.walking_to()
+                || self.arm_moving()
+                || self.hand_path.is_some(),
             fallen: self.fallen(),
             last_hand_target_reachable: self.reachable,
         }
@@ -126,18 +178,22 @@ impl Robot for World {
         // keep the palm towards the floor: the hand's z axis along the room's up, in the torso frame
         let up = self.room_from_torso().rotation.inverse() * Vector3::z();
         // ALMotion's inverse kinematics: the nominal model
-        let sol = self
-            .nominal
-            .ik_right_thumb_oriented(target.coords, Some(up), self.body.targets())
-            .or_else(|_| self.nominal.ik_right_thumb(target.coords, self.body.targets()));
+        let sol = self.hand_ik(target.coords, up);
         self.motions.note_arm_command(self.t);
+        self.hand_path = None;
         match sol {
-            Ok(sol) => {
-                for n in RIGHT_ARM {
-                    if let Ok(k) = self.model.joint(n) {
-                        self.body.targets_mut()[k] = sol[k];
-                    }
+            Ok(sol) if self.params.physics == PhysicsMode::Dynamic => {
+                // the rigid robot: a Cartesian move from where the thumb is (the encoders)
+                let start = self.sensed_thumb();
+                let speed = crate::dynamic::motion::dynamic_postures().arm.hand_speed;
+                self.hand_path = HandPath::new(start, target.coords, up, speed, self.t);
+                if self.hand_path.is_none() {
+                    self.set_right_arm(&sol);
                 }
+                self.reachable = true;
+            }
+            Ok(sol) => {
+                self.set_right_arm(&sol);
                 self.reachable = true;
             }
             Err(_) => self.reachable = false,

@@ -60,11 +60,18 @@ pub struct DynamicPostures {
 pub struct ArmMove {
     /// The longest an arm move counts as moving, s.
     pub settle_s: f64,
+    /// The thumb's speed along a Cartesian hand move ([`crate::dynamic::hand_path`]), m/s.
+    #[serde(default = "default_hand_speed")]
+    pub hand_speed: f64,
+}
+
+fn default_hand_speed() -> f64 {
+    0.1
 }
 
 impl Default for ArmMove {
     fn default() -> Self {
-        Self { settle_s: 1.0 }
+        Self { settle_s: 1.0, hand_speed: default_hand_speed() }
     }
 }
 
