@@ -92,7 +92,14 @@ fn the_world_robot_kneels_holds_and_moves_its_hand_on_the_motion_plane() {
         let target =
             s.torso_from_right_leg * frames::Point3::<frames::RightLeg>::new(xy[0], xy[1], MOTION_PLANE);
         w.move_hand_to(target);
-        w.step(2.0);
+        // until the move is done (a Cartesian move takes its length over its speed), then 1 s
+        for _ in 0..600 {
+            w.step(0.01);
+            if !w.sensed().moving {
+                break;
+            }
+        }
+        w.step(1.0);
         let target_room = w.torso_in_room() * Point3::new(target.x(), target.y(), target.z());
         let thumb = thumb_in_room(&w);
         let err = (thumb - target_room).norm();

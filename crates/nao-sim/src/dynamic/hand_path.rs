@@ -39,20 +39,29 @@ impl HandPath {
         speed: f64,
         t0: f64,
     ) -> Option<Self> {
+        Self::with_clearance(start, target, up, 0.0, speed, t0)
+    }
+
+    /// As [`HandPath::new`], travelling across at least `clearance` m (≥ 0) above the target,
+    /// then straight down onto it.
+    pub fn with_clearance(
+        start: Vector3<f64>,
+        target: Vector3<f64>,
+        up: Vector3<f64>,
+        clearance: f64,
+        speed: f64,
+        t0: f64,
+    ) -> Option<Self> {
         let finite = |v: &Vector3<f64>| v.iter().all(|x| x.is_finite());
-        if !(finite(&start)
-            && finite(&target)
-            && finite(&up)
-            && speed > 0.0
-            && speed.is_finite()
-            && t0.is_finite())
-        {
+        let ok = finite(&start) && finite(&target) && finite(&up) && t0.is_finite();
+        if !(ok && speed > 0.0 && speed.is_finite() && clearance >= 0.0 && clearance.is_finite()) {
             return None;
         }
         let up = up.try_normalize(1e-9)?;
-        let rise = (target - start).dot(&up);
-        let (over_start, over_target) =
-            if rise > 0.0 { (start + up * rise, target) } else { (start, target - up * rise) };
+        // the travel height along up: the higher of the start and the target plus clearance
+        let h = start.dot(&up).max(target.dot(&up) + clearance);
+        let over_start = start + up * (h - start.dot(&up));
+        let over_target = target + up * (h - target.dot(&up));
         Some(Self { corners: [start, over_start, over_target, target], count: 4, speed, t0 })
     }
 
@@ -118,5 +127,23 @@ mod tests {
         assert!(HandPath::new(Vector3::zeros(), Vector3::new(f64::NAN, 0.0, 0.0), Vector3::z(), 0.1, 0.0)
             .is_none());
         assert!(HandPath::new(Vector3::zeros(), Vector3::x(), Vector3::zeros(), 0.1, 0.0).is_none());
+        assert!(
+            HandPath::with_clearance(Vector3::zeros(), Vector3::x(), Vector3::z(), -0.1, 0.1, 0.0).is_none()
+        );
+    }
+
+    #[test]
+    fn a_clearance_travels_higher_and_comes_down() {
+        let p = HandPath::with_clearance(
+            Vector3::zeros(),
+            Vector3::new(0.1, 0.0, 0.0),
+            Vector3::z(),
+            0.05,
+            0.1,
+            0.0,
+        )
+        .unwrap();
+        assert!((p.length() - 0.2).abs() < 1e-12);
+        assert!((p.point_at(1.0).0 - Vector3::new(0.05, 0.0, 0.05)).norm() < 1e-12);
     }
 }

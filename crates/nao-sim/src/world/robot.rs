@@ -185,8 +185,15 @@ impl Robot for World {
             Ok(sol) if self.params.physics == PhysicsMode::Dynamic => {
                 // the rigid robot: a Cartesian move from where the thumb is (the encoders)
                 let start = self.sensed_thumb();
-                let speed = crate::dynamic::motion::dynamic_postures().arm.hand_speed;
-                self.hand_path = HandPath::new(start, target.coords, up, speed, self.t);
+                let arm = &crate::dynamic::motion::dynamic_postures().arm;
+                self.hand_path = HandPath::with_clearance(
+                    start,
+                    target.coords,
+                    up,
+                    arm.hand_clearance,
+                    arm.hand_speed,
+                    self.t,
+                );
                 if self.hand_path.is_none() {
                     self.set_right_arm(&sol);
                 }

@@ -63,6 +63,9 @@ pub struct ArmMove {
     /// The thumb's speed along a Cartesian hand move ([`crate::dynamic::hand_path`]), m/s.
     #[serde(default = "default_hand_speed")]
     pub hand_speed: f64,
+    /// How far above the target a hand move travels across before coming down, m.
+    #[serde(default)]
+    pub hand_clearance: f64,
 }
 
 fn default_hand_speed() -> f64 {
@@ -71,7 +74,7 @@ fn default_hand_speed() -> f64 {
 
 impl Default for ArmMove {
     fn default() -> Self {
-        Self { settle_s: 1.0, hand_speed: default_hand_speed() }
+        Self { settle_s: 1.0, hand_speed: default_hand_speed(), hand_clearance: 0.0 }
     }
 }
 
