@@ -3,7 +3,8 @@
 //!
 //! With the rigid-body robot (`--physics dynamic`) the recorded motions are the dynamic
 //! robot's keyframes ([`super::motions::dynamic_motion`]: the kneeling bow for BowDown), the
-//! hand moves are joint targets the motors track, and lifting the support arm raises the left
+//! hand moves are Cartesian paths of the thumb ([`crate::dynamic::hand_path`], the IK of the
+//! path's point every cycle, joint targets the motors track), and lifting the support arm raises the left
 //! hand by shoulder pitch ([`crate::dynamic::motion::design::support_arm_lift`]) so the
 //! physics tilts the robot. Off its feet the soles point backwards, so the sensed right-leg
 //! frame (the controller's floor, eq. 3.16) is the right sole's place in the Nao frame as the
