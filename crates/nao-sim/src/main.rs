@@ -43,7 +43,7 @@ enum Command {
         #[arg(long)]
         sim_params: Option<std::path::PathBuf>,
         /// The robot's physics (overrides the simulator parameters' `physics`): the kinematic
-        /// idealisation, or the rigid-body robot (not yet walking or grasping).
+        /// idealisation, or the rigid-body robot (walks, kneels, grasps; no trial succeeds yet).
         #[arg(long, value_enum)]
         physics: Option<PhysicsMode>,
         /// Results folder (trials.jsonl, the parameters); the same command with the same folder
@@ -80,7 +80,7 @@ enum Command {
         #[arg(long)]
         sim_params: Option<std::path::PathBuf>,
         /// The robot's physics (overrides the simulator parameters' `physics`): the kinematic
-        /// idealisation, or the rigid-body robot (not yet walking or grasping).
+        /// idealisation, or the rigid-body robot (walks, kneels, grasps; no trial succeeds yet).
         #[arg(long, value_enum)]
         physics: Option<PhysicsMode>,
         /// Print the trial result as one JSON object instead of the log.

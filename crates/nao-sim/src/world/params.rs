@@ -262,7 +262,7 @@ pub enum PhysicsMode {
     #[default]
     Kinematic,
     /// The rapier rigid-body robot driven by its motors (`crates/nao-sim/src/dynamic`): what
-    /// happens is the physics. Not yet walking or grasping (see `world/dynamic_body.rs`).
+    /// happens is the physics. It walks, kneels, grasps and stands up; no closed-loop trial succeeds yet (README).
     Dynamic,
 }
 
