@@ -380,13 +380,19 @@ pub fn run_trial_faulted(
 }
 
 /// The vision's fixed buffers (the tracker's tables, 0.84 MB; the labeller's, 0.4 MB), built
-/// in place on the heap (`new_boxed`), so no thread needs a large stack.
+/// in place on the heap (`init_in` on a `Box::new_uninit()`), so no thread needs a large
+/// stack and the allocation-free core needs no `alloc`.
 fn vision_workspace() -> (Box<Tracker>, Box<Labeller>) {
     let mut hue = [0.0f32; BINS];
     hue[0] = 1.0;
     let placeholder = ObjectModel::from_counts(hue, hue, [[1.0; BINS]; BINS], Mode::Separable)
         .expect("a one-bin histogram is a valid model");
-    (Tracker::new_boxed(placeholder, TrackerParams::default()), Labeller::new_boxed())
+    let mut tracker = Box::<Tracker>::new_uninit();
+    Tracker::init_in(&mut tracker, placeholder, TrackerParams::default());
+    let mut labeller = Box::<Labeller>::new_uninit();
+    Labeller::init_in(&mut labeller);
+    // SAFETY: `init_in` initialises every field of the slot it is given.
+    unsafe { (tracker.assume_init(), labeller.assume_init()) }
 }
 
 /// A trial result as a JSON object: `success`, `attempts`, `failure_reason` (its name, or

@@ -91,16 +91,6 @@ impl Labeller {
         unsafe { slot.assume_init_mut() }
     }
 
-    /// An empty workspace on the heap, built in place ([`Labeller::init_in`]): no 0.4 MB
-    /// temporary on the stack.
-    #[cfg(feature = "alloc")]
-    pub fn new_boxed() -> alloc::boxed::Box<Labeller> {
-        let mut slot = alloc::boxed::Box::<Labeller>::new_uninit();
-        Self::init_in(&mut slot);
-        // SAFETY: `init_in` initialised every field.
-        unsafe { slot.assume_init() }
-    }
-
     /// The saturated-blob search's cached luma windows.
     pub(crate) fn saturation_cells(&mut self) -> &mut crate::saturation::SatCells {
         &mut self.saturation

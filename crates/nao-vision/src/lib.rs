@@ -6,9 +6,9 @@
 //!
 //! `#![no_std]`, no `alloc`: all buffers are fixed-size, owned by the caller or by a
 //! pre-sized workspace ([`Labeller`], [`Tracker`]). Bad input is a [`VisionError`], never a
-//! panic. The optional `alloc` feature adds heap constructors that build the large
-//! workspaces in place (`Tracker::new_boxed`, `Labeller::new_boxed`); without it,
-//! [`Tracker::init_in`] and [`Labeller::init_in`] fill a caller's slot (a `static`, a box).
+//! panic. [`Tracker::init_in`] and [`Labeller::init_in`] build the large workspaces in a
+//! caller's slot (a `static`, or a std user's `Box::new_uninit()`), so no big value passes
+//! through the stack.
 //!
 //! ```
 //! use nao_vision::{frame::{YuyvFrame, BBox, YUYV_BYTES}, histogram::{Mode, ObjectModel}, Tracker, TrackerParams};
@@ -29,10 +29,6 @@
 #![no_std]
 #![deny(missing_docs)]
 #![deny(clippy::unwrap_used, clippy::expect_used)]
-
-// `alloc` only for the optional heap constructors (`Tracker::new_boxed`, `Labeller::new_boxed`)
-#[cfg(feature = "alloc")]
-extern crate alloc;
 
 pub mod blob;
 pub mod color;

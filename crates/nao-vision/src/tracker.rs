@@ -177,8 +177,7 @@ impl Tracker {
     /// A tracker for `model`. Builds the fast-path table (≈ 1 M evaluations of the exact chain).
     ///
     /// The value is 0.84 MB: moved into a `Box` it may pass through the stack, so prefer
-    /// [`Tracker::init_in`] (a `static` or a heap slot) or, with the `alloc` feature,
-    /// `Tracker::new_boxed`.
+    /// [`Tracker::init_in`] (a `static` or a heap slot).
     pub fn new(model: ObjectModel, params: TrackerParams) -> Self {
         let mut slot = MaybeUninit::uninit();
         Self::init_in(&mut slot, model, params);
@@ -189,7 +188,7 @@ impl Tracker {
     /// Initialises a tracker for `model` in place in `slot` and returns it: the tables are
     /// filled where they lie, so no 0.84 MB value passes through the stack (its deepest
     /// frame is the table build's, a few kilobytes; a test builds one on a 64 KiB thread). `slot` can be a
-    /// `Box::<Tracker>::new_uninit()` (see `Tracker::new_boxed`) or, on the robot, a
+    /// `Box::<Tracker>::new_uninit()` (a std user's heap slot) or, on the robot, a
     /// `static` in `.bss`:
     ///
     /// ```
@@ -226,16 +225,6 @@ impl Tracker {
         let t = unsafe { slot.assume_init_mut() };
         t.rebuild_table();
         t
-    }
-
-    /// A tracker for `model` on the heap, built in place ([`Tracker::init_in`]): no thread
-    /// with a large stack is needed. Needs the `alloc` feature.
-    #[cfg(feature = "alloc")]
-    pub fn new_boxed(model: ObjectModel, params: TrackerParams) -> alloc::boxed::Box<Tracker> {
-        let mut slot = alloc::boxed::Box::<Tracker>::new_uninit();
-        Self::init_in(&mut slot, model, params);
-        // SAFETY: `init_in` initialised every field.
-        unsafe { slot.assume_init() }
     }
 
     /// Replaces the model in place (no allocation) and rebuilds the table.

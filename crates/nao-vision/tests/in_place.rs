@@ -42,22 +42,23 @@ fn init_in_builds_on_a_small_stack_and_tracks_like_new() {
     assert_eq!(searched, find_saturated_blob(&f, BBox::FULL, 120, 100, &mut labeller).unwrap());
 }
 
-/// With the `alloc` feature (which nao-sim turns on), the boxed constructors need no big
-/// stack either.
-#[cfg(feature = "alloc")]
+/// Built in a heap slot (`Box::new_uninit()`, as nao-sim does), no big stack is needed either.
 #[test]
 fn boxed_constructors_build_on_a_small_stack() {
     let scene = scenes::scene(12, 0);
     let f0 = YuyvFrame::new(&scene.yuyv).unwrap();
-    let mut labeller = Labeller::new_boxed();
-    let blob = find_saturated_blob(&f0, BBox::FULL, 120, 100, &mut labeller).unwrap().unwrap();
+    let mut lslot = Box::<Labeller>::new_uninit();
+    let labeller = Labeller::init_in(&mut lslot);
+    let blob = find_saturated_blob(&f0, BBox::FULL, 120, 100, labeller).unwrap().unwrap();
     let model = ObjectModel::from_patch(&f0, blob.bbox, Mode::Separable).unwrap();
     let bytes = scenes::scene(12, 1).yuyv;
     let mut by_value = Box::new(Tracker::new(model.clone(), TrackerParams::default()));
     let want = by_value.track(&YuyvFrame::new(&bytes).unwrap());
     let got = on_small_stack(move || {
-        let mut t = Tracker::new_boxed(model, TrackerParams::default());
-        let _labeller = Labeller::new_boxed();
+        let mut slot = Box::<Tracker>::new_uninit();
+        let t = Tracker::init_in(&mut slot, model, TrackerParams::default());
+        let mut lslot = Box::<Labeller>::new_uninit();
+        let _labeller = Labeller::init_in(&mut lslot);
         t.track(&YuyvFrame::new(&bytes).unwrap())
     });
     assert!(want.is_some());
