@@ -2,6 +2,7 @@
 //! Run in release: `cargo test --release -p nao-sim --test dynamic`.
 
 use nalgebra::{Isometry3, Vector3};
+use nao_sim::dynamic::sensors::ImuErrors;
 use nao_sim::dynamic::{room_world, DynamicError, DynamicNao, DynamicParams};
 use nao_sim::model::{LegSide, RobotModel};
 use nao_sim::world::standing;
@@ -132,6 +133,58 @@ fn a_hard_push_topples_it() {
     assert!(all_finite(&nao, &world));
     assert!(nao.fallen(), "fall not detected");
     assert!(z < 0.15 && z < z0 - 0.1, "torso at {z} m");
+}
+
+/// The time (s after the push) at which the fall manager and the truth (the torso's true
+/// tilt beyond the same threshold) first call an 8 N·s forward push a fall, on a robot whose
+/// inertial board is mounted pitched by `mount` rad.
+fn fall_times(mount: f64) -> (Option<f64>, Option<f64>) {
+    let (_, mut world, mut nao, _) = setup(DynamicParams::default());
+    let torso_from_board = nalgebra::UnitQuaternion::from_euler_angles(0.0, mount, 0.0);
+    nao.set_imu_errors(ImuErrors { torso_from_board, ..ImuErrors::EXACT });
+    run(&mut nao, &mut world, 1.0);
+    nao.push(&mut world, Vector3::new(8.0, 0.0, 0.0)).unwrap();
+    let (mut detected, mut truth) = (None, None);
+    let limit = nao.params().fall_tilt;
+    for c in 1..=300 {
+        nao.cycle(&mut world).unwrap();
+        let t = c as f64 * nao.params().cycle;
+        if detected.is_none() && nao.fallen() {
+            detected = Some(t);
+        }
+        if truth.is_none() && nao.true_tilt() > limit {
+            truth = Some(t);
+        }
+    }
+    (detected, truth)
+}
+
+/// The fall manager reads the inertial board's torso angles, not the truth: a board mounted
+/// 0.3 rad pitched forward calls the same fall earlier than the true tilt does, one mounted
+/// backward later; an exact board within a few cycles of the truth (its fusion); and a board
+/// mounted beyond the threshold calls a robot that stands upright fallen.
+#[test]
+fn the_fall_manager_reads_the_board() {
+    let (exact, truth) = fall_times(0.0);
+    let (forward, truth_f) = fall_times(0.3);
+    let (backward, truth_b) = fall_times(-0.3);
+    eprintln!("fall detected / true at: exact {exact:?} / {truth:?}, +0.3 {forward:?} / {truth_f:?}, −0.3 {backward:?} / {truth_b:?}");
+    let (exact, truth) = (exact.expect("exact board"), truth.expect("truth"));
+    // the physics is the same whatever the board's mounting
+    assert_eq!(truth_f, Some(truth));
+    assert_eq!(truth_b, Some(truth));
+    assert!((exact - truth).abs() <= 0.03, "exact board at {exact} s vs the truth at {truth} s");
+    let (forward, backward) = (forward.expect("forward board"), backward.expect("backward board"));
+    assert!(forward < truth - 0.03, "a board pitched forward calls it at {forward} s (truth {truth} s)");
+    assert!(backward > truth + 0.03, "a board pitched backward calls it at {backward} s (truth {truth} s)");
+    // a board mounted beyond the threshold: the upright robot is "fallen" to its software
+    let (_, mut world, mut nao, _) = setup(DynamicParams::default());
+    let beyond = nao.params().fall_tilt + 0.05;
+    let torso_from_board = nalgebra::UnitQuaternion::from_euler_angles(0.0, beyond, 0.0);
+    nao.set_imu_errors(ImuErrors { torso_from_board, ..ImuErrors::EXACT });
+    run(&mut nao, &mut world, 0.5);
+    assert!(nao.fallen() && nao.true_tilt() < 0.05, "fallen {} true tilt {}", nao.fallen(), nao.true_tilt());
+    assert!((nao.sensors().pitch - beyond).abs() < 0.05, "board pitch {}", nao.sensors().pitch);
 }
 
 /// The centre of pressure the FSRs give (room x, y), from both feet.

@@ -9,6 +9,7 @@
 
 use nalgebra::{Isometry3, Vector3};
 use nao_motion::walk::{Pose2, WalkCommand};
+use nao_sim::dynamic::sensors::ImuErrors;
 use nao_sim::dynamic::walker::{Walker, WalkerOutput, WalkerParams};
 use nao_sim::dynamic::{room_world, DynamicNao, DynamicParams};
 use nao_sim::model::RobotModel;
@@ -166,4 +167,39 @@ fn stop_then_standing_still() {
     let share = s.foot_total(0) / s.fsr_total();
     assert!((0.2..0.8).contains(&share), "left foot carries {share:.2} of the weight");
     assert!(s.roll.abs() < 0.05 && s.pitch.abs() < 0.05, "tilted {:.3} {:.3}", s.roll, s.pitch);
+}
+
+/// The walker levels its measured ZMP by the inertial board's torso angles, not the truth:
+/// two robots that stand identically (same seed, the engine's ZMP gains 0 so the measured ZMP
+/// changes nothing) but whose boards are mounted 0.1 rad apart in pitch measure ZMPs about
+/// `torso height · sin 0.1` (≈ 3 cm) apart in x, and the gyrometer the walker would feed the
+/// engine is the board's (noise and all), not the torso's true rate.
+#[test]
+fn the_walker_reads_the_board() {
+    let mut exact = rig(4);
+    let mut tilted = rig(4);
+    let torso_from_board = nalgebra::UnitQuaternion::from_euler_angles(0.0, 0.1, 0.0);
+    tilted.nao.set_imu_errors(ImuErrors { torso_from_board, ..ImuErrors::EXACT });
+    let (mut a, mut b) = (None, None);
+    for _ in 0..20 {
+        a = exact.cycle(WalkCommand::default()).measured_zmp;
+        b = tilted.cycle(WalkCommand::default()).measured_zmp;
+    }
+    let (a, b) = (a.expect("on its feet"), b.expect("on its feet"));
+    let same_physics = exact.nao.torso_pose(&exact.world).unwrap().translation.vector
+        - tilted.nao.torso_pose(&tilted.world).unwrap().translation.vector;
+    eprintln!(
+        "measured ZMP exact board {a:?}, board pitched 0.1 rad {b:?}; torsos {:.1e} m apart",
+        same_physics.norm()
+    );
+    assert!(same_physics.norm() < 1e-9, "the board changed the physics");
+    let dx = a[0] - b[0];
+    assert!(dx.abs() > 0.02 && dx.abs() < 0.045, "measured ZMPs {a:?} vs {b:?}");
+    // the gyrometer as read: the board's noise is there (the truth would be ≈ 0 at rest)
+    let (_, w) = exact.nao.torso_velocity(&exact.world).unwrap();
+    let g = exact.nao.sensors().gyro;
+    assert!(
+        g != Vector3::zeros() && (g - w).norm() < 5.0 * exact.nao.params().gyro_noise,
+        "gyro {g:?} vs {w:?}"
+    );
 }

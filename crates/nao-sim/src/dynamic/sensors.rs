@@ -2,19 +2,34 @@
 //!
 //! - **Encoders**: each joint's angle from its two bodies' relative rotation, plus Gaussian
 //!   noise ([`DynamicParams::encoder_noise`]), quantised to [`DynamicParams::encoder_lsb`].
-//! - **Inertial unit** (in the torso frame, at the torso frame's origin): the gyrometer is the
-//!   torso body's angular velocity; the accelerometer the specific force `a − g`, with `a`
-//!   the torso origin's acceleration as the change of its velocity over the cycle;
-//!   [`DynamicSensors::roll`] and [`DynamicSensors::pitch`] are the torso's true roll and
-//!   pitch (the walking engine and the fall manager still read them). The inertial board's own
-//!   torso angles (NAOqi `AngleX`, `AngleY`), which the pick-up controller's floor off the
-//!   feet is computed from, are [`InertialBoard`]'s: fused from the accelerometer and the
-//!   gyrometer as the board measures them, in the board's frame (its mounting and the
-//!   accelerometer's gain errors drawn per robot, [`crate::world::variation`]).
+//! - **Inertial unit**: the torso body's angular velocity (gyrometer) and the specific force
+//!   `a − g` at the torso frame's origin (accelerometer, `a` the change of its velocity over
+//!   the cycle), each with its noise, as the robot's [`InertialBoard`] measures them: in the
+//!   board's frame, mounted in the torso with the drawn robot's error, the accelerometer with
+//!   its gains ([`DynamicNao::set_imu_errors`], drawn per robot in
+//!   [`crate::world::variation`]; exact until set). [`DynamicSensors::roll`] and
+//!   [`DynamicSensors::pitch`] are the board's torso angles (NAOqi `AngleX`, `AngleY`), fused
+//!   from its accelerometer and gyrometer. Everything the robot's software reads of its
+//!   attitude comes from here — the fall manager ([`DynamicNao::fallen`]), the walking
+//!   engine's measured ZMP ([`super::walker::Walker::measured_zmp`]), the pick-up controller's
+//!   floor off the feet; the torso's true attitude is the simulator's
+//!   ([`DynamicNao::true_tilt`], for analysis only).
 //! - **Foot force sensors**: every contact point of a sole collider, its normal impulse over
 //!   the step (a force, N), shared among the foot's four FSRs by bilinear weights over the
 //!   rectangle the FSRs span (a point outside is clamped onto the rectangle's edge, so the
 //!   sum is kept and each reading stays ≥ 0), averaged over the cycle's physics steps.
+//!
+//! **The fall manager** (in [`DynamicNao`], NAOqi's ALMotion fall manager) latches "fallen"
+//! when the board's torso tilt, `acos(cos AngleX · cos AngleY)`, exceeds
+//! [`DynamicParams::fall_tilt`]. Aldebaran documents the fall manager's idea, not its numbers:
+//! "look at both the support polygon and the Center Of Mass (COM) of the robot. If the COM is
+//! detected out of the support polygon, the fall manager process is activated", and "The fall
+//! manager reflex is only activated when at least one foot touch the ground (based on ALFsr)"
+//! (doc.aldebaran.com/2-1/naoqi/motion/reflexes-fall-manager.html). The tilt threshold is
+//! ours (one parameter, 0.75 rad) and replaces the COM test; the foot-contact gate is not
+//! modelled (a robot whose feet leave the floor before the tilt is reached would otherwise
+//! never be reported). The truth's own "fallen" (the torso's true tilt beyond the same
+//! threshold, [`crate::world::World::fallen`]) is kept apart for the experiment's statistics.
 
 use nalgebra::{Point3, UnitQuaternion, Vector2, Vector3};
 use rand::SeedableRng;
@@ -23,6 +38,8 @@ use rand_distr::{Distribution, StandardNormal};
 use rapier3d::prelude::*;
 
 use super::body::RobotBodies;
+#[cfg(doc)]
+use super::DynamicNao;
 use super::{from_vec, to_iso, DynamicError, DynamicParams};
 
 /// The four force sensors of one foot, N: front-left, front-right, rear-left, rear-right.
@@ -33,13 +50,16 @@ pub type FootFsr = [f64; 4];
 pub struct DynamicSensors {
     /// Encoder readings, rad, indexed like the model's joints (0 for fixed joints).
     pub encoders: Vec<f64>,
-    /// Gyrometer, rad/s, torso frame.
+    /// Gyrometer, rad/s, as the board reads it (its frame, which the robot's software takes
+    /// for the torso's), with its noise.
     pub gyro: Vector3<f64>,
-    /// Accelerometer (specific force), m/s², torso frame: (0, 0, +9.81) standing still.
+    /// Accelerometer (specific force), m/s², as the board reads it (its frame and gains, with
+    /// its noise): about (0, 0, +9.81) standing still.
     pub accel: Vector3<f64>,
-    /// Torso roll (about the room's x seen from the torso; NAOqi `AngleX`), rad.
+    /// The board's torso roll (NAOqi `AngleX`, about the room's x seen from the torso), rad:
+    /// [`InertialBoard::angles`], not the truth.
     pub roll: f64,
-    /// Torso pitch (NAOqi `AngleY`, positive leaning forward), rad.
+    /// The board's torso pitch (NAOqi `AngleY`, positive leaning forward), rad.
     pub pitch: f64,
     /// The feet's force sensors, N, left foot then right foot.
     pub fsr: [FootFsr; 2],
@@ -72,6 +92,14 @@ pub(crate) struct SensorState {
     latest: DynamicSensors,
     /// The true joint angles of the last reading (model-indexed), for the motors' heating.
     angles: Vec<f64>,
+    /// The inertial board (exact until [`DynamicNao::set_imu_errors`]).
+    board: InertialBoard,
+    /// The last gyrometer and accelerometer readings in the torso frame (with their noise),
+    /// to restart the board when its errors are set.
+    torso_gyro: Vector3<f64>,
+    torso_accel: Vector3<f64>,
+    /// The torso's true tilt from the vertical at the last reading, rad (the truth).
+    true_tilt: f64,
 }
 
 fn normal(rng: &mut ChaCha8Rng, sigma: f64) -> f64 {
@@ -97,7 +125,28 @@ impl SensorState {
                 ..Default::default()
             },
             angles: vec![0.0; bodies.joints.len()],
+            board: InertialBoard::new(ImuErrors::EXACT, 0.5),
+            torso_gyro: Vector3::zeros(),
+            torso_accel: Vector3::zeros(),
+            true_tilt: 0.0,
         }
+    }
+
+    /// Replaces the inertial board (new errors): it restarts from the last readings, so the
+    /// current reading is already the new board's.
+    fn set_board(&mut self, errors: ImuErrors, fusion_time: f64) {
+        self.board = InertialBoard::new(errors, fusion_time);
+        self.board_reading(0.0);
+    }
+
+    /// Passes the torso-frame readings through the board (its frame, gains and fusion over
+    /// `dt` s) into the reading.
+    fn board_reading(&mut self, dt: f64) {
+        let (accel, gyro) = self.board.measure(&self.torso_accel, &self.torso_gyro);
+        self.board.fuse(&accel, &gyro, dt);
+        self.latest.gyro = gyro;
+        self.latest.accel = accel;
+        (self.latest.roll, self.latest.pitch) = self.board.angles();
     }
 
     pub(crate) fn latest(&self) -> &DynamicSensors {
@@ -181,12 +230,14 @@ impl SensorState {
         self.prev_velocity = Some(v);
         let noise3 =
             |rng: &mut ChaCha8Rng, s: f64| Vector3::new(normal(rng, s), normal(rng, s), normal(rng, s));
-        self.latest.gyro = r.inverse() * w + noise3(&mut self.rng, params.gyro_noise);
-        self.latest.accel = r.inverse() * (a - g) + noise3(&mut self.rng, params.accel_noise);
-        let m = r.to_rotation_matrix();
-        let m = m.matrix();
-        self.latest.roll = m[(2, 1)].atan2(m[(2, 2)]);
-        self.latest.pitch = (-m[(2, 0)]).atan2(Vector2::new(m[(2, 1)], m[(2, 2)]).norm());
+        self.torso_gyro = r.inverse() * w + noise3(&mut self.rng, params.gyro_noise);
+        self.torso_accel = r.inverse() * (a - g) + noise3(&mut self.rng, params.accel_noise);
+        // the truth, for the simulator only: the torso z axis against the room's
+        self.true_tilt = (r * Vector3::z()).z.clamp(-1.0, 1.0).acos();
+        self.board.fusion_time = params.board_fusion_time;
+        // the first reading (at insertion, before any cycle) starts the board at rest
+        let dt = if self.cycle_time > 0.0 { params.cycle } else { 0.0 };
+        self.board_reading(dt);
         if self.fsr_steps > 0 {
             let n = self.fsr_steps as f64;
             for (out, sum) in self.latest.fsr.iter_mut().zip(&self.fsr_sum) {
@@ -196,6 +247,30 @@ impl SensorState {
             }
         }
         Ok(())
+    }
+}
+
+/// The inertial board of a [`DynamicNao`] (here, beside the board, so that the robot's core
+/// keeps to its bodies and motors).
+impl super::DynamicNao {
+    /// Sets the inertial board's errors (the drawn robot's mounting and gains,
+    /// [`crate::world::variation`]); the board restarts at rest from the last reading, so
+    /// [`DynamicNao::sensors`] reads through the new board at once. Exact at insertion.
+    pub fn set_imu_errors(&mut self, errors: ImuErrors) {
+        let fusion_time = self.params.board_fusion_time;
+        self.sensors.set_board(errors, fusion_time);
+    }
+
+    /// The inertial board's errors.
+    pub fn imu_errors(&self) -> &ImuErrors {
+        self.sensors.board.errors()
+    }
+
+    /// Ground truth: the torso's tilt from the vertical at the last reading, rad (the angle
+    /// between the torso's z axis and the room's). For the simulator's bookkeeping and analysis:
+    /// the robot's software reads [`DynamicSensors::roll`] and [`DynamicSensors::pitch`].
+    pub fn true_tilt(&self) -> f64 {
+        self.sensors.true_tilt
     }
 }
 
@@ -252,13 +327,30 @@ impl InertialBoard {
         &self.errors
     }
 
-    /// One cycle of `dt` s with the sensors' readings in the torso frame (as
-    /// [`DynamicSensors`] gives them): the accelerometer's specific force, m/s², and the
-    /// gyrometer, rad/s. A non-finite or zero reading leaves the estimate as it was.
+    /// One cycle of `dt` s with the specific force (m/s²) and the angular velocity (rad/s) in
+    /// the torso frame: [`Self::measure`] then [`Self::fuse`]. A non-finite or zero reading
+    /// leaves the estimate as it was.
     pub fn update(&mut self, accel_in_torso: &Vector3<f64>, gyro_in_torso: &Vector3<f64>, dt: f64) {
+        let (f, w) = self.measure(accel_in_torso, gyro_in_torso);
+        self.fuse(&f, &w, dt);
+    }
+
+    /// What the board's sensors read of a specific force and an angular velocity given in the
+    /// torso frame: (accelerometer, gyrometer), in the board's frame, the accelerometer with
+    /// its gains.
+    pub fn measure(
+        &self,
+        accel_in_torso: &Vector3<f64>,
+        gyro_in_torso: &Vector3<f64>,
+    ) -> (Vector3<f64>, Vector3<f64>) {
         let board_from_torso = self.errors.torso_from_board.inverse();
         let f = (board_from_torso * accel_in_torso).component_mul(&self.errors.accel_gain);
-        let w = board_from_torso * gyro_in_torso;
+        (f, board_from_torso * gyro_in_torso)
+    }
+
+    /// One cycle of `dt` s of the fusion with the board's own readings ([`Self::measure`]).
+    /// A non-finite or zero reading leaves the estimate as it was.
+    pub fn fuse(&mut self, f: &Vector3<f64>, w: &Vector3<f64>, dt: f64) {
         let n = f.norm();
         if !(n.is_finite() && n > 1e-9 && w.iter().all(|v| v.is_finite()) && dt.is_finite() && dt >= 0.0) {
             return;

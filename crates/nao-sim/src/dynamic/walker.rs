@@ -2,10 +2,12 @@
 //! rigid-body robot ([`DynamicNao`]).
 //!
 //! Each 10 ms [`Walker::cycle`]:
-//! 1. reads the robot's sensors as the real robot has them: the gyrometer (roll and pitch
-//!    rates), the accelerometer, and the measured ZMP, the centre of pressure of the eight
-//!    FSRs placed by the forward kinematics of the *encoders* and levelled by the inertial
-//!    unit's roll and pitch (the torso's ground frame the engine expects; no ground truth);
+//! 1. reads the robot's sensors as the real robot has them (nothing of the ground truth): the
+//!    inertial board's gyrometer (roll and pitch rates) and accelerometer, in the board's frame
+//!    with their noise, and the measured ZMP, the centre of pressure of the eight FSRs placed
+//!    by the forward kinematics of the *encoders* and levelled by the board's torso angles
+//!    (`AngleX`, `AngleY`: [`super::sensors::InertialBoard`], its drawn mounting error
+//!    included), the torso's ground frame the engine expects;
 //! 2. runs [`WalkEngine::cycle`] with the command;
 //! 3. maps its 12 leg targets by name to the model's joints (the HipYawPitch pair gets the one
 //!    value; the right is a mimic joint), adds the stance-hip roll compensation (see
@@ -215,7 +217,8 @@ impl Walker {
     }
 
     /// The measured ZMP: the FSRs' centre of pressure in the torso's ground frame, placed by
-    /// the encoders' forward kinematics and levelled by the inertial unit (None below
+    /// the encoders' forward kinematics and levelled by the inertial board's torso angles
+    /// ([`super::DynamicSensors::roll`], [`super::DynamicSensors::pitch`]; None below
     /// [`WalkerParams::min_fsr`]).
     pub fn measured_zmp(&self, nao: &DynamicNao) -> Option<[f64; 2]> {
         let s = nao.sensors();

@@ -73,6 +73,12 @@ pub trait Body: Send {
     fn fallen(&self) -> bool {
         false
     }
+    /// Ground truth: whether the body has fallen, whatever its own detection says (a
+    /// rigid-body robot's torso truly tilted beyond the fall manager's threshold); by default
+    /// [`Body::fallen`].
+    fn fallen_truth(&self) -> bool {
+        self.fallen()
+    }
     /// A push at the torso: `impulse` N·s in room axes. A kinematic body cannot be pushed
     /// (`false`).
     fn push(&mut self, physics: &mut Physics, impulse: Vector3<f64>) -> bool {

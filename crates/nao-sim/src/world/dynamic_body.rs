@@ -11,13 +11,18 @@
 //! **the floor frame captured at the motion's start** (the soles' frame as the robot stood):
 //! the soles point backwards when kneeling, so a frame midway between them means nothing. The
 //! torso in it ([`Body::nao_from_torso`]) is what the robot can sense: its tilt from the
-//! inertial board's torso angles ([`InertialBoard`]: the accelerometer and gyrometer as the
+//! inertial board's torso angles ([`crate::dynamic::sensors::InertialBoard`]: the accelerometer and gyrometer as the
 //! drawn robot's board measures them, so its mounting and gain errors tilt the controller's
 //! floor), its height from the joint angles (the lowest supporting link on the floor,
 //! [`crate::dynamic::motion::design::floor_from_torso`]) and, for x, y and the heading
 //! relative to the captured frame, the torso's true displacement (odometry, idealised as
 //! exact). The fall manager's 0.75 rad would call the bow a fall, so off the feet a fall is a
 //! torso tilt beyond `[fall] tilt` of `assets/postures_dynamic.toml`.
+//!
+//! Two falls are kept: the robot's ([`Body::fallen`]: its fall manager and the off-feet
+//! detection, on the board's torso angles, what the controller is told) and the truth's
+//! ([`Body::fallen_truth`]: the same rules on the torso's true tilt, for the experiment's
+//! statistics). They differ only by the board's errors, noise and fusion lag.
 //!
 //! What it does not do yet (the documented gaps of `--physics dynamic`): a small walk-to is
 //! walked at its converted velocity (no footstep-exact walk-to), and standing up from the
@@ -28,7 +33,7 @@
 
 use super::body::{nao_from_torso_by_legs, pose2, Body, Tilt};
 use super::gait::WalkStep;
-use crate::dynamic::sensors::{ImuErrors, InertialBoard};
+use crate::dynamic::sensors::ImuErrors;
 use crate::dynamic::walker::{Walker, WalkerParams};
 use crate::dynamic::{DynamicError, DynamicNao, DynamicParams};
 use crate::model::{JointAngles, RobotModel};
@@ -61,8 +66,10 @@ pub struct DynamicBody {
     fell_off_feet: bool,
     /// Cycles in a row the torso has been tilted beyond the off-feet fall threshold.
     tilted_cycles: u32,
-    /// The inertial board's torso-angle algorithm, fed by the sensors every cycle.
-    board: InertialBoard,
+    /// The truth's fall (the torso's true tilt under the fall manager's rules), latched, and
+    /// its cycles in a row beyond the off-feet threshold.
+    truth_fallen: bool,
+    truth_tilted_cycles: u32,
 }
 
 impl DynamicBody {
@@ -80,10 +87,10 @@ impl DynamicBody {
         nao: [f64; 3],
         seed: u64,
     ) -> Result<Self, DynamicError> {
-        let fusion_time = params.board_fusion_time;
         let world = physics.world_mut();
         let nao_pose = pose2(nao[0], nao[1], nao[2]);
-        let dynamic = DynamicNao::insert(world, model, params, &q, &nao_pose, seed)?;
+        let mut dynamic = DynamicNao::insert(world, model, params, &q, &nao_pose, seed)?;
+        dynamic.set_imu_errors(imu);
         let b = dynamic.bodies();
         physics.set_robot(b.colliders(), b.collider_links(), b.right_hand().clone());
         let soles = (model.link("l_sole").unwrap_or(0), model.link("r_sole").unwrap_or(0));
@@ -108,7 +115,8 @@ impl DynamicBody {
             off_feet: None,
             fell_off_feet: false,
             tilted_cycles: 0,
-            board: InertialBoard::new(imu, fusion_time),
+            truth_fallen: false,
+            truth_tilted_cycles: 0,
         };
         body.read(physics)?;
         Ok(body)
@@ -120,15 +128,31 @@ impl DynamicBody {
         self.links = self.nao.link_poses(world)?;
         self.torso = self.nao.torso_pose(world)?;
         self.com = self.nao.center_of_mass(world)?.0.coords;
-        let s = self.nao.sensors();
-        self.board.update(&s.accel, &s.gyro, self.nao.params().cycle);
+        // the truth's fall: the fall manager's rules on the torso's true tilt
+        let tilt = self.nao.true_tilt();
+        if self.off_feet.is_some() {
+            let fall = &crate::dynamic::motion::dynamic_postures().fall;
+            self.truth_tilted_cycles =
+                if tilt > fall.tilt { self.truth_tilted_cycles.saturating_add(1) } else { 0 };
+            let held = f64::from(self.truth_tilted_cycles) * self.nao.params().cycle >= fall.hold_s;
+            self.truth_fallen |= held && self.truth_tilted_cycles > 0;
+        } else {
+            self.truth_tilted_cycles = 0;
+            self.truth_fallen |= tilt > self.nao.params().fall_tilt;
+        }
         Ok(())
     }
 
     /// The inertial board's torso angles (`AngleX`, `AngleY`), rad: what the robot's software
-    /// reads as the torso's roll and pitch ([`InertialBoard::angles`]).
+    /// reads as the torso's roll and pitch ([`crate::dynamic::sensors::InertialBoard::angles`]).
     pub fn board_angles(&self) -> (f64, f64) {
-        self.board.angles()
+        let s = self.nao.sensors();
+        (s.roll, s.pitch)
+    }
+
+    /// Ground truth: the torso's tilt from the vertical, rad.
+    pub fn true_tilt(&self) -> f64 {
+        self.nao.true_tilt()
     }
 
     /// The robot's sensors (encoders, inertial unit, foot force sensors) at the last cycle.
@@ -225,7 +249,7 @@ impl Body for DynamicBody {
     }
     fn nao_from_torso(&self, model: &RobotModel, q: &[f64], _tilt: &Tilt) -> Isometry3<f64> {
         let Some(room_from_nao) = self.off_feet else { return nao_from_torso_by_legs(model, q) };
-        let (roll, pitch) = self.board.angles();
+        let (roll, pitch) = self.board_angles();
         let floor = crate::dynamic::motion::design::floor_from_torso(model, q, roll, pitch);
         // x, y and heading relative to the captured frame: the odometry (the truth)
         let rel = room_from_nao.inverse() * self.torso;
@@ -270,6 +294,9 @@ impl Body for DynamicBody {
     }
     fn fallen(&self) -> bool {
         self.nao.fallen() || self.fell_off_feet
+    }
+    fn fallen_truth(&self) -> bool {
+        self.truth_fallen
     }
     fn push(&mut self, physics: &mut Physics, impulse: Vector3<f64>) -> bool {
         self.nao.push(physics.world_mut(), impulse).is_ok()

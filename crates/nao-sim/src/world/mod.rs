@@ -423,7 +423,7 @@ impl World {
             gait::walking_legs(&self.model, &self.legs, self.body.held_angles(), w, h)
         });
         let standing = self.motions.posture() == Posture::Standing && !self.motions.playing();
-        self.body.walk(walk.as_ref(), legs, standing && !self.fallen());
+        self.body.walk(walk.as_ref(), legs, standing && !self.fall_detected());
         // 4. heat (the kinematic idealisation; the rigid-body robot's motors heat in the physics)
         let bowed = self.motions.posture() == Posture::Bowed;
         if kinematic {
@@ -433,9 +433,9 @@ impl World {
         // the rigid-body hand holds one only by its contacts
         let links = self.links_in_room();
         let held = links.get(self.hand_link).and_then(|hand| self.grasp.held_pose(hand));
-        let was_fallen = self.body.fallen();
+        let was_fallen = self.body.fallen_truth();
         self.body.step_physics(&mut self.physics, &links, held);
-        if !was_fallen && self.body.fallen() {
+        if !was_fallen && self.body.fallen_truth() {
             self.events.push(SimEvent::Fell { t: self.t, temperature: self.temperature() });
         }
         self.note_contacts();

@@ -177,7 +177,7 @@ impl Robot for World {
                 || self.gait.walking_to()
                 || self.arm_moving()
                 || self.hand_path.is_some(),
-            fallen: self.fallen(),
+            fallen: self.fall_detected(),
             last_hand_target_reachable: self.reachable,
         }
     }
@@ -263,7 +263,7 @@ impl Robot for World {
         self.events.extend(checks.into_iter().map(|check| super::SimEvent::Grasp { t, check }));
     }
     fn play_motion(&mut self, motion: Motion) {
-        if self.fallen() {
+        if self.fall_detected() {
             return;
         }
         self.gait.stop();

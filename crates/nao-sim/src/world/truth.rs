@@ -39,9 +39,16 @@ impl World {
     pub fn held_cube(&self) -> Option<usize> {
         self.grasp.held()
     }
-    /// True when the robot has fallen (drawn by the kinematic world's hazard model, detected
-    /// by the rigid-body robot's fall manager).
+    /// True when the robot has fallen, the truth (drawn by the kinematic world's hazard model;
+    /// the rigid-body robot's torso truly tilted beyond the fall threshold,
+    /// [`Body::fallen_truth`]): what the experiment's statistics count.
     pub fn fallen(&self) -> bool {
+        self.hazards.fallen() || self.body.fallen_truth()
+    }
+    /// True when the robot's own fall manager has reported a fall (what the controller is told,
+    /// `SensedState::fallen`): on the rigid-body robot from its inertial board's torso angles,
+    /// so it can differ from [`World::fallen`] by the board's errors and lag.
+    pub fn fall_detected(&self) -> bool {
         self.hazards.fallen() || self.body.fallen()
     }
     /// The physics the robot's body is simulated with.
