@@ -704,3 +704,22 @@ fn bodies_carry_the_urdf_masses() {
     let (com, _) = nao.center_of_mass(&world).unwrap();
     assert!((com.coords - rapier_com).norm() < 1e-4, "rapier's CoM {rapier_com:?} vs {com:?}");
 }
+
+/// In the world the two falls are apart: a robot whose inertial board is drawn mounted far
+/// beyond the fall threshold (σ 2 rad per axis, seed 5) is "fallen" to its own software (the
+/// controller is told so, `SensedState::fallen`) while it stands upright, and the truth
+/// (`World::fallen`, what the experiment counts; no `Fell` event) says it stands.
+#[test]
+fn the_world_keeps_the_truths_fall_apart_from_the_robots() {
+    use nao_control::robot::Robot;
+    use nao_sim::world::{PhysicsMode, SimEvent, SimParams, World};
+    let mut p = SimParams { physics: PhysicsMode::Dynamic, ..SimParams::default() };
+    p.variation.imu_mount_sigma = 2.0;
+    let mut w = World::new(5, [0.0, 0.0, 0.0], vec![], p, false).unwrap();
+    w.step(1.0);
+    let upright = w.torso_in_room().rotation * Vector3::z();
+    eprintln!("board-fallen {}, truly fallen {}, torso z axis {upright:.3?}", w.fall_detected(), w.fallen());
+    assert!(w.fall_detected() && w.sensed().fallen, "the board's angles call it fallen");
+    assert!(!w.fallen() && upright.z > 0.99, "it stands: {upright:?}");
+    assert!(!w.events().iter().any(|e| matches!(e, SimEvent::Fell { .. })));
+}

@@ -337,7 +337,9 @@ impl PySimulation {
         Ok(())
     }
     /// The simulator's truth (never seen by the controller): a dict with `torso_position`
-    /// (x, y, z m, room), `torso_rpy` (rad), `com` (x, y, z m), `fallen`, `cube_held`,
+    /// (x, y, z m, room), `torso_rpy` (rad), `com` (x, y, z m), `fallen` (the truth: the
+    /// torso truly tilted beyond the fall threshold), `fall_detected` (what the robot's fall
+    /// manager reported from its inertial board, which the controller is told), `cube_held`,
     /// `cubes` ((N, 3) centres, m), `robot_pose` (x, y, θ of the Nao frame), `time` (s) and
     /// `temperature` (°C).
     fn truth<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
@@ -350,6 +352,7 @@ impl PySimulation {
         d.set_item("torso_rpy", (r, p, y))?;
         d.set_item("com", (c.x, c.y, c.z))?;
         d.set_item("fallen", self.world.fallen())?;
+        d.set_item("fall_detected", self.world.fall_detected())?;
         d.set_item("cube_held", self.world.held_cube().is_some())?;
         let rows: Vec<[f64; 3]> =
             self.world.cube_poses().iter().map(|p| p.translation.vector.into()).collect();

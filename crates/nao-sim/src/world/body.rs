@@ -79,6 +79,12 @@ pub trait Body: Send {
     fn fallen_truth(&self) -> bool {
         self.fallen()
     }
+    /// The room's up direction in the torso frame as the robot's own inertial unit senses it
+    /// (a rigid-body robot's board angles), or None when the body has no inertial unit (the
+    /// kinematic body: its software then takes the true attitude).
+    fn sensed_up(&self) -> Option<Vector3<f64>> {
+        None
+    }
     /// A push at the torso: `impulse` N·s in room axes. A kinematic body cannot be pushed
     /// (`false`).
     fn push(&mut self, physics: &mut Physics, impulse: Vector3<f64>) -> bool {

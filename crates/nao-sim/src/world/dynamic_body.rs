@@ -298,6 +298,10 @@ impl Body for DynamicBody {
     fn fallen_truth(&self) -> bool {
         self.truth_fallen
     }
+    fn sensed_up(&self) -> Option<Vector3<f64>> {
+        let (roll, pitch) = self.board_angles();
+        Some(nalgebra::UnitQuaternion::from_euler_angles(roll, pitch, 0.0).inverse() * Vector3::z())
+    }
     fn push(&mut self, physics: &mut Physics, impulse: Vector3<f64>) -> bool {
         self.nao.push(physics.world_mut(), impulse).is_ok()
     }

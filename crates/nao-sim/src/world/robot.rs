@@ -48,6 +48,12 @@ impl World {
         }
     }
 
+    /// The room's up direction in the torso frame as the robot senses it (the rigid-body
+    /// robot's inertial board; the kinematic body's true attitude, its idealisation).
+    fn sensed_up(&self) -> Vector3<f64> {
+        self.body.sensed_up().unwrap_or_else(|| self.room_from_torso().rotation.inverse() * Vector3::z())
+    }
+
     /// The right thumb in the torso frame as the robot senses it (the nominal model's forward
     /// kinematics of the encoder readings).
     fn sensed_thumb(&self) -> Vector3<f64> {
@@ -69,7 +75,7 @@ impl World {
         }
         let Some(path) = self.hand_path.clone() else { return };
         let (p, done) = path.point_at(self.t);
-        let up = self.room_from_torso().rotation.inverse() * Vector3::z();
+        let up = self.sensed_up();
         if let Ok(sol) = self.hand_ik(p, up) {
             self.set_right_arm(&sol);
         }
@@ -194,8 +200,9 @@ impl Robot for World {
         }
     }
     fn move_hand_to(&mut self, target: Point3<Torso>) {
-        // keep the palm towards the floor: the hand's z axis along the room's up, in the torso frame
-        let up = self.room_from_torso().rotation.inverse() * Vector3::z();
+        // keep the palm towards the floor: the hand's z axis along the room's up, in the torso
+        // frame, as the robot senses it (its inertial board)
+        let up = self.sensed_up();
         // ALMotion's inverse kinematics: the nominal model
         let sol = self.hand_ik(target.coords, up);
         self.motions.note_arm_command(self.t);
