@@ -151,6 +151,13 @@ fn fall_times(mount: f64) -> (Option<f64>, Option<f64>) {
         let t = c as f64 * nao.params().cycle;
         if detected.is_none() && nao.fallen() {
             detected = Some(t);
+            // NAOqi's fall manager is active only with a foot on the ground (ALFsr); measured:
+            // 0 N at 0.15 s (the exact board), the 8 N·s push throws the feet off the floor
+            // first, so a gate on contact at the crossing would miss this fall (not modelled)
+            eprintln!(
+                "mount {mount:+.1}: detected at {t:.2} s, FSR total {:.1} N",
+                nao.sensors().fsr_total()
+            );
         }
         if truth.is_none() && nao.true_tilt() > limit {
             truth = Some(t);
