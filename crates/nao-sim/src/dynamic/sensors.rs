@@ -30,6 +30,15 @@
 //! modelled (a robot whose feet leave the floor before the tilt is reached would otherwise
 //! never be reported). The truth's own "fallen" (the torso's true tilt beyond the same
 //! threshold, [`crate::world::World::fallen`]) is kept apart for the experiment's statistics.
+//!
+//! Measured (`cargo test --release -p nao-sim --test dynamic the_fall_manager_reads_the_board`):
+//! after an 8 N·s forward push the exact board calls the fall at 0.15 s, the cycle the true
+//! tilt passes 0.75 rad; a board mounted 0.3 rad pitched forward at 0.06 s, backward at
+//! 0.20 s; the FSRs read 0 N at 0.15 s (the feet are off the floor: a foot-contact gate
+//! checked at the crossing would miss this fall). In the experiment (`naopick trial --seed N
+//! --physics dynamic --json`, seeds 1–5, the drawn 0.003 rad board) reading the board instead
+//! of the truth changed only the time the controller is told of the stand-up falls of seeds
+//! 4 and 5 (0.07 s later: the fusion's lag); the outcomes are the same.
 
 use nalgebra::{Point3, UnitQuaternion, Vector2, Vector3};
 use rand::SeedableRng;

@@ -50,6 +50,9 @@ impl World {
 
     /// The room's up direction in the torso frame as the robot senses it (the rigid-body
     /// robot's inertial board; the kinematic body's true attitude, its idealisation).
+    /// Measured on the rigid-body robot (`naopick trial --seed N --physics dynamic`, seeds
+    /// 1–5): against the true up, the grasps of seeds 1 and 3 change (the board misjudges the
+    /// bowed torso by about 1°, so the palm meets the cube differently), seeds 2, 4, 5 not.
     fn sensed_up(&self) -> Vector3<f64> {
         self.body.sensed_up().unwrap_or_else(|| self.room_from_torso().rotation.inverse() * Vector3::z())
     }
