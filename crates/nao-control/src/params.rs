@@ -119,6 +119,15 @@ pub struct GraspParams {
     /// Start of the servo in the motion plane, as (x, y) along the right sole's axes from the
     /// right sole, m (ours: (0.27, −0.01), 8 cm behind where p_o puts the cube).
     pub start_xy: [f64; 2],
+    /// Servo the thumb again after §5.5's roll by −Φ, before the support arm lifts (ours:
+    /// false, the thesis's one servo run). The roll turns the thumb about the wrist's axis, by
+    /// 26–39 mm in the kinematic world and 40–90 mm in the dynamic one, whose bowed arm reaches
+    /// the motion plane with Φ of 1.0–1.5 rad (`crates/nao-sim/examples/servo_trace.rs`); a
+    /// second run from the same s* and L̂⁻¹ brings it back (measured: the thumb ends 16–32 mm
+    /// from s*'s floor point instead of 40–90 mm; the kinematic world, tuned with the roll's
+    /// shift in `params_sim.toml`'s offset, then gets 44 of 50 instead of 46).
+    #[cfg_attr(feature = "std", serde(default))]
+    pub servo_after_roll: bool,
 }
 
 /// Checking the hand after sitting up (§5.5).
@@ -225,6 +234,7 @@ impl Default for ControlParams {
                 approach: 0.030,
                 thumb_in_hand: [0.00295, -0.00305, -0.04205],
                 start_xy: [0.27, -0.01],
+                servo_after_roll: false,
             },
             hand_check: HandCheckParams { min_saturation: 120, min_area: 150, region_half_size: 60 },
             machine: MachineParams {

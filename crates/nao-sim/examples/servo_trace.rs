@@ -4,7 +4,8 @@
 //! move's drag out of the measurement, carries the cube out of the room's way during the bow, puts
 //! it back at its place when the grasp begins, carries it away again once s* is fixed (`PARK`, s
 //! after the grasp begins, default 0.4) and back to its place once the hand is at the servo's
-//! start (`RESTORE`, default 4.0); `NOPARK=1` leaves the cube alone, as in a trial. It prints:
+//! start (`RESTORE`, default 4.0); `NOPARK=1` leaves the cube alone, as in a trial; `KINEMATIC=1`
+//! runs the kinematic world instead. It prints:
 //! - when s* is fixed: s*, the true cube's projected bbox bottom centre (the 8 corners through
 //!   the true camera), the floor point the true camera sees at s*, and the frame the tracker saw
 //!   (`/tmp/servo_trace_SEED.png`, with the bbox the tracker found);
@@ -35,9 +36,18 @@
 //!   pointing down), so the wrist turns 60-88°, the thumb (42 mm off the wrist's axis) swings
 //!   40-90 mm (seeds 1, 3, 4, 5: from 9-18 mm to 82, 68, 89, 30 mm off s*'s floor point) and in
 //!   seed 1 hits the cube at 1.1 m/s. The next `MoveHandTo` re-solves the arm's IK with the
-//!   palm-down request and undoes the roll (RWristYaw back from −0.21 to 1.82 rad), so neither a
-//!   roll before the servo nor a second servo run after the roll kept the thumb and the roll
-//!   (tried, not kept).
+//!   palm-down request and undoes most of the roll (seed 1: RWristYaw from −0.21 back to 0.38-1.82
+//!   rad, Φ 0.8-0.9 again), so a roll before the servo (the exploration then records a moved
+//!   thumb) did not work, and keeping the rolled orientation in the sim's later hand moves cost
+//!   the kinematic world 36 of 50 (not kept).
+//! - the kinematic world's roll moves the thumb too (`KINEMATIC=1 NOPARK=1`, seeds 1-3: Φ
+//!   0.6-0.9 rad, the thumb 26-39 mm towards the robot and down to 44-56 mm); its 46 of 50 is
+//!   with that shift (`params_sim.toml`'s offset was tuned with it).
+//! - `grasp.servo_after_roll = true` (a second servo run after the roll, before the support arm
+//!   lifts): the thumb ends 16-32 mm from s*'s floor point when the hand closes (seeds 1, 4;
+//!   before 68-89 mm), but the roll's sweep still knocks the cube (seed 3: the second run then
+//!   gives up with the hand blocked 12 cm up), and the kinematic world gets 44 of 50; so it
+//!   stays off by default.
 //! - the exploration moves themselves touch the cube with the hanging fingers (seed 1:
 //!   explore1/explore2 push it 50 mm), so `RESTORE` must fall after them.
 use nalgebra::{Point3 as NaPoint3, Vector3};
@@ -198,6 +208,15 @@ impl Observer for Trace {
                     .map(|g| (g.inverse() * NaPoint3::from(cube)).coords * 1e3)
                     .unwrap_or_default();
                 let thumb = true_thumb(w, self.params.grasp.thumb_in_hand).unwrap_or_default();
+                let goal = self.target_floor.unwrap_or_default();
+                println!(
+                    "closed: RWristYaw {:.2}, thumb tip z {:.0} mm, floor point - s* floor ({:.0}, {:.0}) mm, reachable {}",
+                    w.joint_angles()[self.wrist_yaw],
+                    thumb.z * 1e3,
+                    (thumb.x - goal.x) * 1e3,
+                    (thumb.y - goal.y) * 1e3,
+                    w.sensed().last_hand_target_reachable
+                );
                 println!(
                     "closed: cube centre in r_gripper ({:.0}, {:.0}, {:.0}) mm; thumb tip - cube centre ({:.0}, {:.0}, {:.0}) mm",
                     in_hand.x,
@@ -359,7 +378,10 @@ fn main() {
     setup.cube = (P_O[0] + dx, P_O[1] + dy, "blue".into());
     setup.cube_yaw = Some(rng.random_range(0.0..std::f64::consts::FRAC_PI_2));
     setup.time_limit = env("LIMIT", 40.0);
-    let sim = SimParams { physics: PhysicsMode::Dynamic, ..SimParams::default() };
+    // `KINEMATIC=1`: the kinematic world instead
+    let physics =
+        if std::env::var_os("KINEMATIC").is_some() { PhysicsMode::Kinematic } else { PhysicsMode::Dynamic };
+    let sim = SimParams { physics, ..SimParams::default() };
     let mut w = world_of(&setup, &sim).expect("world");
     let mut trace = Trace {
         params,

@@ -59,9 +59,23 @@ pub enum ServoStep {
     Servo {
         /// L̂⁻¹ in use (estimated, or the parameters' after a failed estimate).
         l_inv: [[f64; 2]; 2],
+        /// Whether the hand has been rolled by −Φ: the servo runs again after the roll.
+        levelled: bool,
     },
-    /// Roll by −Φ, lift the support arm.
-    Level,
+    /// Roll by −Φ (§5.5); then the support arm lifts (the thesis), or, with
+    /// `grasp.servo_after_roll`, the thumb is servoed again first. The roll turns the thumb
+    /// about the wrist's axis, so the servo's result survives it only when Φ is small: in the
+    /// thesis the hand reached the motion plane nearly level; the dynamic robot's bowed arm
+    /// reaches it with Φ of 1.0–1.5 rad, and the roll threw the thumb 40–90 mm off the point
+    /// the servo had converged to (`crates/nao-sim/examples/servo_trace.rs`). The second run,
+    /// with the same s* and L̂⁻¹ (which maps thumb moves to feature changes, whatever the
+    /// hand's roll), brings the levelled hand's thumb back; when Φ was small it converges at once.
+    Level {
+        /// L̂⁻¹ in use.
+        l_inv: [[f64; 2]; 2],
+    },
+    /// Lift the support arm (§5.5): the robot tilts forward, the right hand moves down.
+    Lift,
     /// Move along the normal.
     Approach,
     /// Close the hand.
@@ -236,10 +250,10 @@ impl GraspState {
                 }
                 let l_inv = interaction_inverse(s, p, &g, &sensed.torso_from_right_leg, out);
                 servo.position = p[2];
-                *step = ServoStep::Servo { l_inv };
+                *step = ServoStep::Servo { l_inv, levelled: false };
                 None
             }
-            ServoStep::Servo { l_inv } => {
+            ServoStep::Servo { l_inv, levelled } => {
                 if !ctx.ibvs {
                     return None;
                 }
@@ -254,7 +268,7 @@ impl GraspState {
                         None
                     }
                     ServoOutcome::Converged => {
-                        *step = ServoStep::Level;
+                        *step = if *levelled { ServoStep::Lift } else { ServoStep::Level { l_inv: *l_inv } };
                         None
                     }
                     ServoOutcome::Failed(e) => Some(core.attempt_failed_by(ControlError::ServoStep(e), out)),
@@ -265,7 +279,7 @@ impl GraspState {
                     }
                 }
             }
-            ServoStep::Level => {
+            ServoStep::Level { l_inv } => {
                 // Φ from the floor's normal in the hand frame (§5.5); without it the hand is not rolled.
                 let phi = desired_plane(&sensed.torso_from_right_leg, 0.0)
                     .and_then(|floor| arm_roll(&floor, &sensed.torso_from_hand));
@@ -273,6 +287,20 @@ impl GraspState {
                     Ok(phi) => out.command(Command::RollHand(-phi)),
                     Err(e) => out.error(ControlError::ArmRoll(e)),
                 }
+                if !g.servo_after_roll {
+                    // the thesis: the support arm lifts at once
+                    out.command(Command::LiftSupportArm(g.support_arm_lift));
+                    core.start_motion(now);
+                    *step = ServoStep::Approach;
+                    return None;
+                }
+                core.start_motion(now);
+                // a new run of the controller: §5.5's bound of 40 steps applies to it alone
+                servo.steps = 0;
+                *step = ServoStep::Servo { l_inv: *l_inv, levelled: true };
+                None
+            }
+            ServoStep::Lift => {
                 out.command(Command::LiftSupportArm(g.support_arm_lift));
                 core.start_motion(now);
                 *step = ServoStep::Approach;
@@ -399,12 +427,98 @@ mod tests {
         }
     }
 
+    /// The feature the controller measures in `sensed` (eq. 3.4–3.10 with the nominal camera).
+    fn feature_of(sensed: &SensedState) -> [f64; 2] {
+        let floor = desired_plane(&sensed.torso_from_right_leg, 0.0).unwrap();
+        let t = crate::params::ControlParams::default().grasp.thumb_in_hand;
+        let o = virtual_thumb(&sensed.torso_from_hand, &Point3::new(t[0], t[1], t[2]), &floor).unwrap();
+        let px =
+            virtual_thumb_pixel(&nao_geom::camera::BOTTOM_CAMERA_V33, &sensed.torso_from_bottom_camera, &o)
+                .unwrap();
+        [px.x, px.y]
+    }
+
+    /// §5.5's roll by −Φ turns the thumb about the wrist: after it the servo runs again (from
+    /// the same s*), and the support arm lifts only once the rolled hand's thumb is back on s*.
+    /// Here the roll moves the hand 3 cm: the next step is a servo move, not the lift.
+    #[test]
+    fn after_the_roll_the_servo_runs_again_before_the_support_arm_lifts() {
+        let sensed = bowed();
+        let l_inv = crate::params::ControlParams::default().grasp.interaction_inverse;
+        let servo = Servo::new(feature_of(&sensed), [0.27, -0.06]);
+        let state = State::Grasp(GraspState {
+            phase: GraspPhase::Servoing { servo, step: ServoStep::Servo { l_inv, levelled: false } },
+        });
+        let mut m = machine_in(state, 0.0);
+        m.core.params.grasp.servo_after_roll = true;
+        // converged (s = s*): the roll alone
+        assert!(m.step(&inputs(0.0, sensed, 1, Vision::None)).commands.is_empty());
+        let out = m.step(&inputs(0.1, sensed, 2, Vision::None));
+        assert!(
+            out.commands.len() == 1 && matches!(out.commands.get(0), Some(Command::RollHand(_))),
+            "{:?}",
+            out.commands
+        );
+        // the roll has moved the thumb: a servo step towards s*
+        let mut rolled = sensed;
+        rolled.torso_from_hand = nao_geom::frames::Isometry::<Torso, Torso>::from_translation(0.0, 0.03, 0.0)
+            * sensed.torso_from_hand;
+        let out = m.step(&inputs(1.0, rolled, 3, Vision::None));
+        assert!(
+            out.commands.len() == 1 && matches!(out.commands.get(0), Some(Command::MoveHandTo(_))),
+            "{:?}",
+            out.commands
+        );
+        // back on s*: the support arm lifts, then the approach
+        let out = m.step(&inputs(2.0, sensed, 4, Vision::None));
+        assert!(out.commands.is_empty(), "{:?}", out.commands);
+        let out = m.step(&inputs(2.1, sensed, 5, Vision::None));
+        assert!(
+            out.commands.len() == 1 && matches!(out.commands.get(0), Some(Command::LiftSupportArm(_))),
+            "{:?}",
+            out.commands
+        );
+        let out = m.step(&inputs(3.0, sensed, 6, Vision::None));
+        assert!(
+            out.commands.len() == 1 && matches!(out.commands.get(0), Some(Command::MoveHandTo(_))),
+            "{:?}",
+            out.commands
+        );
+        let State::Grasp(g) = m.current() else { panic!("{:?}", m.state()) };
+        assert!(matches!(g.phase(), GraspPhase::Servoing { step: ServoStep::Close, .. }), "{:?}", g.phase());
+    }
+
+    /// The thesis's sequence (the default): the roll and the support arm's lift together, then
+    /// the approach.
+    #[test]
+    fn by_default_the_support_arm_lifts_with_the_roll() {
+        let sensed = bowed();
+        let l_inv = crate::params::ControlParams::default().grasp.interaction_inverse;
+        let servo = Servo::new(feature_of(&sensed), [0.27, -0.06]);
+        let state = State::Grasp(GraspState {
+            phase: GraspPhase::Servoing { servo, step: ServoStep::Servo { l_inv, levelled: false } },
+        });
+        let mut m = machine_in(state, 0.0);
+        assert!(m.step(&inputs(0.0, sensed, 1, Vision::None)).commands.is_empty());
+        let out = m.step(&inputs(0.1, sensed, 2, Vision::None));
+        assert!(
+            matches!(
+                (out.commands.len(), out.commands.get(0), out.commands.get(1)),
+                (2, Some(Command::RollHand(_)), Some(Command::LiftSupportArm(_)))
+            ),
+            "{:?}",
+            out.commands
+        );
+        let out = m.step(&inputs(1.0, sensed, 3, Vision::None));
+        assert!(out.commands.len() == 1 && matches!(out.commands.get(0), Some(Command::MoveHandTo(_))));
+    }
+
     #[test]
     fn an_unreachable_hand_target_fails_the_attempt_with_an_event() {
         let servo = Servo::new([0.0, 0.0], [0.27, -0.01]);
         let l_inv = crate::params::ControlParams::default().grasp.interaction_inverse;
         let state = State::Grasp(GraspState {
-            phase: GraspPhase::Servoing { servo, step: ServoStep::Servo { l_inv } },
+            phase: GraspPhase::Servoing { servo, step: ServoStep::Servo { l_inv, levelled: false } },
         });
         let mut m = machine_in(state, 0.0);
         let mut sensed = bowed();
