@@ -47,7 +47,10 @@
 //!   lifts): the thumb ends 16-32 mm from s*'s floor point when the hand closes (seeds 1, 4;
 //!   before 68-89 mm), but the roll's sweep still knocks the cube (seed 3: the second run then
 //!   gives up with the hand blocked 12 cm up), and the kinematic world gets 44 of 50; so it
-//!   stays off by default.
+//!   stays off by default. The grasp alone (`FRONT=1 grasp_trace N`, seeds 1-10, one at a time)
+//!   is 0/10 either way, the cube knocked away before the servo: off (the default, as main)
+//!   fell 4, pushed the cube away 2, hand empty 2, lost 1, hand check false positive 1; on fell 6,
+//!   pushed 1, fine positioning 1, lost 1, false positive 1.
 //! - the exploration moves themselves touch the cube with the hanging fingers (seed 1:
 //!   explore1/explore2 push it 50 mm), so `RESTORE` must fall after them.
 use nalgebra::{Point3 as NaPoint3, Vector3};
