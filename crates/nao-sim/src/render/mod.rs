@@ -80,6 +80,9 @@ pub struct Solid {
 /// The rays of a camera's pixels (optical frame, unit length).
 pub struct RayTable {
     rays: Vec<Vector3<f32>>,
+    /// The rays in the Nao camera frame (x forward: x_c = z_o, y_c = −x_o, z_c = −y_o, eq.
+    /// 2.17 inverse), one array per axis (for the room's SIMD loop).
+    cam: [Vec<f32>; 3],
     camera: CameraModel,
     /// The lens model's monotonic normalized radius, found once (a bisection).
     max_radius: f64,
@@ -118,7 +121,12 @@ impl RayTable {
                 }
             }
         }
-        Self { rays, camera: *camera, max_radius: camera.distortion.monotonic_radius(), min_pixel_angle }
+        let cam = [
+            rays.iter().map(|r| r.z).collect(),
+            rays.iter().map(|r| -r.x).collect(),
+            rays.iter().map(|r| -r.y).collect(),
+        ];
+        Self { rays, cam, camera: *camera, max_radius: camera.distortion.monotonic_radius(), min_pixel_angle }
     }
     /// The camera this table was made for.
     pub fn camera(&self) -> &CameraModel {
@@ -256,6 +264,11 @@ fn restore_room(buffer: &mut [f32], room: &[f32], channels: usize, held: &Held, 
 }
 
 /// The floor, the walls and beyond, hit analytically for every pixel.
+///
+/// Branch-free over the pixels (every pixel computes its floor hit, its texture and both
+/// walls, then selects), so that the loop runs in SIMD lanes: the same arithmetic per pixel
+/// as the branching form it replaced (`render/tests.rs` keeps that form and checks that the
+/// two agree bit for bit).
 #[inline(never)]
 fn render_room(
     table: &RayTable,
@@ -264,60 +277,72 @@ fn render_room(
     rgb: &mut [f32],
     depth: &mut [f32],
 ) {
-    let r_cam = room_from_camera.rotation.to_rotation_matrix().into_inner().cast::<f32>();
-    // optical → camera (eq. 2.17 inverse): x_c = z_o, y_c = −x_o, z_c = −y_o
+    let m = room_from_camera.rotation.to_rotation_matrix().into_inner().cast::<f32>();
     let o = room_from_camera.translation.vector;
     let (ox, oy, oz) = (o.x as f32, o.y as f32, o.z as f32);
     let hs = room.half_size as f32;
     let wall_h = room.wall_height as f32;
-    // constant normals, constant shading: the floor and each wall's colour once per frame
-    let k_floor = shade([1.0; 3], Vector3::new(0.0, 0.0, 1.0))[0];
-    let floor = room.floor;
-    let wall_x =
-        [shade(room.wall, Vector3::new(1.0, 0.0, 0.0)), shade(room.wall, Vector3::new(-1.0, 0.0, 0.0))];
-    let wall_y =
-        [shade(room.wall, Vector3::new(0.0, 1.0, 0.0)), shade(room.wall, Vector3::new(0.0, -1.0, 0.0))];
-    for ((ray, px), dep) in table.rays.iter().zip(rgb.chunks_exact_mut(3)).zip(depth.iter_mut()) {
-        let d = r_cam * Vector3::new(ray.z, -ray.x, -ray.y);
-        let (dx, dy, dz) = (d.x, d.y, d.z);
-        let mut best_t = f32::INFINITY;
-        let mut colour = room.outside;
-        // floor
-        if dz < -1e-9 {
-            let t = -oz / dz;
-            let (x, y) = (ox + t * dx, oy + t * dy);
-            if x.abs() <= hs && y.abs() <= hs {
-                // the room is convex: a ray from inside reaching the floor inside crosses no wall
-                let tex = floor_texture(x, y);
-                px.copy_from_slice(&[
-                    (floor[0] + tex) * k_floor,
-                    (floor[1] + tex) * k_floor,
-                    (floor[2] + tex) * k_floor,
-                ]);
-                *dep = t;
-                continue;
-            }
-        }
-        // walls: from inside the square only the wall the ray heads for on each axis; `d` and
-        // `o` along the axis, `d2`/`o2` along the other one
-        let mut wall = |d: f32, o: f32, d2: f32, o2: f32, shades: &[[f32; 3]; 2]| {
-            if d.abs() > 1e-12 {
-                let (plane, side) = if d > 0.0 { (hs, 1) } else { (-hs, 0) };
-                let t = (plane - o) / d;
-                if t > 0.0
-                    && t < best_t
-                    && (0.0..=wall_h).contains(&(oz + t * dz))
-                    && (o2 + t * d2).abs() <= hs
-                {
-                    best_t = t;
-                    colour = shades[side];
-                }
-            }
+    // constant normals, constant shading: each surface's light factor once per frame (a
+    // wall's colour is `shade`'s, its colour times the factor)
+    let k = |x: f32, y: f32, z: f32| shade([1.0; 3], Vector3::new(x, y, z))[0];
+    let k_floor = k(0.0, 0.0, 1.0);
+    // the walls facing +x (at x = −hs, seen by a ray heading −x), −x, +y and −y
+    let (k_x, k_y) = ([k(1.0, 0.0, 0.0), k(-1.0, 0.0, 0.0)], [k(0.0, 1.0, 0.0), k(0.0, -1.0, 0.0)]);
+    let (floor, wall_rgb, outside) = (room.floor, room.wall, room.outside);
+    let (cx, cy, cz) = (&table.cam[0][..], &table.cam[1][..], &table.cam[2][..]);
+    let n = cx.len().min(cy.len()).min(cz.len()).min(depth.len()).min(rgb.len() / 3);
+    let (rgb, depth) = (&mut rgb[..3 * n], &mut depth[..n]);
+    for i in 0..n {
+        let (x0, x1, x2) = (cx[i], cy[i], cz[i]);
+        // the room direction of the ray, summed as nalgebra's matrix × vector sums it
+        let dx = m[(0, 0)] * x0 + m[(0, 1)] * x1 + m[(0, 2)] * x2;
+        let dy = m[(1, 0)] * x0 + m[(1, 1)] * x1 + m[(1, 2)] * x2;
+        let dz = m[(2, 0)] * x0 + m[(2, 1)] * x1 + m[(2, 2)] * x2;
+        // floor (the room is convex: a ray from inside reaching the floor inside crosses no
+        // wall)
+        let t_floor = -oz / dz;
+        let (fx, fy) = (ox + t_floor * dx, oy + t_floor * dy);
+        let on_floor = (dz < -1e-9) & (fx.abs() <= hs) & (fy.abs() <= hs);
+        let tex = floor_texture(fx, fy);
+        // walls: from inside the square only the wall the ray heads for on each axis
+        let wall = |d: f32, o: f32, d2: f32, o2: f32, best: f32| {
+            let plane = if d > 0.0 { hs } else { -hs };
+            let t = (plane - o) / d;
+            let z = oz + t * dz;
+            let hit = (d.abs() > 1e-12)
+                & (t > 0.0)
+                & (t < best)
+                & (z >= 0.0)
+                & (z <= wall_h)
+                & ((o2 + t * d2).abs() <= hs);
+            (hit, t, d > 0.0)
         };
-        wall(dx, ox, dy, oy, &wall_x);
-        wall(dy, oy, dx, ox, &wall_y);
-        px.copy_from_slice(&colour);
-        *dep = best_t;
+        let (hit_x, t_x, pos_x) = wall(dx, ox, dy, oy, f32::INFINITY);
+        let best_x = if hit_x { t_x } else { f32::INFINITY };
+        let (hit_y, t_y, pos_y) = wall(dy, oy, dx, ox, best_x);
+        // the surface's base colour and light factor (1 outside: its colour is unshaded)
+        let k_wall = match (hit_y, pos_y, pos_x) {
+            (true, true, _) => k_y[1],
+            (true, false, _) => k_y[0],
+            (false, _, true) => k_x[1],
+            (false, _, false) => k_x[0],
+        };
+        let (hit_wall, factor) = (hit_x | hit_y, if on_floor { k_floor } else { k_wall });
+        let factor = if on_floor | hit_wall { factor } else { 1.0 };
+        let pick = |c: usize| {
+            let base = if hit_wall { wall_rgb[c] } else { outside[c] };
+            (if on_floor { floor[c] + tex } else { base }) * factor
+        };
+        rgb[3 * i] = pick(0);
+        rgb[3 * i + 1] = pick(1);
+        rgb[3 * i + 2] = pick(2);
+        depth[i] = if on_floor {
+            t_floor
+        } else if hit_y {
+            t_y
+        } else {
+            best_x
+        };
     }
 }
 

@@ -250,3 +250,108 @@ fn floor_wall_boundary_where_geometry_says() {
     let edge = (row - 4..row + 4).find(|&v| luma(v) > 145.0 && luma(v + 1) < 140.0).expect("an edge");
     assert!((edge as f64 + 0.5 - px.y).abs() <= 1.0, "edge {edge} vs {:.2}", px.y);
 }
+
+/// The room as `render_room` drew it before its loop was made branch-free (session 9): the
+/// reference the SIMD form must match bit for bit.
+fn render_room_branching(
+    table: &RayTable,
+    room_from_camera: &Isometry3<f64>,
+    room: &Room,
+    rgb: &mut [f32],
+    depth: &mut [f32],
+) {
+    let r_cam = room_from_camera.rotation.to_rotation_matrix().into_inner().cast::<f32>();
+    let o = room_from_camera.translation.vector;
+    let (ox, oy, oz) = (o.x as f32, o.y as f32, o.z as f32);
+    let hs = room.half_size as f32;
+    let wall_h = room.wall_height as f32;
+    let k_floor = shade([1.0; 3], Vector3::new(0.0, 0.0, 1.0))[0];
+    let floor = room.floor;
+    let wall_x =
+        [shade(room.wall, Vector3::new(1.0, 0.0, 0.0)), shade(room.wall, Vector3::new(-1.0, 0.0, 0.0))];
+    let wall_y =
+        [shade(room.wall, Vector3::new(0.0, 1.0, 0.0)), shade(room.wall, Vector3::new(0.0, -1.0, 0.0))];
+    for ((ray, px), dep) in table.rays.iter().zip(rgb.chunks_exact_mut(3)).zip(depth.iter_mut()) {
+        let d = r_cam * Vector3::new(ray.z, -ray.x, -ray.y);
+        let (dx, dy, dz) = (d.x, d.y, d.z);
+        let mut best_t = f32::INFINITY;
+        let mut colour = room.outside;
+        if dz < -1e-9 {
+            let t = -oz / dz;
+            let (x, y) = (ox + t * dx, oy + t * dy);
+            if x.abs() <= hs && y.abs() <= hs {
+                let tex = floor_texture(x, y);
+                px.copy_from_slice(&[
+                    (floor[0] + tex) * k_floor,
+                    (floor[1] + tex) * k_floor,
+                    (floor[2] + tex) * k_floor,
+                ]);
+                *dep = t;
+                continue;
+            }
+        }
+        let mut wall = |d: f32, o: f32, d2: f32, o2: f32, shades: &[[f32; 3]; 2]| {
+            if d.abs() > 1e-12 {
+                let (plane, side) = if d > 0.0 { (hs, 1) } else { (-hs, 0) };
+                let t = (plane - o) / d;
+                if t > 0.0
+                    && t < best_t
+                    && (0.0..=wall_h).contains(&(oz + t * dz))
+                    && (o2 + t * d2).abs() <= hs
+                {
+                    best_t = t;
+                    colour = shades[side];
+                }
+            }
+        };
+        wall(dx, ox, dy, oy, &wall_x);
+        wall(dy, oy, dx, ox, &wall_y);
+        px.copy_from_slice(&colour);
+        *dep = best_t;
+    }
+}
+
+/// The branch-free room loop draws exactly (bit for bit, colour and depth) what the branching
+/// one drew, for camera poses all over the room: near walls and corners, looking down, level,
+/// up at the walls' tops and above them, and outside the room.
+#[test]
+fn room_loop_matches_the_branching_reference_bit_for_bit() {
+    let table = RayTable::new(&BOTTOM_CAMERA_V33);
+    let mut g = rand_chacha::ChaCha8Rng::seed_from_u64(9);
+    let rooms = [Room::default(), Room { half_size: 20.0, wall_height: 0.5, ..Room::default() }];
+    let (mut a_rgb, mut b_rgb) = (vec![0f32; W * H * 3], vec![1f32; W * H * 3]);
+    let (mut a_dep, mut b_dep) = (vec![0f32; W * H], vec![1f32; W * H]);
+    let mut kinds = [0usize; 3];
+    for k in 0..60 {
+        let room = &rooms[k % 2];
+        let reach = room.half_size * if k % 10 == 9 { 1.3 } else { 0.98 };
+        let pose = Isometry3::from_parts(
+            Translation3::new(
+                g.random_range(-reach..reach),
+                g.random_range(-reach..reach),
+                g.random_range(0.02..0.7),
+            ),
+            UnitQuaternion::from_euler_angles(
+                g.random_range(-0.3..0.3),
+                g.random_range(-0.8..1.5),
+                g.random_range(-3.2..3.2),
+            ),
+        );
+        render_room(&table, &pose, room, &mut a_rgb, &mut a_dep);
+        render_room_branching(&table, &pose, room, &mut b_rgb, &mut b_dep);
+        let bits = |v: &[f32]| v.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
+        assert!(bits(&a_rgb) == bits(&b_rgb), "colour differs at pose {k}");
+        assert!(bits(&a_dep) == bits(&b_dep), "depth differs at pose {k}");
+        for (c, d) in a_rgb.chunks_exact(3).zip(&a_dep) {
+            kinds[if *c == room.outside {
+                0
+            } else if d.is_finite() && c[0] == c[1] {
+                1
+            } else {
+                2
+            }] += 1;
+        }
+    }
+    // the poses saw the outside, the walls and the floor
+    assert!(kinds.iter().all(|&n| n > 10_000), "outside / walls / floor pixels {kinds:?}");
+}
