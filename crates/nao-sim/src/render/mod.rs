@@ -77,9 +77,8 @@ pub struct Solid {
     pub colour: [f32; 3],
 }
 
-/// The rays of a camera's pixels (optical frame, unit length).
+/// The rays of a camera's pixels (unit length).
 pub struct RayTable {
-    rays: Vec<Vector3<f32>>,
     /// The rays in the Nao camera frame (x forward: x_c = z_o, y_c = −x_o, z_c = −y_o, eq.
     /// 2.17 inverse), one array per axis (for the room's SIMD loop).
     cam: [Vec<f32>; 3],
@@ -126,7 +125,7 @@ impl RayTable {
             rays.iter().map(|r| -r.x).collect(),
             rays.iter().map(|r| -r.y).collect(),
         ];
-        Self { rays, cam, camera: *camera, max_radius: camera.distortion.monotonic_radius(), min_pixel_angle }
+        Self { cam, camera: *camera, max_radius: camera.distortion.monotonic_radius(), min_pixel_angle }
     }
     /// The camera this table was made for.
     pub fn camera(&self) -> &CameraModel {

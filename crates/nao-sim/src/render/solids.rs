@@ -19,8 +19,10 @@ fn ray_box(o: &Vector3<f32>, d: &Vector3<f32>, half: &Vector3<f32>) -> Option<f3
     (t0 <= t1 && t0 >= 1e-4).then_some(t0)
 }
 
-/// The outward normal (box frame) of the face a ray enters at distance `t`.
-fn box_normal(o: &Vector3<f32>, d: &Vector3<f32>, half: &Vector3<f32>, t: f32) -> Vector3<f32> {
+/// The face a ray enters at distance `t`: the index `2 * axis + (positive side)` of its
+/// outward normal (box frame) in [`FACE_NORMALS`].
+#[inline(always)]
+fn box_face(o: &Vector3<f32>, d: &Vector3<f32>, half: &Vector3<f32>, t: f32) -> usize {
     let p = o + d * t;
     // the face whose plane the entry point is nearest (relative to the half extent)
     let mut axis = 0;
@@ -32,10 +34,12 @@ fn box_normal(o: &Vector3<f32>, d: &Vector3<f32>, half: &Vector3<f32>, t: f32) -
             axis = i;
         }
     }
-    let mut n = Vector3::zeros();
-    n[axis] = if p[axis] >= 0.0 { 1.0 } else { -1.0 };
-    n
+    2 * axis + (p[axis] >= 0.0) as usize
 }
+
+/// A box's outward face normals (box frame), indexed as [`box_face`] returns them.
+const FACE_NORMALS: [[f32; 3]; 6] =
+    [[-1.0, 0.0, 0.0], [1.0, 0.0, 0.0], [0.0, -1.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, -1.0], [0.0, 0.0, 1.0]];
 
 /// Draws the solids over the background, each on the pixels its projected bounds cover;
 /// returns the rectangle `(u0, v0, u1, v1)` (pixels, end exclusive) holding every pixel
@@ -70,18 +74,18 @@ pub(super) fn render_solids(
         .cast::<f32>();
         let half = s.half.cast::<f32>();
         let rot_room = s.pose.rotation.to_rotation_matrix().into_inner().cast::<f32>();
+        // each face's shaded colour once (the same `shade` of the same normal a pixel needs)
+        let faces = FACE_NORMALS.map(|n| shade(s.colour, rot_room * Vector3::from(n)));
+        let (cx, cy, cz) = (&table.cam[0], &table.cam[1], &table.cam[2]);
         for (v, span) in spans.iter().enumerate().take(v1).skip(v0) {
             let (a, b) = if tight { (span.0 as usize, span.1 as usize) } else { (u0, u1) };
             for u in a.max(u0)..b.min(u1) {
                 let i = v * W + u;
-                let ray = table.rays[i];
-                let d = rot * Vector3::new(ray.z, -ray.x, -ray.y);
+                let d = rot * Vector3::new(cx[i], cy[i], cz[i]);
                 if let Some(t) = ray_box(&oc, &d, &half) {
                     if t < depth[i] {
                         depth[i] = t;
-                        let n = box_normal(&oc, &d, &half, t);
-                        let c = shade(s.colour, rot_room * n);
-                        rgb[3 * i..3 * i + 3].copy_from_slice(&c);
+                        rgb[3 * i..3 * i + 3].copy_from_slice(&faces[box_face(&oc, &d, &half, t)]);
                     }
                 }
             }

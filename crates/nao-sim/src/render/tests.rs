@@ -271,8 +271,9 @@ fn render_room_branching(
         [shade(room.wall, Vector3::new(1.0, 0.0, 0.0)), shade(room.wall, Vector3::new(-1.0, 0.0, 0.0))];
     let wall_y =
         [shade(room.wall, Vector3::new(0.0, 1.0, 0.0)), shade(room.wall, Vector3::new(0.0, -1.0, 0.0))];
-    for ((ray, px), dep) in table.rays.iter().zip(rgb.chunks_exact_mut(3)).zip(depth.iter_mut()) {
-        let d = r_cam * Vector3::new(ray.z, -ray.x, -ray.y);
+    let rays = (0..W * H).map(|i| Vector3::new(table.cam[0][i], table.cam[1][i], table.cam[2][i]));
+    for ((ray, px), dep) in rays.zip(rgb.chunks_exact_mut(3)).zip(depth.iter_mut()) {
+        let d = r_cam * ray;
         let (dx, dy, dz) = (d.x, d.y, d.z);
         let mut best_t = f32::INFINITY;
         let mut colour = room.outside;
