@@ -89,6 +89,20 @@
 //!   _iterations` 0) walks 0.966 m with a 0.23 rad heading error (fails); joint warm-starting
 //!   with 5 or 6 substeps overshoots the walk (1.134 / 1.109 m); CCD costs nothing measurable
 //!   (collision detection is ~3 % in all). Walking needs ≤ ~0.59 G a second for 50 ms here.
+//! - **Session 9: the cost outside rapier's solver** (callgrind as above, one simulated
+//!   second, standing / walking / kneeling): rapier's step 690 / 756 / 722 M instructions, its
+//!   solver 664 / 723 / 691 M (87 / 80 / 84 % of the second); the rest of its step 26 / 33 /
+//!   31 M (narrow phase 16–21 M, the foam hook 4.1–4.5 M, the cubes' CCD ≤ 3.5 M, broad phase
+//!   < 0.5 M). All of ours outside rapier and the renderer: 16 / 18 / 14 M (2 %; the motors'
+//!   limit check 7.8–8.3 M, the link and joint reads 5 M, sensors 2.5 M, walking engine and
+//!   forward kinematics 2–3 M, heat 0.26 M, allocations < 1 M). The renderer 64 / 150 / 94 M
+//!   → 57 / 128 / 85 M: the room's loop in SIMD lanes and box faces shaded once a frame
+//!   (`render/mod.rs`; the same bytes). The whole second 0.769 / 0.925 / 0.829 G →
+//!   **0.763 / 0.903 / 0.821 G**; `naopick trial --seed 3 --physics dynamic --json` is
+//!   identical. Not measurable in time here (load 12–15; `profile_step world 6`, CPU time,
+//!   alternately: before 61–63 / 84–85 / 72–76 ms, after 61–63 / 83–93 / 69–79 ms; criterion's
+//!   wall-clock medians at that load are 3–8× these, so none is quoted). 20× stays a solver
+//!   question (walking needs its solver ~43 % cheaper); no physics change was adopted.
 //! - **Motors** ([`motors`]): one position motor per joint (`MotorModel::ForceBased`, gains
 //!   [`DynamicParams::kp`], [`DynamicParams::kd`]), torque limited to the URDF effort times the
 //!   joint's stiffness (NAOqi `setStiffnesses`), setpoints rate-limited to the joint's velocity

@@ -17,6 +17,13 @@
 //! instructions). Measured
 //! (`examples/profile_step.rs world 6`, the dynamic robot, 2 ms / 8): standing, the room is
 //! rendered for 8 of 86 frames; kneeling in the bow 29 of 86; walking all of them.
+//!
+//! The room's loop is branch-free (every pixel computes its floor hit and both walls, then
+//! selects; LLVM runs it four pixels at a time) and a box's six faces are shaded once a frame,
+//! both giving the same bytes as before (`tests.rs` keeps the branching room loop and checks
+//! the two bit for bit). callgrind, `profile_step moving` (31 frames of the bowed view, the
+//! room re-rendered each): the renderer 406 M → 351 M instructions, the room 207 M → 167 M,
+//! the boxes 105.5 M → 91.3 M, the YUYV conversion 55 M, copying the room back 29 M.
 
 mod sensor;
 mod solids;
