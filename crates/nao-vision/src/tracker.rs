@@ -20,7 +20,9 @@
 //!    and an odd one `2v + 1` is the row's exact maximum `v` (every other entry of the row
 //!    is smaller, so bounded by `v`). Otherwise the bound is only an upper one, and the row
 //!    is rescanned exactly (fine table) only if it exceeds the frame's best exact maximum
-//!    so far — rare, because the object's core and the background are decided pairs;
+//!    so far — the rows of the highest bound first, so that the object's rows raise that
+//!    maximum before the background's are looked at, and within a row only the pairs whose
+//!    pair-table bound exceeds it;
 //! 2. on the rows whose bound reaches the threshold, the same pair look-up skips pairs that
 //!    cannot reach it, and the others get the fine look-up per pixel, emitting runs
 //!    straight into the labeller.
@@ -62,6 +64,8 @@ const BAND0: usize = 1 << (LUT_Y_BITS - 3);
 const BAND1: usize = 1 << (LUT_Y_BITS - 4);
 /// Fine chroma cells (of [`LUT_UV_BITS`]) along U and V in a coarse chroma cell (4 bits).
 const CHROMA4: usize = 1 << (LUT_UV_BITS - 4);
+/// 32-bit words of a one-bit-a-row set of the frame's rows.
+const ROW_WORDS: usize = HEIGHT.div_ceil(32);
 /// Base hue/saturation margin (8-bit units) added to the range seen at a cell's corners; it
 /// grows for dark and weakly coloured cells, where one unit of R, G or B moves H and S most
 /// (H by ≈ 30 / spread, S by ≈ 255 / V), to cover rounding and clipping inside the cell.
@@ -376,24 +380,45 @@ impl Tracker {
 
     /// The row's maximum where it exceeds `best`: the largest of `best` and the exact values
     /// of the row's pixels whose entry bounds them above `best` (the others cannot raise it,
-    /// and are neither looked at again nor evaluated).
+    /// and are neither looked at again nor evaluated). A pixel pair whose pair-table bound
+    /// lacks the level above `best` ([`Tracker::above_bit`]) is skipped with one look-up.
     fn raise_row_max(&self, row: &[u8; 2 * WIDTH], mut best: u8) -> u8 {
+        let fold = fold_constant() as u32;
+        let mut above = self.above_bit(best);
         for c in row.as_chunks::<4>().0 {
-            let (i0, i1) = pair_indices(u32::from_le_bytes(*c));
+            let w = u32::from_le_bytes(*c);
+            if self.pairs[pair_cell(w, fold) & (PAIR_LEN - 1)] & above == 0 {
+                continue;
+            }
+            let (i0, i1) = pair_indices(w);
+            let before = best;
             for (i, luma) in [(i0, c[0]), (i1, c[2])] {
                 let e = self.lut[i & (LUT_LEN - 1)];
                 if (e >> 1) > best as u16 {
-                    let v = if e & EXACT != 0 {
-                        (e >> 1) as u8
-                    } else {
-                        let (h, s) = hue_saturation(luma, &Chroma::new(c[1], c[3]));
-                        self.model.value(h, s)
-                    };
+                    let v = if e & EXACT != 0 { (e >> 1) as u8 } else { self.exact_value(luma, c[1], c[3]) };
                     best = best.max(v);
                 }
             }
+            if best != before {
+                above = self.above_bit(best);
+            }
         }
         best
+    }
+
+    /// The pair-table bit that a pixel able to exceed `best` sets: bit `l − 1` of the
+    /// thermometer code, `l` the lowest level whose entry bounds a value above `best`
+    /// (every pixel below level `l` is bounded by `best`); 0 when no level does.
+    fn above_bit(&self, best: u8) -> u32 {
+        (1..LEVELS).find(|&l| (self.level_entry[l] >> 1) > best as u16).map_or(0, |l| 1 << (l - 1))
+    }
+
+    /// The exact chain's value of one (Y, U, V), out of line: rare, and kept out of the
+    /// scanning loops' registers.
+    #[inline(never)]
+    fn exact_value(&self, luma: u8, u: u8, v: u8) -> u8 {
+        let (h, s) = hue_saturation(luma, &Chroma::new(u, v));
+        self.model.value(h, s)
     }
 
     /// The table entry of a cell: `2v + 1` for a common value `v`, or `2 hi` with `hi` the
@@ -493,38 +518,10 @@ impl Tracker {
     /// The per-frame path (§4.3.1): the largest blob of pixels at the frame's maximum back
     /// projection (≥ max − δ), or `None` when the maximum is 0 or no blob reaches `min_area`.
     pub fn track(&mut self, frame: &YuyvFrame<'_>) -> Option<Blob> {
-        // Pass 1: every row's highest level, from the pair table. When the level the row
-        // certainly has equals its upper bound, the row's highest level is known; a level
-        // ≥ 2 stands for one table entry, so an exact one gives the row's exact maximum.
-        let mut global = 0u8;
-        for y in 0..HEIGHT {
-            let m = match frame.row(y).try_into() {
-                Ok(row) => Self::row_levels(&self.pairs, row),
-                Err(_) => 0,
-            };
-            let level = (16 - (m as u16).leading_zeros()) as usize;
-            let sure = (16 - ((m >> 16) as u16).leading_zeros()) as usize;
-            let e = self.level_entry[level & (LEVELS - 1)];
-            // Level 1 mixes entries, and a level not certainly reached bounds the row only:
-            // an upper bound (even) is all that is known.
-            let b = if level == 1 || sure != level { e & !EXACT } else { e };
-            self.row_bound[y] = b;
-            if b & EXACT != 0 {
-                global = global.max((b >> 1) as u8);
-            }
-        }
-        // Rows bounded only above that maximum (ambiguous cells, mixed level): evaluate them.
-        // Only pixels bounded above the best exact maximum so far are evaluated; the row's
-        // bound becomes the larger of its exact maximum and that best (an upper bound of it).
-        for y in 0..HEIGHT {
-            let b = self.row_bound[y];
-            if b & EXACT == 0 && (b >> 1) > global as u16 {
-                if let Ok(row) = frame.row(y).try_into() {
-                    global = self.raise_row_max(row, global);
-                }
-                self.row_bound[y] = (global as u16) << 1;
-            }
-        }
+        // The undecided rows, one bit a row per level of their bound.
+        let mut undecided = [[0u32; ROW_WORDS]; LEVELS];
+        let global = self.first_pass(frame, &mut undecided);
+        let global = self.rescan(frame, &undecided, global);
         if global == 0 {
             return None;
         }
@@ -547,6 +544,73 @@ impl Tracker {
         self.labeller.largest(self.params.min_area)
     }
 
+    /// Pass 1: every row's highest level, from the pair table; returns the largest exact
+    /// row maximum and marks the other rows in `undecided` (a bit per row, at the level of
+    /// its bound). When the level the row certainly has equals its upper bound, the row's
+    /// highest level is known; a level ≥ 2 stands for one table entry, so an exact one gives
+    /// the row's exact maximum. Out of line, so that its loop has the registers to itself.
+    #[inline(never)]
+    fn first_pass(&mut self, frame: &YuyvFrame<'_>, undecided: &mut [[u32; ROW_WORDS]; LEVELS]) -> u8 {
+        let mut global = 0u8;
+        for y in 0..HEIGHT {
+            let m = match frame.row(y).try_into() {
+                Ok(row) => Self::row_levels(&self.pairs, row),
+                Err(_) => 0,
+            };
+            let level = (16 - (m as u16).leading_zeros()) as usize & (LEVELS - 1);
+            let sure = (16 - ((m >> 16) as u16).leading_zeros()) as usize;
+            let e = self.level_entry[level];
+            // Level 1 mixes entries, and a level not certainly reached bounds the row only:
+            // an upper bound (even) is all that is known.
+            if level == 1 || sure != level {
+                self.row_bound[y] = e & !EXACT;
+                undecided[level][(y >> 5) & (ROW_WORDS - 1)] |= 1 << (y & 31);
+            } else {
+                self.row_bound[y] = e;
+                global = global.max((e >> 1) as u8);
+            }
+        }
+        global
+    }
+
+    /// The undecided rows bounded above `global` (ambiguous cells, mixed level), the
+    /// highest bound first, so that the rows of the frame's maximum raise it before the
+    /// others are looked at: most are then bounded by it and skipped. In a rescanned row
+    /// only the pixels bounded above the best exact maximum so far are evaluated; its bound
+    /// becomes the larger of its exact maximum and that best (an upper bound of it). Returns
+    /// the frame's maximum. The order changes which rows are rescanned, not the maximum, nor
+    /// (the bounds staying bounds) the runs of pass 2.
+    fn rescan(
+        &mut self,
+        frame: &YuyvFrame<'_>,
+        undecided: &[[u32; ROW_WORDS]; LEVELS],
+        mut global: u8,
+    ) -> u8 {
+        for level in (1..LEVELS).rev() {
+            if (self.level_entry[level] >> 1) <= global as u16 {
+                continue;
+            }
+            'rows: for (k, &word) in undecided[level].iter().enumerate() {
+                let mut bits = word;
+                while bits != 0 {
+                    let y = 32 * k + bits.trailing_zeros() as usize;
+                    bits &= bits - 1;
+                    // a row of this level may be bounded by a maximum raised since
+                    if (self.level_entry[level] >> 1) <= global as u16 {
+                        break 'rows;
+                    }
+                    if let Ok(row) = frame.row(y).try_into() {
+                        global = self.raise_row_max(row, global);
+                    }
+                    if let Some(b) = self.row_bound.get_mut(y) {
+                        *b = (global as u16) << 1;
+                    }
+                }
+            }
+        }
+        global
+    }
+
     /// The pair-table bit that a pixel able to reach `t2 = 2 threshold` sets: bit `l − 1`
     /// of the thermometer code, `l` the lowest level holding an entry ≥ `t2` (levels are
     /// ordered by entry, so every such pixel is at level `l` or above).
@@ -557,27 +621,45 @@ impl Tracker {
 
     /// Pass 2 of one row: its runs of pixels at or above `threshold`, into the labeller.
     /// Outside a run, two pixel pairs whose pair-table bound lacks `reach` (see
-    /// [`Tracker::reach_bit`]) are skipped with one look-up each.
+    /// [`Tracker::reach_bit`]) are skipped with one look-up each ([`Tracker::skip_quads`]).
     #[inline(always)]
     fn scan_row(&mut self, row: &[u8; 2 * WIDTH], y: u16, threshold: u8, reach: u32) {
         self.labeller.begin_row(y);
         let (mut open, mut start) = (false, 0u16);
-        let fold = fold_constant();
-        for (quad, c) in row.as_chunks::<8>().0.iter().enumerate() {
-            // The common case: no pixel of the two pairs can be on, outside a run.
-            let (i0, i1) = two_cells(c, fold);
-            if !open && (self.pairs[i0] | self.pairs[i1]) & reach == 0 {
-                continue;
+        let quads = row.as_chunks::<8>().0;
+        let mut q = 0;
+        while q < quads.len() {
+            if !open {
+                q = Self::skip_quads(&self.pairs, quads, q, reach);
             }
+            let Some(c) = quads.get(q) else { break };
             let (a, b) = c.split_at(4);
             let (a, b) = (a.try_into().unwrap_or(&[0; 4]), b.try_into().unwrap_or(&[0; 4]));
-            let x = 4 * quad as u16;
+            let x = 4 * q as u16;
             self.pair_runs(a, x, threshold, &mut open, &mut start);
             self.pair_runs(b, x + 2, threshold, &mut open, &mut start);
+            q += 1;
         }
         if open {
             self.labeller.push_run(start, (WIDTH - 1) as u16);
         }
+    }
+
+    /// The first 8-byte chunk (two pixel pairs) from `q` on whose pair-table bounds have
+    /// `reach`, or `quads.len()`: the common case of pass 2, in a loop of its own so that
+    /// its few values stay in registers (out of line: inlined, the scan's other values
+    /// spilled its registers, 20 instructions a chunk on the i586 build instead of 15).
+    #[inline(never)]
+    fn skip_quads(pairs: &[u32; PAIR_LEN], quads: &[[u8; 8]], mut q: usize, reach: u32) -> usize {
+        let fold = fold_constant();
+        while let Some(c) = quads.get(q) {
+            let (i0, i1) = two_cells(c, fold);
+            if (pairs[i0] | pairs[i1]) & reach != 0 {
+                break;
+            }
+            q += 1;
+        }
+        q
     }
 
     /// The two pixels of the pair `c` at column `x` in pass 2: opens and closes runs.
