@@ -8,7 +8,11 @@
 //! each of chroma, 128 Ki entries of 16 bits — classifying every cell by the exact chain.
 //! An entry is `2v + 1` when every (Y, U, V) of the cell has back-projection value `v`, and
 //! `2 hi` when the cell is *ambiguous* (its pixels reach several values, at most `hi`); the
-//! pixels of ambiguous cells are evaluated exactly, so the fast path is **exact**.
+//! pixels of ambiguous cells are evaluated exactly, so the fast path is **exact**. The
+//! ambiguous cells at the largest bound — the object's edge colours, the ones a frame with
+//! the object in view evaluates — are then evaluated triple by triple once (`top.rs`): the
+//! uniform ones become exact entries, and the others keep one bit a triple (at that bound
+//! or not), so their pixels need a hash probe and a bit instead of the exact chain.
 //!
 //! A frame costs:
 //! 1. one branch-free pass of **one look-up per pixel pair** in a second, coarse table (the
@@ -24,8 +28,8 @@
 //!    maximum before the background's are looked at, and within a row only the pairs whose
 //!    pair-table bound exceeds it;
 //! 2. on the rows whose bound reaches the threshold, the same pair look-up skips pairs that
-//!    cannot reach it, and the others get the fine look-up per pixel, emitting runs
-//!    straight into the labeller.
+//!    cannot reach it (in a loop of its own), and the others get the fine look-up per
+//!    pixel, emitting runs straight into the labeller.
 //!
 //! A scene touches few cells of the tables, so its working set stays in a Geode's 64 KiB L1.
 //!
@@ -40,6 +44,12 @@ use crate::frame::{BBox, YuyvFrame, HEIGHT, PIXELS, WIDTH};
 use crate::histogram::{Mode, ObjectModel, BINS, HUE_BIN};
 use core::mem::MaybeUninit;
 use core::ptr::addr_of_mut;
+
+mod scan;
+mod table;
+mod top;
+
+use top::TopCells;
 
 /// Luma bits of the fast-path table.
 pub const LUT_Y_BITS: u32 = 5;
@@ -162,7 +172,7 @@ fn two_cells(c: &[u8; 8], fold: u64) -> (usize, usize) {
 
 /// The tracker: an object model, its fast-path table and the labelling workspace.
 ///
-/// About 0.84 MB (`size_of`, see the README "Performance" section); build it once (in a
+/// About 0.86 MB (`size_of`, see the README "Performance" section); build it once (in a
 /// `Box` or a `static`) and reuse it every frame.
 pub struct Tracker {
     model: ObjectModel,
@@ -176,6 +186,8 @@ pub struct Tracker {
     /// The largest entry of each level (levels ≥ 2 hold exactly one entry).
     level_entry: [u16; LEVELS],
 
+    /// The ambiguous cells at the table's top bound, known exactly (see [`top`]).
+    top: TopCells,
     row_bound: [u16; HEIGHT],
     labeller: Labeller,
 }
@@ -183,7 +195,7 @@ pub struct Tracker {
 impl Tracker {
     /// A tracker for `model`. Builds the fast-path table (≈ 1 M evaluations of the exact chain).
     ///
-    /// The value is 0.84 MB: moved into a `Box` it may pass through the stack, so prefer
+    /// The value is 0.86 MB: moved into a `Box` it may pass through the stack, so prefer
     /// [`Tracker::init_in`] (a `static` or a heap slot).
     pub fn new(model: ObjectModel, params: TrackerParams) -> Self {
         let mut slot = MaybeUninit::uninit();
@@ -193,7 +205,7 @@ impl Tracker {
     }
 
     /// Initialises a tracker for `model` in place in `slot` and returns it: the tables are
-    /// filled where they lie, so no 0.84 MB value passes through the stack (its deepest
+    /// filled where they lie, so no 0.86 MB value passes through the stack (its deepest
     /// frame is the table build's, a few kilobytes; a test builds one on a 64 KiB thread). `slot` can be a
     /// `Box::<Tracker>::new_uninit()` (a std user's heap slot) or, on the robot, a
     /// `static` in `.bss`:
@@ -225,6 +237,7 @@ impl Tracker {
             addr_of_mut!((*p).lut).write_bytes(0, 1);
             addr_of_mut!((*p).pairs).write_bytes(0, 1);
             addr_of_mut!((*p).level_entry).write([0; LEVELS]);
+            addr_of_mut!((*p).top).write_bytes(0, 1);
             addr_of_mut!((*p).row_bound).write([0; HEIGHT]);
             Labeller::init_in(&mut *addr_of_mut!((*p).labeller).cast::<MaybeUninit<Labeller>>());
         }
@@ -262,224 +275,12 @@ impl Tracker {
         self.params = params;
     }
 
-    /// Classifies every cell of the table (see the module docs).
-    fn rebuild_table(&mut self) {
-        let y_step = 1i32 << (8 - LUT_Y_BITS);
-        let uv_step = 1i32 << (8 - LUT_UV_BITS);
-        for yq in 0..1i32 << LUT_Y_BITS {
-            for uq in 0..1i32 << LUT_UV_BITS {
-                for vq in 0..1i32 << LUT_UV_BITS {
-                    let (y0, u0, v0) = (yq * y_step, uq * uv_step, vq * uv_step);
-                    let entry =
-                        self.classify_cell(y0, y0 + y_step - 1, u0, u0 + uv_step - 1, v0, v0 + uv_step - 1);
-                    self.lut[lut_index(y0 as u8, lut_uv(u0 as u8, v0 as u8))] = entry;
-                }
-            }
-        }
-        // Levels: the 14 largest distinct entries get levels 15..2 (largest first), every
-        // other entry but exact 0 level 1, exact 0 level 0.
-        let mut present = [false; 512];
-        for &e in self.lut.iter() {
-            present[e as usize & 511] = true;
-        }
-        let mut level_of = [1u8; 512];
-        level_of[EXACT as usize] = 0;
-        self.level_entry = [0; LEVELS];
-        self.level_entry[0] = EXACT;
-        let mut next = LEVELS - 1;
-        for e in (2..512).rev().filter(|&e| present[e]) {
-            if next >= 2 {
-                level_of[e] = next as u8;
-                self.level_entry[next] = e as u16;
-                next -= 1;
-            } else {
-                self.level_entry[1] = self.level_entry[1].max(e as u16);
-            }
-        }
-        self.rebuild_pairs(&level_of);
-    }
-
-    /// Fills the pair table from the fine table's levels, one coarse chroma cell (a block
-    /// of 128 entries: every pair of luma bands) at a time: first each fine luma cell's
-    /// codes over the coarse cell's 4 × 4 fine chroma cells (their OR, and whether they are
-    /// all equal), then each band's from those.
-    fn rebuild_pairs(&mut self, level_of: &[u8; 512]) {
-        const FINE_LUMA: usize = 1 << LUT_Y_BITS;
-        for c4 in 0..256usize {
-            let (u4, v4) = (c4 & 15, c4 >> 4);
-            let mut column = [(0u16, true); FINE_LUMA];
-            for (y, col) in column.iter_mut().enumerate() {
-                let code = |u: usize, v: usize| {
-                    let e = self.lut[(y << (2 * LUT_UV_BITS) | u << LUT_UV_BITS | v) & (LUT_LEN - 1)];
-                    (1u16 << (level_of[e as usize & 511] & 15)) - 1
-                };
-                let first = code(u4 * CHROMA4, v4 * CHROMA4);
-                let (mut or, mut same) = (0u16, true);
-                for u in u4 * CHROMA4..(u4 + 1) * CHROMA4 {
-                    for v in v4 * CHROMA4..(v4 + 1) * CHROMA4 {
-                        let c = code(u, v);
-                        or |= c;
-                        same &= c == first;
-                    }
-                }
-                *col = (or, same);
-            }
-            // a band's OR, and whether it holds one code only
-            let band = |y: usize, n: usize| {
-                let cols = &column[(y * n).min(FINE_LUMA - n)..][..n];
-                let or = cols.iter().fold(0, |m, c| m | c.0);
-                (or, cols.iter().all(|c| c.1 && c.0 == or))
-            };
-            for y1 in 0..16 {
-                for y0 in 0..8 {
-                    let ((or0, same0), (or1, same1)) = (band(y0, BAND0), band(y1, BAND1));
-                    let sure = if same0 { or0 } else { 0 } | if same1 { or1 } else { 0 };
-                    self.pairs[(c4 << 7 | y1 << 3 | y0) & (PAIR_LEN - 1)] =
-                        (or0 | or1) as u32 | (sure as u32) << 16;
-                }
-            }
-        }
-    }
-
-    /// The OR of the pair-table entries of one row: in the low half an upper bound of the
-    /// row's highest level, in the high half levels the row certainly has. One look-up per
-    /// pixel pair, branch-free: on a 32-bit machine [`pair_cell`] on each pair word (a
-    /// load, a mask, a multiply, a shift and an OR from the table: five instructions a pair
-    /// on the i586 build), on a 64-bit one two pairs a step ([`two_cells`]).
-    #[inline(always)]
-    #[cfg(not(target_pointer_width = "64"))]
-    fn row_levels(pairs: &[u32; PAIR_LEN], row: &[u8; 2 * WIDTH]) -> u32 {
-        let fold = fold_constant() as u32;
-        let mut m = 0u32;
-        // eight pairs a step (a row is 20 of them): one accumulator, so the loop keeps the
-        // row, the table, the mask and the multiplier in registers (none spills)
-        for q in row.as_chunks::<32>().0 {
-            for c in q.as_chunks::<4>().0 {
-                m |= pairs[pair_cell(u32::from_le_bytes(*c), fold) & (PAIR_LEN - 1)];
-            }
-        }
-        m
-    }
-
-    /// The 64-bit `row_levels`: two pairs a step ([`two_cells`]).
-    #[inline(always)]
-    #[cfg(target_pointer_width = "64")]
-    fn row_levels(pairs: &[u32; PAIR_LEN], row: &[u8; 2 * WIDTH]) -> u32 {
-        let fold = fold_constant();
-        let (mut m0, mut m1) = (0u32, 0u32);
-        // four chunks a step (a row is 80 of them): less loop overhead
-        for q in row.as_chunks::<32>().0 {
-            for c in q.as_chunks::<8>().0 {
-                let (i0, i1) = two_cells(c, fold);
-                m0 |= pairs[i0];
-                m1 |= pairs[i1];
-            }
-        }
-        m0 | m1
-    }
-
-    /// The row's maximum where it exceeds `best`: the largest of `best` and the exact values
-    /// of the row's pixels whose entry bounds them above `best` (the others cannot raise it,
-    /// and are neither looked at again nor evaluated). A pixel pair whose pair-table bound
-    /// lacks the level above `best` ([`Tracker::above_bit`]) is skipped with one look-up.
-    fn raise_row_max(&self, row: &[u8; 2 * WIDTH], mut best: u8) -> u8 {
-        let fold = fold_constant() as u32;
-        let mut above = self.above_bit(best);
-        for c in row.as_chunks::<4>().0 {
-            let w = u32::from_le_bytes(*c);
-            if self.pairs[pair_cell(w, fold) & (PAIR_LEN - 1)] & above == 0 {
-                continue;
-            }
-            let (i0, i1) = pair_indices(w);
-            let before = best;
-            for (i, luma) in [(i0, c[0]), (i1, c[2])] {
-                let e = self.lut[i & (LUT_LEN - 1)];
-                if (e >> 1) > best as u16 {
-                    let v = if e & EXACT != 0 { (e >> 1) as u8 } else { self.exact_value(luma, c[1], c[3]) };
-                    best = best.max(v);
-                }
-            }
-            if best != before {
-                above = self.above_bit(best);
-            }
-        }
-        best
-    }
-
-    /// The pair-table bit that a pixel able to exceed `best` sets: bit `l − 1` of the
-    /// thermometer code, `l` the lowest level whose entry bounds a value above `best`
-    /// (every pixel below level `l` is bounded by `best`); 0 when no level does.
-    fn above_bit(&self, best: u8) -> u32 {
-        (1..LEVELS).find(|&l| (self.level_entry[l] >> 1) > best as u16).map_or(0, |l| 1 << (l - 1))
-    }
-
     /// The exact chain's value of one (Y, U, V), out of line: rare, and kept out of the
     /// scanning loops' registers.
     #[inline(never)]
     fn exact_value(&self, luma: u8, u: u8, v: u8) -> u8 {
         let (h, s) = hue_saturation(luma, &Chroma::new(u, v));
         self.model.value(h, s)
-    }
-
-    /// The table entry of a cell: `2v + 1` for a common value `v`, or `2 hi` with `hi` the
-    /// largest value its pixels can take.
-    fn classify_cell(&self, y0: i32, y1: i32, u0: i32, u1: i32, v0: i32, v1: i32) -> u16 {
-        let (mut smin, mut smax) = (255i32, 0i32);
-        let mut hues = [0i32; 8];
-        let mut grey = false;
-        let (mut min_spread, mut min_v) = (255i32, 255i32);
-        let mut k = 0;
-        for y in [y0, y1] {
-            for u in [u0, u1] {
-                for v in [v0, v1] {
-                    let rgb = Chroma::new(u as u8, v as u8).rgb(y as u8);
-                    let spread =
-                        *rgb.iter().max().unwrap_or(&0) as i32 - *rgb.iter().min().unwrap_or(&0) as i32;
-                    grey |= spread < GREY_SPREAD;
-                    min_spread = min_spread.min(spread.max(1));
-                    min_v = min_v.min((*rgb.iter().max().unwrap_or(&0) as i32).max(1));
-                    let [h, s, _] = crate::color::rgb_to_hsv(rgb);
-                    smin = smin.min(s as i32);
-                    smax = smax.max(s as i32);
-                    hues[k] = h as i32;
-                    k += 1;
-                }
-            }
-        }
-        let margin_s = CELL_MARGIN + 2 * 255 / min_v;
-        let margin_h = CELL_MARGIN + 90 / min_spread;
-        let sb0 = ((smin - margin_s).max(0) >> 3) as usize;
-        let sb1 = ((smax + margin_s).min(255) >> 3) as usize;
-        // The hue bins the cell can reach: all of them near grey, else the corners' arc.
-        let mut hue_bins = [false; BINS];
-        if grey {
-            hue_bins = [true; BINS];
-        } else {
-            let (mut lo, mut hi) = (i32::MAX, i32::MIN);
-            let wraps = hues.iter().any(|&h| h < 45) && hues.iter().any(|&h| h >= 135);
-            for &h in hues.iter() {
-                let h = if wraps && h < 90 { h + 180 } else { h };
-                lo = lo.min(h);
-                hi = hi.max(h);
-            }
-            for h in lo - margin_h..=hi + margin_h {
-                hue_bins[HUE_BIN[h.rem_euclid(180) as usize] as usize] = true;
-            }
-        }
-        // The common value, or AMBIGUOUS with the largest reachable value in the low byte.
-        let (mut lo, mut hi) = (u8::MAX, 0u8);
-        for (hb, _) in hue_bins.iter().enumerate().filter(|(_, &on)| on) {
-            for sb in sb0..=sb1 {
-                let v = self.model.value_of_bins(hb, sb);
-                lo = lo.min(v);
-                hi = hi.max(v);
-            }
-        }
-        if lo == hi {
-            (lo as u16) << 1 | EXACT
-        } else {
-            (hi as u16) << 1
-        }
     }
 
     /// The exact value of one pixel, from the table when its cell is unambiguous.
@@ -513,186 +314,6 @@ impl Tracker {
     /// The fast-path back-projection value of one (Y, U, V) (for measurements and tests).
     pub fn fast_value(&self, y: u8, u: u8, v: u8) -> u8 {
         self.pixel_value(y, u, v, lut_uv(u, v))
-    }
-
-    /// The per-frame path (§4.3.1): the largest blob of pixels at the frame's maximum back
-    /// projection (≥ max − δ), or `None` when the maximum is 0 or no blob reaches `min_area`.
-    pub fn track(&mut self, frame: &YuyvFrame<'_>) -> Option<Blob> {
-        // The undecided rows, one bit a row per level of their bound.
-        let mut undecided = [[0u32; ROW_WORDS]; LEVELS];
-        let global = self.first_pass(frame, &mut undecided);
-        let global = self.rescan(frame, &undecided, global);
-        if global == 0 {
-            return None;
-        }
-        let threshold = global.saturating_sub(self.params.delta).max(1);
-        // Pass 2: runs of the rows that can reach the threshold, straight into the labeller.
-        // An entry e is on when odd and ≥ 2t + 1, off when below 2t, exact-evaluated otherwise.
-        let t2 = (threshold as u16) << 1;
-        let reach = self.reach_bit(t2);
-        self.labeller.reset();
-        for y in 0..HEIGHT {
-            if self.row_bound[y] < t2 {
-                continue;
-            }
-            let row: &[u8; 2 * WIDTH] = match frame.row(y).try_into() {
-                Ok(r) => r,
-                Err(_) => continue,
-            };
-            self.scan_row(row, y as u16, threshold, reach);
-        }
-        self.labeller.largest(self.params.min_area)
-    }
-
-    /// Pass 1: every row's highest level, from the pair table; returns the largest exact
-    /// row maximum and marks the other rows in `undecided` (a bit per row, at the level of
-    /// its bound). When the level the row certainly has equals its upper bound, the row's
-    /// highest level is known; a level ≥ 2 stands for one table entry, so an exact one gives
-    /// the row's exact maximum. Out of line, so that its loop has the registers to itself.
-    #[inline(never)]
-    fn first_pass(&mut self, frame: &YuyvFrame<'_>, undecided: &mut [[u32; ROW_WORDS]; LEVELS]) -> u8 {
-        let mut global = 0u8;
-        for y in 0..HEIGHT {
-            let m = match frame.row(y).try_into() {
-                Ok(row) => Self::row_levels(&self.pairs, row),
-                Err(_) => 0,
-            };
-            let level = (16 - (m as u16).leading_zeros()) as usize & (LEVELS - 1);
-            let sure = (16 - ((m >> 16) as u16).leading_zeros()) as usize;
-            let e = self.level_entry[level];
-            // Level 1 mixes entries, and a level not certainly reached bounds the row only:
-            // an upper bound (even) is all that is known.
-            if level == 1 || sure != level {
-                self.row_bound[y] = e & !EXACT;
-                undecided[level][(y >> 5) & (ROW_WORDS - 1)] |= 1 << (y & 31);
-            } else {
-                self.row_bound[y] = e;
-                global = global.max((e >> 1) as u8);
-            }
-        }
-        global
-    }
-
-    /// The undecided rows bounded above `global` (ambiguous cells, mixed level), the
-    /// highest bound first, so that the rows of the frame's maximum raise it before the
-    /// others are looked at: most are then bounded by it and skipped. In a rescanned row
-    /// only the pixels bounded above the best exact maximum so far are evaluated; its bound
-    /// becomes the larger of its exact maximum and that best (an upper bound of it). Returns
-    /// the frame's maximum. The order changes which rows are rescanned, not the maximum, nor
-    /// (the bounds staying bounds) the runs of pass 2.
-    fn rescan(
-        &mut self,
-        frame: &YuyvFrame<'_>,
-        undecided: &[[u32; ROW_WORDS]; LEVELS],
-        mut global: u8,
-    ) -> u8 {
-        for level in (1..LEVELS).rev() {
-            if (self.level_entry[level] >> 1) <= global as u16 {
-                continue;
-            }
-            'rows: for (k, &word) in undecided[level].iter().enumerate() {
-                let mut bits = word;
-                while bits != 0 {
-                    let y = 32 * k + bits.trailing_zeros() as usize;
-                    bits &= bits - 1;
-                    // a row of this level may be bounded by a maximum raised since
-                    if (self.level_entry[level] >> 1) <= global as u16 {
-                        break 'rows;
-                    }
-                    if let Ok(row) = frame.row(y).try_into() {
-                        global = self.raise_row_max(row, global);
-                    }
-                    if let Some(b) = self.row_bound.get_mut(y) {
-                        *b = (global as u16) << 1;
-                    }
-                }
-            }
-        }
-        global
-    }
-
-    /// The pair-table bit that a pixel able to reach `t2 = 2 threshold` sets: bit `l − 1`
-    /// of the thermometer code, `l` the lowest level holding an entry ≥ `t2` (levels are
-    /// ordered by entry, so every such pixel is at level `l` or above).
-    fn reach_bit(&self, t2: u16) -> u32 {
-        let l = (1..LEVELS).find(|&l| self.level_entry[l] >= t2).unwrap_or(1);
-        1 << (l - 1)
-    }
-
-    /// Pass 2 of one row: its runs of pixels at or above `threshold`, into the labeller.
-    /// Outside a run, two pixel pairs whose pair-table bound lacks `reach` (see
-    /// [`Tracker::reach_bit`]) are skipped with one look-up each ([`Tracker::skip_quads`]).
-    #[inline(always)]
-    fn scan_row(&mut self, row: &[u8; 2 * WIDTH], y: u16, threshold: u8, reach: u32) {
-        self.labeller.begin_row(y);
-        let (mut open, mut start) = (false, 0u16);
-        let quads = row.as_chunks::<8>().0;
-        let mut q = 0;
-        while q < quads.len() {
-            if !open {
-                q = Self::skip_quads(&self.pairs, quads, q, reach);
-            }
-            let Some(c) = quads.get(q) else { break };
-            let (a, b) = c.split_at(4);
-            let (a, b) = (a.try_into().unwrap_or(&[0; 4]), b.try_into().unwrap_or(&[0; 4]));
-            let x = 4 * q as u16;
-            self.pair_runs(a, x, threshold, &mut open, &mut start);
-            self.pair_runs(b, x + 2, threshold, &mut open, &mut start);
-            q += 1;
-        }
-        if open {
-            self.labeller.push_run(start, (WIDTH - 1) as u16);
-        }
-    }
-
-    /// The first 8-byte chunk (two pixel pairs) from `q` on whose pair-table bounds have
-    /// `reach`, or `quads.len()`: the common case of pass 2, in a loop of its own so that
-    /// its few values stay in registers (out of line: inlined, the scan's other values
-    /// spilled its registers, 20 instructions a chunk on the i586 build instead of 15).
-    #[inline(never)]
-    fn skip_quads(pairs: &[u32; PAIR_LEN], quads: &[[u8; 8]], mut q: usize, reach: u32) -> usize {
-        let fold = fold_constant();
-        while let Some(c) = quads.get(q) {
-            let (i0, i1) = two_cells(c, fold);
-            if (pairs[i0] | pairs[i1]) & reach != 0 {
-                break;
-            }
-            q += 1;
-        }
-        q
-    }
-
-    /// The two pixels of the pair `c` at column `x` in pass 2: opens and closes runs.
-    #[inline(always)]
-    fn pair_runs(&mut self, c: &[u8; 4], x: u16, threshold: u8, open: &mut bool, start: &mut u16) {
-        let t2 = (threshold as u16) << 1;
-        let (i0, i1) = pair_indices(u32::from_le_bytes(*c));
-        let (e0, e1) = (self.lut[i0 & (LUT_LEN - 1)], self.lut[i1 & (LUT_LEN - 1)]);
-        if !*open && e0 < t2 && e1 < t2 {
-            return;
-        }
-        let on = |e: u16, luma: u8| -> bool {
-            if e < t2 {
-                false
-            } else if e & EXACT != 0 {
-                true
-            } else {
-                let (h, s) = hue_saturation(luma, &Chroma::new(c[1], c[3]));
-                self.model.value(h, s) >= threshold
-            }
-        };
-        for (k, (e, luma)) in [(e0, c[0]), (e1, c[2])].into_iter().enumerate() {
-            let on = on(e, luma);
-            if on != *open {
-                let xk = x + k as u16;
-                if on {
-                    *start = xk;
-                } else {
-                    self.labeller.push_run(*start, xk - 1);
-                }
-                *open = on;
-            }
-        }
     }
 
     /// The exact reference path: OpenCV-equal back projection, threshold and labelling.
@@ -847,5 +468,35 @@ mod tests {
         // the table must decide most pairs, or pass 1 rescans most rows
         assert!(sure_pairs > 100_000, "{sure_pairs} of 200000 pairs decided");
         assert!(sure_pixels > 0);
+    }
+
+    /// Every triple of every kept top cell: the kept bit says exactly whether its value is
+    /// `top`, and the others are bounded by the cell's `below`; the cells not kept say
+    /// nothing.
+    #[test]
+    fn kept_top_cells_are_exact() {
+        let t = Box::new(Tracker::new(rich_model(11), TrackerParams::default()));
+        let top = t.top.top();
+        let mut kept = 0;
+        for cell in 0..LUT_LEN {
+            let (yq, uq, vq) = ((cell >> 12) as u8, (cell >> 6 & 63) as u8, (cell & 63) as u8);
+            let triple = |k: u8| (yq << 3 | k >> 4, uq << 2 | (k >> 2 & 3), vq << 2 | (k & 3));
+            let (y, u, v) = triple(0);
+            if t.top.bound(cell, y, u, v).is_none() {
+                continue;
+            }
+            kept += 1;
+            assert_eq!(t.lut[cell], (top as u16) << 1, "a kept cell keeps its ambiguous entry");
+            for k in 0..128u8 {
+                let (y, u, v) = triple(k);
+                let exact = t.exact_value(y, u, v);
+                match t.top.bound(cell, y, u, v) {
+                    Some(b) if b == top => assert_eq!(exact, top, "({y}, {u}, {v})"),
+                    Some(b) => assert!(exact <= b && exact < top, "({y}, {u}, {v}): {exact} > {b}"),
+                    None => panic!("cell {cell} half kept"),
+                }
+            }
+        }
+        assert!(kept > 0 && kept == t.top.len(), "{kept} cells kept of {}", t.top.len());
     }
 }
