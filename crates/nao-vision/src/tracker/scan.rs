@@ -42,7 +42,7 @@ impl Tracker {
         let mut global = 0u8;
         for y in 0..HEIGHT {
             let m = match frame.row(y).try_into() {
-                Ok(row) => Self::row_levels(&self.pairs, row),
+                Ok(row) => Self::row_levels(&self.pairs, row, &mut self.span_bound[y]),
                 Err(_) => 0,
             };
             let level = (16 - (m as u16).leading_zeros()) as usize & (LEVELS - 1);
@@ -113,12 +113,13 @@ impl Tracker {
     #[inline(always)]
     fn scan_row(&mut self, row: &[u8; 2 * WIDTH], y: u16, threshold: u8, reach: u32) {
         self.labeller.begin_row(y);
+        let row_y = y as usize % HEIGHT;
         let (mut open, mut start) = (false, 0u16);
         let quads = row.as_chunks::<8>().0;
         let mut q = 0;
         while q < quads.len() {
             if !open {
-                q = Self::skip_quads(&self.pairs, quads, q, reach);
+                q = Self::skip_quads(&self.pairs, &self.span_bound[row_y], quads, q, reach);
             }
             let Some(c) = quads.get(q) else { break };
             let (a, b) = c.split_at(4);
@@ -138,16 +139,28 @@ impl Tracker {
     /// its few values stay in registers (out of line: inlined, the scan's other values
     /// spilled its registers, 20 instructions a chunk on the i586 build instead of 15).
     #[inline(never)]
-    fn skip_quads(pairs: &[u32; PAIR_LEN], quads: &[[u8; 8]], mut q: usize, reach: u32) -> usize {
+    fn skip_quads(
+        pairs: &[u32; PAIR_LEN],
+        spans: &[u32; SPANS],
+        quads: &[[u8; 8]],
+        mut q: usize,
+        reach: u32,
+    ) -> usize {
+        const QUADS: usize = SPAN_BYTES / 8;
         let fold = fold_constant();
         while let Some(c) = quads.get(q) {
+            // a whole span at once when its bound lacks `reach`
+            if q.is_multiple_of(QUADS) && spans[(q / QUADS) % SPANS] & reach == 0 {
+                q += QUADS;
+                continue;
+            }
             let (i0, i1) = two_cells(c, fold);
             if (pairs[i0] | pairs[i1]) & reach != 0 {
                 break;
             }
             q += 1;
         }
-        q
+        q.min(quads.len())
     }
 
     /// The two pixels of the pair `c` at column `x` in pass 2: opens and closes runs.
@@ -190,34 +203,39 @@ impl Tracker {
     /// on the i586 build), on a 64-bit one two pairs a step ([`two_cells`]).
     #[inline(always)]
     #[cfg(not(target_pointer_width = "64"))]
-    fn row_levels(pairs: &[u32; PAIR_LEN], row: &[u8; 2 * WIDTH]) -> u32 {
+    fn row_levels(pairs: &[u32; PAIR_LEN], row: &[u8; 2 * WIDTH], spans: &mut [u32; SPANS]) -> u32 {
         let fold = fold_constant() as u32;
-        let mut m = 0u32;
-        // eight pairs a step (a row is 20 of them): one accumulator, so the loop keeps the
-        // row, the table, the mask and the multiplier in registers (none spills)
-        for q in row.as_chunks::<32>().0 {
-            for c in q.as_chunks::<4>().0 {
-                m |= pairs[pair_cell(u32::from_le_bytes(*c), fold) & (PAIR_LEN - 1)];
+        // a span (eight pairs) a step into one accumulator, stored: the loop keeps the row,
+        // the table, the mask, the multiplier and the span in registers; the row's OR
+        // from the stored spans after
+        for (q, span) in row.as_chunks::<SPAN_BYTES>().0.iter().zip(spans.iter_mut()) {
+            let mut c = 0u32;
+            for w in q.as_chunks::<4>().0 {
+                c |= pairs[pair_cell(u32::from_le_bytes(*w), fold) & (PAIR_LEN - 1)];
             }
+            *span = c;
         }
-        m
+        spans.iter().fold(0, |m, &c| m | c)
     }
 
     /// The 64-bit `row_levels`: two pairs a step ([`two_cells`]).
     #[inline(always)]
     #[cfg(target_pointer_width = "64")]
-    fn row_levels(pairs: &[u32; PAIR_LEN], row: &[u8; 2 * WIDTH]) -> u32 {
+    fn row_levels(pairs: &[u32; PAIR_LEN], row: &[u8; 2 * WIDTH], spans: &mut [u32; SPANS]) -> u32 {
         let fold = fold_constant();
-        let (mut m0, mut m1) = (0u32, 0u32);
-        // four chunks a step (a row is 80 of them): less loop overhead
-        for q in row.as_chunks::<32>().0 {
+        let mut m = 0u32;
+        // a span (four chunks of two pairs) a step
+        for (q, span) in row.as_chunks::<SPAN_BYTES>().0.iter().zip(spans.iter_mut()) {
+            let (mut c0, mut c1) = (0u32, 0u32);
             for c in q.as_chunks::<8>().0 {
                 let (i0, i1) = two_cells(c, fold);
-                m0 |= pairs[i0];
-                m1 |= pairs[i1];
+                c0 |= pairs[i0];
+                c1 |= pairs[i1];
             }
+            *span = c0 | c1;
+            m |= c0 | c1;
         }
-        m0 | m1
+        m
     }
 
     /// The row's maximum where it exceeds `best`: the largest of `best` and the exact values
