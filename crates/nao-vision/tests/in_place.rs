@@ -1,5 +1,5 @@
 //! The large workspaces are built in place: `Tracker::init_in` and `Labeller::init_in` fill a
-//! heap slot on a thread whose whole stack (64 KiB) is far smaller than the tracker (0.88 MB)
+//! heap slot on a thread whose whole stack (64 KiB) is far smaller than the tracker (0.87 MB)
 //! or the labeller (0.4 MB), and the result tracks exactly like `Tracker::new`'s.
 
 mod scenes;

@@ -74,8 +74,9 @@ const BAND0: usize = 1 << (LUT_Y_BITS - 3);
 const BAND1: usize = 1 << (LUT_Y_BITS - 4);
 /// Fine chroma cells (of [`LUT_UV_BITS`]) along U and V in a coarse chroma cell (4 bits).
 const CHROMA4: usize = 1 << (LUT_UV_BITS - 4);
-/// Bytes of a row's span: eight pixel pairs, the step of pass 1.
-const SPAN_BYTES: usize = 32;
+/// Bytes of a row's span: sixteen pixel pairs, the step of pass 1 (32 bytes cost the
+/// i586 build 10 k instructions a frame more: twice the steps, and pass 2 skips little more).
+const SPAN_BYTES: usize = 64;
 /// Spans of a row.
 const SPANS: usize = 2 * WIDTH / SPAN_BYTES;
 /// 32-bit words of a one-bit-a-row set of the frame's rows.
@@ -176,7 +177,7 @@ fn two_cells(c: &[u8; 8], fold: u64) -> (usize, usize) {
 
 /// The tracker: an object model, its fast-path table and the labelling workspace.
 ///
-/// About 0.88 MB (`size_of`, see the README "Performance" section); build it once (in a
+/// About 0.87 MB (`size_of`, see the README "Performance" section); build it once (in a
 /// `Box` or a `static`) and reuse it every frame.
 pub struct Tracker {
     model: ObjectModel,
@@ -193,7 +194,7 @@ pub struct Tracker {
     /// The ambiguous cells at the table's top bound, known exactly (see [`top`]).
     top: TopCells,
     row_bound: [u16; HEIGHT],
-    /// Per row and span of [`SPAN_BYTES`] (eight pixel pairs), the OR of its pairs'
+    /// Per row and span of [`SPAN_BYTES`] (sixteen pixel pairs), the OR of its pairs'
     /// pair-table entries (pass 1's bounds of its levels), for pass 2's skip.
     span_bound: [[u32; SPANS]; HEIGHT],
     labeller: Labeller,
@@ -202,7 +203,7 @@ pub struct Tracker {
 impl Tracker {
     /// A tracker for `model`. Builds the fast-path table (≈ 1 M evaluations of the exact chain).
     ///
-    /// The value is 0.88 MB: moved into a `Box` it may pass through the stack, so prefer
+    /// The value is 0.87 MB: moved into a `Box` it may pass through the stack, so prefer
     /// [`Tracker::init_in`] (a `static` or a heap slot).
     pub fn new(model: ObjectModel, params: TrackerParams) -> Self {
         let mut slot = MaybeUninit::uninit();
@@ -212,7 +213,7 @@ impl Tracker {
     }
 
     /// Initialises a tracker for `model` in place in `slot` and returns it: the tables are
-    /// filled where they lie, so no 0.88 MB value passes through the stack (its deepest
+    /// filled where they lie, so no 0.87 MB value passes through the stack (its deepest
     /// frame is the table build's, a few kilobytes; a test builds one on a 64 KiB thread). `slot` can be a
     /// `Box::<Tracker>::new_uninit()` (a std user's heap slot) or, on the robot, a
     /// `static` in `.bss`:

@@ -205,7 +205,7 @@ impl Tracker {
     #[cfg(not(target_pointer_width = "64"))]
     fn row_levels(pairs: &[u32; PAIR_LEN], row: &[u8; 2 * WIDTH], spans: &mut [u32; SPANS]) -> u32 {
         let fold = fold_constant() as u32;
-        // a span (eight pairs) a step into one accumulator, stored: the loop keeps the row,
+        // a span (sixteen pairs) a step into one accumulator, stored: the loop keeps the row,
         // the table, the mask, the multiplier and the span in registers; the row's OR
         // from the stored spans after
         for (q, span) in row.as_chunks::<SPAN_BYTES>().0.iter().zip(spans.iter_mut()) {
@@ -224,7 +224,7 @@ impl Tracker {
     fn row_levels(pairs: &[u32; PAIR_LEN], row: &[u8; 2 * WIDTH], spans: &mut [u32; SPANS]) -> u32 {
         let fold = fold_constant();
         let mut m = 0u32;
-        // a span (four chunks of two pairs) a step
+        // a span (eight chunks of two pairs) a step
         for (q, span) in row.as_chunks::<SPAN_BYTES>().0.iter().zip(spans.iter_mut()) {
             let (mut c0, mut c1) = (0u32, 0u32);
             for c in q.as_chunks::<8>().0 {
