@@ -10,8 +10,18 @@ with cargo if missing): the x86-64 build (the first pass's 64-bit SWAR indices) 
 the same frame with the same model and must find the binding's blob. The 32-bit build is
 skipped (with a note) without `rustup target add i586-unknown-linux-gnu` and a 32-bit libc.
 
-    .venv/bin/python benches/compare_opencv.py
+    .venv/bin/python benches/compare_opencv.py [--rounds N] [--runs K]
+
+`--rounds N` (default 100) interleaved rounds per run; `--runs K` (default 1) repeats the whole
+measurement K times in one invocation (the binaries built once) and ends with one summary line
+per run: the load average, the OpenCV median, and the 32-bit build's interleaved median with
+the median and the lower quartile of its per-round ratios, and its warm time and ratio. The
+per-round ratio (OpenCV's time over the build's, both from the same round) is what is robust
+to the host's noise: a slow phase of the machine slows both. The comparison itself (the
+frame, the model, the OpenCV chain, 5 calls a round) is the same whatever N and K.
 """
+
+import argparse
 
 import os
 import subprocess
@@ -54,15 +64,17 @@ def timed(fn):
 def interleaved_medians(measures, rounds=100, inner=5):
     """Median seconds per call of each measure (`measure(inner)` returns seconds per call),
     measured in interleaved rounds (each round runs every measure once), so machine noise hits
-    all of them alike; and, for each, the median over rounds of the first one's time divided
-    by its own."""
+    all of them alike; and, for each, the median and the lower quartile over rounds of the
+    first one's time divided by its own."""
     times = [[] for _ in measures]
     for _ in range(rounds):
         for k, measure in enumerate(measures):
             times[k].append(measure(inner))
     med = [float(np.median(t)) for t in times]
-    ratios = [float(np.median(np.array(times[0]) / np.array(t))) for t in times]
-    return med, ratios
+    per_round = [np.array(times[0]) / np.array(t) for t in times]
+    ratios = [float(np.median(r)) for r in per_round]
+    lower = [float(np.percentile(r, 25)) for r in per_round]
+    return med, ratios, lower
 
 
 def native_build(geode):
@@ -103,6 +115,12 @@ def native_measure(exe, model_frame, rect, frame, workdir, expected_area):
 
 
 def main():
+    parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    parser.add_argument("--rounds", type=int, default=100, help="interleaved rounds per run (default 100)")
+    parser.add_argument("--runs", type=int, default=1, help="whole measurements in one invocation (default 1)")
+    args = parser.parse_args()
+    if args.rounds < 1 or args.runs < 1:
+        parser.error("--rounds and --runs must be at least 1")
     frame0, rects = scene(7, 2)
     frame = scene(1007, 2)[0]
     tracker = naopick.Tracker.from_patch(frame0, rects[0])
@@ -126,31 +144,42 @@ def main():
     expected_area = expected.area if expected is not None else 0
     measures = [timed(opencv_chain), timed(lambda: tracker.track(frame)), timed(lambda: np.copyto(buf, frame))]
     natives = []
+    summary = []
     with tempfile.TemporaryDirectory() as tmp:
         for geode in (False, True):
             exe = native_build(geode)
             if exe is not None:
                 measure, bits, proc = native_measure(exe, frame0, rects[0], frame, Path(tmp), expected_area)
-                measures.append(measure)
                 natives.append((bits, proc, measure))
-        med, ratios = interleaved_medians(measures)
-        warm = [measure(300, warm=True) for _, _, measure in natives]
+        for run in range(args.runs):
+            load = os.getloadavg()[0]
+            med, ratios, lower = interleaved_medians(measures + [m for _, _, m in natives], rounds=args.rounds)
+            warm = [measure(300, warm=True) for _, _, measure in natives]
+            t_cv, t_track_py, t_copy = med[:3]
+            t_track = tracker.time_track(frame, 300)
+            if args.runs > 1:
+                print(f"-- run {run + 1} of {args.runs}, load average {load:.1f}, {args.rounds} rounds")
+            print(f"frame copy (memory floor)      {t_copy * 1e6:9.1f} us")
+            print(f"OpenCV chain (1 thread)        {t_cv * 1e6:9.1f} us")
+            print(f"naopick track() via Python     {t_track_py * 1e6:9.1f} us   ({ratios[1]:5.1f}x faster than OpenCV, median of per-round ratios)")
+            print(f"naopick track() in Rust        {t_track * 1e6:9.1f} us   ({t_cv / t_track:5.1f}x faster than OpenCV, {t_track / t_copy:5.1f}x the copy)")
+            for k, (bits, _, _) in enumerate(natives):
+                label = "x86-64 build (64-bit SWAR)" if bits == 64 else "32-bit geode build (scalar)"
+                t = med[3 + k]
+                print(f"track() native, {label}, interleaved {t * 1e6:7.1f} us   ({ratios[3 + k]:5.1f}x faster than OpenCV, median of per-round ratios; lower quartile {lower[3 + k]:5.1f}x)")
+                print(f"track() native, {label}, warm        {warm[k] * 1e6:7.1f} us   ({t_cv / warm[k]:5.1f}x faster than OpenCV)")
+                if bits == 32:
+                    summary.append(f"run {run + 1}: load {load:4.1f}, OpenCV {t_cv * 1e6:7.1f} us, 32-bit interleaved {t * 1e6:5.1f} us "
+                                   f"({ratios[3 + k]:4.1f}x, lower quartile {lower[3 + k]:4.1f}x), warm {warm[k] * 1e6:5.1f} us ({t_cv / warm[k]:4.1f}x)")
+            if len(natives) == 2:
+                print(f"32-bit / 64-bit time: interleaved {med[4] / med[3]:.2f}, warm {warm[1] / warm[0]:.2f}")
         for _, proc, _ in natives:
             proc.stdin.close()
             proc.wait()
-    t_cv, t_track_py, t_copy = med[:3]
-    t_track = tracker.time_track(frame, 300)
-    print(f"frame copy (memory floor)      {t_copy * 1e6:9.1f} us")
-    print(f"OpenCV chain (1 thread)        {t_cv * 1e6:9.1f} us")
-    print(f"naopick track() via Python     {t_track_py * 1e6:9.1f} us   ({ratios[1]:5.1f}x faster than OpenCV, median of per-round ratios)")
-    print(f"naopick track() in Rust        {t_track * 1e6:9.1f} us   ({t_cv / t_track:5.1f}x faster than OpenCV, {t_track / t_copy:5.1f}x the copy)")
-    for k, (bits, _, _) in enumerate(natives):
-        label = "x86-64 build (64-bit SWAR)" if bits == 64 else "32-bit geode build (scalar)"
-        t = med[3 + k]
-        print(f"track() native, {label}, interleaved {t * 1e6:7.1f} us   ({ratios[3 + k]:5.1f}x faster than OpenCV, median of per-round ratios)")
-        print(f"track() native, {label}, warm        {warm[k] * 1e6:7.1f} us   ({t_cv / warm[k]:5.1f}x faster than OpenCV)")
-    if len(natives) == 2:
-        print(f"32-bit / 64-bit time: interleaved {med[4] / med[3]:.2f}, warm {warm[1] / warm[0]:.2f}")
+    if args.runs > 1 and summary:
+        print("summary (32-bit geode build against the OpenCV chain):")
+        for line in summary:
+            print("  " + line)
 
 
 if __name__ == "__main__":
