@@ -32,7 +32,9 @@ fn torso_z(nao: &DynamicNao, world: &PhysicsWorld) -> f64 {
     nao.torso_pose(world).unwrap().translation.z
 }
 
-/// Standing 30 s from the room temperature: the knees and ankles, holding the body, heat;
+/// Standing 30 s from the room temperature: the knees and ankles, holding the body, heat (the
+/// knee by the torque its motor applies, `ThermalParams::solver_stiffness_share` × the
+/// commanded one);
 /// the head joints, holding next to nothing, stay within 0.02 K of the room. The
 /// temperatures are what the sensors report, and the maximum is the hottest of them.
 #[test]
@@ -47,8 +49,21 @@ fn a_loaded_motor_heats_and_an_unloaded_one_barely() {
     let (knee, ankle) = (joint(&model, "LKneePitch"), joint(&model, "RAnklePitch"));
     let (head, yaw) = (joint(&model, "HeadPitch"), joint(&model, "HeadYaw"));
     assert!(tau[knee].abs() > 0.2, "knee torque {}", tau[knee]);
-    assert!(t[knee] - start > 0.5, "knee {} °C", t[knee]);
-    assert!(t[ankle] - start > 0.05, "ankle {} °C", t[ankle]);
+    // the knee heats with the torque its motor applies, the solver's static stiffness
+    // (`solver_stiffness_share` of kp) times its error: 0.63 × the commanded torque in a steady
+    // hold (measured 0.32 K in 30 s; heating with the commanded torque gave 2.5× that)
+    let p = &nao.params().thermal;
+    let applied = p.solver_stiffness_share * tau[knee];
+    let nominal = p.nominal_torque("LKneePitch", 0.0);
+    let want = p.rise_at_nominal * (applied / nominal).powi(2) * (1.0 - (-30.0 / p.time_constant).exp());
+    eprintln!(
+        "knee: commanded {:.3} N·m, rise {:.3} K, from the applied estimate {want:.3} K",
+        tau[knee],
+        t[knee] - start
+    );
+    assert!(t[knee] - start > 0.2, "knee {} °C", t[knee]);
+    assert!(((t[knee] - start) / want - 1.0).abs() < 0.3, "knee rise {} K, want {want} K", t[knee] - start);
+    assert!(t[ankle] - start > 0.02, "ankle {} °C", t[ankle]); // measured 0.032 K
     for j in [head, yaw] {
         assert!(t[j] - start < 0.02, "{} {} °C", model.joints()[j].name, t[j]);
     }

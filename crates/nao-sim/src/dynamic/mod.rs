@@ -98,8 +98,8 @@
 //!   own motor with the full effort (so the pair can exert twice the real torque), and the
 //!   URDF's efforts are the file's (1.5 N·m for the head and arm joints, where NAO_FACTS §2.2
 //!   gives 1.329–1.7835). No joint friction or backlash yet.
-//! - **Heat** ([`thermal`], §5.7): every motor heats with the square of the torque its
-//!   controller commands and cools towards the room (one thermal node per motor, rated by the
+//! - **Heat** ([`thermal`], §5.7): every motor heats with the square of the torque it
+//!   applies and cools towards the room (one thermal node per motor, rated by the
 //!   V3.3's maxon motors); NAOqi's thermal protection derates a hot motor's torque limit, so a
 //!   hot robot sags and falls by physics. The temperatures are in [`DynamicSensors`].
 //! - **Sensors** ([`sensors`]): encoders, inertial unit and foot force sensors read from the

@@ -20,7 +20,8 @@
 //! (measured in the module documentation of [`super`]).
 //!
 //! Each motor also has a temperature ([`super::thermal`]): once per cycle it heats with the
-//! torque its controller commands and cools towards the room, and its torque limit is the
+//! torque it applies (estimated from its error with the solver's static stiffness,
+//! [`ThermalParams::solver_stiffness_share`]) and cools towards the room, and its torque limit is the
 //! effort × stiffness × the thermal protection's derating at that temperature, so a hot
 //! motor gives less torque. The model is per motor and by joint name, so a motor added to
 //! the model (a finger joint) heats the same way.
@@ -252,7 +253,10 @@ impl Motors {
             let g = m.gains.unwrap_or(Gains { kp, kd, preload: 0.0, open_preload: 0.0 });
             let (aim, rate) = (g.aim(m.setpoint), m.velocity * g.scale());
             m.torque = (g.kp * (aim - angle) + g.kd * (rate - velocity)).clamp(-limit, limit);
-            let heating = thermal.heating_torque(m.torque, m.driven, m.self_locking);
+            // the torque rapier's motor applies: its static stiffness is a share of kp
+            let applied = (thermal.solver_stiffness_share * g.kp * (aim - angle) + g.kd * (rate - velocity))
+                .clamp(-limit, limit);
+            let heating = thermal.heating_torque(applied, m.driven, m.self_locking);
             m.driven = false;
             m.temperature = thermal.step(m.temperature, heating, m.nominal, dt);
             m.derate = quantised(thermal.derate(m.temperature));

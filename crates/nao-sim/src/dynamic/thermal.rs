@@ -11,15 +11,20 @@
 //!
 //! `T_ss = T_room + rise_at_nominal·(τ/τ_nominal)²`, `T ← T_ss + (T − T_ss)·exp(−dt/time_constant)`
 //!
-//! (exact for a torque held over the cycle). The torque `τ` is the one the joint's position
-//! controller commands — `kp·(setpoint − angle) + kd·(setpoint velocity − velocity)`, clamped to
-//! the motor's torque limit — as the Nao's motor boards drive a current proportional to it.
-//! rapier's motor applies less than `kp × error` under a steady load (`examples/motor_rig.rs`:
-//! an effective stiffness of about 125 N·m/rad for kp 200 at 8 iterations), so the commanded
-//! torque is up to 1.6× the applied one; the heating is then an upper estimate, and the time
-//! constant and rise below are calibrated on it (see `tests/dynamic_heat.rs`). rapier's own
-//! motor impulse (`JointMotor::impulse`) was tried and is not the applied torque (a hinge
-//! holding 2 N·m reports 1.35–2.6 N·m for 4–12 iterations).
+//! (exact for a torque held over the cycle). The torque `τ` is the one the motor applies, as
+//! the Nao's motor boards drive a current proportional to the torque delivered. rapier's
+//! `ForceBased` motor applies less than its `kp × error` under a steady load: a hinge holding a
+//! known gravity torque (`examples/motor_rig.rs`) sags as if kp 200 were 126 N·m/rad at the
+//! robot's 8 iterations, so a joint holding a load `L` shows an error `L / 126` and the
+//! commanded `kp·error` is 1.6× `L`. The applied torque is therefore estimated as the
+//! controller's law with the solver's static stiffness,
+//! `solver_stiffness_share·kp·(setpoint − angle) + kd·(setpoint velocity − velocity)`, clamped
+//! to the torque limit (a motor held off its target by more than the limit allows applies the
+//! limit, as rapier clamps the motor's impulse). Until 2026-12-17 the commanded torque heated
+//! the motors (an upper estimate, 1.6² = 2.5× the heat of an unsaturated hold; the closed loop
+//! reached 80 °C in 120 s, `examples/standup_heat.rs`). rapier's own motor impulse
+//! (`JointMotor::impulse`) was tried and is not the applied torque (a hinge holding 2 N·m
+//! reports 1.35–2.6 N·m for 4–12 iterations).
 //!
 //! The hot motor's torque limit is derated as NAOqi's thermal protection lowers the
 //! stiffness (nao_sensor_msgs `JointStatuses`, NAOqi's temperature status: "1 high, start to
@@ -101,6 +106,13 @@ pub struct ThermalParams {
     /// the hand's whole 0.292 N·m as 0.8 mN·m at the motor, of the order of a small gearbox's
     /// own friction): true.
     pub hand_self_locking: bool,
+    /// The share of a motor's position gain `kp` that rapier's `ForceBased` motor gives as
+    /// static stiffness, with which the applied torque is estimated from the joint's error (see
+    /// the module documentation). 0.63: measured by `examples/motor_rig.rs` (a hinge holding
+    /// 2.7 N·m sags 0.0215 rad with kp 200: 126 N·m/rad) at the `[dynamic]` solver settings
+    /// (2 ms, 8 iterations, 1 PGS sweep); other solver settings need it measured again (4
+    /// sweeps: 233 N·m/rad, share 1.0 at most). 1 heats with the commanded torque.
+    pub solver_stiffness_share: f64,
 }
 
 impl Default for ThermalParams {
@@ -119,6 +131,7 @@ impl Default for ThermalParams {
             very_hot_derate: 0.7,
             critical: 90.0,
             hand_self_locking: true,
+            solver_stiffness_share: 0.63,
         }
     }
 }
@@ -160,6 +173,15 @@ impl ThermalParams {
         }
         if !(0.0..=1.0).contains(&self.very_hot_derate) {
             return Err(DynamicError::Param { field: "thermal.very_hot_derate", why: "must be in 0..=1" });
+        }
+        if !(self.solver_stiffness_share.is_finite()
+            && self.solver_stiffness_share > 0.0
+            && self.solver_stiffness_share <= 1.0)
+        {
+            return Err(DynamicError::Param {
+                field: "thermal.solver_stiffness_share",
+                why: "must be in (0, 1]",
+            });
         }
         Ok(())
     }
@@ -270,6 +292,11 @@ mod tests {
         assert_eq!(p.heating_torque(0.2, false, false), 0.2);
         let bad = ThermalParams { critical: p.hot, ..p.clone() };
         assert!(bad.validate().is_err());
+        let bad = ThermalParams { solver_stiffness_share: 1.5, ..p.clone() };
+        assert!(matches!(
+            bad.validate(),
+            Err(DynamicError::Param { field: "thermal.solver_stiffness_share", .. })
+        ));
         let bad = ThermalParams { time_constant: 0.0, ..p };
         assert!(matches!(bad.validate(), Err(DynamicError::Param { field: "thermal.time_constant", .. })));
     }
