@@ -36,8 +36,12 @@ impl Observer for Trace {
 
 /// `standup_trial world SEED`: the World's robot at the room's origin, the cube at p_o:
 /// BowDown, the thumb to a motion-plane point, the support arm lifted 25 mm, SitUp, StandUp,
-/// printing the torso's tilt every 0.1 s.
-fn world_sequence(seed: u64) {
+/// printing the torso's tilt every 0.1 s and how far the cube is from p_o after each motion.
+/// `NOSIT=1`: StandUp straight from the grasp, as the controller does when a grasp attempt
+/// fails in the Grasp state (`Grasp -> StandUp`).
+/// `standup_trial world SEED still`: no arm move after the bow (a failed grasp that left the
+/// cube at p_o), to see whether sitting up and standing up touch it.
+fn world_sequence(seed: u64, grasp: bool) {
     use nao_control::robot::{Motion, Robot};
     use nao_geom::frames;
     use nao_sim::dynamic::motion::{MOTION_PLANE, P_O};
@@ -58,13 +62,17 @@ fn world_sequence(seed: u64) {
         let done = w.step_until_done(30.0, |w| {
             if k % 10 == 0 {
                 let p = w.torso_in_room().translation;
+                let c = w.cube_position(0).unwrap_or_default();
                 println!(
-                    "{m:?} {:5.2} tilt {:.3} torso ({:+.3},{:+.3},{:.3}) fallen {}",
+                    "{m:?} {:5.2} tilt {:.3} torso ({:+.3},{:+.3},{:.3}) cube ({:+.3},{:+.3},{:.3}) fallen {}",
                     w.time() - t0,
                     tilt(w),
                     p.x,
                     p.y,
                     p.z,
+                    c.x,
+                    c.y,
+                    c.z,
                     w.fallen()
                 );
             }
@@ -74,25 +82,70 @@ fn world_sequence(seed: u64) {
             println!("{m:?}: {e}");
         }
     };
+    let moved = |w: &World| {
+        let c = w.cube_position(0).unwrap_or_default();
+        ((c.x - P_O[0]).powi(2) + (c.y - P_O[1]).powi(2)).sqrt() * 1e3
+    };
     run(&mut w, Motion::BowDown);
-    let s = w.sensed();
-    w.move_hand_to(
-        s.torso_from_right_leg * frames::Point3::<frames::RightLeg>::new(0.27, -0.01, MOTION_PLANE),
-    );
-    w.step(1.5);
-    w.lift_support_arm(0.025);
-    w.step(1.5);
+    println!("after the bow the cube is {:.1} mm from p_o", moved(&w));
+    if !grasp {
+        // a failed grasp that left the cube at p_o (+ CUBE_DX, CUBE_DY m): no arm move, the
+        // cube carried there (the bow itself pushes it 2-5 cm)
+        let off = |k: &str| std::env::var(k).ok().and_then(|v| v.parse::<f64>().ok()).unwrap_or(0.0);
+        let (x, y) = (P_O[0] + off("CUBE_DX"), P_O[1] + off("CUBE_DY"));
+        if !w.move_cube(0, x, y) {
+            println!("could not move the cube to ({x}, {y})");
+        }
+        w.step(1.0);
+        let c = w.cube_position(0).unwrap_or_default();
+        println!("the cube placed at ({x:+.3}, {y:+.3}) rests at ({:+.3}, {:+.3}, {:.3})", c.x, c.y, c.z);
+        let moved = |w: &World| {
+            let d = w.cube_position(0).unwrap_or_default();
+            ((d.x - x).powi(2) + (d.y - y).powi(2)).sqrt() * 1e3
+        };
+        run(&mut w, Motion::SitUp);
+        w.step(0.5);
+        println!("sitting up moved the cube {:.1} mm", moved(&w));
+        run(&mut w, Motion::StandUp);
+        w.step(1.0);
+        println!(
+            "standing up: the cube moved {:.1} mm in all, tilt {:.3}, fallen {}",
+            moved(&w),
+            tilt(&w),
+            w.fallen()
+        );
+        return;
+    } else {
+        let s = w.sensed();
+        w.move_hand_to(
+            s.torso_from_right_leg * frames::Point3::<frames::RightLeg>::new(0.27, -0.01, MOTION_PLANE),
+        );
+        w.step(1.5);
+        w.lift_support_arm(0.025);
+        w.step(1.5);
+    }
+    println!("before sitting up the cube is {:.1} mm from p_o", moved(&w));
     println!("grasping: tilt {:.3}", tilt(&w));
-    run(&mut w, Motion::SitUp);
-    w.step(0.5);
+    if std::env::var("NOSIT").is_err() {
+        run(&mut w, Motion::SitUp);
+        w.step(0.5);
+    }
+    println!("after sitting up the cube is {:.1} mm from p_o", moved(&w));
     run(&mut w, Motion::StandUp);
     w.step(1.0);
-    println!("end: tilt {:.3} fallen {}", tilt(&w), w.fallen());
+    let c = w.cube_position(0).unwrap_or_default();
+    println!(
+        "end: tilt {:.3} fallen {}, the cube moved {:.1} mm from p_o",
+        tilt(&w),
+        w.fallen(),
+        ((c.x - P_O[0]).powi(2) + (c.y - P_O[1]).powi(2)).sqrt() * 1e3
+    );
 }
 
 fn main() {
     if std::env::args().nth(1).as_deref() == Some("world") {
-        world_sequence(std::env::args().nth(2).and_then(|s| s.parse().ok()).unwrap_or(3));
+        let still = std::env::args().nth(3).as_deref() == Some("still");
+        world_sequence(std::env::args().nth(2).and_then(|s| s.parse().ok()).unwrap_or(3), !still);
         return;
     }
     let seed: u64 = std::env::args().nth(1).and_then(|s| s.parse().ok()).unwrap_or(5);

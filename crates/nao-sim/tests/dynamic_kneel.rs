@@ -170,10 +170,28 @@ fn bow_sit_stand(d: &Draw, skip: &[&str]) -> StandUp {
 /// One bow → sit-up → stand-up of a standing robot, the durations scaled by 1 ± 2 %, then 1 s
 /// standing.
 fn cycle(r: &mut Run, rng: &mut rand_chacha::ChaCha8Rng, skip: &[&str]) -> StandUp {
+    cycle_from(r, rng, skip, false)
+}
+
+/// [`cycle`], with `from_grasp`: no sit-up, the stand-up straight from a grasp's posture (the
+/// controller's `Grasp -> StandUp` after a failed attempt): the kneeling bow with the support
+/// arm lifted and the right arm reaching forward, the hand closed, held 2 s (as
+/// `examples/standup_search.rs` variant 1).
+fn cycle_from(r: &mut Run, rng: &mut rand_chacha::ChaCha8Rng, skip: &[&str], from_grasp: bool) -> StandUp {
     use rand::Rng;
     let play = &motion::dynamic_postures().play;
-    for name in [&play.bow_down, &play.sit_up] {
-        let m = recorded_scaled(r, name, 1.0 + rng.random_range(-0.02..0.02));
+    let m = recorded_scaled(r, &play.bow_down, 1.0 + rng.random_range(-0.02..0.02));
+    phase(r, &m, 1.0, 0.0);
+    if from_grasp {
+        let mut q = motion::keyframe(&r.model, "kneeling_bowed").unwrap();
+        for (j, v) in [("LShoulderPitch", -0.1), ("RShoulderPitch", 0.0), ("RElbowRoll", 0.3), ("RHand", 0.0)]
+        {
+            q[r.model.joint(j).unwrap()] = v;
+        }
+        let grasp = Motion::new(r.nao.setpoints(), vec![(1.0, q)]);
+        phase(r, &grasp, 2.0, 0.0);
+    } else {
+        let m = recorded_scaled(r, &play.sit_up, 1.0 + rng.random_range(-0.02..0.02));
         phase(r, &m, 1.0, 0.0);
     }
     let scale = 1.0 + rng.random_range(-0.02..0.02);
@@ -276,6 +294,24 @@ fn kneels_sits_up_and_stands_up_on_seeded_draws() {
     assert!(!o.stood(), "stands without the frog squat: {o:?}");
 }
 
+/// The stand-up straight from a grasp's posture (no sit-up: the controller's `Grasp ->
+/// StandUp` after a failed attempt) on draws 1–2: it begins with the sit-up's posture
+/// (`kneel_look`) and stands; without that keyframe the right foot's step tips the robot onto
+/// its face (measured: both draws fell; in the closed loop seeds 3 and 6 of 1–10 fell so).
+#[test]
+fn stands_up_straight_from_a_grasp() {
+    for seed in [1, 2] {
+        let (mut r, mut rng) = draw_robot(&Draw { seed, temperature: 35.0 });
+        let o = cycle_from(&mut r, &mut rng, &[], true);
+        eprintln!("draw {seed} from the grasp: {o:?}");
+        assert!(o.stood() && o.max_tilt < 1.5, "draw {seed} did not stand from the grasp: {o:?}");
+    }
+    let (mut r, mut rng) = draw_robot(&Draw { seed: 1, temperature: 35.0 });
+    let o = cycle_from(&mut r, &mut rng, &["kneel_look"], true);
+    eprintln!("without kneel_look first: {o:?}");
+    assert!(!o.stood() || o.max_tilt > 1.5, "stands from the grasp without kneel_look: {o:?}");
+}
+
 /// A hot robot (every motor starting at 75 °C, above `[dynamic.thermal] hot`: its torque
 /// derated) falls standing up where the nominal one (35 °C) stands, on the same draws.
 #[test]
@@ -296,11 +332,13 @@ fn a_hot_robot_falls_standing_up_more_often() {
 /// 111 in `kneels_sits_up_and_stands_up_on_seeded_draws`). `-- --ignored`. Measured
 /// (2026-12-17): **20 of 20 stand** (before the push's change 19: draw 111 fell); the CoM
 /// outside the support 0.06–0.27 s, at worst 3.8–9.1 cm; the squat before the rise 1.7–1.9
-/// cm inside the feet; the torso ≤ 1.33 rad. Then the same robot cycling on: the motors heat
-/// from cycle to cycle (the hottest reported per cycle) and a hot robot falls — after cycles
-/// 1–4 the elbow rolls 52 → 84 °C, the right shoulder pitch 47 → 77 °C (the arms carry the
-/// kneeling body), and the 4th stand-up falls (the derated arms; §5.7's "temperature of Nao's
-/// joints").
+/// cm inside the feet; the torso ≤ 1.33 rad (again 20 of 20, 1.32–1.33 rad, with the motors
+/// heating by their applied torque, before `kneel_look` led the stand-up). Then the same robot
+/// cycling on: the motors heat from cycle to cycle (the hottest reported per cycle) — after
+/// cycles 1–4 LElbowRoll 48.5 → 60.1 → 72.0 → 79.9 °C, RShoulderPitch 45.2 → 72.9 °C (the arms
+/// carry the kneeling body) and all four stand; heating by the commanded torque (before
+/// `ThermalParams::solver_stiffness_share`) the elbow rolls went 52 → 84 °C and the 4th
+/// stand-up fell on the derated arms (§5.7's "temperature of Nao's joints").
 #[test]
 #[ignore = "slow: 20 bow-sit-stand cycles (measured 20 of 20 stand)"]
 fn kneels_sits_and_stands_twenty_times() {

@@ -47,6 +47,36 @@
 //! seconds (`tests/dynamic_heat.rs`, the kneeling bow held 5 s and sitting up, seed 5:
 //! LHand 65.6 °C, RHand 54.1 °C before; see that test for after).
 
+//!
+//! **Where the heat comes from** (`examples/standup_heat.rs`, 2026-12-17; issue 12). The arm
+//! motors (nominal 0.51 N·m, a third of the legs' 1.61) are the hot ones, because the kneeling
+//! bow and the stand-up put body weight on the arms, which the thesis's robot (bowing on its
+//! flat feet with the left hand, standing up "supported by the right leg", §5.4–5.6) did not:
+//! - standing still, every joint applies less than its nominal torque (RShoulderRoll 0.28·0.63,
+//!   the knees 0.67·0.63 N·m commanded): ≤ 0.03 K/s at 35 °C;
+//! - held in the kneeling bow (`kneeling_bowed`), LElbowRoll carries the body on the left hand
+//!   at its 1.5 N·m limit (commanded, the elbow bent 9 mrad past its target on the stop: about
+//!   1.1 N·m applied, 2.2× nominal), +16 K in the bow and a 10 s hold; RElbowRoll (the raised
+//!   right arm) 0.45 N·m, HeadPitch 0.48;
+//! - in the stand-up's hands-and-feet phase (`su_rfoot` → `su_frog`, ~4.5 s) both shoulder
+//!   pitches (0.1–0.9 rad off their targets: the arms pushed back by the body) and both elbow
+//!   rolls run at their 1.5 N·m limit, so four arm motors heat ~1.4 K/s each: +7–9 K a
+//!   stand-up.
+//!
+//! In the closed loop (`naopick trial --seed N --physics dynamic --params
+//! assets/params_sim.toml`, seeds 1–10) the hottest motor was LElbowRoll; seed 1 before this
+//! module used the applied torque: 56.5 and 79.0 °C as the 1st and 2nd stand-up began (after
+//! grasp attempts 1 and 2), and the second fell (both elbows derated to 0.7–0.85 of 1.5 N·m in
+//! `su_feet`, the torso tipping past 1.5 rad 2.3 s into StandUp); after: 47.3 and 70.4 °C and
+//! it stood. Published figures to compare: B-Human report
+//! that Nao motors heat above about 300 mA of current even with no visible position error
+//! ("Heat Adjustment", B-Human documentation, motion/energy saving), and NAOqi's smart
+//! stiffness limits each joint's torque to the static torque of inverse dynamics in static
+//! postures (Aldebaran documentation, "Smart Stiffness" reflex) — neither gives a heating rate
+//! to calibrate the time constant on, which stays the maxon-based assumption above. A smart
+//! stiffness in our motors would change no static hold's heat (the applied torque is the load)
+//! and NAOqi applies it only when no joint moves, so it is not modelled.
+
 use serde::{Deserialize, Serialize};
 
 use super::DynamicError;

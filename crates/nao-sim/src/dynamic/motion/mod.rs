@@ -30,8 +30,12 @@
 //! CoM margin ≥ 2.75 cm through it, and holds. An arm move counts as done on target or
 //! `[arm] settle_s` after the command (a contact can block the arm).
 //!
-//! **Standing up from the kneeling bow** (`kneel_stand_up`, 11.8 s; keyframes `su_rfoot`,
-//! `su_feet`, `su_frog`, `su_push`, `su_rise`, then `crouch`, `standing`): the right foot
+//! **Standing up from the kneeling bow** (`kneel_stand_up`, 13.3 s; keyframes `kneel_look`,
+//! `su_rfoot`, `su_feet`, `su_frog`, `su_push`, `su_rise`, then `crouch`, `standing`): first
+//! the sit-up's posture (a hold after SitUp; after a failed grasp the controller stands up
+//! straight from the Grasp, and from the grasp's posture — the support arm lifted, the right
+//! arm reaching — the right foot's step tipped the robot onto its face:
+//! `tests/dynamic_kneel.rs` `stands_up_straight_from_a_grasp`); then the right foot
 //! planted forward under the hip, the left shin and both hands still down (§5.6: "supported
 //! by the right leg"); then the left foot, squatting on both feet with the hands down, the
 //! elbows straight and the shoulders pushing so the torso stays below the fall tilt; then a
