@@ -1,7 +1,8 @@
 //! Measures the motors' heating through closed-loop trials in `--physics dynamic` (issue 12,
 //! §5.7): `standup_heat SEED [PARAMS]` prints, at every state transition, the hottest motors
 //! (°C) and, while a recorded motion plays, the torso's tilt every 0.1 s, so a fall can be placed
-//! in its motion and keyframe.
+//! in its motion and keyframe. `standup_heat torques` and `standup_heat elbow YAW...`: see
+//! their functions.
 use nalgebra::Vector3;
 use nao_control::{ControlParams, PickUp, Transition};
 use nao_sim::trial::{run_trial_in, world_of, Observer, RobotKind, TrialSetup};
@@ -151,7 +152,55 @@ fn torque_stats() {
     }
 }
 
+/// `standup_heat elbow YAW...`: the kneeling bow, then `kneel_look` with LElbowYaw set to each
+/// YAW (rad), held 3 s: the left arm's commanded torques and the torso's tilt. Measured
+/// (2026-12-17): the bow's −1.2 (standing's) leaves the shoulders nearly unloaded (0.33, 0.09
+/// N·m) and LElbowRoll at its 1.5 N·m limit; turning the loaded arm's elbow (0, ±0.4, −0.8,
+/// +0.8) halves the elbow roll's torque at best but drives a shoulder joint to its limit (the
+/// hand held by friction on the floor), so no elbow yaw relieves the support arm.
+fn elbow_yaw(yaws: &[f64]) {
+    use nalgebra::Isometry3;
+    use nao_sim::dynamic::motion;
+    use nao_sim::dynamic::{room_world, DynamicNao, DynamicParams};
+    use nao_sim::model::RobotModel;
+    let model = RobotModel::nao_v33();
+    let j = |n: &str| model.joint(n).unwrap();
+    for &yaw in yaws {
+        let params = DynamicParams::default();
+        let mut world = room_world(&params, 2.0).unwrap();
+        let q = nao_sim::world::standing(&model);
+        let mut nao = DynamicNao::insert(&mut world, &model, params, &q, &Isometry3::identity(), 1).unwrap();
+        nao.set_fall_manager(false);
+        motion::play(&mut world, &mut nao, &motion::Motion::new(q.clone(), vec![]), 1.0, |_, _| {}).unwrap();
+        let bow = motion::kneel_down(&model, nao.setpoints());
+        motion::play(&mut world, &mut nao, &bow, 1.0, |_, _| {}).unwrap();
+        let mut look = motion::keyframe(&model, "kneel_look").unwrap();
+        look[j("LElbowYaw")] = yaw;
+        let m = motion::Motion::new(nao.setpoints(), vec![(1.5, look)]);
+        let mut sum = [0.0; 4];
+        let mut k = 0.0;
+        let names = ["LElbowRoll", "LElbowYaw", "LShoulderPitch", "LShoulderRoll"];
+        motion::play(&mut world, &mut nao, &m, 3.0, |_, _| {}).unwrap();
+        for _ in 0..100 {
+            nao.cycle(&mut world).unwrap();
+            let tau = nao.motor_torques();
+            for (s, n) in sum.iter_mut().zip(names) {
+                *s += tau[j(n)].abs();
+            }
+            k += 1.0;
+        }
+        let tilt = (nao.torso_pose(&world).unwrap().rotation * nalgebra::Vector3::z()).z.acos();
+        let row: Vec<String> = names.iter().zip(sum).map(|(n, s)| format!("{n} {:.2}", s / k)).collect();
+        println!("LElbowYaw {yaw:+.2}: tilt {tilt:.3}, |τ| {}", row.join(", "));
+    }
+}
+
 fn main() {
+    if std::env::args().nth(1).as_deref() == Some("elbow") {
+        let yaws: Vec<f64> = std::env::args().skip(2).filter_map(|s| s.parse().ok()).collect();
+        elbow_yaw(&yaws);
+        return;
+    }
     if std::env::args().nth(1).as_deref() == Some("torques") {
         torque_stats();
         return;
