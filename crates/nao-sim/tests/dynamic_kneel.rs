@@ -333,12 +333,13 @@ fn a_hot_robot_falls_standing_up_more_often() {
 /// (2026-12-17): **20 of 20 stand** (before the push's change 19: draw 111 fell); the CoM
 /// outside the support 0.06–0.27 s, at worst 3.8–9.1 cm; the squat before the rise 1.7–1.9
 /// cm inside the feet; the torso ≤ 1.33 rad (again 20 of 20, 1.32–1.33 rad, with the motors
-/// heating by their applied torque, before `kneel_look` led the stand-up). Then the same robot
-/// cycling on: the motors heat from cycle to cycle (the hottest reported per cycle) — after
-/// cycles 1–4 LElbowRoll 48.5 → 60.1 → 72.0 → 79.9 °C, RShoulderPitch 45.2 → 72.9 °C (the arms
-/// carry the kneeling body) and all four stand; heating by the commanded torque (before
-/// `ThermalParams::solver_stiffness_share`) the elbow rolls went 52 → 84 °C and the 4th
-/// stand-up fell on the derated arms (§5.7's "temperature of Nao's joints").
+/// heating by their applied torque and `kneel_look` leading the stand-up, 2026-12-17). Then the
+/// same robot cycling on: the motors heat from cycle to cycle (the hottest reported per cycle)
+/// — after cycles 1–4 LElbowRoll 50.7 → 64.3 → 76.3 → 83.6 °C, RShoulderPitch 45.7 → 75.6 °C
+/// (the arms carry the kneeling body), and the 4th stand-up falls on the derated arms (§5.7's
+/// "temperature of Nao's joints"). Without the `kneel_look` hold: 48.5 → 79.9 °C and all four
+/// stood; heating by the commanded torque (before `ThermalParams::solver_stiffness_share`) the
+/// elbow rolls went 52 → 84 °C and the 4th fell.
 #[test]
 #[ignore = "slow: 20 bow-sit-stand cycles (measured 20 of 20 stand)"]
 fn kneels_sits_and_stands_twenty_times() {
