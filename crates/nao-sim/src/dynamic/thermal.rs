@@ -63,6 +63,12 @@
 //!   rolls run at their 1.5 N·m limit, so four arm motors heat ~1.4 K/s each: +7–9 K a
 //!   stand-up.
 //!
+//! The stand-up has no torque margin in its arms: from every motor at a uniform start
+//! temperature (`TEMP=T standup_search batch - 1 2 3 4`, the bow, sit-up and stand-up of four
+//! draws) 4 of 4 stand at 65 and 70 °C, 3 of 4 at 72 °C, 0 of 4 at 74 and 76 °C — it fails
+//! as soon as the derating (from [`ThermalParams::hot`], 70 °C) takes a few per cent of the
+//! arms' torque, the arms having heated further through the bow.
+//!
 //! In the closed loop (`naopick trial --seed N --physics dynamic --params
 //! assets/params_sim.toml`, seeds 1–10) the hottest motor was LElbowRoll; seed 1 before this
 //! module used the applied torque: 56.5 and 79.0 °C as the 1st and 2nd stand-up began (after
