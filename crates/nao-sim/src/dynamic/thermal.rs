@@ -11,15 +11,20 @@
 //!
 //! `T_ss = T_room + rise_at_nominal·(τ/τ_nominal)²`, `T ← T_ss + (T − T_ss)·exp(−dt/time_constant)`
 //!
-//! (exact for a torque held over the cycle). The torque `τ` is the one the joint's position
-//! controller commands — `kp·(setpoint − angle) + kd·(setpoint velocity − velocity)`, clamped to
-//! the motor's torque limit — as the Nao's motor boards drive a current proportional to it.
-//! rapier's motor applies less than `kp × error` under a steady load (`examples/motor_rig.rs`:
-//! an effective stiffness of about 125 N·m/rad for kp 200 at 8 iterations), so the commanded
-//! torque is up to 1.6× the applied one; the heating is then an upper estimate, and the time
-//! constant and rise below are calibrated on it (see `tests/dynamic_heat.rs`). rapier's own
-//! motor impulse (`JointMotor::impulse`) was tried and is not the applied torque (a hinge
-//! holding 2 N·m reports 1.35–2.6 N·m for 4–12 iterations).
+//! (exact for a torque held over the cycle). The torque `τ` is the one the motor applies, as
+//! the Nao's motor boards drive a current proportional to the torque delivered. rapier's
+//! `ForceBased` motor applies less than its `kp × error` under a steady load: a hinge holding a
+//! known gravity torque (`examples/motor_rig.rs`) sags as if kp 200 were 126 N·m/rad at the
+//! robot's 8 iterations, so a joint holding a load `L` shows an error `L / 126` and the
+//! commanded `kp·error` is 1.6× `L`. The applied torque is therefore estimated as the
+//! controller's law with the solver's static stiffness,
+//! `solver_stiffness_share·kp·(setpoint − angle) + kd·(setpoint velocity − velocity)`, clamped
+//! to the torque limit (a motor held off its target by more than the limit allows applies the
+//! limit, as rapier clamps the motor's impulse). Until 2026-12-17 the commanded torque heated
+//! the motors (an upper estimate, 1.6² = 2.5× the heat of an unsaturated hold; the closed loop
+//! reached 80 °C in 120 s, `examples/standup_heat.rs`). rapier's own motor impulse
+//! (`JointMotor::impulse`) was tried and is not the applied torque (a hinge holding 2 N·m
+//! reports 1.35–2.6 N·m for 4–12 iterations).
 //!
 //! The hot motor's torque limit is derated as NAOqi's thermal protection lowers the
 //! stiffness (nao_sensor_msgs `JointStatuses`, NAOqi's temperature status: "1 high, start to
@@ -41,6 +46,42 @@
 //! [`ThermalParams::nominal_share`] of 0.292) made them the hottest motors of the bow within
 //! seconds (`tests/dynamic_heat.rs`, the kneeling bow held 5 s and sitting up, seed 5:
 //! LHand 65.6 °C, RHand 54.1 °C before; see that test for after).
+
+//!
+//! **Where the heat comes from** (`examples/standup_heat.rs`, 2026-12-17; issue 12). The arm
+//! motors (nominal 0.51 N·m, a third of the legs' 1.61) are the hot ones, because the kneeling
+//! bow and the stand-up put body weight on the arms, which the thesis's robot (bowing on its
+//! flat feet with the left hand, standing up "supported by the right leg", §5.4–5.6) did not:
+//! - standing still, every joint applies less than its nominal torque (RShoulderRoll 0.28·0.63,
+//!   the knees 0.67·0.63 N·m commanded): ≤ 0.03 K/s at 35 °C;
+//! - held in the kneeling bow (`kneeling_bowed`), LElbowRoll carries the body on the left hand
+//!   at its 1.5 N·m limit (commanded, the elbow bent 9 mrad past its target on the stop: about
+//!   1.1 N·m applied, 2.2× nominal), +16 K in the bow and a 10 s hold; RElbowRoll (the raised
+//!   right arm) 0.45 N·m, HeadPitch 0.48;
+//! - in the stand-up's hands-and-feet phase (`su_rfoot` → `su_frog`, ~4.5 s) both shoulder
+//!   pitches (0.1–0.9 rad off their targets: the arms pushed back by the body) and both elbow
+//!   rolls run at their 1.5 N·m limit, so four arm motors heat ~1.4 K/s each: +7–9 K a
+//!   stand-up.
+//!
+//! The stand-up has no torque margin in its arms: from every motor at a uniform start
+//! temperature (`TEMP=T standup_search batch - 1 2 3 4`, the bow, sit-up and stand-up of four
+//! draws) 4 of 4 stand at 65 and 70 °C, 3 of 4 at 72 °C, 0 of 4 at 74 and 76 °C — it fails
+//! as soon as the derating (from [`ThermalParams::hot`], 70 °C) takes a few per cent of the
+//! arms' torque, the arms having heated further through the bow.
+//!
+//! In the closed loop (`naopick trial --seed N --physics dynamic --params
+//! assets/params_sim.toml`, seeds 1–10) the hottest motor was LElbowRoll; seed 1 before this
+//! module used the applied torque: 56.5 and 79.0 °C as the 1st and 2nd stand-up began (after
+//! grasp attempts 1 and 2), and the second fell (both elbows derated to 0.7–0.85 of 1.5 N·m in
+//! `su_feet`, the torso tipping past 1.5 rad 2.3 s into StandUp); after: 47.3 and 70.4 °C and
+//! it stood. Published figures to compare: B-Human report
+//! that Nao motors heat above about 300 mA of current even with no visible position error
+//! ("Heat Adjustment", B-Human documentation, motion/energy saving), and NAOqi's smart
+//! stiffness limits each joint's torque to the static torque of inverse dynamics in static
+//! postures (Aldebaran documentation, "Smart Stiffness" reflex) — neither gives a heating rate
+//! to calibrate the time constant on, which stays the maxon-based assumption above. A smart
+//! stiffness in our motors would change no static hold's heat (the applied torque is the load)
+//! and NAOqi applies it only when no joint moves, so it is not modelled.
 
 use serde::{Deserialize, Serialize};
 
@@ -101,6 +142,13 @@ pub struct ThermalParams {
     /// the hand's whole 0.292 N·m as 0.8 mN·m at the motor, of the order of a small gearbox's
     /// own friction): true.
     pub hand_self_locking: bool,
+    /// The share of a motor's position gain `kp` that rapier's `ForceBased` motor gives as
+    /// static stiffness, with which the applied torque is estimated from the joint's error (see
+    /// the module documentation). 0.63: measured by `examples/motor_rig.rs` (a hinge holding
+    /// 2.7 N·m sags 0.0215 rad with kp 200: 126 N·m/rad) at the `[dynamic]` solver settings
+    /// (2 ms, 8 iterations, 1 PGS sweep); other solver settings need it measured again (4
+    /// sweeps: 233 N·m/rad, share 1.0 at most). 1 heats with the commanded torque.
+    pub solver_stiffness_share: f64,
 }
 
 impl Default for ThermalParams {
@@ -119,6 +167,7 @@ impl Default for ThermalParams {
             very_hot_derate: 0.7,
             critical: 90.0,
             hand_self_locking: true,
+            solver_stiffness_share: 0.63,
         }
     }
 }
@@ -160,6 +209,15 @@ impl ThermalParams {
         }
         if !(0.0..=1.0).contains(&self.very_hot_derate) {
             return Err(DynamicError::Param { field: "thermal.very_hot_derate", why: "must be in 0..=1" });
+        }
+        if !(self.solver_stiffness_share.is_finite()
+            && self.solver_stiffness_share > 0.0
+            && self.solver_stiffness_share <= 1.0)
+        {
+            return Err(DynamicError::Param {
+                field: "thermal.solver_stiffness_share",
+                why: "must be in (0, 1]",
+            });
         }
         Ok(())
     }
@@ -270,6 +328,11 @@ mod tests {
         assert_eq!(p.heating_torque(0.2, false, false), 0.2);
         let bad = ThermalParams { critical: p.hot, ..p.clone() };
         assert!(bad.validate().is_err());
+        let bad = ThermalParams { solver_stiffness_share: 1.5, ..p.clone() };
+        assert!(matches!(
+            bad.validate(),
+            Err(DynamicError::Param { field: "thermal.solver_stiffness_share", .. })
+        ));
         let bad = ThermalParams { time_constant: 0.0, ..p };
         assert!(matches!(bad.validate(), Err(DynamicError::Param { field: "thermal.time_constant", .. })));
     }
