@@ -88,19 +88,16 @@ fn finger_low(w: &World) -> f64 {
 /// axis) and a move to the plane above the cube, the finger tips stay ≥ 55 mm above the floor
 /// (the cube's top is at 50 mm) every cycle, and the cube moves < 5 mm.
 ///
-/// **Fails today** (ignored until the grasp is mended; `cargo test --release -p nao-sim --test
-/// dynamic_bow_hand -- --include-ignored`, ~5 s; `TRACE=1` prints every cycle): on the first
-/// move, from the bowed hand on the floor right-front of p_o back to the start 6-8 cm behind
-/// it, the open fingers pitched down pass 4-7 mm above the cube's top (finger tips at 57-60 mm,
-/// the settled cube's top at ~53 mm) and drag it 70 mm towards the robot. Measured (issue 12,
-/// session 8): travelling 2 cm higher on that move (`[arm] hand_clearance` 0.02 for moves of
-/// ≥ 3 cm across) puts the thumb 9.5 cm up, where the IK flips branch from cycle to cycle
-/// and the flailing hand flings the cube 166 mm; the bowed right arm on the level IK branch
-/// with the start 6 cm left of p_o keeps the hand level (z·up 1.00) and the closed-loop grasp
-/// moved the cube 0-7 mm, but that start gives the kinematic world 14/49 instead of 48/50 and
-/// from that arm the stand-up falls (9 of 9 front-of-cube trials); see the session's notes.
+/// Measured (`cargo test --release -p nao-sim --test dynamic_bow_hand`, ~5 s; `TRACE=1` prints
+/// every cycle): the bow now ends with the thumb at the start on the IK branch whose fingers
+/// stay up (`kneeling_bowed`, `examples/bow_arm_search.rs`) and the hand moves refuse the
+/// oriented IK's jumps to another branch (`[arm] ik_step_max`): the finger tips stay ≥ 63 mm
+/// up. Before (the bowed hand on the floor right-front of the cube, moving back to the start
+/// over it) they passed 4-7 mm above the cube's top and dragged it 70 mm towards the robot;
+/// without `ik_step_max` the IK jumped branch 2 cm into the second move and the swinging
+/// fingers knocked the cube 61 mm (`PHYS=1 bow_arm_search`). Travelling higher instead
+/// (`[arm] hand_clearance` 0.02) made the IK flip from cycle to cycle (the cube flung 166 mm).
 #[test]
-#[ignore = "fails today: the bowed hand's fingers reach below the cube's top (issue 12)"]
 fn the_bowed_hand_keeps_its_fingers_above_the_cube() {
     use nao_control::ControlParams;
     let start = ControlParams::default().grasp.start_xy;
@@ -146,6 +143,7 @@ fn the_bowed_hand_keeps_its_fingers_above_the_cube() {
         low = low.min(finger_low(&w));
         eprintln!("thumb {:.3?}, finger tips down to {:.0} mm", thumb_in_room(&w).coords, low * 1e3);
     }
+    eprintln!("finger tips down to {:.0} mm, the cube moved {:.1} mm", low * 1e3, moved * 1e3);
     assert!(low >= 0.055, "the open fingers reach down to {:.0} mm", low * 1e3);
     assert!(moved < 0.005, "the hand moved the cube {:.1} mm", moved * 1e3);
     assert!(!w.fallen());

@@ -25,8 +25,9 @@ fn kneeling_allowed(p: &Phase) -> Vec<String> {
 /// the hold the CoM margin stays > 0 every 10 ms, the shins and the left arm carry load. Then
 /// by forward kinematics from the measured torso pose and joint angles (the room frame is the
 /// Nao frame standing before the bow): the torso's z axis is far from the floor (eq. 3.16),
-/// p_o and the right thumb are in the bottom camera's view, and the thumb reaches the motion
-/// plane around p_o.
+/// p_o and the thumb's target above it are in the bottom camera's view (the thumb itself
+/// rests at the servo's start, below the view), and the thumb reaches the motion plane
+/// around p_o.
 #[test]
 fn kneels_onto_the_shins_and_left_hand_and_holds() {
     let mut r = setup(5, None);
@@ -70,7 +71,10 @@ fn kneels_onto_the_shins_and_left_hand_and_holds() {
     eprintln!("kneeling bow FK: {rep:?}");
     assert!(rep.torso_z_to_floor > 0.4, "torso z {} rad from the floor", rep.torso_z_to_floor);
     assert!(rep.po_pixel.is_some(), "p_o out of view: {rep:?}");
-    assert!(rep.thumb_pixel.is_some(), "thumb out of view: {rep:?}");
+    // the bow ends with the thumb at the servo's start, 6-8 cm behind p_o, just below the
+    // bottom camera's view (issue 12: there its hand cannot cover the cube while the
+    // controller fixes s*; the servo's feature is the virtual thumb from kinematics, and the
+    // sit-up brings the hand into view for the hand check, `kneels_and_sits_up_to_look_at_the_hand`)
     assert!(rep.target_pixel.is_some(), "the thumb's target out of view: {rep:?}");
     assert!(rep.reached == 9, "the thumb reaches {} of 9 motion-plane points", rep.reached);
 }

@@ -78,7 +78,8 @@ fn the_world_robot_kneels_holds_and_moves_its_hand_on_the_motion_plane() {
         "camera: p_o at {:?}, thumb at {:?}, its target at {:?}; the thumb reaches {} of 9 plane points",
         rep.po_pixel, rep.thumb_pixel, rep.target_pixel, rep.reached
     );
-    assert!(rep.po_pixel.is_some() && rep.thumb_pixel.is_some(), "{rep:?}");
+    // the thumb rests at the servo's start, just below the view (issue 12, `kneeling_bowed`)
+    assert!(rep.po_pixel.is_some() && rep.target_pixel.is_some(), "{rep:?}");
     // hand moves to points of the motion plane (the controller's eq. 3.16 form: along the right
     // leg's axes, 75 mm above the floor)
     for xy in [[0.27, -0.01], [0.30, -0.04], [0.24, 0.02]] {

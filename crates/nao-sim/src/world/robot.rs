@@ -39,6 +39,32 @@ impl World {
             .or_else(|_| self.nominal.ik_right_thumb(target, seed))
     }
 
+    /// One cycle of a Cartesian hand move's inverse kinematics, seeded with the arm's targets:
+    /// the oriented solution ([`World::hand_ik`]) unless it moves an arm joint by more than
+    /// `[arm] ik_step_max` from the targets — a jump to another branch of the arm's solutions,
+    /// which swings the hand through whatever lies near it (issue 12: the bowed hand knocked
+    /// the cube 61 mm away 2 cm into a move) — and then the position-only solution from the
+    /// targets, the nearest one (as ALMotion's Cartesian control follows the arm continuously).
+    fn hand_ik_continuous(
+        &self,
+        target: Vector3<f64>,
+        up: Vector3<f64>,
+    ) -> Result<Vec<f64>, crate::model::ModelError> {
+        let seed = self.body.targets();
+        let max = crate::dynamic::motion::dynamic_postures().arm.ik_step_max;
+        let jump = |sol: &[f64]| {
+            RIGHT_ARM
+                .iter()
+                .filter_map(|n| self.model.joint(n).ok())
+                .map(|k| (sol[k] - seed[k]).abs())
+                .fold(0.0, f64::max)
+        };
+        match self.nominal.ik_right_thumb_oriented(target, Some(up), seed) {
+            Ok(sol) if jump(&sol) <= max => Ok(sol),
+            _ => self.nominal.ik_right_thumb(target, seed),
+        }
+    }
+
     /// Sets the right arm's joint targets from `sol` (all joints).
     fn set_right_arm(&mut self, sol: &[f64]) {
         for n in RIGHT_ARM {
@@ -70,7 +96,7 @@ impl World {
         let Some(path) = self.hand_path.clone() else { return };
         let (p, done) = path.point_at(self.t);
         let up = self.room_from_torso().rotation.inverse() * Vector3::z();
-        if let Ok(sol) = self.hand_ik(p, up) {
+        if let Ok(sol) = self.hand_ik_continuous(p, up) {
             self.set_right_arm(&sol);
         }
         self.motions.note_arm_command(self.t);

@@ -66,15 +66,30 @@ pub struct ArmMove {
     /// How far above the target a hand move travels across before coming down, m.
     #[serde(default)]
     pub hand_clearance: f64,
+    /// The largest change of an arm joint's target from one control cycle of a hand move to
+    /// the next that the oriented inverse kinematics may make, rad; a larger one is a jump to
+    /// another branch of the arm's solutions, and the cycle takes the position-only solution
+    /// nearest the arm instead (the hand's orientation drifts, the arm moves continuously).
+    #[serde(default = "default_ik_step_max")]
+    pub ik_step_max: f64,
 }
 
 fn default_hand_speed() -> f64 {
     0.1
 }
 
+fn default_ik_step_max() -> f64 {
+    0.05
+}
+
 impl Default for ArmMove {
     fn default() -> Self {
-        Self { settle_s: 1.0, hand_speed: default_hand_speed(), hand_clearance: 0.0 }
+        Self {
+            settle_s: 1.0,
+            hand_speed: default_hand_speed(),
+            hand_clearance: 0.0,
+            ik_step_max: default_ik_step_max(),
+        }
     }
 }
 

@@ -1,0 +1,265 @@
+//! Which right-arm posture should end the kneeling bow (issue 12): after the dynamic World's
+//! kneeling bow (seed 3, the cube at p_o), for 3^5 seeds of the five right-arm joints (`GRID=
+//! a,b,c/...` replaces them), the nominal model's oriented IK (the hand's z towards up, as the
+//! World's hand moves) at the servo's start (`grasp.start_xy` on the motion plane), and from
+//! there, seeded by the previous cycle, the thumb paths of `tests/dynamic_bow_hand.rs`'s moves
+//! (2 cm along each axis, then the plane above the cube; [`HandPath`] at 1 mm a cycle), with
+//! the lowest point the open finger boxes reach over them and the hand's z·up. Prints the
+//! best solutions (highest finger low) with their joint angles: the candidates for the bow's
+//! last keyframe (`kneeling_bowed`).
+//! `cargo run --release -p nao-sim --example bow_arm_search` (~90 s).
+//!
+//! Other modes: `PHYS=1` runs those moves in the World (the physics) and prints every 0.05 s
+//! the arm's joint angles / targets, the thumb, the finger tip, the cube's travel and the
+//! links touching it; `SWEEP=a,b,c,d,e/...` the hand's lowest point within 6 cm of p_o along
+//! the joint-space swings from `kn_knees`' arm through the given arm postures; `VIEW=1` the
+//! bottom camera's pixel of thumb targets above and ahead of the start.
+//!
+//! Measured (session 9, seed 3): from the old bow (the hand on the floor right-front of the
+//! cube) the best branch at the start keeps the fingers ≥ 61-62 mm over the moves, z·up ≥
+//! 0.59, RElbowRoll on its 1.545 stop (today's `kneeling_bowed`: −0.267, −0.03, −0.514, 1.54,
+//! −0.053); the one-step swing from `kn_knees` to it dragged the cube 8 cm during the bow
+//! (`SWEEP`: the hand 9 mm up near the cube), raised first (`kn_raise`, `kn_fold`) the hand
+//! stays ≥ 66 mm up near p_o. `PHYS=1`: on that branch the oriented IK still jumped 0.4 rad
+//! to another branch 1 cm into the +x move and the swinging fingers knocked the cube 61 mm;
+//! with `[arm] ik_step_max` the moves keep the fingers ≥ 63 mm and the cube moves 2-5 mm (rapier
+//! reports `r_thumb` on it as the thumb tip passes over its near edge at 73 mm, the cube's
+//! top at 51 mm: not understood). `VIEW=1`: the
+//! start is below the bottom camera's image (the thumb enters it 4 cm further forward).
+use nalgebra::{Point3, Vector3};
+use nao_control::robot::{Motion, Robot};
+use nao_control::ControlParams;
+use nao_geom::frames;
+use nao_sim::dynamic::hand::FINGER_LENGTH;
+use nao_sim::dynamic::hand_path::HandPath;
+use nao_sim::dynamic::motion::{MOTION_PLANE, P_O};
+use nao_sim::model::RIGHT_ARM;
+use nao_sim::world::{colour_rgb, Cube, PhysicsMode, SimParams, World};
+
+fn main() {
+    let mut p = SimParams { physics: PhysicsMode::Dynamic, ..SimParams::default() };
+    p.camera.render_frames = false;
+    let colour = colour_rgb("blue").unwrap_or([0.0, 0.0, 1.0]);
+    let cube = Cube { position: Vector3::new(P_O[0], P_O[1], 0.025), yaw: 0.0, colour };
+    let Ok(mut w) = World::new(3, [0.0, 0.0, 0.0], vec![cube], p, false) else { return };
+    w.step(1.5);
+    if w.play_motion_until_done(Motion::BowDown, 30.0).is_err() {
+        return;
+    }
+    let start = ControlParams::default().grasp.start_xy;
+    let s = w.sensed();
+    let torso = w.torso_in_room();
+    let up = torso.rotation.inverse() * Vector3::z();
+    let bowed = w.cube_position(0).unwrap_or_default();
+    let on_plane = |xy: [f64; 2]| {
+        (s.torso_from_right_leg * frames::Point3::<frames::RightLeg>::new(xy[0], xy[1], MOTION_PLANE)).coords
+    };
+    let above = (torso.inverse() * Point3::new(bowed.x, bowed.y, MOTION_PLANE)).coords;
+    let moves = [on_plane([start[0] + 0.02, start[1]]), on_plane([start[0], start[1] + 0.02]), above];
+    if std::env::var_os("PHYS").is_some() {
+        phys(&mut w, on_plane(start), &moves);
+        return;
+    }
+    let q0 = w.joint_angles().to_vec();
+    if std::env::var_os("VIEW").is_some() {
+        // thumb targets above and ahead of the start: seeded from the bow's arm, in view?
+        let m = &w.model;
+        for dz in [0.0, 0.02, 0.04, 0.06] {
+            for dx in [0.0, 0.02, 0.04] {
+                let t = on_plane([start[0] + dx, start[1]]) + up * dz;
+                let Ok(q) = m.ik_right_thumb_oriented(t, Some(up), &q0) else { continue };
+                let rep = nao_sim::dynamic::motion::design::bowed_report_in(m, &q, &torso.inverse());
+                let arm: Vec<String> = RIGHT_ARM
+                    .iter()
+                    .filter_map(|n| m.joint(n).ok())
+                    .map(|k| format!("{:.3}", q[k]))
+                    .collect();
+                println!("dx {dx} dz {dz}: thumb pixel {:?} arm {}", rep.thumb_pixel, arm.join(" "));
+            }
+        }
+        return;
+    }
+    if let Ok(spec) = std::env::var("SWEEP") {
+        sweep(&w, &q0, &spec, P_O);
+        return;
+    }
+    let m = &w.model;
+    let (Ok(g), Ok(f), Ok(tip)) = (m.link("r_gripper"), m.link("r_fingers"), m.link("r_thumb_tip")) else {
+        return;
+    };
+    let ks: Vec<usize> = RIGHT_ARM.iter().filter_map(|n| m.joint(n).ok()).collect();
+    let z_up = |q: &[f64]| (m.forward(q)[g].rotation * Vector3::z()).dot(&up);
+    let finger_low = |q: &[f64]| {
+        let poses = m.forward(q);
+        let mut low = f64::INFINITY;
+        for x in [0.0, FINGER_LENGTH] {
+            for y in [-0.0175, 0.0175] {
+                for z in [0.001, -0.011] {
+                    low = low.min((torso * (poses[f] * Point3::new(x, y, z))).z);
+                }
+            }
+        }
+        low
+    };
+    let ik = |t: Vector3<f64>, q: &[f64]| {
+        m.ik_right_thumb_oriented(t, Some(up), q).or_else(|_| m.ik_right_thumb(t, q))
+    };
+    let mut found: Vec<(f64, f64, Vec<f64>)> = Vec::new();
+    // `GRID=a,b,c/...` (five joints' three seed values each) replaces the default seeds
+    let mut grid =
+        [[-0.6, 0.0, 0.8], [-1.2, -0.6, -0.2], [-1.0, 0.5, 1.5], [0.3, 0.9, 1.4], [-1.2, 0.0, 1.2]];
+    if let Ok(g) = std::env::var("GRID") {
+        for (c, part) in g.split('/').enumerate().take(5) {
+            for (i, v) in part.split(',').filter_map(|x| x.parse().ok()).enumerate().take(3) {
+                grid[c][i] = v;
+            }
+        }
+    }
+    let mut seed = [0usize; 5];
+    loop {
+        let mut q = q0.clone();
+        for (c, k) in ks.iter().enumerate() {
+            q[*k] = grid[c][seed[c]];
+        }
+        if let Ok(qs) = ik(on_plane(start), &q) {
+            let (mut low, mut zmin) = (finger_low(&qs), z_up(&qs));
+            let mut q = qs.clone();
+            for t in moves {
+                let here = m.forward(&q)[tip].translation.vector;
+                let Some(path) = HandPath::new(here, t, up, 0.1, 0.0) else { break };
+                let mut k = 0;
+                loop {
+                    let (p, done) = path.point_at(f64::from(k) * 0.01);
+                    if let Ok(s) = ik(p, &q) {
+                        q = s;
+                    }
+                    low = low.min(finger_low(&q));
+                    zmin = zmin.min(z_up(&q));
+                    k += 1;
+                    if done {
+                        break;
+                    }
+                }
+            }
+            found.push((low, zmin, qs));
+        }
+        let mut c = 0;
+        while c < 5 {
+            seed[c] += 1;
+            if seed[c] < 3 {
+                break;
+            }
+            seed[c] = 0;
+            c += 1;
+        }
+        if c == 5 {
+            break;
+        }
+    }
+    found.sort_by(|a, b| b.0.total_cmp(&a.0));
+    let from_bow = ik(on_plane(start), &q0).map(|q| finger_low(&q)).unwrap_or(f64::NAN);
+    println!("from the bowed arm: finger low at the start {:.0} mm", from_bow * 1e3);
+    println!("finger low over the moves (mm) | min z·up | start z·up | arm {RIGHT_ARM:?}");
+    let mut last = f64::NAN;
+    for (low, zmin, q) in found.iter().take(40) {
+        if (low - last).abs() < 2e-4 {
+            continue;
+        }
+        last = *low;
+        let arm: Vec<String> = ks.iter().map(|k| format!("{:.3}", q[*k])).collect();
+        println!("{:5.0} | {zmin:5.2} | {:5.2} | {}", low * 1e3, z_up(q), arm.join(" "));
+    }
+}
+
+/// `PHYS=1`: the World's own hand moves after the bow, every 0.05 s the right arm's joint
+/// angles and targets, the true thumb and the cube's travel.
+fn phys(w: &mut World, start: Vector3<f64>, moves: &[Vector3<f64>]) {
+    let ks: Vec<usize> = RIGHT_ARM.iter().filter_map(|n| w.model.joint(n).ok()).collect();
+    let c0 = w.cube_position(0).unwrap_or_default();
+    let Ok(tip) = w.model.link("r_thumb_tip") else { return };
+    let Ok(fl) = w.model.link("r_fingers") else { return };
+    let mut last = -1.0;
+    for t in std::iter::once(start).chain(moves.iter().copied()) {
+        w.move_hand_to(frames::Point3::<frames::Torso>::new(t.x, t.y, t.z));
+        let target = w.torso_in_room() * Point3::from(t);
+        println!("move to {:.3?} (room)", target.coords.as_slice());
+        let _ = w.step_until_done(6.0, |w| {
+            for e in w.events() {
+                if let nao_sim::world::SimEvent::Contact { t, links, .. } = e {
+                    if *t > w.time() - 0.0051 {
+                        let c = w.cube_pose(0).unwrap_or_else(nalgebra::Isometry3::identity);
+                        let th = w.frame_in_room("r_thumb").unwrap_or_else(nalgebra::Isometry3::identity);
+                        let (b, tp) = (th * Point3::origin(), th * Point3::from(nao_sim::dynamic::hand::THUMB_TIP));
+                        println!(
+                            "t {t:.3} contact {links:?}: cube {:.3?} up·z {:.3}, thumb base {:.3?} tip {:.3?}",
+                            c.translation.vector.as_slice(),
+                            (c.rotation * Vector3::z()).z,
+                            b.coords.as_slice(),
+                            tp.coords.as_slice()
+                        );
+                    }
+                }
+            }
+            if w.time() - last < 0.05 {
+                return;
+            }
+            last = w.time();
+            let q = w.joint_angles();
+            let tg = w.body().targets();
+            let poses = w.model.forward(q);
+            let room = w.torso_in_room();
+            let thumb = room * Point3::from(poses[tip].translation.vector);
+            let fingers = room * (poses[fl] * Point3::new(FINGER_LENGTH, 0.0, -0.005));
+            let a: Vec<String> = ks.iter().map(|k| format!("{:.2}/{:.2}", q[*k], tg[*k])).collect();
+            println!(
+                "t {:.2} thumb {:.3?} finger tip {:.3?} cube {:.1} mm | {}",
+                w.time(),
+                thumb.coords.as_slice(),
+                fingers.coords.as_slice(),
+                (w.cube_position(0).unwrap_or_default() - c0).norm() * 1e3,
+                a.join(" ")
+            );
+        });
+    }
+}
+
+/// `SWEEP=a,b,c,d,e/...`: the right arm interpolated linearly from kn_knees' arm through the
+/// given arm postures (torso as after the bow), and the hand points' (wrist, gripper, thumb tip,
+/// finger tips) lowest height within 6 cm (horizontally) of p_o's cube centre.
+fn sweep(w: &World, q0: &[f64], spec: &str, cube: [f64; 2]) {
+    let m = &w.model;
+    let ks: Vec<usize> = RIGHT_ARM.iter().filter_map(|n| m.joint(n).ok()).collect();
+    let torso = w.torso_in_room();
+    let mut keys = vec![vec![0.3, -0.2, 1.2, 0.4, 0.0]];
+    keys.extend(spec.split('/').map(|k| k.split(',').filter_map(|x| x.parse().ok()).collect::<Vec<f64>>()));
+    let (Ok(wr), Ok(g), Ok(tip), Ok(f)) =
+        (m.link("r_wrist"), m.link("r_gripper"), m.link("r_thumb_tip"), m.link("r_fingers"))
+    else {
+        return;
+    };
+    for pair in keys.windows(2) {
+        let mut low = f64::INFINITY;
+        for i in 0..=50 {
+            let a = f64::from(i) / 50.0;
+            let mut q = q0.to_vec();
+            for (c, k) in ks.iter().enumerate() {
+                q[*k] = pair[0][c] + (pair[1][c] - pair[0][c]) * a;
+            }
+            let poses = m.forward(&q);
+            let pts = [
+                poses[wr] * Point3::origin(),
+                poses[g] * Point3::origin(),
+                poses[tip] * Point3::origin(),
+                poses[f] * Point3::new(FINGER_LENGTH, 0.0, 0.0),
+                poses[f] * Point3::new(FINGER_LENGTH / 2.0, 0.0, 0.0),
+            ];
+            for p in pts {
+                let r = torso * p;
+                if (r.x - cube[0]).hypot(r.y - cube[1]) < 0.06 {
+                    low = low.min(r.z);
+                }
+            }
+        }
+        println!("{:?} -> {:?}: hand points near the cube down to {:.0} mm", pair[0], pair[1], low * 1e3);
+    }
+}
