@@ -10,13 +10,18 @@
 //! The grasp's motion plane lies 75 mm above the floor (§5.5), above the 50 mm cube, so the
 //! hand comes in over the cube, never through it nor down onto it at a slant.
 //!
-//! Limits (measured, issue 12; `examples/grasp_trace.rs`, `examples/bowed_reach.rs`): only the
-//! thumb's path is planned. In the kneeling bow the motion plane lies close under the right
-//! shoulder (the IK's RElbowRoll on its stop), so behind p_o, where the servo starts
-//! (`grasp.start_xy`, 8 cm behind it), the palm cannot face the floor (best hand z·up 0.18 over
-//! 243 IK seeds): the hand pitches forward and the open fingers, 92 mm ahead of the wrist,
-//! reach below the cube's top while the thumb is in the plane. They and the palm knocked the
-//! cube 6-11 cm in the closed loop (seeds 1-7). Beyond and to the left of p_o the hand is level.
+//! Limits (measured, issue 12; `examples/grasp_trace.rs`, `examples/bowed_reach.rs`,
+//! `examples/bow_arm_search.rs`): only the thumb's path is planned; what keeps the rest of the
+//! hand off the cube is the arm's IK branch. In the kneeling bow the motion plane lies close
+//! under the right shoulder (RElbowRoll on its stop), so behind p_o, where the servo starts
+//! (`grasp.start_xy`, 6 cm behind it in the room after the bow), the palm cannot face the
+//! floor (best hand z·up over 243 IK seeds 0.63 there, 0.18 8 cm behind p_o), and on the
+//! wrong branch the open fingers, 92 mm ahead of the
+//! wrist, reach below the cube's top while the thumb is in the plane (they knocked the cube
+//! 6-11 cm in the closed loop, session 8). The bow therefore ends with the thumb at the start
+//! on the branch whose fingers stay ≥ 63 mm up (`kneeling_bowed`), and the World's path
+//! following refuses the oriented IK's jumps to another branch (`[arm] ik_step_max`,
+//! `world/robot.rs`).
 //!
 //! Robot software: plain geometry on the torso frame's coordinates, no physics; the caller
 //! (the World in `--physics dynamic`, a real robot's motion layer) evaluates

@@ -115,17 +115,19 @@
 //! ≥ 4.2 cm every cycle, 20 cycles, 0.2 mm drift.
 //!
 //! Measured (default [`super::DynamicParams`], full stiffness):
-//! - **The kneeling bow** ([`kneel_down`], 10 s; keyframes `crouch`, `kn_tip`, `kn_lean`,
-//!   `kn_knees`, `kneeling_bowed`): the squat, leaning over the toes onto both hands (the CoM
-//!   beyond the toes, 7 cm at worst), the ankles stretched to 0.9 rad so the heels rise and
-//!   the shins drop onto the floor (the LTibia/RTibia capsules carry the load; the feet end
-//!   toes-down behind, unloaded), the right arm raised off the floor. 51 cycles with the CoM
-//!   outside the support in all, 8.7 cm at worst as the shins land. Held 5 s: margin ≥ 2.8 cm
-//!   (shins 35.5 N, left arm 12.3 N of 49.4 N, the right hand and the feet off the floor),
-//!   creep 0.7 mm. By FK from the measured torso pose and joint angles: the torso's z axis is
-//!   0.48 rad from the floor (eq. 3.16 not degenerate), p_o, the right thumb and its target
-//!   75 mm above p_o are in the bottom camera's view, the thumb reaches all 9 motion-plane
-//!   points ±3 cm around p_o.
+//! - **The kneeling bow** ([`kneel_down`], 11.1 s; keyframes `crouch`, `kn_tip`, `kn_lean`,
+//!   `kn_knees`, `kn_raise`, `kn_fold`, `kneeling_bowed`): the squat, leaning over the toes
+//!   onto both hands (the CoM beyond the toes, 7 cm at worst), the ankles stretched to 0.9
+//!   rad so the heels rise and the shins drop onto the floor (the LTibia/RTibia capsules carry
+//!   the load; the feet end toes-down behind, unloaded), the right arm raised off the floor,
+//!   folded and lowered onto the servo's start (the thumb on the motion plane at
+//!   `grasp.start_xy`, on the IK branch whose fingers stay above the cube, issue 12). 52
+//!   cycles with the CoM outside the support in all, 8.75 cm at worst as the shins land. Held
+//!   5 s: margin ≥ 3.3 cm (shins 35.8 N, left arm 11.5 N of 49.4 N, the right hand and the
+//!   feet off the floor), creep 0.4 mm. By FK from the measured torso pose and joint angles:
+//!   the torso's z axis is 0.48 rad from the floor (eq. 3.16 not degenerate), p_o and the
+//!   thumb's target 75 mm above p_o are in the bottom camera's view (the thumb, at the start,
+//!   is just below it), the thumb reaches all 9 motion-plane points ±3 cm around p_o.
 //! - **The kneeling bow's displacement** against Fig. 5.3 (`examples/bow_slip.rs N kneel
 //!   [FACTOR...]`, 200 seeded bows each, e in the torso's floor frame since the soles point
 //!   backwards; the mean holds a constant −0.19…−0.21 m: the torso moves forward, which the
@@ -238,8 +240,8 @@ pub fn bow_down(model: &RobotModel, start: Vec<f64>) -> Motion {
 }
 
 /// The kneeling bow (§5.4) from `start` (standing): the squat, leaning over the toes onto both
-/// hands, the ankles stretched so the shins land on the floor, then the right arm raised: the
-/// robot on its shins and left hand (9 s; `kneel_down`).
+/// hands, the ankles stretched so the shins land on the floor, then the right arm raised to the
+/// servo's start: the robot on its shins and left hand (11.1 s; `kneel_down`).
 pub fn kneel_down(model: &RobotModel, start: Vec<f64>) -> Motion {
     recorded_or_empty(model, "kneel_down", start)
 }
