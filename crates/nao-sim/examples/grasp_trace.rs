@@ -13,6 +13,27 @@
 //! fine positioning (the last line: the outcome and, per grasp attempt, whether the cube was held when the
 //! sit-up ended and how far it moved during the grasp).
 //!
+//! Measured with `FRONT=1` (session 9: the bow ends with the thumb at the servo's start on the
+//! IK branch whose fingers stay up, `kneeling_bowed`, and the hand moves refuse the IK's branch
+//! jumps, `[arm] ik_step_max`; `assets/params_sim.toml`, seeds 1-10, one at a time; before:
+//! main c54fa7f): 0 of 10 succeed either way; the first grasp moved the cube 11, 78, 16, 11,
+//! 42, 102, 23, 11, 202, 20 mm (before 119, 414, 861, 143, 227, 126, 282, 15, -, 50 mm; seed
+//! 9 fell before grasping); the outcomes HandEmpty 6, PushedCubeAway 3, Fell 1 (before Fell
+//! 4, PushedCubeAway 2, HandEmpty 2, LostCubeWhileWalking 1, HandCheckFalsePositive 1). Before
+//! the Level step the grasp moved the cube 0 mm in seeds 1, 3-8; in seeds 9 and 10 (26 and 10
+//! mm) the first move went 2.5 cm right of where the bow left the thumb, where this branch
+//! tilts the hand to z·up 0.22-0.35 (the finger tips down to 58 mm); in seed 2 (the cube
+//! pushed 40 mm beyond p_o by the bow's landing hands, `kn_lean`) the servo reached far
+//! forward and the fingers pushed it 17 mm (`tests/dynamic_bow_hand.rs` covers seed 3's
+//! geometry only).
+//! What fails now is the Level step: at the servo's end the thumb is 3.3-6 cm behind the
+//! cube's centre with the hand 49-63° from level (z·up 0.46-0.66, the fingers pointing left
+//! and down), and the roll by −Φ (RWristYaw) levels it (z·up 0.83-0.94) but swings the thumb
+//! 4-6 cm forward: onto the cube's top (seeds 1, 3, 4, 7, 8, 10: closed with the thumb 28-35
+//! mm up, the cube's centre 15-27 mm ahead of the gripper and 27-55 mm below it, where a hold
+//! needs 32-44 and 20-30 mm) or into it at 0.7-1.2 m/s (seeds 2, 5, 6, 9). The bow's landing
+//! on both hands (`kn_lean`, 4.2-4.5 s into it) still pushes cubes 5-70 mm before the grasp.
+//!
 //! Measured with `FRONT=1` (session 8, main 5ae2361's posture, `assets/params_sim.toml`, seeds
 //! 1-20, one at a time): 0 of 20 succeed; the trials end PushedCubeAway 5 (1, 7, 11, 14, 19),
 //! LostCubeWhileWalking 9 (the second attempt's fine positioning, after the first grasp failed),
