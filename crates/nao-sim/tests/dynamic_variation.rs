@@ -41,9 +41,9 @@ fn a_drawn_rigid_body_robot_misjudges_the_floor_by_its_own_small_angle() {
     assert!((a - b).abs() > 0.02, "two robots, one error: {a} {b}");
 
     // at rest the drawn board's tilt remains (off the feet the floor's attitude is the
-    // board's): a few tenths of a degree
+    // board's): a few tenths of a degree (the mounting's σ is 0.003 rad = 0.17° an axis)
     for r in [ra, rb] {
-        assert!(r > 0.25 && r < 2.0, "rested plane error {r}°");
+        assert!(r > 0.1 && r < 2.0, "rested plane error {r}°");
     }
     assert!((ra - rb).abs() > 0.02, "two robots, one rested error: {ra} {rb}");
 

@@ -97,6 +97,8 @@ pub(crate) struct SensorState {
     fsr_sum: [FootFsr; 2],
     fsr_steps: usize,
     prev_velocity: Option<Vector3<f64>>,
+    /// The torso's attitude at the last reading (the gyrometer's cycle mean).
+    prev_rotation: Option<UnitQuaternion<f64>>,
     cycle_time: f64,
     latest: DynamicSensors,
     /// The true joint angles of the last reading (model-indexed), for the motors' heating.
@@ -127,6 +129,7 @@ impl SensorState {
             fsr_sum: [[0.0; 4]; 2],
             fsr_steps: 0,
             prev_velocity: None,
+            prev_rotation: None,
             cycle_time: 0.0,
             latest: DynamicSensors {
                 encoders: vec![0.0; bodies.joints.len()],
@@ -239,7 +242,18 @@ impl SensorState {
         self.prev_velocity = Some(v);
         let noise3 =
             |rng: &mut ChaCha8Rng, s: f64| Vector3::new(normal(rng, s), normal(rng, s), normal(rng, s));
-        self.torso_gyro = r.inverse() * w + noise3(&mut self.rng, params.gyro_noise);
+        // the gyrometer's reading is the cycle's mean angular velocity (the rotation since the
+        // last reading over the cycle, torso frame), as a band-limited MEMS gyro's filtered
+        // output is: the instantaneous velocity sampled every 10 ms aliases the solver's
+        // micro-vibration of the resting robot into a steady rate the fusion integrates
+        // (measured, the nominal kneeling robot at rest: board 0.55° off the true tilt with
+        // instantaneous samples)
+        let mean_w = match self.prev_rotation {
+            Some(prev) if self.cycle_time > 0.0 => (prev.inverse() * r).scaled_axis() / self.cycle_time,
+            _ => r.inverse() * w,
+        };
+        self.prev_rotation = Some(r);
+        self.torso_gyro = mean_w + noise3(&mut self.rng, params.gyro_noise);
         self.torso_accel = r.inverse() * (a - g) + noise3(&mut self.rng, params.accel_noise);
         // the truth, for the simulator only: the torso z axis against the room's
         self.true_tilt = (r * Vector3::z()).z.clamp(-1.0, 1.0).acos();
