@@ -102,11 +102,13 @@ fn pushed(impulse: f64) -> (DynamicNao, PhysicsWorld, f64) {
     let (_, mut world, mut nao, _) = setup(DynamicParams::default());
     run(&mut nao, &mut world, 1.0);
     let z0 = nao.torso_pose(&world).unwrap().translation.z;
+    let before = nao.torso_pose(&world).unwrap().rotation;
     nao.push(&mut world, Vector3::new(impulse, 0.0, 0.0)).unwrap();
     nao.cycle(&mut world).unwrap();
-    // the gyrometer reads the torso's angular velocity in the torso frame, within its noise
-    let (_, w) = nao.torso_velocity(&world).unwrap();
-    let truth = nao.torso_pose(&world).unwrap().rotation.inverse() * w;
+    // the gyrometer reads the torso's mean angular velocity over the cycle (the rotation since
+    // the last reading over the cycle's time, torso frame), within its noise
+    let after = nao.torso_pose(&world).unwrap().rotation;
+    let truth = (before.inverse() * after).scaled_axis() / nao.params().cycle;
     let gyro = nao.sensors().gyro;
     assert!((gyro - truth).norm() < 5.0 * nao.params().gyro_noise, "gyro {gyro:?} vs {truth:?}");
     assert!(impulse == 0.0 || truth.y > 0.05, "a forward push pitches the torso: {truth:?}");
