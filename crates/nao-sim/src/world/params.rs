@@ -96,8 +96,9 @@ pub struct MotionParams {
     /// The kinematic world kneels (issue 14, §5.4–5.5): bowed and sitting are the rigid-body
     /// robot's kneeling postures resting on the shins and the left arm
     /// (`world::body::nao_from_torso_kneeling`); false: `assets/postures.toml`'s bow on the
-    /// flat feet. Ours: false until the kneeling grasp is tuned (README, "The kneeling
-    /// kinematic bow").
+    /// flat feet. Ours: false until the kneeling grasp is tuned: with `params.toml`, sessions of
+    /// 5, it gets 36/50 and 40/50 on the unused seeds 31337 and 8080 (integ 17ff3f1), short of
+    /// issue 14's 80 % (README, "The kneeling kinematic bow").
     pub kneeling: bool,
 }
 
