@@ -1,9 +1,12 @@
 //! Set-up shared by the experiment tests (`experiment.rs`, `experiment_sessions.rs`,
 //! `experiment_mcap.rs`): a fresh results folder, and a run of an experiment's trials into one
-//! that can be interrupted after some trials (as Ctrl-C does) and resumed.
+//! that can be interrupted after some trials (as Ctrl-C does) and resumed; the dynamic robot's
+//! tests' set-up in [`dynamic`].
 
 // each test file compiles this module on its own and uses a part of it
 #![allow(dead_code)]
+
+pub mod dynamic;
 
 use nao_sim::experiment::{run_trials, ExperimentSpec, ResultsDir, Run};
 use nao_sim::trial::{RobotKind, TrialResult, TrialSetup};

@@ -1,0 +1,117 @@
+//! Standing still: drift, the FSRs, the encoders, the IMU; the weight following the CoM.
+
+use crate::common::dynamic::{all_finite, center_of_pressure, run, setup, tilt};
+use nalgebra::Vector3;
+use nao_sim::dynamic::DynamicParams;
+use nao_sim::model::LegSide;
+
+/// Standing 60 s at the standing posture: after the first second (the robot settling onto its
+/// soles) the torso drifts ≤ 1 mm, is still at the end, stays upright; the FSRs carry the
+/// weight; the encoders read the physics angles within their noise; the accelerometer reads g.
+#[test]
+fn stands_still_for_a_minute() {
+    let (_, mut world, mut nao, q) = setup(DynamicParams::default());
+    run(&mut nao, &mut world, 1.0);
+    let start = nao.torso_pose(&world).unwrap();
+    let mut max_speed: f64 = 0.0;
+    let mut max_spin: f64 = 0.0;
+    let mut max_tilt: f64 = 0.0;
+    for c in 0..5900 {
+        nao.cycle(&mut world).unwrap();
+        max_tilt = max_tilt.max(tilt(&nao));
+        if c >= 5600 {
+            let (v, w) = nao.torso_velocity(&world).unwrap();
+            max_speed = max_speed.max(v.norm());
+            max_spin = max_spin.max(w.norm());
+        }
+    }
+    let end = nao.torso_pose(&world).unwrap();
+    let drift = (end.translation.vector - start.translation.vector).norm();
+    assert!(all_finite(&nao, &world));
+    eprintln!(
+        "standing 59 s: drift {:.3} mm, end speed {max_speed:.2e} m/s, spin {max_spin:.2e} rad/s, tilt {max_tilt:.4} rad",
+        drift * 1e3
+    );
+    assert!(drift <= 1e-3, "torso drifted {:.3} mm in 59 s", drift * 1e3);
+    assert!(max_speed < 1e-3 && max_spin < 1e-2, "jitter: {max_speed:.2e} m/s, {max_spin:.2e} rad/s");
+    assert!(max_tilt < 0.05 && !nao.fallen(), "tilt {max_tilt}");
+    // the feet carry the weight
+    let (_, mass) = nao.center_of_mass(&world).unwrap();
+    let weight = mass * nao.params().gravity;
+    let s = nao.sensors();
+    assert!((s.fsr_total() - weight).abs() < 0.02 * weight, "FSR {} N vs {weight} N", s.fsr_total());
+    for side in 0..2 {
+        assert!(
+            (s.foot_total(side) - weight / 2.0).abs() < 0.05 * weight,
+            "foot {side}: {}",
+            s.foot_total(side)
+        );
+    }
+    // encoders: the physics angle within 4σ of noise plus half a count
+    let p = nao.params().clone();
+    let angles = nao.joint_angles(&world).unwrap();
+    for (k, (e, a)) in s.encoders.iter().zip(&angles).enumerate() {
+        assert!((e - a).abs() <= 4.0 * p.encoder_noise + p.encoder_lsb / 2.0, "joint {k}: {e} vs {a}");
+        assert!((e / p.encoder_lsb - (e / p.encoder_lsb).round()).abs() < 1e-6, "quantised");
+    }
+    // the motors hold the posture (gravity bends the joints by < 0.02 rad)
+    let worst = angles.iter().zip(&q).map(|(a, t)| (a - t).abs()).fold(0.0, f64::max);
+    assert!(worst < 0.02, "posture error {worst}");
+    // the accelerometer reads +g up the torso, the gyro nothing
+    assert!((s.accel - Vector3::new(0.0, 0.0, p.gravity)).norm() < 0.3, "accel {:?}", s.accel);
+    assert!(s.gyro.norm() < 0.05, "gyro {:?}", s.gyro);
+}
+
+/// Shifting the hips 3 cm to the left (both legs by the leg IK, soles flat) moves the weight
+/// onto the left foot's FSRs; the sum stays the weight; the FSRs' centre of pressure is the
+/// centre of mass's ground projection (static balance); the legs track the IK angles.
+#[test]
+fn weight_follows_the_centre_of_mass() {
+    let (model, mut world, mut nao, q) = setup(DynamicParams::default());
+    run(&mut nao, &mut world, 1.0);
+    let s = nao.sensors().clone();
+    let balance0 = s.foot_total(0) / s.fsr_total();
+    let (com0, _) = nao.center_of_mass(&world).unwrap();
+    let cop0 = center_of_pressure(&model, &nao, &world);
+    let fk = model.forward(&q);
+    let mut target = q.clone();
+    for (side, ankle) in [(LegSide::Left, "l_ankle"), (LegSide::Right, "r_ankle")] {
+        let chain = model.leg_joints(side).unwrap();
+        let hip = model.joints()[chain[0]].origin.translation.vector;
+        let ankle_from_hip = fk[model.link(ankle).unwrap()].translation.vector - hip;
+        let (leg, _) = model.ik_leg(side, ankle_from_hip - Vector3::new(0.0, 0.03, 0.0), 0.0).unwrap();
+        for (&j, v) in chain[1..].iter().zip(leg) {
+            target[j] = v;
+        }
+    }
+    nao.set_targets(&target).unwrap();
+    run(&mut nao, &mut world, 2.0);
+    let s = nao.sensors();
+    let (com, mass) = nao.center_of_mass(&world).unwrap();
+    let cop = center_of_pressure(&model, &nao, &world);
+    let weight = mass * nao.params().gravity;
+    assert!(all_finite(&nao, &world) && !nao.fallen());
+    assert!((s.fsr_total() - weight).abs() < 0.03 * weight, "FSR {} N vs {weight} N", s.fsr_total());
+    let balance = s.foot_total(0) / s.fsr_total();
+    assert!((balance0 - 0.5).abs() < 0.05, "standing balance {balance0}");
+    assert!(com.y > com0.y + 0.015, "CoM y {:.4} from {:.4}", com.y, com0.y);
+    assert!(balance > 0.55, "left foot carries {:.0} % (CoM y {:.4} m)", balance * 100.0, com.y);
+    for ((cx, cy), c) in [(cop0, com0), (cop, com)] {
+        assert!(
+            (cx - c.x).abs() < 0.01 && (cy - c.y).abs() < 0.01,
+            "CoP ({cx:.4}, {cy:.4}) vs CoM ({:.4}, {:.4})",
+            c.x,
+            c.y
+        );
+    }
+    let angles = nao.joint_angles(&world).unwrap();
+    for side in [LegSide::Left, LegSide::Right] {
+        for j in model.leg_joints(side).unwrap() {
+            assert!((angles[j] - target[j]).abs() < 0.03, "joint {}: {} vs {}", j, angles[j], target[j]);
+        }
+    }
+    eprintln!(
+        "CoM y {:.4} -> {:.4} m, CoP y {:.4} -> {:.4} m, left share {:.3} -> {:.3}",
+        com0.y, com.y, cop0.1, cop.1, balance0, balance
+    );
+}
