@@ -45,10 +45,12 @@ use crate::histogram::{Mode, ObjectModel, BINS, HUE_BIN};
 use core::mem::MaybeUninit;
 use core::ptr::addr_of_mut;
 
+mod index;
 mod scan;
 mod table;
 mod top;
 
+use index::*;
 use top::TopCells;
 
 /// Luma bits of the fast-path table.
@@ -103,81 +105,9 @@ impl Default for TrackerParams {
     }
 }
 
-#[inline(always)]
-fn lut_index(y: u8, uv: usize) -> usize {
-    (((y >> (8 - LUT_Y_BITS)) as usize) << (2 * LUT_UV_BITS) | uv) & (LUT_LEN - 1)
-}
-
-#[inline(always)]
-fn lut_uv(u: u8, v: u8) -> usize {
-    ((u >> (8 - LUT_UV_BITS)) as usize) << LUT_UV_BITS | (v >> (8 - LUT_UV_BITS)) as usize
-}
-
-/// The table indices of a pixel pair's two pixels from its little-endian word
-/// `Y0 | U << 8 | Y1 << 16 | V << 24`: the layout of [`lut_index`] (Y0's and Y1's top 5 bits at
-/// 12..16, U's top 6 at 6..11, V's top 6 at 0..5), in shifts and masks.
-#[inline(always)]
-fn pair_indices(w: u32) -> (usize, usize) {
-    let uv = ((w >> 4) & 0xFC0) | (w >> 26);
-    ((((w << 9) & 0x1F000) | uv) as usize, (((w >> 7) & 0x1F000) | uv) as usize)
-}
-
-/// The pair table's index of a pixel pair from its little-endian word
-/// `Y0 | U << 8 | Y1 << 16 | V << 24`: Y0's top 3 bits, Y1's, U's and V's top 4, side by side
-/// in three 32-bit operations (`fold` from [`fold_constant`]). Kept, the four fields sit at
-/// bits 5..8, 20..24, 12..16 and 28..32; a copy 12 bits up puts Y0 at 17..20 and U at 24..28,
-/// in the gaps around Y1 and V and clear of every kept field, so bits 17..32 of
-/// `a | (a << 12)` are the index (no carries, no mask). That fold is one multiply by
-/// `1 + (1 << 12)`: the bits it loses above bit 31 are the copy's Y1 and V, which the index
-/// does not use. On the i586 build a mask, a multiply and a shift instead of a mask, a copy,
-/// a shift, an OR and a shift, and one register fewer of the 7 general ones.
-#[inline(always)]
-fn pair_cell(w: u32, fold: u32) -> usize {
-    ((w & 0xF0F0_F0E0).wrapping_mul(fold) >> 17) as usize
-}
-
-/// The multiplier of [`pair_cell`]'s and [`two_cells`]'s fold, `1 + (1 << 12)`, hidden from
-/// the optimiser, which would split the multiply back into a copy, a shift and an add.
-#[inline(always)]
-fn fold_constant() -> u64 {
-    core::hint::black_box(0x1001)
-}
-
-/// The pair-table indices of the two pixel pairs of an 8-byte chunk, on a 32-bit machine:
-/// [`pair_cell`] on each pair word.
-#[inline(always)]
-#[cfg_attr(target_pointer_width = "64", allow(dead_code))]
-fn two_cells_32(c: &[u8; 8], fold: u64) -> (usize, usize) {
-    let (a, b) = c.split_at(4);
-    let word = |h: &[u8]| u32::from_le_bytes(h.try_into().unwrap_or([0; 4]));
-    (pair_cell(word(a), fold as u32), pair_cell(word(b), fold as u32))
-}
-
-/// [`two_cells_32`] on a 64-bit machine: [`pair_cell`]'s mask, copy and fold on both pairs
-/// of one 64-bit word at once, the fold `a | (a << 12) = a * 0x1001` as one multiply (the
-/// low pair's copied Y1 and V land at bits 32..36 and 40..44, clear of the high pair's fields
-/// and of its index at 49..64; no field overlaps another, so there are no carries). Five
-/// operations for two pairs; the same indices (a unit test checks).
-#[inline(always)]
-#[cfg_attr(not(target_pointer_width = "64"), allow(dead_code))]
-fn two_cells_64(c: &[u8; 8], fold: u64) -> (usize, usize) {
-    let t = (u64::from_le_bytes(*c) & 0xF0F0_F0E0_F0F0_F0E0).wrapping_mul(fold);
-    ((t >> 17) as usize & (PAIR_LEN - 1), (t >> 49) as usize & (PAIR_LEN - 1))
-}
-
-/// The pair-table indices of an 8-byte chunk's two pixel pairs, as the target's word size
-/// computes them best (`fold` from [`fold_constant`]).
-#[inline(always)]
-fn two_cells(c: &[u8; 8], fold: u64) -> (usize, usize) {
-    #[cfg(target_pointer_width = "64")]
-    return two_cells_64(c, fold);
-    #[cfg(not(target_pointer_width = "64"))]
-    return two_cells_32(c, fold);
-}
-
 /// The tracker: an object model, its fast-path table and the labelling workspace.
 ///
-/// About 0.87 MB (`size_of`, see the README "Performance" section); build it once (in a
+/// About 0.87 MB (`size_of`, see `docs/performance.md`); build it once (in a
 /// `Box` or a `static`) and reuse it every frame.
 pub struct Tracker {
     model: ObjectModel,
@@ -389,123 +319,4 @@ impl Tracker {
 }
 
 #[cfg(test)]
-mod tests {
-    extern crate std;
-    use super::*;
-    use std::boxed::Box;
-
-    /// A small deterministic generator (xorshift) for test words.
-    fn words(n: usize) -> impl Iterator<Item = u32> {
-        let mut x = 0x9E37_79B9u32;
-        (0..n).map(move |_| {
-            x ^= x << 13;
-            x ^= x >> 17;
-            x ^= x << 5;
-            x
-        })
-    }
-
-    #[test]
-    fn pair_indices_follow_lut_index() {
-        for w in words(100_000) {
-            let [y0, u, y1, v] = w.to_le_bytes();
-            let uv = lut_uv(u, v);
-            assert_eq!(pair_indices(w), (lut_index(y0, uv), lut_index(y1, uv)), "{w:#010x}");
-        }
-    }
-
-    #[test]
-    fn pair_cell_keeps_the_top_bits() {
-        for w in words(100_000) {
-            let [y0, u, y1, v] = w.to_le_bytes();
-            let want = (y0 >> 5) as usize
-                | ((y1 >> 4) as usize) << 3
-                | ((u >> 4) as usize) << 7
-                | ((v >> 4) as usize) << 11;
-            assert_eq!(pair_cell(w, fold_constant() as u32), want, "{w:#010x}");
-        }
-    }
-
-    /// A separable model from a deterministic generator (many distinct values).
-    fn rich_model(seed: u32) -> ObjectModel {
-        let mut w = words(3 * BINS * BINS).map(move |x| (x ^ seed) % 1000);
-        let mut next = || w.next().unwrap_or(1) as f32;
-        let (mut hue, mut sat, mut joint) = ([0f32; BINS], [0f32; BINS], [[0f32; BINS]; BINS]);
-        for b in 0..BINS {
-            hue[b] = next();
-            sat[b] = next();
-            joint[b].iter_mut().for_each(|c| *c = next());
-        }
-        ObjectModel::from_counts(hue, sat, joint, Mode::Separable).unwrap()
-    }
-
-    #[test]
-    fn two_cells_64_equals_32() {
-        let mut source = words(usize::MAX);
-        for _ in 0..200_000 {
-            let (a, b) = (source.next().unwrap_or(0), source.next().unwrap_or(0));
-            let c = (a as u64 | (b as u64) << 32).to_le_bytes();
-            let fold = fold_constant() as u32;
-            let want = (pair_cell(a, fold), pair_cell(b, fold));
-            assert_eq!(two_cells_64(&c, fold_constant()), want, "{a:#010x} {b:#010x}");
-            assert_eq!(two_cells_32(&c, fold_constant()), want);
-        }
-    }
-
-    #[test]
-    fn pair_table_bounds_the_fine_levels() {
-        let t = Box::new(Tracker::new(rich_model(7), TrackerParams::default()));
-        // the fine codes, and where each level's entry sits
-        let level = |e: u16| t.level_entry.iter().rposition(|&x| x == e).unwrap_or(1);
-        let code = |y: u8, u: u8, v: u8| {
-            let e = t.lut[lut_index(y, lut_uv(u, v))];
-            (1u32 << level(e)) - 1
-        };
-        let (mut sure_pairs, mut sure_pixels) = (0, 0);
-        for w in words(200_000) {
-            let [y0, u, y1, v] = w.to_le_bytes();
-            let (c0, c1) = (code(y0, u, v), code(y1, u, v));
-            let p = t.pairs[pair_cell(w, fold_constant() as u32)];
-            let (upper, sure) = (p & 0xFFFF, p >> 16);
-            assert_eq!((c0 | c1) & !upper, 0, "{w:#010x}: the upper bound misses a level");
-            assert_eq!(sure & !(c0 | c1), 0, "{w:#010x}: a level the pair does not have");
-            // a sure level is the code of one of the two pixels
-            assert!(sure == 0 || sure == c0 || sure == c1 || sure == c0 | c1, "{w:#010x}");
-            sure_pairs += (sure == upper) as usize;
-            sure_pixels += (sure != 0) as usize;
-        }
-        // the table must decide most pairs, or pass 1 rescans most rows
-        assert!(sure_pairs > 100_000, "{sure_pairs} of 200000 pairs decided");
-        assert!(sure_pixels > 0);
-    }
-
-    /// Every triple of every kept top cell: the kept bit says exactly whether its value is
-    /// `top`, and the others are bounded by the cell's `below`; the cells not kept say
-    /// nothing.
-    #[test]
-    fn kept_top_cells_are_exact() {
-        let t = Box::new(Tracker::new(rich_model(11), TrackerParams::default()));
-        let top = t.top.top();
-        let mut kept = 0;
-        for cell in 0..LUT_LEN {
-            let (yq, uq, vq) = ((cell >> 12) as u8, (cell >> 6 & 63) as u8, (cell & 63) as u8);
-            let triple = |k: u8| (yq << 3 | k >> 4, uq << 2 | (k >> 2 & 3), vq << 2 | (k & 3));
-            let (y, u, v) = triple(0);
-            if t.top.bound(cell, y, u, v).is_none() {
-                continue;
-            }
-            kept += 1;
-            assert_eq!(t.lut[cell], (top as u16) << 1, "a kept cell keeps its ambiguous entry");
-            for k in 0..128u8 {
-                let (y, u, v) = triple(k);
-                let exact = t.exact_value(y, u, v);
-                match t.top.bound(cell, y, u, v) {
-                    Some(b) if b == top => assert_eq!(exact, top, "({y}, {u}, {v})"),
-                    Some(b) => assert!(exact <= b && exact < top, "({y}, {u}, {v}): {exact} > {b}"),
-                    None => panic!("cell {cell} half kept"),
-                }
-            }
-        }
-        assert!(kept > 0 && kept == t.top.len(), "{kept} cells kept of {}", t.top.len());
-    }
-}
+mod tests;
