@@ -4,6 +4,8 @@
 mod control;
 mod convert;
 mod geom;
+mod model;
+mod results;
 mod sensing;
 mod sim;
 mod sweep;
@@ -23,12 +25,12 @@ fn _native(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(control::head_control, m)?)?;
     m.add_function(wrap_pyfunction!(control::estimate_interaction_inverse, m)?)?;
     m.add_function(wrap_pyfunction!(control::ibvs_step, m)?)?;
-    m.add_class::<sim::PyRobotModel>()?;
+    m.add_class::<model::PyRobotModel>()?;
     m.add_class::<sim::PySimulation>()?;
-    m.add_class::<sim::PyTrialResult>()?;
-    m.add_class::<sim::PyExperimentResult>()?;
-    m.add_function(wrap_pyfunction!(sim::run_experiment, m)?)?;
-    m.add_function(wrap_pyfunction!(sim::py_trial_seed, m)?)?;
+    m.add_class::<results::PyTrialResult>()?;
+    m.add_class::<results::PyExperimentResult>()?;
+    m.add_function(wrap_pyfunction!(results::run_experiment, m)?)?;
+    m.add_function(wrap_pyfunction!(results::py_trial_seed, m)?)?;
     m.add_function(wrap_pyfunction!(sweep::experiment_trial, m)?)?;
     m.add_function(wrap_pyfunction!(sweep::experiment_session, m)?)?;
     m.add_function(wrap_pyfunction!(sweep::params_hash, m)?)?;
