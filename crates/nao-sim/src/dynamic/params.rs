@@ -1,0 +1,183 @@
+//! The dynamic robot's parameters ([`DynamicParams`], `[dynamic]` in the sim params).
+
+use serde::Deserialize;
+
+use super::{hand, DynamicError, ThermalParams};
+
+/// Parameters of the dynamic robot. Every field says where its value comes from.
+#[derive(Clone, Debug, Deserialize, serde::Serialize, PartialEq)]
+#[serde(default, deny_unknown_fields)]
+pub struct DynamicParams {
+    /// Physics step, s. Ours, measured: 2 ms stands still (RUST_NOTES; re-measured in the
+    /// report); 5 ms drifts 19 mm in 5 s. Must divide [`DynamicParams::cycle`].
+    pub dt: f64,
+    /// Solver iterations (rapier `num_solver_iterations`, its substeps). Ours, measured:
+    /// 8 (4 drifts 11 mm in 5 s, RUST_NOTES).
+    pub iterations: usize,
+    /// rapier `num_internal_pgs_iterations`: Gauss–Seidel sweeps per solver iteration. Ours,
+    /// measured: 4 sweeps bring a motor's static stiffness to its kp (`examples/motor_rig.rs`)
+    /// but the standing robot drifts no less (60 s: 0.39 mm against 0.23 mm for 1 sweep in
+    /// 30 s) at 1.4× the cost per step, and single support fails the same; 1 (rapier's default).
+    pub pgs_iterations: usize,
+    /// The robot's control cycle, s: 10 ms, the DCM cycle of NAOqi 1.x (SPEC §6's 10 ms).
+    pub cycle: f64,
+    /// Motor stiffness (position gain), N·m/rad, every joint. Ours, measured (standing 60 s at
+    /// 2 ms / 8 iterations, torso drift after the first second): kp 100 / kd 0.5 drifts
+    /// 0.85 mm, 200 / 0.5 drifts 0.42 mm and tilts 0.020 rad at most; 30 leans the robot
+    /// 0.14 rad (RUST_NOTES). rapier's motor is softer than kp under a steady load: a hinge
+    /// rig (`examples/motor_rig.rs`) sags as if kp 200 were about 125 N·m/rad at 8
+    /// iterations (17 at 1 iteration; see [`DynamicParams::pgs_iterations`]).
+    pub kp: f64,
+    /// Motor damping (velocity gain), N·m·s/rad, every joint. Ours, measured with kp 200:
+    /// rapier's implicit motor holds position worse as kd grows (kd enters the spring's
+    /// denominator) — with kp 100, kd 1 drifts 4 mm in 30 s, kd 2 sags 18 mm and kd 3 topples
+    /// the standing robot; with kp 200, kd 0.5 drifts 0.42 mm in 60 s, 0.2 drifts 0.25 mm and
+    /// 0.1 drifts 0.24 mm, tilts 0.015 rad at most and settles after a 0.5 N·s push within
+    /// 2 s (torso < 0.3 mm/s); 0.1 is the choice.
+    pub kd: f64,
+    /// Coulomb friction of the robot's colliders and of the floor [`room_world`] makes. Ours:
+    /// 0.7, the value physics.rs uses for foam on a carpet-like floor (rapier averages the
+    /// two colliders' coefficients).
+    pub friction: f64,
+    /// Linear damping of every robot body, 1/s (rapier's air drag). Ours: 0 (no drag).
+    pub linear_damping: f64,
+    /// Angular damping of every robot body, 1/s. Ours: 0 (joint damping is `kd`).
+    pub angular_damping: f64,
+    /// Thickness of the sole boxes, m. Ours: 4 mm (the FSR layer; the rest of the foot's
+    /// URDF box sits above it).
+    pub sole_thickness: f64,
+    /// Torso tilt from the vertical (from the inertial unit's roll and pitch) beyond which the
+    /// fall manager latches "fallen", rad. Ours: 0.75 rad (43°); NAOqi's own threshold was
+    /// not found. A robot pushed with 0.5 N·s tilts < 0.1 rad and recovers (measured).
+    pub fall_tilt: f64,
+    /// Encoder noise, standard deviation, rad, before quantisation. Ours (an assumption):
+    /// 0.5 LSB of the 12-bit encoder.
+    pub encoder_noise: f64,
+    /// Encoder resolution, rad per count: 2π/4096, the V3.3's 12-bit magnetic rotary encoders
+    /// (Aldebaran's joint documentation, "12 bit precision, i.e. 4096 values per turn";
+    /// not checked against NAO_FACTS — an assumption until it is).
+    pub encoder_lsb: f64,
+    /// Gyrometer noise, standard deviation, rad/s. Ours (an assumption).
+    pub gyro_noise: f64,
+    /// Accelerometer noise, standard deviation, m/s². Ours (an assumption).
+    pub accel_noise: f64,
+    /// Time constant of the inertial board's accelerometer–gyrometer fusion (NAOqi's
+    /// `AngleX`/`AngleY`, [`sensors::InertialBoard`]), s. Ours (an assumption): 0.5. Aldebaran
+    /// documents the algorithm ("accelerometer is the only absolute reference and give the
+    /// good torso angle in static mode ... in dynamic mode, a fusion of compute angle from
+    /// accelerometer and gyrometer is done", doc.aldebaran.com/2-4/family/robots/
+    /// inertial_robot.html) but not its constants.
+    pub board_fusion_time: f64,
+    /// Gravity, m/s², along the room's −z [`room_world`] sets.
+    pub gravity: f64,
+    /// rapier `warmstart_joints`: joint impulses carried over between steps. Ours, measured:
+    /// no effect on standing drift, +15 % cost; off.
+    pub warmstart_joints: bool,
+    /// rapier `FrictionModel::Coulomb` (one friction constraint per contact point) instead of
+    /// the default simplified model. Ours, measured: no effect on standing drift; off.
+    pub coulomb_friction: bool,
+    /// rapier `contact_recycling` (reuse contacts while a pair barely moves). Ours, measured:
+    /// turning it off does not stop the feet's creep; but with it on, a cube held in the hand
+    /// drops the moment the hand stops (the recycled contacts of the resting pair lose the
+    /// squeeze; `examples/hand_rig.rs 22 0 -31 0.05 0.7 25` lifts a 2.5 cm cube, which drops
+    /// when the hand stops with `RECYCLE=1` and stays with it off, as `tests/dynamic_grasp.rs`
+    /// checks), and with it off the kneeling bow of `tests/dynamic_motions.rs` no longer holds.
+    /// So: on (rapier's default), and turned off by the robot while its right hand is closed
+    /// (target below half open).
+    pub contact_recycling: bool,
+    /// rapier `friction_in_bias_pass`: friction also solved in the position-correcting pass.
+    /// Ours, measured: without it the feet creep sideways (the left sole 3.7 mm in 30 s,
+    /// whatever the friction coefficient); with it 0.6 mm in 60 s.
+    pub friction_in_bias_pass: bool,
+    /// Joints as rapier multibody (reduced-coordinate) joints instead of impulse joints.
+    /// Ours, measured: see the module documentation; false.
+    pub multibody: bool,
+    /// The right hand: its compliant finger motor and its friction ([`hand`]).
+    pub hand: hand::HandParams,
+    /// The motors' heating and thermal protection (`[dynamic.thermal]`; [`thermal`]).
+    pub thermal: ThermalParams,
+}
+
+impl Default for DynamicParams {
+    fn default() -> Self {
+        Self {
+            dt: 0.002,
+            iterations: 8,
+            pgs_iterations: 1,
+            cycle: 0.010,
+            kp: 200.0,
+            kd: 0.1,
+            friction: 0.7,
+            linear_damping: 0.0,
+            angular_damping: 0.0,
+            sole_thickness: 0.004,
+            fall_tilt: 0.75,
+            encoder_noise: 0.5 * std::f64::consts::TAU / 4096.0,
+            encoder_lsb: std::f64::consts::TAU / 4096.0,
+            gyro_noise: 0.005,
+            accel_noise: 0.05,
+            board_fusion_time: 0.5,
+            gravity: 9.81,
+            warmstart_joints: false,
+            coulomb_friction: false,
+            contact_recycling: true,
+            friction_in_bias_pass: true,
+            multibody: false,
+            hand: hand::HandParams::default(),
+            thermal: ThermalParams::default(),
+        }
+    }
+}
+
+impl DynamicParams {
+    /// Checks every field's range; the error names the field.
+    pub fn validate(&self) -> Result<(), DynamicError> {
+        let positive = |v: f64, field| {
+            if v.is_finite() && v > 0.0 {
+                Ok(())
+            } else {
+                Err(DynamicError::Param { field, why: "must be finite and > 0" })
+            }
+        };
+        let non_negative = |v: f64, field| {
+            if v.is_finite() && v >= 0.0 {
+                Ok(())
+            } else {
+                Err(DynamicError::Param { field, why: "must be finite and >= 0" })
+            }
+        };
+        positive(self.dt, "dt")?;
+        positive(self.cycle, "cycle")?;
+        positive(self.sole_thickness, "sole_thickness")?;
+        positive(self.fall_tilt, "fall_tilt")?;
+        positive(self.encoder_lsb, "encoder_lsb")?;
+        positive(self.board_fusion_time, "board_fusion_time")?;
+        non_negative(self.kp, "kp")?;
+        non_negative(self.kd, "kd")?;
+        non_negative(self.friction, "friction")?;
+        non_negative(self.linear_damping, "linear_damping")?;
+        non_negative(self.angular_damping, "angular_damping")?;
+        non_negative(self.encoder_noise, "encoder_noise")?;
+        non_negative(self.gyro_noise, "gyro_noise")?;
+        non_negative(self.accel_noise, "accel_noise")?;
+        non_negative(self.gravity, "gravity")?;
+        self.hand.validate()?;
+        if self.iterations == 0 {
+            return Err(DynamicError::Param { field: "iterations", why: "must be >= 1" });
+        }
+        if self.pgs_iterations == 0 {
+            return Err(DynamicError::Param { field: "pgs_iterations", why: "must be >= 1" });
+        }
+        self.thermal.validate()?;
+        let n = self.cycle / self.dt;
+        if (n - n.round()).abs() > 1e-6 || n.round() < 1.0 {
+            return Err(DynamicError::Param { field: "dt", why: "must divide the cycle" });
+        }
+        Ok(())
+    }
+
+    /// Physics substeps per robot cycle.
+    pub fn substeps(&self) -> usize {
+        (self.cycle / self.dt).round().max(1.0) as usize
+    }
+}

@@ -1,0 +1,132 @@
+//! The physics settings of the dynamic robot's world: step, solver iterations and PGS sweeps,
+//! and what each costs (issue 12's speed). [`room_world`] builds a world with them, [`configure`]
+//! sets them on a world built elsewhere; the values are [`DynamicParams`]'s.
+//!
+//! The measured history that chose them:
+//!
+//! - **Joints**: revolute joints are *impulse* joints (`GenericJoint` with
+//!   `LOCKED_REVOLUTE_AXES`, free axis `AngX`, `local_frame1` = parent-body-from-joint ×
+//!   rotation(x → axis), `local_frame2` = rotation(x → axis)), the choice after measuring
+//!   both (`examples/dyn_probe.rs`, standing 5 s after a 1 s settle, 2 ms, 8 iterations,
+//!   kp 200, this shared 2-core machine): multibody joints ([`DynamicParams::multibody`])
+//!   cost 1.78 ms a step (1.1× real time; kd 0.5), drift 0.65–4.9 mm and still move at
+//!   5–19 mm/s at the end (kd 0.1 / 0.5); impulse joints cost 0.13–0.15 ms (13–15×), drift
+//!   0.03–0.10 mm and end below 0.1 mm/s — as RUST_NOTES found (1.74 vs 0.17 ms).
+//! - **Step and iterations** (60 s standing, kp 200, kd 0.1, drift after the first second /
+//!   largest tilt): 1 ms / 8 it: 0.08 mm / 0.013 rad; 2 ms / 4: 0.35 mm / 0.018; 2 ms / 6:
+//!   0.24 mm; **2 ms / 8: 0.24 mm / 0.015, the default**; 2 ms / 12: 0.14 mm; 5 ms / 8:
+//!   0.73 mm / 0.020; 5 ms / 12: 0.26 mm. The cost a step grows about linearly with the
+//!   iterations: 79 / 113 / 147 / 212 µs for 4 / 6 / 8 / 12 at 2 ms, and about the same per
+//!   step at 5 ms (measured at load ~3 on this machine; 2 ms / 8 is 13× real time, 5 ms / 12
+//!   about 24×).
+//! - **Cost of the whole world** (`examples/profile_step.rs world 8`, the dynamic World with
+//!   the bottom camera at 15 fps, the thread's CPU time per simulated second, median of 8,
+//!   this shared 2-core machine at load 11–13, the binaries before and after run alternately,
+//!   3–4 runs each): **2 ms / 8 (the default): standing 60–65 ms (15.5–16.7× real time),
+//!   walking at full speed 78–84 ms (12–13×), kneeling in the bow 68–76 ms (13–15×)**,
+//!   against 80–87 / 96–107 / 84–96 ms before session 7 (the same code measured 66–72 /
+//!   82–89 / 72 ms at load 3–5 then); without rendering 54 / 64 / 56 ms (before: 71 / 79 /
+//!   73). The
+//!   gains: joint limit rows handed to rapier only near a limit ([`motors`], exact), rapier
+//!   built in one codegen unit (the workspace's release profile), and the YUYV conversion
+//!   reading its noise in contiguous runs (`render/sensor.rs`, the same bytes; a reused room
+//!   is also copied back only where the solids were drawn, `render/mod.rs`). The room is
+//!   rendered for 10 of 114 frames standing, 1 of 114 kneeling, every frame walking (the
+//!   renderer's pose tolerance). Where the time goes (callgrind,
+//!   `valgrind --tool=callgrind target/release/examples/profile_step world 1`, ~14 simulated
+//!   s, inclusive): 17.42 G instructions before, 15.11 G after: rapier's step 81 % — building
+//!   the 26 joints' constraint rows anew at each of the 8 solver substeps 36 % (42.6 %
+//!   before; `JointConstraintBuilder::update`: the rows and their Gram–Schmidt
+//!   orthogonalisation, ~3,000 instructions per joint and substep; rapier has no cheaper path
+//!   for motorised joints: its SIMD joint path takes no motors in 3D and only colours of
+//!   ≥ 64 joints), the solve 26 %, collision detection a few %; the renderer 15 % (the room
+//!   8 %, the YUYV conversion 3 %, copying the room's image 2 %); the walking engine, the
+//!   motors (with the limit check 0.7 %), the sensors and the link poses small (so caching the
+//!   world's link poses would not show). The cost is thus ~linear in the substeps per
+//!   simulated second (dt⁻¹ × iterations). Cheaper settings against all dynamic tests
+//!   (`cargo test --release -p nao-sim --test dynamic --test dynamic_walk --test
+//!   dynamic_world --test dynamic_world_motions --test dynamic_motions --test dynamic_kneel
+//!   --test dynamic_grasp
+//!   --test dynamic_heat`): 2 ms / 7 passed in session 7 (11.4 % fewer instructions in
+//!   rapier) but fails session 8's code (the world's kneeling thumb ends 6.5 mm from a
+//!   motion-plane target, the test allows 6);
+//!   every larger step tried fails the 1 m walk (it overshoots: the test allows 1.01× of the
+//!   1.082 m planned) and a kneeling test: 2.5 ms / 6, 7, 8 walk 1.124 / 1.123 / 1.101 m
+//!   (and at 6 and 7 the kneeling bow leaves the thumb's target out of view, at 8 the world's
+//!   kneeling hand lifts off the floor; at 6 the 5 cm cube test of `dynamic_grasp` fails
+//!   too); 5 ms / 12, 14, 16 walk 1.11–1.12 m and the kneeling bow leaves p_o out of view or
+//!   its hold fails; 2 ms / 6 walks 1.110 m; 5 ms / 8 and 10 ms / 12 fall walking. (The
+//!   substep count is not the whole story: 2.5 ms / 8, 3200 substeps a second, fails where
+//!   2 ms / 7, 3500, passes.) The issue's 20× (≤ 50 ms with rendering)
+//!   is not reached: at today's cost per substep it needs about 3000 substeps a second
+//!   standing and 2200 walking (this machine at load 11–13), and every setting below 3500 tried
+//!   fails the walk or a kneeling test.
+//! - **Session 8: fewer substeps with more PGS sweeps, and rapier's SIMD joint path.**
+//!   Instructions per simulated second with rendering (callgrind, `profile_step world 1`
+//!   with `--dump-before=profile_step::cpu_time`: one dump per timed second), standing /
+//!   walking / kneeling: 2 ms / 8 / 1 sweep (the default) 0.767 / 0.938 / 0.827 G (the
+//!   renderer 0.161 G of the walking second); 4 substeps × 3 sweeps 0.586 / 0.718 G (−24 %);
+//!   5 × 2 −18.5 % over the whole run; 8 × 1 with the SIMD joint patch (`docs/patches/`,
+//!   not applied: the motorised revolute joints solved four at a time)
+//!   0.630 / 0.845 / 0.734 G (−18 / −10 / −11 %); both 0.521 / 0.689 G (−32 / −27 %: about
+//!   41 / 58 ms, still short of 50 ms walking). None is the default, because each moves a
+//!   test tuned to this solver: more sweeps stiffen the hand's soft finger spring towards
+//!   its kp (rapier's motor is softer than kp with one sweep) and `dynamic_grasp` fails (4 × 3
+//!   and 5 × 2: the 2.5 cm cube ends held by the fingers alone, the hand too high loses its
+//!   finger contact; 6 × 2 also the frictionless hand); 4 × 2 lets the bow on the left arm
+//!   creep 12 mm in 5 s (the test allows 5); the SIMD patch changes only the Gauss–Seidel
+//!   order, and of all the dynamic tests only `a_cube_under_a_hand_too_high_is_not_held`
+//!   fails (the cube rocks on the fingertips and is off them at the instant the test looks;
+//!   not held either way). Also measured: no stabilisation pass (`num_internal_stabilization
+//!   _iterations` 0) walks 0.966 m with a 0.23 rad heading error (fails); joint warm-starting
+//!   with 5 or 6 substeps overshoots the walk (1.134 / 1.109 m); CCD costs nothing measurable
+//!   (collision detection is ~3 % in all). Walking needs ≤ ~0.59 G a second for 50 ms here.
+//! - **Session 9: the cost outside rapier's solver** (callgrind as above, one simulated
+//!   second, standing / walking / kneeling): rapier's step 690 / 756 / 722 M instructions, its
+//!   solver 664 / 723 / 691 M (87 / 80 / 84 % of the second); the rest of its step 26 / 33 /
+//!   31 M (narrow phase 16–21 M, the foam hook 4.1–4.5 M, the cubes' CCD ≤ 3.5 M, broad phase
+//!   < 0.5 M). All of ours outside rapier and the renderer: 16 / 18 / 14 M (2 %; the motors'
+//!   limit check 7.8–8.3 M, the link and joint reads 5 M, sensors 2.5 M, walking engine and
+//!   forward kinematics 2–3 M, heat 0.26 M, allocations < 1 M). The renderer 64 / 150 / 94 M
+//!   → 57 / 128 / 85 M: the room's loop in SIMD lanes and box faces shaded once a frame
+//!   (`render/mod.rs`; the same bytes). The whole second 0.769 / 0.925 / 0.829 G →
+//!   **0.763 / 0.903 / 0.821 G**; `naopick trial --seed 3 --physics dynamic --json` is
+//!   identical. Not measurable in time here (load 12–15; `profile_step world 6`, CPU time,
+//!   alternately: before 61–63 / 84–85 / 72–76 ms, after 61–63 / 83–93 / 69–79 ms; criterion's
+//!   wall-clock medians at that load are 3–8× these, so none is quoted). 20× stays a solver
+//!   question (walking needs its solver ~43 % cheaper); no physics change was adopted.
+
+use rapier3d::prelude::*;
+
+use super::{DynamicError, DynamicParams};
+
+/// A rapier world for the robot: z-up gravity, the step and solver iterations of `params`,
+/// and a floor (a fixed slab whose top face is z = 0, `half_size` m each side of the origin)
+/// with friction [`DynamicParams::friction`]. Walls and cubes are the owner's to add.
+pub fn room_world(params: &DynamicParams, half_size: f64) -> Result<PhysicsWorld, DynamicError> {
+    params.validate()?;
+    if !(half_size.is_finite() && half_size > 0.0) {
+        return Err(DynamicError::Param { field: "half_size", why: "must be finite and > 0" });
+    }
+    let mut world = PhysicsWorld::default();
+    configure(&mut world, params);
+    let h = half_size as f32;
+    world.insert(
+        RigidBodyBuilder::fixed().translation(Vector::new(0.0, 0.0, -0.05)),
+        ColliderBuilder::cuboid(h, h, 0.05).friction(params.friction as f32),
+    );
+    Ok(world)
+}
+
+/// Sets the world's gravity, step and solver iterations from `params`.
+pub fn configure(world: &mut PhysicsWorld, params: &DynamicParams) {
+    world.gravity = Vector::new(0.0, 0.0, -params.gravity as f32);
+    world.integration_parameters.dt = params.dt as f32;
+    world.integration_parameters.num_solver_iterations = params.iterations;
+    world.integration_parameters.num_internal_pgs_iterations = params.pgs_iterations;
+    world.integration_parameters.warmstart_joints = params.warmstart_joints;
+    world.integration_parameters.friction_model =
+        if params.coulomb_friction { FrictionModel::Coulomb } else { FrictionModel::Simplified };
+    world.integration_parameters.contact_recycling = params.contact_recycling;
+    world.integration_parameters.friction_in_bias_pass = params.friction_in_bias_pass;
+}
