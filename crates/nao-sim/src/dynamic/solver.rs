@@ -70,10 +70,10 @@
 //!   not applied: the motorised revolute joints solved four at a time)
 //!   0.630 / 0.845 / 0.734 G (−18 / −10 / −11 %); both 0.521 / 0.689 G (−32 / −27 %: about
 //!   41 / 58 ms, still short of 50 ms walking). None is the default, because each moves a
-//!   test tuned to this solver: more sweeps stiffen the hand's soft finger spring towards
-//!   its kp (rapier's motor is softer than kp with one sweep) and `dynamic_grasp` fails (4 × 3
-//!   and 5 × 2: the 2.5 cm cube ends held by the fingers alone, the hand too high loses its
-//!   finger contact; 6 × 2 also the frictionless hand); 4 × 2 lets the bow on the left arm
+//!   test tuned to this solver: `dynamic_grasp` fails (4 × 3 and 5 × 2: the 2.5 cm cube ends
+//!   held by the fingers alone, the hand too high loses its finger contact; 6 × 2 also the
+//!   frictionless hand; session 10 showed the finger spring is not the cause, see below);
+//!   4 × 2 lets the bow on the left arm
 //!   creep 12 mm in 5 s (the test allows 5); the SIMD patch changes only the Gauss–Seidel
 //!   order, and of all the dynamic tests only `a_cube_under_a_hand_too_high_is_not_held`
 //!   fails (the cube rocks on the fingertips and is off them at the instant the test looks;
@@ -95,6 +95,21 @@
 //!   alternately: before 61–63 / 84–85 / 72–76 ms, after 61–63 / 83–93 / 69–79 ms; criterion's
 //!   wall-clock medians at that load are 3–8× these, so none is quoted). 20× stays a solver
 //!   question (walking needs its solver ~43 % cheaper); no physics change was adopted.
+//! - **Session 10: why 4 × 3 fails `dynamic_grasp`** (`examples/motor_rig.rs`, a hinge
+//!   holding a constant load 4 s at 2 ms): the arm's motor (kp 200, 1 kg, 2.7 N·m) gives
+//!   125.6 N·m/rad at 8 × 1 (share 0.628), 155.6 at 4 × 3 (0.778), 134.3 at 5 × 2 (0.671);
+//!   the hand's finger spring (kp 0.3, kd 0.003, the URDF's 10 g finger body with its centre
+//!   of mass 20 mm out, 0.05 N·m) gives 0.300 N·m/rad, exactly kp, at every setting tried
+//!   (8 × 1, 8 × 4, 1 × 1, 1 × 8, 4 × 3, 5 × 2): its row is soft enough that one sweep solves
+//!   it. So there is no finger spring to re-derive; session 8's explanation (more sweeps
+//!   stiffen the finger spring) was wrong. At 4 × 3 (share 0.78 in the heat model) the two
+//!   failures are contact classifications at one instant, not changed outcomes: the 2.5 cm
+//!   cube is lifted 4.9 cm and carried, its fingers loaded (1.5 N) but no thumb or palm
+//!   contact loaded in the last step, so [`super::hand::Grip::holds`] says no; the 5 cm cube
+//!   under the hand too high is still not lifted (0.9 mm), but the thumb or palm also touches
+//!   it while the fingers close (0.28 N), which the test's first assertion excludes. Not
+//!   adopted: a holding rule over the whole cycle instead of the last step would be the next
+//!   thing to try, and it also decides the closed loop's hand check.
 
 use rapier3d::prelude::*;
 

@@ -146,8 +146,12 @@ pub struct ThermalParams {
     /// static stiffness, with which the applied torque is estimated from the joint's error (see
     /// the module documentation). 0.63: measured by `examples/motor_rig.rs` (a hinge holding
     /// 2.7 N·m sags 0.0215 rad with kp 200: 126 N·m/rad) at the `[dynamic]` solver settings
-    /// (2 ms, 8 iterations, 1 PGS sweep); other solver settings need it measured again (4
-    /// sweeps: 233 N·m/rad, share 1.0 at most). 1 heats with the commanded torque.
+    /// (2 ms, 8 iterations, 1 PGS sweep); other solver settings need it measured again (8 × 4
+    /// sweeps: 233 N·m/rad, share 1.0 at most; 4 iterations × 3 sweeps: 156, 0.78; 5 × 2: 134,
+    /// 0.67). The hand's soft finger spring gives exactly its kp at every setting
+    /// (`motor_rig`'s hand rig), so for the hand motor this share underestimates the applied
+    /// torque (a known weakness, kept: one share for every motor). 1 heats with the commanded
+    /// torque.
     pub solver_stiffness_share: f64,
 }
 
