@@ -35,7 +35,7 @@ pub struct DynamicParams {
     /// 0.1 drifts 0.24 mm, tilts 0.015 rad at most and settles after a 0.5 N·s push within
     /// 2 s (torso < 0.3 mm/s); 0.1 is the choice.
     pub kd: f64,
-    /// Coulomb friction of the robot's colliders and of the floor [`room_world`] makes. Ours:
+    /// Coulomb friction of the robot's colliders and of the floor [`super::room_world`] makes. Ours:
     /// 0.7, the value physics.rs uses for foam on a carpet-like floor (rapier averages the
     /// two colliders' coefficients).
     pub friction: f64,
@@ -62,13 +62,13 @@ pub struct DynamicParams {
     /// Accelerometer noise, standard deviation, m/s². Ours (an assumption).
     pub accel_noise: f64,
     /// Time constant of the inertial board's accelerometer–gyrometer fusion (NAOqi's
-    /// `AngleX`/`AngleY`, [`sensors::InertialBoard`]), s. Ours (an assumption): 0.5. Aldebaran
+    /// `AngleX`/`AngleY`, [`super::sensors::InertialBoard`]), s. Ours (an assumption): 0.5. Aldebaran
     /// documents the algorithm ("accelerometer is the only absolute reference and give the
     /// good torso angle in static mode ... in dynamic mode, a fusion of compute angle from
     /// accelerometer and gyrometer is done", doc.aldebaran.com/2-4/family/robots/
     /// inertial_robot.html) but not its constants.
     pub board_fusion_time: f64,
-    /// Gravity, m/s², along the room's −z [`room_world`] sets.
+    /// Gravity, m/s², along the room's −z [`super::room_world`] sets.
     pub gravity: f64,
     /// rapier `warmstart_joints`: joint impulses carried over between steps. Ours, measured:
     /// no effect on standing drift, +15 % cost; off.
@@ -94,7 +94,7 @@ pub struct DynamicParams {
     pub multibody: bool,
     /// The right hand: its compliant finger motor and its friction ([`hand`]).
     pub hand: hand::HandParams,
-    /// The motors' heating and thermal protection (`[dynamic.thermal]`; [`thermal`]).
+    /// The motors' heating and thermal protection (`[dynamic.thermal]`; [`super::thermal`]).
     pub thermal: ThermalParams,
 }
 

@@ -27,7 +27,7 @@
 //!   against 80–87 / 96–107 / 84–96 ms before session 7 (the same code measured 66–72 /
 //!   82–89 / 72 ms at load 3–5 then); without rendering 54 / 64 / 56 ms (before: 71 / 79 /
 //!   73). The
-//!   gains: joint limit rows handed to rapier only near a limit ([`motors`], exact), rapier
+//!   gains: joint limit rows handed to rapier only near a limit ([`super::motors`], exact), rapier
 //!   built in one codegen unit (the workspace's release profile), and the YUYV conversion
 //!   reading its noise in contiguous runs (`render/sensor.rs`, the same bytes; a reused room
 //!   is also copied back only where the solids were drawn, `render/mod.rs`). The room is
