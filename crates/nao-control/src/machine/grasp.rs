@@ -438,18 +438,24 @@ mod tests {
         [px.x, px.y]
     }
 
+    /// A machine in the servo loop (not yet levelled) whose s* is the feature `sensed` gives:
+    /// its next servo step finds it converged.
+    fn servoing_machine(sensed: &SensedState) -> crate::PickUp {
+        let l_inv = crate::params::ControlParams::default().grasp.interaction_inverse;
+        let servo = Servo::new(feature_of(sensed), [0.27, -0.06]);
+        let state = State::Grasp(GraspState {
+            phase: GraspPhase::Servoing { servo, step: ServoStep::Servo { l_inv, levelled: false } },
+        });
+        machine_in(state, 0.0)
+    }
+
     /// §5.5's roll by −Φ turns the thumb about the wrist: after it the servo runs again (from
     /// the same s*), and the support arm lifts only once the rolled hand's thumb is back on s*.
     /// Here the roll moves the hand 3 cm: the next step is a servo move, not the lift.
     #[test]
     fn after_the_roll_the_servo_runs_again_before_the_support_arm_lifts() {
         let sensed = bowed();
-        let l_inv = crate::params::ControlParams::default().grasp.interaction_inverse;
-        let servo = Servo::new(feature_of(&sensed), [0.27, -0.06]);
-        let state = State::Grasp(GraspState {
-            phase: GraspPhase::Servoing { servo, step: ServoStep::Servo { l_inv, levelled: false } },
-        });
-        let mut m = machine_in(state, 0.0);
+        let mut m = servoing_machine(&sensed);
         m.core.params.grasp.servo_after_roll = true;
         // converged (s = s*): the roll alone
         assert!(m.step(&inputs(0.0, sensed, 1, Vision::None)).commands.is_empty());
@@ -493,12 +499,7 @@ mod tests {
     #[test]
     fn by_default_the_support_arm_lifts_with_the_roll() {
         let sensed = bowed();
-        let l_inv = crate::params::ControlParams::default().grasp.interaction_inverse;
-        let servo = Servo::new(feature_of(&sensed), [0.27, -0.06]);
-        let state = State::Grasp(GraspState {
-            phase: GraspPhase::Servoing { servo, step: ServoStep::Servo { l_inv, levelled: false } },
-        });
-        let mut m = machine_in(state, 0.0);
+        let mut m = servoing_machine(&sensed);
         assert!(m.step(&inputs(0.0, sensed, 1, Vision::None)).commands.is_empty());
         let out = m.step(&inputs(0.1, sensed, 2, Vision::None));
         assert!(
