@@ -79,6 +79,14 @@ fn main() {
         }
         return;
     }
+    if std::env::var_os("LEVEL").is_some() {
+        level(&w, &q0, up, &torso, &on_plane, start);
+        return;
+    }
+    if std::env::var_os("ROLL").is_some() {
+        roll(&w, &q0, up, &torso, on_plane(start), &moves);
+        return;
+    }
     if let Ok(spec) = std::env::var("SWEEP") {
         sweep(&w, &q0, &spec, P_O);
         return;
@@ -104,7 +112,8 @@ fn main() {
     let ik = |t: Vector3<f64>, q: &[f64]| {
         m.ik_right_thumb_oriented(t, Some(up), q).or_else(|_| m.ik_right_thumb(t, q))
     };
-    let mut found: Vec<(f64, f64, Vec<f64>)> = Vec::new();
+    // (finger low, min z·up, max |Φ| over the moves, the start's solution)
+    let mut found: Vec<(f64, f64, f64, Vec<f64>)> = Vec::new();
     // `GRID=a,b,c/...` (five joints' three seed values each) replaces the default seeds
     let mut grid =
         [[-0.6, 0.0, 0.8], [-1.2, -0.6, -0.2], [-1.0, 0.5, 1.5], [0.3, 0.9, 1.4], [-1.2, 0.0, 1.2]];
@@ -123,6 +132,7 @@ fn main() {
         }
         if let Ok(qs) = ik(on_plane(start), &q) {
             let (mut low, mut zmin) = (finger_low(&qs), z_up(&qs));
+            let mut phi_max = phi_at(m, &qs, up).abs();
             let mut q = qs.clone();
             for t in moves {
                 let here = m.forward(&q)[tip].translation.vector;
@@ -135,13 +145,14 @@ fn main() {
                     }
                     low = low.min(finger_low(&q));
                     zmin = zmin.min(z_up(&q));
+                    phi_max = phi_max.max(phi_at(m, &q, up).abs());
                     k += 1;
                     if done {
                         break;
                     }
                 }
             }
-            found.push((low, zmin, qs));
+            found.push((low, zmin, phi_max, qs));
         }
         let mut c = 0;
         while c < 5 {
@@ -156,18 +167,34 @@ fn main() {
             break;
         }
     }
-    found.sort_by(|a, b| b.0.total_cmp(&a.0));
-    let from_bow = ik(on_plane(start), &q0).map(|q| finger_low(&q)).unwrap_or(f64::NAN);
-    println!("from the bowed arm: finger low at the start {:.0} mm", from_bow * 1e3);
-    println!("finger low over the moves (mm) | min z·up | start z·up | arm {RIGHT_ARM:?}");
+    // `BY_PHI=1`: the smallest max |Φ| first among the branches whose fingers stay ≥ 55 mm up
+    if std::env::var_os("BY_PHI").is_some() {
+        found.retain(|f| f.0 >= 0.055);
+        found.sort_by(|a, b| a.2.total_cmp(&b.2));
+    } else {
+        found.sort_by(|a, b| b.0.total_cmp(&a.0));
+    }
+    let from_bow = ik(on_plane(start), &q0).map(|q| (finger_low(&q), phi_at(m, &q, up)));
+    if let Ok((low, phi)) = from_bow {
+        println!("from the bowed arm: finger low at the start {:.0} mm, Φ {phi:.2}", low * 1e3);
+    }
+    println!(
+        "finger low over the moves (mm) | min z·up | max |Φ| | start z·up | start Φ | arm {RIGHT_ARM:?}"
+    );
     let mut last = f64::NAN;
-    for (low, zmin, q) in found.iter().take(40) {
+    for (low, zmin, phi_max, q) in found.iter().take(40) {
         if (low - last).abs() < 2e-4 {
             continue;
         }
         last = *low;
         let arm: Vec<String> = ks.iter().map(|k| format!("{:.3}", q[*k])).collect();
-        println!("{:5.0} | {zmin:5.2} | {:5.2} | {}", low * 1e3, z_up(q), arm.join(" "));
+        println!(
+            "{:5.0} | {zmin:5.2} | {phi_max:5.2} | {:5.2} | {:5.2} | {}",
+            low * 1e3,
+            z_up(q),
+            phi_at(m, q, up),
+            arm.join(" ")
+        );
     }
 }
 
@@ -261,5 +288,128 @@ fn sweep(w: &World, q0: &[f64], spec: &str, cube: [f64; 2]) {
             }
         }
         println!("{:?} -> {:?}: hand points near the cube down to {:.0} mm", pair[0], pair[1], low * 1e3);
+    }
+}
+
+/// §5.5's Φ (the roll about the hand's x axis that levels its y axis) of the hand at `q`.
+fn phi_at(m: &nao_sim::model::RobotModel, q: &[f64], up: Vector3<f64>) -> f64 {
+    let Ok(g) = m.link("r_gripper") else { return f64::NAN };
+    let n = m.forward(q)[g].rotation.inverse() * up;
+    (n.y / n.y.hypot(n.z)).clamp(-1.0, 1.0).asin()
+}
+
+/// The lowest point of the open finger boxes at `q` (room z, m).
+fn finger_low_at(m: &nao_sim::model::RobotModel, q: &[f64], torso: &nalgebra::Isometry3<f64>) -> f64 {
+    let Ok(f) = m.link("r_fingers") else { return f64::NAN };
+    let poses = m.forward(q);
+    let mut low = f64::INFINITY;
+    for x in [0.0, FINGER_LENGTH] {
+        for y in [-0.0175, 0.0175] {
+            for z in [0.001, -0.011] {
+                low = low.min((torso * (poses[f] * Point3::new(x, y, z))).z);
+            }
+        }
+    }
+    low
+}
+
+/// `ROLL=1`: at the start and the moves' ends (the arm following as the World's hand moves
+/// do, from the bow's arm), Φ, and the roll by −Φ made with the thumb tip held (the oriented
+/// IK at the thumb with the hand's z turned by −Φ about its x): Φ after it, the thumb's miss,
+/// the largest joint change and the finger boxes' lowest point along it (10 steps).
+fn roll(
+    w: &World,
+    q0: &[f64],
+    up: Vector3<f64>,
+    torso: &nalgebra::Isometry3<f64>,
+    start: Vector3<f64>,
+    moves: &[Vector3<f64>],
+) {
+    let m = &w.model;
+    let (Ok(g), Ok(tip)) = (m.link("r_gripper"), m.link("r_thumb_tip")) else { return };
+    let ks: Vec<usize> = RIGHT_ARM.iter().filter_map(|n| m.joint(n).ok()).collect();
+    let mut q = q0.to_vec();
+    for t in std::iter::once(start).chain(moves.iter().copied()) {
+        let Ok(s) = m.ik_right_thumb_oriented(t, Some(up), &q).or_else(|_| m.ik_right_thumb(t, &q)) else {
+            println!("unreachable {t:?}");
+            continue;
+        };
+        q = s;
+        let phi = phi_at(m, &q, up);
+        let poses = m.forward(&q);
+        let thumb = poses[tip].translation.vector;
+        let rot = poses[g].rotation;
+        let mut qr = q.clone();
+        let mut low = finger_low_at(m, &q, torso);
+        for i in 1..=10 {
+            let a = -phi * f64::from(i) / 10.0;
+            let z = rot * nalgebra::UnitQuaternion::from_axis_angle(&Vector3::x_axis(), a) * Vector3::z();
+            if let Ok(s) = m.ik_right_thumb_oriented(thumb, Some(z), &qr) {
+                qr = s;
+            }
+            low = low.min(finger_low_at(m, &qr, torso));
+        }
+        let miss = (m.forward(&qr)[tip].translation.vector - thumb).norm();
+        let dq = ks.iter().map(|k| (qr[*k] - q[*k]).abs()).fold(0.0, f64::max);
+        let arm = |q: &[f64]| ks.iter().map(|k| format!("{:.2}", q[*k])).collect::<Vec<_>>().join(" ");
+        println!(
+            "thumb {:.3?}: Φ {phi:.2} z·up {:.2} arm {} -> held-thumb roll: Φ {:.2} z·up {:.2} miss {:.1} mm, max Δq {dq:.2}, fingers down to {:.0} mm, arm {}",
+            (torso * Point3::from(thumb)).coords.as_slice(),
+            (rot * Vector3::z()).dot(&up),
+            arm(&q),
+            phi_at(m, &qr, up),
+            (m.forward(&qr)[g].rotation * Vector3::z()).dot(&up),
+            miss * 1e3,
+            low * 1e3,
+            arm(&qr)
+        );
+    }
+}
+
+/// `LEVEL=1`: over the motion plane the servo visits (0-8 cm ahead of the start, ±2 cm to the
+/// side, sole axes), for the 3^5 seeds of the five arm joints, the oriented IK's smallest |Φ|
+/// among the solutions whose open fingers stay ≥ 55 mm up (above the cube's 50 mm top), with
+/// its hand z·up, and the best z·up: whether the kneeling arm can hold its hand level there.
+fn level(
+    w: &World,
+    q0: &[f64],
+    up: Vector3<f64>,
+    torso: &nalgebra::Isometry3<f64>,
+    on_plane: &dyn Fn([f64; 2]) -> Vector3<f64>,
+    start: [f64; 2],
+) {
+    let m = &w.model;
+    let Ok(g) = m.link("r_gripper") else { return };
+    let ks: Vec<usize> = RIGHT_ARM.iter().filter_map(|n| m.joint(n).ok()).collect();
+    let grid = [[-0.6, 0.0, 0.8], [-1.2, -0.6, -0.2], [-1.0, 0.5, 1.5], [0.3, 0.9, 1.4], [-1.2, 0.0, 1.2]];
+    println!("dx dy (cm) | thumb (room) | min |Φ| (fingers ≥ 55 mm) z·up there | best z·up | solutions");
+    for dx in [0.0, 0.02, 0.04, 0.06, 0.08] {
+        for dy in [-0.02, 0.0, 0.02] {
+            let t = on_plane([start[0] + dx, start[1] + dy]);
+            let (mut best_phi, mut z_there, mut best_z, mut n) = (f64::INFINITY, f64::NAN, -1.0f64, 0);
+            for i in 0..243usize {
+                let mut q = q0.to_vec();
+                let mut c = i;
+                for (j, k) in ks.iter().enumerate() {
+                    q[*k] = grid[j][c % 3];
+                    c /= 3;
+                }
+                let Ok(s) = m.ik_right_thumb_oriented(t, Some(up), &q) else { continue };
+                n += 1;
+                let z = (m.forward(&s)[g].rotation * Vector3::z()).dot(&up);
+                best_z = best_z.max(z);
+                let phi = phi_at(m, &s, up).abs();
+                if finger_low_at(m, &s, torso) >= 0.055 && phi < best_phi {
+                    (best_phi, z_there) = (phi, z);
+                }
+            }
+            let r = torso * Point3::from(t);
+            println!(
+                "{:3.0} {:3.0} | {:.3?} | {best_phi:5.2} {z_there:5.2} | {best_z:5.2} | {n}",
+                dx * 100.0,
+                dy * 100.0,
+                r.coords.as_slice()
+            );
+        }
     }
 }

@@ -148,3 +148,60 @@ fn the_bowed_hand_keeps_its_fingers_above_the_cube() {
     assert!(moved < 0.005, "the hand moved the cube {:.1} mm", moved * 1e3);
     assert!(!w.fallen());
 }
+
+/// §5.5's roll by −Φ keeps the thumb where the servo left it (issue 12: the rigid robot rolled
+/// its wrist joint alone, and the thumb, 42 mm off the wrist's axis, swung 40-90 mm, through
+/// the cube). After the bow (seed 3, the cube at p_o) the hand goes to a point of the servo's
+/// region (4 cm ahead of `grasp.start_xy`, 2 cm left), Φ is measured from the sensed state as
+/// the controller does, and the hand rolled by −Φ: the thumb tip stays within 8 mm of where it
+/// was, Φ shrinks, the open fingers stay ≥ 55 mm up and the cube does not move.
+///
+/// Measured (`cargo test --release -p nao-sim --test dynamic_bow_hand -- --nocapture`): Φ 0.65
+/// → 0.24 rad (the arm cannot level the hand further with the thumb held there, see
+/// `LEVEL=1 bow_arm_search`), the thumb within 2.2 mm, the fingers ≥ 74 mm up, the cube still.
+/// With `[arm] roll_speed = 0` (the wrist joint alone) Φ goes to 0.00 and the thumb swings
+/// 37 mm: this test fails.
+#[test]
+fn the_roll_keeps_the_thumb_where_the_servo_left_it() {
+    use nao_control::ControlParams;
+    use nao_geom::object::arm_roll;
+    use nao_geom::plane::desired_plane;
+    let start = ControlParams::default().grasp.start_xy;
+    let mut w = world(3, P_O);
+    w.step(1.5);
+    w.play_motion_until_done(Motion::BowDown, 30.0).expect("the bow ends");
+    let s = w.sensed();
+    let on_plane = |xy: [f64; 2]| {
+        s.torso_from_right_leg * frames::Point3::<frames::RightLeg>::new(xy[0], xy[1], MOTION_PLANE)
+    };
+    for t in [on_plane(start), on_plane([start[0] + 0.04, start[1] + 0.02])] {
+        w.move_hand_to(t);
+        w.step_until_done(6.0, |_| {}).expect("the hand move ends");
+    }
+    let phi = |w: &World| {
+        let s = w.sensed();
+        desired_plane(&s.torso_from_right_leg, 0.0).and_then(|f| arm_roll(&f, &s.torso_from_hand)).unwrap()
+    };
+    let (before, thumb, cube) = (phi(&w), thumb_in_room(&w), w.cube_position(0).unwrap());
+    w.roll_hand(-before);
+    let (mut low, mut moved, mut swing) = (f64::INFINITY, 0.0_f64, 0.0_f64);
+    w.step_until_done(6.0, |w| {
+        low = low.min(finger_low(w));
+        moved = moved.max((w.cube_position(0).unwrap() - cube).norm());
+        swing = swing.max((thumb_in_room(w) - thumb).norm());
+    })
+    .expect("the roll ends");
+    let after = phi(&w);
+    eprintln!(
+        "Φ {before:.2} -> {after:.2}; thumb moved up to {:.1} mm, ends {:.1} mm away; fingers down to {:.0} mm; cube moved {:.1} mm",
+        swing * 1e3,
+        (thumb_in_room(&w) - thumb).norm() * 1e3,
+        low * 1e3,
+        moved * 1e3
+    );
+    assert!(swing < 0.008, "the roll swung the thumb {:.0} mm", swing * 1e3);
+    assert!(after.abs() < before.abs() - 0.05, "Φ {before} -> {after}");
+    assert!(low >= 0.055, "the open fingers reach down to {:.0} mm", low * 1e3);
+    assert!(moved < 0.005, "the roll moved the cube {:.1} mm", moved * 1e3);
+    assert!(!w.fallen());
+}

@@ -202,6 +202,8 @@ pub struct World {
     reachable: bool,
     /// The Cartesian hand move under way (`--physics dynamic`, robot.rs).
     hand_path: Option<crate::dynamic::hand_path::HandPath>,
+    /// The held-thumb roll of the hand under way (`--physics dynamic`, robot.rs).
+    hand_roll: Option<robot::HandRoll>,
     hand_link: usize,
     legs: LegIndices,
     bottom: CameraStream,
@@ -340,6 +342,7 @@ impl World {
             events: Vec::new(),
             reachable: true,
             hand_path: None,
+            hand_roll: None,
             bottom: CameraStream::new(true_camera),
             top: CameraStream::new(top_camera),
         };
@@ -411,6 +414,7 @@ impl World {
         }
         // 2. the joints track their targets (a Cartesian hand move sets the arm's first)
         self.advance_hand_path();
+        self.advance_hand_roll();
         self.body.servo(&self.model, dt);
         // 3. the walk moves the body and steps its legs
         let walk = if self.motions.posture() == Posture::Standing && !self.hazards.fallen() {

@@ -14,7 +14,7 @@ use super::{encoder_reading, PhysicsMode, Posture, World};
 use crate::dynamic::hand_path::HandPath;
 use crate::model::RIGHT_ARM;
 use crate::world::motions::Motions;
-use nalgebra::{Isometry3, Vector3};
+use nalgebra::{Isometry3, UnitQuaternion, Vector3};
 use nao_control::robot::{CameraFrame, CameraId, Motion, Robot, SensedState};
 use nao_geom::frames::{Camera, Hand, Isometry, Nao, Point3, RightLeg, Torso};
 use nao_vision::YuyvFrame;
@@ -24,6 +24,27 @@ use rand_distr::{Distribution, StandardNormal};
 
 fn typed<A, B>(iso: Isometry3<f64>) -> Isometry<A, B> {
     Isometry::wrap(iso)
+}
+
+/// The rigid robot's roll of the hand about its x axis (§5.5's "rotating the arm about −Φ")
+/// with the thumb tip held where the servo left it: every cycle the oriented IK places the
+/// thumb at `thumb` with the hand's z axis turned by the roll's angle so far. The thesis says
+/// only that the arm is rotated until its y axis is parallel to the floor; a roll of the
+/// wrist alone turns the thumb, 42 mm off the wrist's axis, about that axis and throws the
+/// servo's result away (the bowed hand's Φ is 1.0–1.5 rad: the thumb swung 40–90 mm, through
+/// the cube, `examples/servo_trace.rs`). Ours, not the thesis's.
+#[derive(Clone, Debug, PartialEq)]
+pub(super) struct HandRoll {
+    /// The thumb tip in the torso frame (sensed when the roll began), m.
+    thumb: Vector3<f64>,
+    /// The hand's (`r_gripper`) orientation in the torso frame when the roll began (sensed).
+    hand: UnitQuaternion<f64>,
+    /// The roll about the hand's x axis, rad.
+    angle: f64,
+    /// When it began, s.
+    t0: f64,
+    /// How long it takes, s.
+    duration: f64,
 }
 
 impl World {
@@ -112,6 +133,46 @@ impl World {
         if done {
             self.hand_path = None;
         }
+    }
+
+    /// One control cycle of a held-thumb roll ([`HandRoll`]): the arm's targets from the oriented
+    /// IK of the roll so far; a cycle whose solution would jump an arm joint by more than
+    /// `[arm] ik_step_max` keeps the last targets. A recorded motion or a hand move ends it.
+    pub(super) fn advance_hand_roll(&mut self) {
+        if self.motions.playing() || self.hand_path.is_some() {
+            self.hand_roll = None;
+        }
+        let Some(roll) = self.hand_roll.clone() else { return };
+        let a = if roll.duration > 0.0 { ((self.t - roll.t0) / roll.duration).clamp(0.0, 1.0) } else { 1.0 };
+        let z =
+            roll.hand * (UnitQuaternion::from_axis_angle(&Vector3::x_axis(), roll.angle * a) * Vector3::z());
+        let seed = self.body.targets();
+        let max = crate::dynamic::motion::dynamic_postures().arm.ik_step_max;
+        if let Ok(sol) = self.nominal.ik_right_thumb_oriented(roll.thumb, Some(z), seed) {
+            let jump = RIGHT_ARM
+                .iter()
+                .filter_map(|n| self.model.joint(n).ok())
+                .map(|k| (sol[k] - seed[k]).abs())
+                .fold(0.0, f64::max);
+            if jump <= max {
+                self.set_right_arm(&sol);
+            }
+        }
+        self.motions.note_arm_command(self.t);
+        if a >= 1.0 {
+            self.hand_roll = None;
+        }
+    }
+
+    /// The sensed hand (`r_gripper`) in the torso frame (the nominal model's forward
+    /// kinematics of the encoder readings).
+    fn sensed_hand(&self) -> Isometry3<f64> {
+        let read: Vec<f64> =
+            self.body.joint_angles().iter().zip(self.body.encoder_offsets()).map(|(q, o)| q + o).collect();
+        self.nominal
+            .link("r_gripper")
+            .map(|l| self.nominal.forward(&read)[l])
+            .unwrap_or_else(|_| Isometry3::identity())
     }
 
     /// True while a right-arm joint's reading is off its command (the arm still moving).
@@ -211,7 +272,8 @@ impl Robot for World {
             moving: self.motions.playing()
                 || self.gait.walking_to()
                 || self.arm_moving()
-                || self.hand_path.is_some(),
+                || self.hand_path.is_some()
+                || self.hand_roll.is_some(),
             fallen: self.fall_detected(),
             last_hand_target_reachable: self.reachable,
         }
@@ -236,6 +298,7 @@ impl Robot for World {
         let sol = self.hand_ik(target.coords, up);
         self.motions.note_arm_command(self.t);
         self.hand_path = None;
+        self.hand_roll = None;
         match sol {
             Ok(sol) if self.params.physics == PhysicsMode::Dynamic => {
                 // the rigid robot: a Cartesian move from where the thumb is (the encoders)
@@ -262,6 +325,20 @@ impl Robot for World {
         }
     }
     fn roll_hand(&mut self, angle: f64) {
+        let roll_speed = crate::dynamic::motion::dynamic_postures().arm.roll_speed;
+        if self.params.physics == PhysicsMode::Dynamic && angle.is_finite() && roll_speed > 0.0 {
+            // the rigid robot: the roll with the thumb held ([`HandRoll`])
+            self.hand_path = None;
+            self.hand_roll = Some(HandRoll {
+                thumb: self.sensed_thumb(),
+                hand: self.sensed_hand().rotation,
+                angle,
+                t0: self.t,
+                duration: angle.abs() / roll_speed,
+            });
+            self.motions.note_arm_command(self.t);
+            return;
+        }
         if let (Ok(k), true) = (self.model.joint("RWristYaw"), angle.is_finite()) {
             let current = self.body.targets()[k];
             self.set_target("RWristYaw", current + angle);

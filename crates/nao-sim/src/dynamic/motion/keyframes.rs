@@ -72,6 +72,15 @@ pub struct ArmMove {
     /// nearest the arm instead (the hand's orientation drifts, the arm moves continuously).
     #[serde(default = "default_ik_step_max")]
     pub ik_step_max: f64,
+    /// How fast the hand rolls about its x axis in §5.5's levelling (`RollHand`), the thumb
+    /// held (world/robot.rs `HandRoll`), rad/s; 0 rolls the wrist joint alone, as the
+    /// kinematic World does. Ours.
+    #[serde(default = "default_roll_speed")]
+    pub roll_speed: f64,
+}
+
+fn default_roll_speed() -> f64 {
+    1.0
 }
 
 fn default_hand_speed() -> f64 {
@@ -89,6 +98,7 @@ impl Default for ArmMove {
             hand_speed: default_hand_speed(),
             hand_clearance: 0.0,
             ik_step_max: default_ik_step_max(),
+            roll_speed: default_roll_speed(),
         }
     }
 }
