@@ -15,6 +15,20 @@
 //! the joint-space swings from `kn_knees`' arm through the given arm postures; `VIEW=1` the
 //! bottom camera's pixel of thumb targets above and ahead of the start.
 //!
+//! Φ (§5.5's roll about the hand's x axis): the search also prints each branch's Φ at the
+//! start and its largest |Φ| over the moves (`BY_PHI=1`: smallest first among the branches
+//! whose fingers stay ≥ 55 mm up); `ROLL=1` rolls the hand by −Φ with the thumb held at the
+//! start and the moves' ends; `LEVEL=1` gives, over the servo's region (0-8 cm ahead of the
+//! start, ±2 cm), the least |Φ| any of the 3^5 seeds reaches with the fingers ≥ 55 mm up.
+//!
+//! Measured (session 10, seed 3, `LEVEL=1`): the kneeling arm cannot hold the hand level where
+//! the servo works: at the start (thumb at room (0.288, −0.059, 0.073)) the least Φ is 1.09
+//! rad (z·up 0.44), 2 cm left 0.87, 4 cm ahead 0.59-1.00, 6 cm ahead 0.32-0.78; only 8 cm
+//! ahead (above the cube's centre) does it reach 0.00-0.49 (z·up 0.88-1.00). The least Φ is
+//! also the best z·up in every cell: no branch choice levels the hand there; the plane lies
+//! too close under the shoulder (RElbowRoll on its 1.545 stop). `ROLL=1`: at the start the
+//! held-thumb roll cannot change Φ at all (1.09), 2 cm left 1.12 → 1.01.
+//!
 //! Measured (session 9, seed 3): from the old bow (the hand on the floor right-front of the
 //! cube) the best branch at the start keeps the fingers ≥ 61-62 mm over the moves, z·up ≥
 //! 0.59, RElbowRoll on its 1.545 stop (today's `kneeling_bowed`: −0.267, −0.03, −0.514, 1.54,

@@ -13,6 +13,18 @@
 //! fine positioning (the last line: the outcome and, per grasp attempt, whether the cube was held when the
 //! sit-up ended and how far it moved during the grasp).
 //!
+//! Measured with `FRONT=1` (session 10: §5.5's roll by −Φ made with the thumb held, `[arm]
+//! roll_speed`, world/robot.rs `HandRoll`; `assets/params_sim.toml`, seeds 1-10, one at a
+//! time): 0 of 10 succeed; all end HandCheckFalsePositive (before, main d185cda: false positive
+//! 4, hand empty 4, pushed 2). The first grasp moved the cube 20, 3, 11, 20, 28, 2, 19, 1, 65,
+//! 28 mm. The hand now closes with the thumb 20-40 mm above the floor at the cube's near face,
+//! the cube's centre in `r_gripper` at x −12..18, y −28..−44, z −12..−53 mm (seed 1 before:
+//! (15, 0, −51), the thumb on the cube's top), where a hold needs (38, 0, −28)
+//! (`tests/dynamic_grasp.rs`): the hand is still 27-53° from level (z·up 0.60-0.89 at the
+//! close; the arm cannot level it there, `LEVEL=1 bow_arm_search`), so the fingers close beside
+//! the cube instead of over its far face; the grip (seed 1: both sides, 2-5 N) is lost in the
+//! sit-up.
+//!
 //! Measured with `FRONT=1` (session 9: the bow ends with the thumb at the servo's start on the
 //! IK branch whose fingers stay up, `kneeling_bowed`, and the hand moves refuse the IK's branch
 //! jumps, `[arm] ik_step_max`; `assets/params_sim.toml`, seeds 1-10, one at a time; before:

@@ -67,7 +67,8 @@ pub enum ServoStep {
     /// about the wrist's axis, so the servo's result survives it only when Φ is small: in the
     /// thesis the hand reached the motion plane nearly level; the dynamic robot's bowed arm
     /// reaches it with Φ of 1.0–1.5 rad, and the roll threw the thumb 40–90 mm off the point
-    /// the servo had converged to (`crates/nao-sim/examples/servo_trace.rs`). The second run,
+    /// the servo had converged to (`crates/nao-sim/examples/servo_trace.rs`; the dynamic World
+    /// now rolls with the thumb held, `[arm] roll_speed`). The second run,
     /// with the same s* and L̂⁻¹ (which maps thumb moves to feature changes, whatever the
     /// hand's roll), brings the levelled hand's thumb back; when Φ was small it converges at once.
     Level {
