@@ -67,7 +67,8 @@ pub enum ServoStep {
     /// about the wrist's axis, so the servo's result survives it only when Φ is small: in the
     /// thesis the hand reached the motion plane nearly level; the dynamic robot's bowed arm
     /// reaches it with Φ of 1.0–1.5 rad, and the roll threw the thumb 40–90 mm off the point
-    /// the servo had converged to (`crates/nao-sim/examples/servo_trace.rs`). The second run,
+    /// the servo had converged to (`crates/nao-sim/examples/servo_trace.rs`; the dynamic World
+    /// now rolls with the thumb held, `[arm] roll_speed`). The second run,
     /// with the same s* and L̂⁻¹ (which maps thumb moves to feature changes, whatever the
     /// hand's roll), brings the levelled hand's thumb back; when Φ was small it converges at once.
     Level {
@@ -438,18 +439,24 @@ mod tests {
         [px.x, px.y]
     }
 
+    /// A machine in the servo loop (not yet levelled) whose s* is the feature `sensed` gives:
+    /// its next servo step finds it converged.
+    fn servoing_machine(sensed: &SensedState) -> crate::PickUp {
+        let l_inv = crate::params::ControlParams::default().grasp.interaction_inverse;
+        let servo = Servo::new(feature_of(sensed), [0.27, -0.06]);
+        let state = State::Grasp(GraspState {
+            phase: GraspPhase::Servoing { servo, step: ServoStep::Servo { l_inv, levelled: false } },
+        });
+        machine_in(state, 0.0)
+    }
+
     /// §5.5's roll by −Φ turns the thumb about the wrist: after it the servo runs again (from
     /// the same s*), and the support arm lifts only once the rolled hand's thumb is back on s*.
     /// Here the roll moves the hand 3 cm: the next step is a servo move, not the lift.
     #[test]
     fn after_the_roll_the_servo_runs_again_before_the_support_arm_lifts() {
         let sensed = bowed();
-        let l_inv = crate::params::ControlParams::default().grasp.interaction_inverse;
-        let servo = Servo::new(feature_of(&sensed), [0.27, -0.06]);
-        let state = State::Grasp(GraspState {
-            phase: GraspPhase::Servoing { servo, step: ServoStep::Servo { l_inv, levelled: false } },
-        });
-        let mut m = machine_in(state, 0.0);
+        let mut m = servoing_machine(&sensed);
         m.core.params.grasp.servo_after_roll = true;
         // converged (s = s*): the roll alone
         assert!(m.step(&inputs(0.0, sensed, 1, Vision::None)).commands.is_empty());
@@ -493,12 +500,7 @@ mod tests {
     #[test]
     fn by_default_the_support_arm_lifts_with_the_roll() {
         let sensed = bowed();
-        let l_inv = crate::params::ControlParams::default().grasp.interaction_inverse;
-        let servo = Servo::new(feature_of(&sensed), [0.27, -0.06]);
-        let state = State::Grasp(GraspState {
-            phase: GraspPhase::Servoing { servo, step: ServoStep::Servo { l_inv, levelled: false } },
-        });
-        let mut m = machine_in(state, 0.0);
+        let mut m = servoing_machine(&sensed);
         assert!(m.step(&inputs(0.0, sensed, 1, Vision::None)).commands.is_empty());
         let out = m.step(&inputs(0.1, sensed, 2, Vision::None));
         assert!(
