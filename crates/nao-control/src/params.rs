@@ -139,8 +139,53 @@ pub struct HandCheckParams {
     /// Minimum blob area inside the hand region, px (ours: 150; §5.7 lowered it after
     /// "hand is empty" misdetections).
     pub min_area: u32,
-    /// Half-size of the image region around the projected hand, px (ours: 60).
+    /// Half-size of the image region around the projected hand, px (ours: 60), used when
+    /// `region_cube_sizes` is 0.
     pub region_half_size: u16,
+    /// Edge of the cube, m (ours: 0.05, the simulated cube, `assets/sim.toml` `[cubes] size`;
+    /// the thesis gives no size). With the thumb tip's depth it gives the apparent size a cube
+    /// held at the hand must have (`fx · cube_size / depth` px), which scales the two below.
+    #[cfg_attr(feature = "std", serde(default = "HandCheckParams::default_cube_size"))]
+    pub cube_size: f64,
+    /// When > 0, the region's half-size is this many apparent cube edges at the thumb tip's
+    /// depth instead of `region_half_size` (ours: 0.6, 58 px at both sit-ups' 0.19–0.20 m):
+    /// the region follows the hand's own extent in the image, not a fixed box.
+    #[cfg_attr(feature = "std", serde(default = "HandCheckParams::default_region_cube_sizes"))]
+    pub region_cube_sizes: f64,
+    /// A held cube's blob covers at least this fraction of one cube face's apparent area at
+    /// the thumb tip's depth, `(fx · cube_size / depth)²` (ours: 0.2). Measured in the region
+    /// above (kinematic sit-ups, flat and kneeling): a held cube 0.6–0.7 of a face, a missed
+    /// cube lying on the floor below the hand 0.02–0.07 (it lies farther and mostly outside
+    /// the region). 0: `min_area` alone, the thesis's check.
+    #[cfg_attr(feature = "std", serde(default = "HandCheckParams::default_min_face_fraction"))]
+    pub min_face_fraction: f64,
+    /// A held cube's blob centroid lies within this many apparent cube edges of the thumb
+    /// tip's pixel (ours: 0.45; measured: a held cube 0.28–0.36 in the kinematic sit-ups; a
+    /// missed cube on the floor, its part inside the region, 0.6–0.75 below the hand there and
+    /// 0.55 beyond it in the rigid-body kneel, seed 4, where its 2322 px pass the area). The
+    /// cube touches the thumb tip, so its centre lies within about half an edge of it. 0: no
+    /// limit.
+    #[cfg_attr(feature = "std", serde(default = "HandCheckParams::default_max_centroid_offset"))]
+    pub max_centroid_offset: f64,
+}
+
+impl HandCheckParams {
+    /// [`HandCheckParams::cube_size`]'s default (for parameter files without it).
+    pub const fn default_cube_size() -> f64 {
+        0.05
+    }
+    /// [`HandCheckParams::region_cube_sizes`]'s default.
+    pub const fn default_region_cube_sizes() -> f64 {
+        0.6
+    }
+    /// [`HandCheckParams::min_face_fraction`]'s default.
+    pub const fn default_min_face_fraction() -> f64 {
+        0.2
+    }
+    /// [`HandCheckParams::max_centroid_offset`]'s default.
+    pub const fn default_max_centroid_offset() -> f64 {
+        0.45
+    }
 }
 
 /// Retries and time bounds of the state machine (§5.7; the bounds are ours).
@@ -236,7 +281,15 @@ impl Default for ControlParams {
                 start_xy: [0.27, -0.01],
                 servo_after_roll: false,
             },
-            hand_check: HandCheckParams { min_saturation: 120, min_area: 150, region_half_size: 60 },
+            hand_check: HandCheckParams {
+                min_saturation: 120,
+                min_area: 150,
+                region_half_size: 60,
+                cube_size: HandCheckParams::default_cube_size(),
+                region_cube_sizes: HandCheckParams::default_region_cube_sizes(),
+                min_face_fraction: HandCheckParams::default_min_face_fraction(),
+                max_centroid_offset: HandCheckParams::default_max_centroid_offset(),
+            },
             machine: MachineParams {
                 max_attempts: 3,
                 lost_frames: 20,
@@ -348,6 +401,14 @@ impl ControlParams {
             "hand_check.region_half_size",
             "must be in 1..=160",
         )?;
+        check(c.cube_size.is_finite() && c.cube_size > 0.0, "hand_check.cube_size", "must be > 0")?;
+        for (v, name) in [
+            (c.region_cube_sizes, "hand_check.region_cube_sizes"),
+            (c.min_face_fraction, "hand_check.min_face_fraction"),
+            (c.max_centroid_offset, "hand_check.max_centroid_offset"),
+        ] {
+            check(v.is_finite() && v >= 0.0, name, "must be a number >= 0")?;
+        }
         let m = &self.machine;
         check(m.max_attempts >= 1 && m.max_attempts <= 10, "machine.max_attempts", "must be in 1..=10")?;
         check(m.lost_frames >= 1, "machine.lost_frames", "must be >= 1")?;
@@ -466,7 +527,7 @@ mod tests {
     #[test]
     fn bad_values_name_the_exact_key() {
         type Spoil = fn(&mut ControlParams);
-        let cases: [(Spoil, &str); 14] = [
+        let cases: [(Spoil, &str); 18] = [
             (|p| p.head.gain_yaw = f64::NAN, "head.gain_yaw"),
             (|p| p.head.gain_pitch = f64::INFINITY, "head.gain_pitch"),
             (|p| p.walk.c_theta = f64::NAN, "walk.c_theta"),
@@ -481,6 +542,10 @@ mod tests {
             (|p| p.fine.tolerance = 0.0, "fine.tolerance"),
             (|p| p.machine.pushed_jump = f64::NAN, "machine.pushed_jump"),
             (|p| p.hand_check.region_half_size = 0, "hand_check.region_half_size"),
+            (|p| p.hand_check.cube_size = 0.0, "hand_check.cube_size"),
+            (|p| p.hand_check.region_cube_sizes = f64::NAN, "hand_check.region_cube_sizes"),
+            (|p| p.hand_check.min_face_fraction = -0.1, "hand_check.min_face_fraction"),
+            (|p| p.hand_check.max_centroid_offset = f64::INFINITY, "hand_check.max_centroid_offset"),
         ];
         for (spoil, key) in cases {
             let mut p = ControlParams::default();

@@ -72,16 +72,60 @@ pub fn hand_region_pixels(
     thumb_in_hand: &Point3<Hand>,
     half_size: u16,
 ) -> Result<PixelRect, GeomError> {
-    let thumb = *torso_from_hand * *thumb_in_hand;
-    let c = virtual_thumb_pixel(camera, torso_from_camera, &thumb)?;
-    let (w, h) = (camera.width as f64, camera.height as f64);
-    let half = half_size as f64;
-    // `as u16` of a clamped, finite value: exact truncation towards zero, as the image indices
-    let x0 = (c.x - half).clamp(0.0, w - 1.0) as u16;
-    let y0 = (c.y - half).clamp(0.0, h - 1.0) as u16;
-    let x1 = (c.x + half).clamp(1.0, w) as u16;
-    let y1 = (c.y + half).clamp(1.0, h) as u16;
-    Ok(PixelRect { x: x0, y: y0, w: x1.saturating_sub(x0), h: y1.saturating_sub(y0) })
+    let view = hand_view(camera, torso_from_camera, torso_from_hand, thumb_in_hand)?;
+    view.region(camera, half_size as f64)
+}
+
+/// The hand as the camera sees it (§5.5): the thumb tip's measured pixel and its depth along
+/// the optical axis. What a cube held at the thumb must look like follows from the depth: a
+/// length `s` facing the camera spans about `fx · s / depth` px ([`HandView::apparent_size`]).
+#[derive(Copy, Clone, Debug, PartialEq)]
+pub struct HandView {
+    /// The thumb tip's pixel, through the camera's distortion.
+    pub thumb: Pixel,
+    /// The thumb tip's depth in the optical frame (its z), m (> 0).
+    pub depth: f64,
+}
+
+impl HandView {
+    /// The apparent size, px, of a length `size` (m) facing the camera at the thumb tip's
+    /// depth (pinhole, `fx`; the distortion is left out). A non-finite or negative `size`
+    /// gives a non-finite or negative result, which [`HandView::region`] rejects.
+    pub fn apparent_size(&self, camera: &CameraModel, size: f64) -> f64 {
+        camera.intrinsics.fx * size / self.depth
+    }
+
+    /// The square of half-size `half_size` px around the thumb tip's pixel, clamped to the
+    /// camera's image (at least one pixel column and row inside it, as [`hand_region_pixels`]).
+    pub fn region(&self, camera: &CameraModel, half_size: f64) -> Result<PixelRect, GeomError> {
+        if !(half_size.is_finite() && half_size >= 0.0) {
+            return Err(GeomError::NonFinite("hand region half-size"));
+        }
+        let c = self.thumb;
+        let (w, h) = (camera.width as f64, camera.height as f64);
+        // `as u16` of a clamped, finite value: exact truncation towards zero, as the image indices
+        let x0 = (c.x - half_size).clamp(0.0, w - 1.0) as u16;
+        let y0 = (c.y - half_size).clamp(0.0, h - 1.0) as u16;
+        let x1 = (c.x + half_size).clamp(1.0, w) as u16;
+        let y1 = (c.y + half_size).clamp(1.0, h) as u16;
+        Ok(PixelRect { x: x0, y: y0, w: x1.saturating_sub(x0).max(1), h: y1.saturating_sub(y0).max(1) })
+    }
+}
+
+/// The [`HandView`] of the thumb tip `Dᵀ = T_T^H Dᴴ` in the (Nao-oriented) camera frame.
+pub fn hand_view(
+    camera: &CameraModel,
+    torso_from_camera: &Isometry<Camera, Torso>,
+    torso_from_hand: &Isometry<Hand, Torso>,
+    thumb_in_hand: &Point3<Hand>,
+) -> Result<HandView, GeomError> {
+    if !torso_from_hand.is_finite() || !thumb_in_hand.is_finite() || !torso_from_camera.is_finite() {
+        return Err(GeomError::NonFinite("hand view"));
+    }
+    let in_optical =
+        optical_from_camera() * (torso_from_camera.inverse() * (*torso_from_hand * *thumb_in_hand));
+    let thumb = camera.project(&in_optical)?;
+    Ok(HandView { thumb, depth: in_optical.z() })
 }
 
 /// One view for the thumb estimate: the thumb tip's measured pixel and the sensed transform
