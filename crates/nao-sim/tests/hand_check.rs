@@ -1,0 +1,56 @@
+//! The hand check (§5.5) in the kneeling kinematic world: every Check's verdict is the truth
+//! (is a cube held), where a missed cube lies on the floor below the sitting robot's hand and
+//! reaches into the check's region; the thesis's check (`min_area` alone in a fixed box)
+//! judges that missed cube held.
+use nao_control::{ControlParams, PickUp, StateKind, Transition};
+use nao_sim::trial::{run_trial_in, world_of, Observer, RobotKind, TrialSetup};
+use nao_sim::world::{SimParams, World};
+
+/// Every transition out of Check: (went to Done, a cube was truly held).
+#[derive(Default)]
+struct Verdicts(Vec<(bool, bool)>);
+
+impl Observer for Verdicts {
+    fn cycle(&mut self, w: &World, _m: &PickUp, t: Option<&Transition>) {
+        if let Some(t) = t.filter(|t| t.from == StateKind::Check) {
+            self.0.push((t.to == StateKind::Done, w.held_cube().is_some()));
+        }
+    }
+}
+
+fn verdicts(seed: u64, params: &ControlParams, time_limit: f64) -> Vec<(bool, bool)> {
+    let mut sim = SimParams::default();
+    sim.motions.kneeling = true;
+    let setup = TrialSetup::random(seed, RobotKind::Nominal);
+    let mut world = world_of(&setup, &sim).unwrap();
+    let mut v = Verdicts::default();
+    run_trial_in(&mut world, params, Some(&mut v), time_limit);
+    v.0
+}
+
+fn thesis_params() -> ControlParams {
+    let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../../assets");
+    ControlParams::load(&root.join("params.toml")).unwrap()
+}
+
+#[test]
+fn a_missed_cube_on_the_floor_below_the_hand_is_not_held() {
+    // seed 31337's trial 36: the first close misses, the cube stays on the floor 0.25 m from
+    // the camera, its corner inside the thumb tip ± 60 px (`examples/hand_check_frames.rs`)
+    let p = thesis_params();
+    let v = verdicts(31337094036, &p, 40.0);
+    assert_eq!(v.first(), Some(&(false, false)), "{v:?}");
+    // the thesis's check: any 150 px blob in the fixed box is a held cube
+    let mut thesis = p;
+    thesis.hand_check.region_cube_sizes = 0.0;
+    thesis.hand_check.min_face_fraction = 0.0;
+    thesis.hand_check.max_centroid_offset = 0.0;
+    assert_eq!(verdicts(31337094036, &thesis, 40.0).first(), Some(&(true, false)));
+}
+
+#[test]
+fn a_held_cube_passes_after_a_miss() {
+    // seed 2012's trial 0: the first close misses (the cube outside the region), the second holds
+    let v = verdicts(2012000000, &thesis_params(), 70.0);
+    assert_eq!(v, [(false, false), (true, true)]);
+}
