@@ -5,7 +5,8 @@
 //! `WALK_BREAK` (for checking that these tests can fail; unset normally) breaks the walker:
 //! `gyro` flips the gyro feedback's sign and raises it 6× (0.3 rad per rad/s), `height` lifts
 //! the swing foot 4 cm (the engine's limit) with 0.42 s steps, `gyro_on` turns the engine's gyro
-//! feedback on at its default gains, `slip` lowers the feet's and the floor's friction to 0.03 (0.15 still passes).
+//! feedback on at its default gains, `slip` lowers the feet's and the floor's friction to 0.03 (0.15 still passes),
+//! `walk_to` walks a fine-positioning step as a converted velocity.
 
 use nalgebra::{Isometry3, Vector3};
 use nao_motion::walk::{Pose2, WalkCommand};
@@ -202,4 +203,43 @@ fn the_walker_reads_the_board() {
         g != Vector3::zeros() && (g - w).norm() < 5.0 * exact.nao.params().gyro_noise,
         "gyro {g:?} vs {w:?}"
     );
+}
+
+/// A fine-positioning step (§5.3.2: at most `fine.max_step` = 6 cm) is walked by the engine's
+/// footstep-exact walk-to ([`Walker::walk_to`]): the robot stands again within 1 cm of the goal
+/// and reports walking until its last step is down. `WALK_BREAK=walk_to` sends the step as
+/// the velocity the kinematic gait converts a walk-to to (the remaining way over 0.5 s of
+/// full speed, 0.0952 m/s, until within 2 mm), as before: the steps planned for the 0.8 s
+/// preview carry it past the goal.
+#[test]
+fn a_fine_positioning_step_ends_at_its_goal() {
+    let converted = std::env::var("WALK_BREAK").as_deref() == Ok("walk_to");
+    for goal in [(0.06, 0.0), (0.03, -0.03), (-0.045, 0.0)] {
+        let mut r = rig(3);
+        let mut rem = [goal.0, goal.1];
+        if !converted {
+            r.walker.walk_to(goal.0, goal.1, 0.0).unwrap();
+            assert!(r.walker.walking(), "a walk-to under way is walking");
+        }
+        for k in 0.. {
+            assert!(k < 800, "{goal:?}: the walk-to does not end");
+            let c = if converted && (rem[0].abs() > 0.002 || rem[1].abs() > 0.002) {
+                let c = [(rem[0] / 0.0476).clamp(-1.0, 1.0), (rem[1] / 0.025).clamp(-1.0, 1.0)];
+                rem = [rem[0] - c[0] * 0.000952, rem[1] - c[1] * 0.0005];
+                WalkCommand::new(c[0], c[1], 0.0)
+            } else {
+                WalkCommand::default()
+            };
+            r.cycle(c);
+            if !r.walker.walking() && k > 10 {
+                break;
+            }
+        }
+        for _ in 0..50 {
+            r.cycle(WalkCommand::default());
+        }
+        let (x, y, _) = r.moved();
+        eprintln!("walk-to {goal:?}: walked ({x:.4}, {y:.4})");
+        assert!((x - goal.0).hypot(y - goal.1) < 0.01, "{goal:?}: walked ({x:.3}, {y:.3})");
+    }
 }

@@ -156,8 +156,13 @@ impl WalkState {
 }
 
 /// Fine positioning looks once no step is running, on a frame captured after the settle time.
+/// "No step" includes the walk's own: the walk that ended before fine positioning, and any
+/// corrective step, report `moving` until their last step is down (on the rigid-body robot
+/// the walking engine's planned steps outlast the command by its 0.8 s preview), and a look
+/// taken while the feet still step measures the cube from a moving robot.
 fn fine_look_due(core: &Core, now: f64, sensed: &SensedState, frame: Option<&FrameInfo>) -> bool {
     !core.is_waiting(now, sensed)
+        && !sensed.moving
         && core.is_new(frame)
         && frame.is_some_and(|f| f.timestamp >= core.wait.until)
 }
@@ -196,7 +201,7 @@ impl FineState {
         out: &mut CycleOutputs,
     ) -> Option<Next> {
         let (now, sensed) = (ctx.time, &ctx.sensed);
-        if core.waiting(now, sensed) {
+        if core.waiting(now, sensed) || sensed.moving {
             return None;
         }
         let frame = core.new_frame(ctx)?;

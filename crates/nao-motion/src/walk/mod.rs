@@ -226,6 +226,8 @@ pub struct WalkEngine {
     axes: [CartAxis; 2],
     tick: u64,
     work: u32,
+    /// The walk-to under way: the body pose to reach, in the walk's frame.
+    goal: Option<Pose2>,
 }
 
 impl WalkEngine {
@@ -241,7 +243,35 @@ impl WalkEngine {
             axes: [CartAxis::at_rest(0.0), CartAxis::at_rest(0.0)],
             tick: 0,
             work: 0,
+            goal: None,
         })
+    }
+
+    /// Walks to `goal` (x, y m, θ rad), relative to the body pose where the steps already
+    /// planned end (standing: the feet's midpoint and mean yaw), as ALMotion's `moveTo`: the
+    /// footsteps are planned from the remaining way, each at most the largest step
+    /// ([`planner::walk_to_command`]), so they add up to the goal however long the preview's
+    /// latency makes the walk (a velocity command converted from the distance would keep
+    /// walking for the 0.8 s of steps already planned when it stops). While a walk-to is under
+    /// way the velocity command is ignored; it ends when the plan reaches the goal (then the
+    /// closing step and the final double support follow) or [`WalkEngine::cancel_walk_to`].
+    /// A non-finite goal is refused (nothing changes).
+    pub fn walk_to(&mut self, goal: Pose2) -> Result<(), WalkError> {
+        if !(goal.x.is_finite() && goal.y.is_finite() && goal.theta.is_finite()) {
+            return Err(WalkError::InvalidParameter("walk_to goal"));
+        }
+        self.goal = Some(self.plan.end_body().compose(&goal));
+        Ok(())
+    }
+
+    /// Ends the walk-to under way (the velocity command drives the walk again).
+    pub fn cancel_walk_to(&mut self) {
+        self.goal = None;
+    }
+
+    /// Whether a walk-to is under way (its steps not all planned yet).
+    pub fn walking_to(&self) -> bool {
+        self.goal.is_some()
     }
 
     /// The parameters.
@@ -312,7 +342,16 @@ impl WalkEngine {
         let now = self.time(self.tick);
         let mut work = self.plan.drop_finished(now);
         let horizon = now + (PREVIEW_SAMPLES as f64 + 1.0) * CYCLE_TIME;
-        work += self.plan.extend(&p.steps, &command, stop, now, horizon);
+        match self.goal {
+            Some(goal) => {
+                let (added, reached) = self.plan.extend_to(&p.steps, &goal, now, horizon);
+                work += added;
+                if reached {
+                    self.goal = None;
+                }
+            }
+            None => work += self.plan.extend(&p.steps, &command, stop, now, horizon),
+        }
         // the preview: references p_ref(k + j), j = 0..=N, for both axes at once
         let mut refs = [[0.0; 2]; PREVIEW_SAMPLES + 1];
         let mut hint = 0;

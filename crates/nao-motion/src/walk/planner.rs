@@ -212,33 +212,69 @@ impl Plan {
     pub fn extend(&mut self, p: &StepParams, command: &WalkCommand, stop: bool, now: f64, until: f64) -> u32 {
         let mut added = 0;
         while self.len < PLAN_CAPACITY && self.end(now) < until {
-            let t0 = self.end(now);
-            let kind = self.last().map(|s| s.kind);
-            let step = match (kind, stop) {
-                (None | Some(StepKind::Final), true) => break,
-                (None | Some(StepKind::Final), false) => {
-                    self.next_swing = first_swing(command);
-                    self.body = {
-                        let m = self.midpoint();
-                        Pose2::new(m[0], m[1], (self.left.theta + self.right.theta) / 2.0)
-                    };
-                    let from = self.midpoint();
-                    // a walk from standing starts at the far end of the preview window, so the
-                    // controller sees it coming and moves the CoM smoothly from rest
-                    self.regular(p, command, t0.max(until), p.start_stop_double_support, Some(from))
-                }
-                (Some(StepKind::Regular | StepKind::Close), false) => {
-                    self.regular(p, command, t0, p.step_period * p.double_support_ratio, None)
-                }
-                (Some(StepKind::Regular), true) => self.close(p, t0),
-                (Some(StepKind::Close), true) => self.final_double_support(p, t0),
-            };
-            if !self.push(step) {
+            if !self.push_next(p, command, stop, now, until) {
                 break;
             }
             added += 1;
         }
         added
+    }
+
+    /// The body pose the plan ends at: the last regular step's body, or the feet's midpoint
+    /// (mean yaw) once the plan is empty or closes with its final double support.
+    pub fn end_body(&self) -> Pose2 {
+        match self.last().map(|s| s.kind) {
+            Some(StepKind::Regular) => self.body,
+            _ => {
+                let m = self.midpoint();
+                Pose2::new(m[0], m[1], (self.left.theta + self.right.theta) / 2.0)
+            }
+        }
+    }
+
+    /// Appends steps that carry the body to `goal` (a pose in the walk's frame) until the plan
+    /// reaches `until` (or is full): each new step's command is the remaining way in the body's
+    /// frame over the largest step ([`walk_to_command`]), so the steps add up to the goal
+    /// whatever the time the plan takes. Returns the steps appended and whether the goal is
+    /// reached (the remaining way within [`WALK_TO_TOLERANCE`]; the closing steps follow).
+    pub fn extend_to(&mut self, p: &StepParams, goal: &Pose2, now: f64, until: f64) -> (u32, bool) {
+        let mut added = 0;
+        loop {
+            let (command, reached) = walk_to_command(p, &self.end_body().inverse().compose(goal));
+            if self.len >= PLAN_CAPACITY || self.end(now) >= until || reached {
+                return (added + self.extend(p, &command, reached, now, until), reached);
+            }
+            if !self.push_next(p, &command, false, now, until) {
+                return (added, false);
+            }
+            added += 1;
+        }
+    }
+
+    /// Appends the next step for `command` (see [`Plan::extend`]); false if none was added.
+    fn push_next(&mut self, p: &StepParams, command: &WalkCommand, stop: bool, now: f64, until: f64) -> bool {
+        let t0 = self.end(now);
+        let kind = self.last().map(|s| s.kind);
+        let step = match (kind, stop) {
+            (None | Some(StepKind::Final), true) => return false,
+            (None | Some(StepKind::Final), false) => {
+                self.next_swing = first_swing(command);
+                self.body = {
+                    let m = self.midpoint();
+                    Pose2::new(m[0], m[1], (self.left.theta + self.right.theta) / 2.0)
+                };
+                let from = self.midpoint();
+                // a walk from standing starts at the far end of the preview window, so the
+                // controller sees it coming and moves the CoM smoothly from rest
+                self.regular(p, command, t0.max(until), p.start_stop_double_support, Some(from))
+            }
+            (Some(StepKind::Regular | StepKind::Close), false) => {
+                self.regular(p, command, t0, p.step_period * p.double_support_ratio, None)
+            }
+            (Some(StepKind::Regular), true) => self.close(p, t0),
+            (Some(StepKind::Close), true) => self.final_double_support(p, t0),
+        };
+        self.push(step)
     }
 
     fn zmp_point(&self, p: &StepParams, side: LegSide) -> [f64; 2] {
@@ -334,6 +370,29 @@ impl Plan {
             right_to: self.right,
         }
     }
+}
+
+/// A walk-to is reached when the remaining way is below this in x and y (m) and in yaw (rad)
+/// (ours: 2 mm and 0.01 rad, a tenth of a step's resolution at the V3.3's smallest steps).
+pub const WALK_TO_TOLERANCE: [f64; 3] = [0.002, 0.002, 0.01];
+
+/// The command for the next step towards `rel` (the remaining way in the body's frame): each
+/// component the way over the largest step (MaxStepX, the sideways opening MaxStepY − the
+/// separation, MaxStepTheta), clamped to [−1, 1]; and whether the way is within
+/// [`WALK_TO_TOLERANCE`] (then the command is zero).
+pub fn walk_to_command(p: &StepParams, rel: &Pose2) -> (WalkCommand, bool) {
+    let t = WALK_TO_TOLERANCE;
+    let theta = super::types::wrap_angle(rel.theta);
+    if rel.x.abs() < t[0] && rel.y.abs() < t[1] && theta.abs() < t[2] {
+        return (WalkCommand::default(), true);
+    }
+    let c = |v: f64, max: f64| (v / max).clamp(-1.0, 1.0);
+    let command = WalkCommand::new(
+        c(rel.x, p.max_step_x),
+        c(rel.y, p.max_step_y - p.foot_separation),
+        c(theta, p.max_step_theta),
+    );
+    (command, false)
 }
 
 /// The first swing leg of a walk: the side of the sideways motion, else of the turn, else left.

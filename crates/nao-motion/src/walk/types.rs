@@ -58,6 +58,10 @@ pub(crate) fn sin(x: f64) -> f64 {
 pub(crate) fn cos(x: f64) -> f64 {
     nalgebra::ComplexField::cos(x)
 }
+/// `a` wrapped to (−π, π].
+pub(crate) fn wrap_angle(a: f64) -> f64 {
+    nalgebra::RealField::atan2(sin(a), cos(a))
+}
 
 /// The sole's outline in its own frame for the **left** foot, m (NAO_FACTS §5, \[CLIP\]: x
 /// −47..+110 mm, y −38..+50 mm, the outer side +y); the right foot is its mirror.

@@ -150,6 +150,10 @@ pub struct Walker {
     initial: JointAngles,
     base: JointAngles,
     cycles: u64,
+    /// A walk-to asked for before the settling blend ended, handed to the engine after it.
+    pending_goal: Option<Pose2>,
+    /// Whether the engine stepped at the last cycle.
+    walking: bool,
 }
 
 impl Walker {
@@ -193,7 +197,37 @@ impl Walker {
             base: initial.clone(),
             initial,
             cycles: 0,
+            pending_goal: None,
+            walking: false,
         })
+    }
+
+    /// Walks to `(dx, dy, dθ)` (m, m, rad) relative to where the planned steps end (standing:
+    /// the Nao frame) with the engine's footstep-exact walk-to
+    /// ([`WalkEngine::walk_to`], ALMotion's `moveTo`), from the first cycle after the settling
+    /// blend. While it runs the velocity command is ignored.
+    pub fn walk_to(&mut self, dx: f64, dy: f64, dtheta: f64) -> Result<(), WalkerError> {
+        let goal = Pose2::new(dx, dy, dtheta);
+        if self.settled() {
+            self.engine.walk_to(goal)?;
+        } else if dx.is_finite() && dy.is_finite() && dtheta.is_finite() {
+            self.pending_goal = Some(goal);
+        } else {
+            return Err(WalkError::InvalidParameter("walk_to goal").into());
+        }
+        Ok(())
+    }
+
+    /// Ends a walk-to under way (the steps already planned are still walked).
+    pub fn cancel_walk_to(&mut self) {
+        self.pending_goal = None;
+        self.engine.cancel_walk_to();
+    }
+
+    /// Whether the walk goes on: a walk-to not yet all planned, or steps still planned (the
+    /// closing step and double support after a stop included: ALMotion's `moveIsActive`).
+    pub fn walking(&self) -> bool {
+        self.walking || self.pending_goal.is_some() || self.engine.walking_to()
     }
 
     /// The parameters.
@@ -249,6 +283,9 @@ impl Walker {
         command: WalkCommand,
     ) -> Result<WalkerOutput, WalkerError> {
         let settled = self.settled();
+        if let (true, Some(goal)) = (settled, self.pending_goal.take()) {
+            self.engine.walk_to(goal)?;
+        }
         let s = nao.sensors();
         let measured_zmp = self.measured_zmp(nao);
         let input = WalkInput {
@@ -302,6 +339,7 @@ impl Walker {
         }
         nao.cycle(world)?;
         self.cycles += 1;
+        self.walking = out.walking;
         Ok(WalkerOutput {
             targets,
             walking: out.walking,

@@ -43,6 +43,19 @@ pub trait Body: Send {
     /// `standing`: the robot stands on its feet with no recorded motion playing (a walking
     /// engine holds the legs then).
     fn walk(&mut self, step: Option<&WalkStep>, legs: Option<JointAngles>, standing: bool);
+    /// Walks to `goal` (x, y m, θ rad, in the Nao frame) with the body's own walking engine,
+    /// footstep-exact (ALMotion's `moveTo`); `false` when the body has none (the kinematic
+    /// body: the world's gait converts the goal to a velocity instead).
+    fn walk_to(&mut self, goal: [f64; 3]) -> bool {
+        let _ = goal;
+        false
+    }
+    /// True while the body's own walking engine still steps (its planned steps, a walk-to
+    /// under way or the closing step after a stop: ALMotion's `moveIsActive`); the kinematic
+    /// body has none (`false`).
+    fn legs_walking(&self) -> bool {
+        false
+    }
     /// Moves the Nao frame on the floor by (x, y in the Nao frame, m) — a displacement the
     /// motion layer's idealisation asks for (a rigid-body robot ignores it).
     fn displace(&mut self, slip: [f64; 2]);

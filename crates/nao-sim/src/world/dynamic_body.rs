@@ -24,8 +24,10 @@
 //! ([`Body::fallen_truth`]: the same rules on the torso's true tilt, for the experiment's
 //! statistics). They differ only by the board's errors, noise and fusion lag.
 //!
-//! What it does not do yet (the documented gaps of `--physics dynamic`): a small walk-to is
-//! walked at its converted velocity (no footstep-exact walk-to), and standing up from the
+//! A walk-to (fine positioning's steps) is the walking engine's footstep-exact walk-to
+//! ([`Walker::walk_to`]), and the robot reports itself moving until the engine's last planned
+//! step is down ([`Body::legs_walking`]). What it does not do yet (the documented gaps of
+//! `--physics dynamic`): standing up from the
 //! kneeling bow falls (see `crates/nao-sim/src/dynamic/motion/mod.rs`). A cube is grasped
 //! only by contact: the hand motor closes the compliant fingers against the thumb
 //! (`crates/nao-sim/src/dynamic/hand.rs`); nothing is carried kinematically. The motors heat
@@ -215,7 +217,11 @@ impl Body for DynamicBody {
         self.walking = standing && self.walker.is_some();
         match (standing, self.off_feet.is_some()) {
             (false, false) if !self.fallen() => {
-                // a recorded motion starts: capture the Nao frame, the bow's tilt is no fall
+                // a recorded motion starts: capture the Nao frame, the bow's tilt is no fall;
+                // the motion owns the legs now, so a walk-to under way ends
+                if let Some(w) = self.walker.as_mut() {
+                    w.cancel_walk_to();
+                }
                 self.off_feet = Some(self.soles_frame());
                 self.nao.set_fall_manager(false);
             }
@@ -238,6 +244,16 @@ impl Body for DynamicBody {
         } else {
             self.tilted_cycles = 0;
         }
+    }
+    fn walk_to(&mut self, goal: [f64; 3]) -> bool {
+        let Some(w) = self.walker.as_mut() else { return false };
+        if let Err(e) = w.walk_to(goal[0], goal[1], goal[2]) {
+            self.error = Some(e.to_string());
+        }
+        true
+    }
+    fn legs_walking(&self) -> bool {
+        self.walking && self.walker.as_ref().is_some_and(Walker::walking)
     }
     fn displace(&mut self, _slip: [f64; 2]) {
         // the physics moves the robot: nothing is displaced by decree

@@ -210,6 +210,7 @@ impl Robot for World {
             nao_from_torso: typed::<Torso, Nao>(nao_from_torso),
             moving: self.motions.playing()
                 || self.gait.walking_to()
+                || self.body.legs_walking()
                 || self.arm_moving()
                 || self.hand_path.is_some(),
             fallen: self.fall_detected(),
@@ -224,7 +225,7 @@ impl Robot for World {
         self.gait.set_velocity(vx, vy, vtheta);
     }
     fn walk_to(&mut self, dx: f64, dy: f64, dtheta: f64) {
-        if self.motions.posture() == Posture::Standing {
+        if self.motions.posture() == Posture::Standing && !self.body.walk_to([dx, dy, dtheta]) {
             self.gait.walk_to([dx, dy, dtheta], self.t);
         }
     }
