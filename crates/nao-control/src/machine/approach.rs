@@ -416,6 +416,28 @@ mod tests {
         assert_eq!(lost(&m), 2);
     }
 
+    /// While the robot reports moving (the walk's last planned steps after its stop, or a
+    /// corrective step's), fine positioning asks for no look and does nothing; once the robot
+    /// stands still it looks at the next frame and steps towards `p_o`.
+    #[test]
+    fn fine_positioning_waits_while_the_robot_still_walks() {
+        let mut m = machine_in(State::FinePosition(FineState::new()), 0.0);
+        let mut sensed = standing(0.0, 0.5);
+        sensed.moving = true;
+        let blob = blob_at(160.0, 80.0, 900);
+        let frame = |t: f64, sequence| Some(FrameInfo { timestamp: t, sequence });
+        assert_eq!(m.vision_request(0.5, &sensed, frame(0.5, 1).as_ref()), VisionRequest::None);
+        let out = step_with_laws(&mut m, inputs(0.5, sensed, 1, Vision::Tracked(Some(blob))));
+        assert!(out.commands.is_empty() && out.transition.is_none(), "{out:?}");
+        sensed.moving = false;
+        assert_eq!(m.vision_request(0.6, &sensed, frame(0.6, 2).as_ref()), VisionRequest::Track);
+        let out = step_with_laws(&mut m, inputs(0.6, sensed, 2, Vision::Tracked(Some(blob))));
+        assert!(
+            matches!(out.commands.get(0), Some(Command::WalkTo { .. })),
+            "still: a corrective step, {out:?}"
+        );
+    }
+
     #[test]
     fn a_floor_intersection_failure_is_an_event_and_nothing_this_cycle() {
         let mut m = machine_in(State::FinePosition(FineState::new()), 0.0);
