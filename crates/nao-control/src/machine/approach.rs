@@ -156,8 +156,13 @@ impl WalkState {
 }
 
 /// Fine positioning looks once no step is running, on a frame captured after the settle time.
+/// "No step" includes the walk's own: the walk that ended before fine positioning, and any
+/// corrective step, report `moving` until their last step is down (on the rigid-body robot
+/// the walking engine's planned steps outlast the command by its 0.8 s preview), and a look
+/// taken while the feet still step measures the cube from a moving robot.
 fn fine_look_due(core: &Core, now: f64, sensed: &SensedState, frame: Option<&FrameInfo>) -> bool {
     !core.is_waiting(now, sensed)
+        && !sensed.moving
         && core.is_new(frame)
         && frame.is_some_and(|f| f.timestamp >= core.wait.until)
 }
@@ -196,7 +201,7 @@ impl FineState {
         out: &mut CycleOutputs,
     ) -> Option<Next> {
         let (now, sensed) = (ctx.time, &ctx.sensed);
-        if core.waiting(now, sensed) {
+        if core.waiting(now, sensed) || sensed.moving {
             return None;
         }
         let frame = core.new_frame(ctx)?;
@@ -409,6 +414,28 @@ mod tests {
         assert_eq!(m.vision_request(1.1, &sensed, sensed_frame(1.07, 10).as_ref()), VisionRequest::Track);
         m.step(&at(1.07, 10));
         assert_eq!(lost(&m), 2);
+    }
+
+    /// While the robot reports moving (the walk's last planned steps after its stop, or a
+    /// corrective step's), fine positioning asks for no look and does nothing; once the robot
+    /// stands still it looks at the next frame and steps towards `p_o`.
+    #[test]
+    fn fine_positioning_waits_while_the_robot_still_walks() {
+        let mut m = machine_in(State::FinePosition(FineState::new()), 0.0);
+        let mut sensed = standing(0.0, 0.5);
+        sensed.moving = true;
+        let blob = blob_at(160.0, 80.0, 900);
+        let frame = |t: f64, sequence| Some(FrameInfo { timestamp: t, sequence });
+        assert_eq!(m.vision_request(0.5, &sensed, frame(0.5, 1).as_ref()), VisionRequest::None);
+        let out = step_with_laws(&mut m, inputs(0.5, sensed, 1, Vision::Tracked(Some(blob))));
+        assert!(out.commands.is_empty() && out.transition.is_none(), "{out:?}");
+        sensed.moving = false;
+        assert_eq!(m.vision_request(0.6, &sensed, frame(0.6, 2).as_ref()), VisionRequest::Track);
+        let out = step_with_laws(&mut m, inputs(0.6, sensed, 2, Vision::Tracked(Some(blob))));
+        assert!(
+            matches!(out.commands.get(0), Some(Command::WalkTo { .. })),
+            "still: a corrective step, {out:?}"
+        );
     }
 
     #[test]
