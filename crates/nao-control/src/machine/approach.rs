@@ -50,14 +50,26 @@ impl Core {
         (!too_big).then_some(b)
     }
 
-    /// The laws task's outputs for `blob` (head tracking, eq. 4.1, and the walk velocity, eq.
-    /// 4.2–4.3), if the task ran on it; a failure of eq. 4.1 is reported (the head holds).
-    fn laws_for(&self, blob: &Blob, ctx: &CycleInputs, out: &mut CycleOutputs) -> Option<LawOutputs> {
-        let laws = ctx.laws.filter(|l| l.blob_center == blob.center)?;
-        if let Some(e) = laws.head_error {
+    /// This cycle's plausible tracked blob and the laws task's outputs for it (head tracking,
+    /// eq. 4.1, and the walk velocity, eq. 4.2–4.3), if the task ran on it. The laws task runs
+    /// only on a plausible blob ([`Core::run_laws`]), so its outputs for the tracked blob are
+    /// its verdict and the check is not made again; without them (no blob, an implausible
+    /// one, the task dropped) the blob is checked here.
+    fn tracked(&self, ctx: &CycleInputs) -> Option<(Blob, Option<LawOutputs>)> {
+        if let (Vision::Tracked(Some(b)), Some(laws)) = (ctx.vision, ctx.laws) {
+            if laws.blob_center == b.center {
+                return Some((b, Some(laws)));
+            }
+        }
+        self.plausible(&ctx.vision).map(|b| (b, None))
+    }
+
+    /// `laws`, with a failure of eq. 4.1 reported (the head holds).
+    fn report_laws(laws: Option<LawOutputs>, out: &mut CycleOutputs) -> Option<LawOutputs> {
+        if let Some(e) = laws?.head_error {
             out.error(ControlError::HeadControl(e));
         }
-        Some(laws)
+        laws
     }
 
     /// The laws task on this cycle's vision: the head and walk laws for the plausible tracked
@@ -135,14 +147,14 @@ impl WalkState {
         out: &mut CycleOutputs,
     ) -> Option<Next> {
         core.new_frame(ctx)?;
-        let Some(blob) = core.plausible(&ctx.vision) else {
+        let Some((blob, laws)) = core.tracked(ctx) else {
             self.cube_in_nao = None;
             out.stop_walking();
             return core.lost_walking(&mut self.lost_frames);
         };
         self.lost_frames = 0;
         self.cube_in_nao = core.object_in_nao(&blob, &ctx.sensed).ok();
-        let laws = core.laws_for(&blob, ctx, out)?;
+        let laws = Core::report_laws(laws, out)?;
         let (yaw, pitch) = laws.head;
         out.command(Command::SetHead { yaw, pitch });
         let (vx, vt) = laws.walk;
@@ -203,13 +215,13 @@ impl FineState {
         if frame.timestamp < core.wait.until {
             return None;
         }
-        let Some(blob) = core.plausible(&ctx.vision) else {
+        let Some((blob, laws)) = core.tracked(ctx) else {
             return core.lost_walking(&mut self.lost_frames);
         };
         self.lost_frames = 0;
         // Keep the cube in view; measure only once the head has settled on it: at a joint
         // limit the remaining change is zero.
-        let laws = core.laws_for(&blob, ctx, out)?;
+        let laws = Core::report_laws(laws, out)?;
         let (yaw, pitch) = laws.head;
         if libm::hypot(yaw - sensed.head_yaw, pitch - sensed.head_pitch) > HEAD_SETTLED {
             out.command(Command::SetHead { yaw, pitch });
@@ -313,6 +325,30 @@ mod tests {
         let s = machine_in(State::Search(SearchState::new()), 0.0);
         assert_eq!(s.run_laws(&Vision::Tracked(Some(blob)), &sensed), None);
         assert_eq!(m.run_laws(&Vision::Tracked(None), &sensed), None);
+    }
+
+    /// The plausibility of the tracked blob is decided once a frame: the laws task's outputs
+    /// for the tracked blob are its verdict (the step does not check again), and without them
+    /// the step checks. Here a blob covering half the image (implausible) is acted on only
+    /// when outputs for it are given, which the laws task itself never gives.
+    #[test]
+    fn the_laws_tasks_outputs_are_the_plausibility_verdict() {
+        let sensed = standing(0.0, 0.4);
+        let big = blob_at(160.0, 120.0, IMAGE_PIXELS / 2);
+        let mut m = machine_in(State::Walk(WalkState::new()), 0.0);
+        assert_eq!(m.run_laws(&Vision::Tracked(Some(big)), &sensed), None, "the laws task rejects it");
+        let out = m.step(&inputs(0.1, sensed, 1, Vision::Tracked(Some(big))));
+        assert!(!out.commands.iter().any(|c| matches!(c, Command::SetHead { .. })), "{out:?}");
+        let State::Walk(w) = m.current() else { panic!() };
+        assert_eq!(w.lost_frames(), 1, "checked by the step without the laws' outputs");
+        let good = blob_at(200.0, 100.0, 900);
+        let laws = m.run_laws(&Vision::Tracked(Some(good)), &sensed).expect("a plausible blob");
+        let mut i = inputs(0.2, sensed, 2, Vision::Tracked(Some(big)));
+        i.laws = Some(LawOutputs { blob_center: big.center, ..laws });
+        let out = m.step(&i);
+        assert!(out.commands.iter().any(|c| matches!(c, Command::SetHead { .. })), "{out:?}");
+        let State::Walk(w) = m.current() else { panic!() };
+        assert_eq!(w.lost_frames(), 0, "the laws' outputs for it are the verdict");
     }
 
     /// `lost_frames` walk frames without the cube: the machine searches again (once, with the
