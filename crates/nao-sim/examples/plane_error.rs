@@ -9,6 +9,8 @@
 //! (defaults: kinematic, 50 robots, seed 1). The cameras' calibration and mounting do not
 //! enter these two errors (the floor comes from the legs or the inertial board, the thumb from
 //! the arm's forward kinematics) and are left out.
+mod common;
+
 use nalgebra::Vector3;
 use nao_sim::trial::{bowed_estimate_errors, estimate_errors};
 use nao_sim::world::{Cube, PhysicsMode, SimParams, VariationParams, World};
@@ -35,14 +37,9 @@ fn quiet(mut sim: SimParams) -> SimParams {
 
 fn main() {
     let args: Vec<String> = std::env::args().collect();
-    let physics = match args.get(1).map(String::as_str) {
-        Some("dynamic") => PhysicsMode::Dynamic,
-        _ => PhysicsMode::Kinematic,
-    };
-    let robots: u64 = args.get(2).and_then(|s| s.parse().ok()).unwrap_or(50);
-    let first: u64 = args.get(3).and_then(|s| s.parse().ok()).unwrap_or(1);
-    let mut base = SimParams { physics, ..Default::default() };
-    base.camera.render_frames = false;
+    let robots_args = common::Robots::from_args(&args, 50);
+    let common::Robots { physics, robots, first } = robots_args;
+    let base = robots_args.sim_params();
     let d = base.clone();
     let only = |f: &dyn Fn(&mut SimParams)| {
         let mut s = quiet(base.clone());

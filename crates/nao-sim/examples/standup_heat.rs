@@ -3,10 +3,12 @@
 //! (°C) and, while a recorded motion plays, the torso's tilt every 0.1 s, so a fall can be placed
 //! in its motion and keyframe. `standup_heat torques` and `standup_heat elbow YAW...`: see
 //! their functions.
+mod common;
+
 use nalgebra::Vector3;
-use nao_control::{ControlParams, PickUp, Transition};
-use nao_sim::trial::{run_trial_in, world_of, Observer, RobotKind, TrialSetup};
-use nao_sim::world::{PhysicsMode, SimParams, World};
+use nao_control::{PickUp, Transition};
+use nao_sim::trial::{run_trial_in, Observer};
+use nao_sim::world::World;
 
 struct Heat {
     last: f64,
@@ -205,15 +207,7 @@ fn main() {
         torque_stats();
         return;
     }
-    let seed: u64 = std::env::args().nth(1).and_then(|s| s.parse().ok()).unwrap_or(1);
-    let params = std::env::args()
-        .nth(2)
-        .map(|p| ControlParams::load(std::path::Path::new(&p)).expect("parameters"))
-        .unwrap_or_default();
-    let setup = TrialSetup::random(seed, RobotKind::Nominal);
-    let mut sim = SimParams { physics: PhysicsMode::Dynamic, ..SimParams::default() };
-    sim.camera.render_frames = true;
-    let mut w = world_of(&setup, &sim).unwrap();
+    let (setup, params, mut w) = common::dynamic_trial_from_args(1);
     let r = run_trial_in(&mut w, &params, Some(&mut Heat { last: 0.0, state_since: 0.0 }), setup.time_limit);
     println!("end {:.1} s: {}", w.time(), hottest(&w, 8));
     println!("success {} reason {:?} attempts {}", r.success, r.failure_reason, r.attempts);

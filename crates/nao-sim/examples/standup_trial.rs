@@ -1,9 +1,11 @@
 //! Traces a closed-loop trial in `--physics dynamic` through the bow, sit-up and stand-up:
 //! `standup_trial SEED [PARAMS]` prints every 0.1 s from BowDown on the state, the torso's true
 //! tilt and position, the cube, and whether the World reports a fall.
+mod common;
+
 use nalgebra::Vector3;
-use nao_control::{ControlParams, PickUp, Transition};
-use nao_sim::trial::{run_trial_in, world_of, Observer, RobotKind, TrialSetup};
+use nao_control::{PickUp, Transition};
+use nao_sim::trial::{run_trial_in, Observer};
 use nao_sim::world::{PhysicsMode, SimParams, World};
 
 struct Trace(f64, bool);
@@ -43,8 +45,7 @@ impl Observer for Trace {
 /// cube at p_o), to see whether sitting up and standing up touch it.
 fn world_sequence(seed: u64, grasp: bool) {
     use nao_control::robot::{Motion, Robot};
-    use nao_geom::frames;
-    use nao_sim::dynamic::motion::{MOTION_PLANE, P_O};
+    use nao_sim::dynamic::motion::P_O;
     let mut p = SimParams { physics: PhysicsMode::Dynamic, ..SimParams::default() };
     p.camera.render_frames = false;
     let cube = nao_sim::world::Cube {
@@ -116,13 +117,7 @@ fn world_sequence(seed: u64, grasp: bool) {
         );
         return;
     } else {
-        let s = w.sensed();
-        w.move_hand_to(
-            s.torso_from_right_leg * frames::Point3::<frames::RightLeg>::new(0.27, -0.01, MOTION_PLANE),
-        );
-        w.step(1.5);
-        w.lift_support_arm(0.025);
-        w.step(1.5);
+        common::kneel::grasp_and_lift(&mut w);
     }
     println!("before sitting up the cube is {:.1} mm from p_o", moved(&w));
     println!("grasping: tilt {:.3}", tilt(&w));
@@ -148,15 +143,7 @@ fn main() {
         world_sequence(std::env::args().nth(2).and_then(|s| s.parse().ok()).unwrap_or(3), !still);
         return;
     }
-    let seed: u64 = std::env::args().nth(1).and_then(|s| s.parse().ok()).unwrap_or(5);
-    let params = std::env::args()
-        .nth(2)
-        .map(|p| ControlParams::load(std::path::Path::new(&p)).expect("parameters"))
-        .unwrap_or_default();
-    let setup = TrialSetup::random(seed, RobotKind::Nominal);
-    let mut sim = SimParams { physics: PhysicsMode::Dynamic, ..SimParams::default() };
-    sim.camera.render_frames = true;
-    let mut w = world_of(&setup, &sim).unwrap();
+    let (setup, params, mut w) = common::dynamic_trial_from_args(5);
     let r = run_trial_in(&mut w, &params, Some(&mut Trace(0.0, false)), setup.time_limit);
     println!("success {} reason {:?}", r.success, r.failure_reason);
 }

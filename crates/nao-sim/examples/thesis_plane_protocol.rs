@@ -13,10 +13,12 @@
 //! points are not given; here the robot stands, `o` = 0.29 m (the thumb 4 cm below the torso
 //! origin), the points on a 2 × 3 grid 6 cm × 10 cm in front of the right shoulder; the 4th
 //! and 5th arguments change `o` and the near row's x, a 6th `nominal` draws no variation.
+mod common;
+
 use nalgebra::{Matrix3, Vector3};
 use nao_control::robot::Robot;
 use nao_geom::frames::{Point3, RightLeg};
-use nao_sim::world::{Cube, PhysicsMode, SimParams, World};
+use nao_sim::world::{Cube, World};
 
 /// Offset of the measured plane above the right sole, m.
 const OFFSET: f64 = 0.29;
@@ -26,14 +28,9 @@ const POINTS: [[f64; 2]; 6] =
 
 fn main() {
     let args: Vec<String> = std::env::args().collect();
-    let physics = match args.get(1).map(String::as_str) {
-        Some("dynamic") => PhysicsMode::Dynamic,
-        _ => PhysicsMode::Kinematic,
-    };
-    let robots: u64 = args.get(2).and_then(|s| s.parse().ok()).unwrap_or(20);
-    let first: u64 = args.get(3).and_then(|s| s.parse().ok()).unwrap_or(1);
-    let mut sim = SimParams { physics, ..Default::default() };
-    sim.camera.render_frames = false;
+    let robots_args = common::Robots::from_args(&args, 20);
+    let common::Robots { physics, robots, first } = robots_args;
+    let mut sim = robots_args.sim_params();
     // "nominal" as the 6th argument: the robot is its model (no variation)
     sim.variation.enabled = args.get(6).map(String::as_str) != Some("nominal");
     println!("{physics:?} world, {robots} robots from seed {first}: §3.2's six-point check, o = {OFFSET} m");

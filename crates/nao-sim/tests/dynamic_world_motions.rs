@@ -3,6 +3,8 @@
 //! support-arm lift) work while kneeling. Run in release:
 //! `cargo test --release -p nao-sim --test dynamic_world_motions`.
 
+mod common;
+
 use nalgebra::{Point3, Vector3};
 use nao_control::robot::{Motion, Robot};
 use nao_geom::frames;
@@ -196,13 +198,7 @@ fn seeded_world_robots_kneel_grasp_sit_up_and_stand_up() {
         let mut w = world(seed);
         w.step(1.5);
         play(&mut w, Motion::BowDown);
-        let s = w.sensed();
-        w.move_hand_to(
-            s.torso_from_right_leg * frames::Point3::<frames::RightLeg>::new(0.27, -0.01, MOTION_PLANE),
-        );
-        w.step(1.5);
-        w.lift_support_arm(0.025);
-        w.step(1.5);
+        common::kneel::grasp_and_lift(&mut w);
         let bowed_tilt = tilt(&w);
         play(&mut w, Motion::SitUp);
         w.step(0.5);

@@ -1,12 +1,13 @@
 //! Set-up shared by the experiment tests (`experiment.rs`, `experiment_sessions.rs`,
 //! `experiment_mcap.rs`): a fresh results folder, and a run of an experiment's trials into one
 //! that can be interrupted after some trials (as Ctrl-C does) and resumed; the dynamic robot's
-//! tests' set-up in [`dynamic`].
+//! tests' set-up in [`dynamic`], the scripted kneeling grasp in [`kneel`].
 
 // each test file compiles this module on its own and uses a part of it
 #![allow(dead_code)]
 
 pub mod dynamic;
+pub mod kneel;
 
 use nao_sim::experiment::{run_trials, ExperimentSpec, ResultsDir, Run};
 use nao_sim::trial::{RobotKind, TrialResult, TrialSetup};
