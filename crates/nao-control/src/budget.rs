@@ -37,7 +37,7 @@
 //!   and the misses of a 153.6 KB frame that streams through the 128 KB L2 (4 800 lines ×
 //!   ≈ 50 cycles ≈ 0.25 M cycles per pass, against ≈ 3.4 M counted cycles of a tracking pass).
 //!   The tables' misses are measured by the script's `--cache` run (callgrind's cache model
-//!   with the Geode's geometry; README "Performance"). It is a stated assumption, not a
+//!   with the Geode's geometry; docs/performance.md). It is a stated assumption, not a
 //!   measurement on a Geode.
 //!
 //! So one counted instruction is 4 Geode cycles; a declared budget is the measured cycles
