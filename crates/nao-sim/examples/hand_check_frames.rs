@@ -4,7 +4,8 @@
 //! check saw next to the truth (is the cube held): the largest blob's area in apparent cube
 //! faces and its centroid's distance from the thumb tip in cube edges (`[hand_check]`).
 //!
-//! `hand_check_frames <trial seed> <params.toml> <sim.toml> <out dir>`
+//! `hand_check_frames <trial seed | experiment seed:trial> <params.toml> <sim.toml> <out dir>
+//! [previous trial's end temperature, °C]`
 use nao_control::robot::Robot;
 use nao_control::{ControlParams, PickUp, StateKind, Transition};
 use nao_geom::camera::BOTTOM_CAMERA_V33;
@@ -111,12 +112,25 @@ impl Observer for Frames {
 
 fn main() {
     let a: Vec<String> = std::env::args().collect();
-    let seed: u64 = a.get(1).and_then(|s| s.parse().ok()).unwrap_or(1);
+    let arg = a.get(1).cloned().unwrap_or_else(|| "1".into());
     let params = a.get(2).map(|p| ControlParams::load(std::path::Path::new(p)).unwrap()).unwrap_or_default();
     let sim = a.get(3).map(|p| SimParams::load(std::path::Path::new(p)).unwrap()).unwrap_or_default();
     let out = std::path::PathBuf::from(a.get(4).cloned().unwrap_or_else(|| "/tmp".into()));
     std::fs::create_dir_all(&out).unwrap();
-    let setup = TrialSetup::random(seed, RobotKind::Nominal);
+    // `E:I`: trial I of experiment E under the thesis's protocol, optionally from the previous
+    // trial's end temperature (°C, the kinematic world's one temperature) as the 5th argument
+    let setup = match arg.split_once(':') {
+        Some((e, i)) => {
+            let prev = a.get(5).and_then(|t| t.parse().ok()).map(nao_sim::world::Temperatures::All);
+            nao_sim::protocol::Protocol::default().setup(
+                e.parse().unwrap(),
+                i.parse().unwrap(),
+                RobotKind::Nominal,
+                prev.as_ref(),
+            )
+        }
+        None => TrialSetup::random(arg.parse().unwrap_or(1), RobotKind::Nominal),
+    };
     let mut w = world_of(&setup, &sim).unwrap();
     let mut obs = Frames { out, last_attempt: 0, labeller: Box::new(Labeller::new()) };
     let r = run_trial_in(&mut w, &params, Some(&mut obs), setup.time_limit);
