@@ -34,7 +34,7 @@
 //!
 //!
 //! Known limits (measured): single support is not reached open-loop (the ignored probe in
-//! `tests/dynamic.rs` documents why: in double support the unloaded leg keeps pressing, and
+//! `tests/dynamic/` documents why: in double support the unloaded leg keeps pressing, and
 //! the stance foot tips onto its edge); rapier's motor is softer than kp under a sustained
 //! load (see [`DynamicParams::kp`]); the soles sink 1.9 mm into the floor with rapier's
 //! default contact softness (0.12 mm with 240 Hz static contacts, `dyn_probe` argument 12).

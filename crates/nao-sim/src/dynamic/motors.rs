@@ -16,7 +16,7 @@
 //! joint's limit is handed to rapier only while the joint is within [`LIMIT_MARGIN`] plus
 //! [`LIMIT_SPEED_STEPS`] steps of its current speed of a limit — farther away it cannot reach
 //! the limit within the step — and taken away again beyond that. The physics is the same
-//! (bit for bit in `tests/dynamic.rs`'s check), the rows to build and solve are fewer
+//! (bit for bit in `tests/dynamic/`'s check), the rows to build and solve are fewer
 //! (measured in the module documentation of [`super`]).
 //!
 //! Each motor also has a temperature ([`super::thermal`]): once per cycle it heats with the

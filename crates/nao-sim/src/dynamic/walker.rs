@@ -23,7 +23,7 @@
 //! nothing beyond the engine's defaults (0.5 s steps, a third in double support, 2 cm lift,
 //! torso 0.315 m, CoM offset (0, 0, −0.065) m) and the dynamic robot's defaults (2 ms, 8
 //! iterations, kp 200, kd 0.1, friction 0.7). Open-loop single support failed in the static
-//! probe of `tests/dynamic.rs` (the CoM held over one foot); here the preview-controlled CoM
+//! probe of `tests/dynamic/` (the CoM held over one foot); here the preview-controlled CoM
 //! swings laterally and its acceleration unloads the swing foot, so every step reaches single
 //! support without force feedback. The engine's gyro feedback is off (see
 //! [`WalkerParams::use_gyro`]: it spreads the heading and keeps the standing robot rocking);
