@@ -73,17 +73,20 @@ impl World {
     ) -> Result<Vec<f64>, crate::model::ModelError> {
         let seed = self.body.targets();
         let max = crate::dynamic::motion::dynamic_postures().arm.ik_step_max;
-        let jump = |sol: &[f64]| {
-            RIGHT_ARM
-                .iter()
-                .filter_map(|n| self.model.joint(n).ok())
-                .map(|k| (sol[k] - seed[k]).abs())
-                .fold(0.0, f64::max)
-        };
         match self.nominal.ik_right_thumb_oriented(target, Some(up), seed) {
-            Ok(sol) if jump(&sol) <= max => Ok(sol),
+            Ok(sol) if self.arm_jump(&sol, seed) <= max => Ok(sol),
             _ => self.nominal.ik_right_thumb(target, seed),
         }
+    }
+
+    /// The largest change of a right-arm joint from `seed` to `sol`, rad (a jump to another
+    /// branch of the arm's solutions when it exceeds `[arm] ik_step_max`).
+    fn arm_jump(&self, sol: &[f64], seed: &[f64]) -> f64 {
+        RIGHT_ARM
+            .iter()
+            .filter_map(|n| self.model.joint(n).ok())
+            .map(|k| (sol[k] - seed[k]).abs())
+            .fold(0.0, f64::max)
     }
 
     /// Sets the right arm's joint targets from `sol` (all joints).
@@ -149,12 +152,7 @@ impl World {
         let seed = self.body.targets();
         let max = crate::dynamic::motion::dynamic_postures().arm.ik_step_max;
         if let Ok(sol) = self.nominal.ik_right_thumb_oriented(roll.thumb, Some(z), seed) {
-            let jump = RIGHT_ARM
-                .iter()
-                .filter_map(|n| self.model.joint(n).ok())
-                .map(|k| (sol[k] - seed[k]).abs())
-                .fold(0.0, f64::max);
-            if jump <= max {
+            if self.arm_jump(&sol, seed) <= max {
                 self.set_right_arm(&sol);
             }
         }
