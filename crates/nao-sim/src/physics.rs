@@ -55,6 +55,8 @@ struct RobotColliders {
     links: Vec<(ColliderHandle, usize)>,
     /// The right hand's.
     hand: HandColliders,
+    /// What the hand touched over the last robot cycle, per cube collider.
+    grips: Vec<(ColliderHandle, Grip)>,
 }
 
 /// The physics of the room: rapier's world, the cubes and the robot's kinematic parts.
@@ -145,8 +147,18 @@ impl Physics {
     /// Registers a rigid-body robot's colliders (each with its model link, for
     /// [`Physics::links_touching`]) and its right hand's (for [`Physics::grip`]).
     pub fn set_robot(&mut self, colliders: &[ColliderHandle], links: &[usize], hand: HandColliders) {
-        self.robot =
-            RobotColliders { links: colliders.iter().copied().zip(links.iter().copied()).collect(), hand };
+        self.robot = RobotColliders {
+            links: colliders.iter().copied().zip(links.iter().copied()).collect(),
+            hand,
+            grips: Vec::new(),
+        };
+    }
+
+    /// Sets what the rigid-body robot's hand touched over its last cycle (its
+    /// [`crate::dynamic::hand::CycleGrips::grips`]), for [`Physics::grip`].
+    pub fn set_cycle_grips(&mut self, grips: &[(ColliderHandle, Grip)]) {
+        self.robot.grips.clear();
+        self.robot.grips.extend_from_slice(grips);
     }
 
     /// Adds a fixed box (a table, as in the thesis's first grasping set-up, §3.5) centred at
@@ -167,15 +179,19 @@ impl Physics {
         Some(self.world.insert(body, collider).1)
     }
 
-    /// What cube `i` touches after the last step: the right hand's thumb or palm, its
-    /// fingers, a fixed body, and the fingers' squeeze ([`crate::dynamic::hand::grip`]).
-    /// `None` without a rigid-body robot or for a cube that does not exist.
+    /// What cube `i` touched over the robot's last cycle: the right hand's thumb or palm, its
+    /// fingers, a fixed body, and the fingers' squeeze ([`crate::dynamic::hand::CycleGrips`],
+    /// set by [`Physics::set_cycle_grips`]; for a cube the hand did not touch in the cycle,
+    /// what touches it after the last step, [`grip`]). `None` without a rigid-body robot or for a cube
+    /// that does not exist.
     pub fn grip(&self, i: usize) -> Option<Grip> {
         if self.robot.hand.fingers.is_empty() {
             return None;
         }
         let (_, collider) = self.cubes.get(i)?;
-        Some(grip(&self.world, &self.robot.hand, *collider))
+        // a cube the hand did not touch in the cycle: what touches it after the last step
+        let g = self.robot.grips.iter().find(|(c, _)| c == collider).map(|(_, g)| *g);
+        Some(g.unwrap_or_else(|| grip(&self.world, &self.robot.hand, *collider)))
     }
 
     /// The first cube the rigid-body robot's right hand holds by contact ([`Grip::holds`]).

@@ -23,11 +23,20 @@
 //! - the fingers and thumb have their own friction ([`HandParams::friction`]); rapier averages
 //!   it with the cube's (`[cubes] friction`).
 //!
-//! **Held.** A cube is held when, in the last physics step, a finger collider *and* one of the
-//! wrist body's colliders (the thumb or the palm) pushed on it — it is squeezed between them —
-//! and no fixed body (the floor, a wall, a table) did: nothing but the hand carries it ([`grip`], [`Grip::holds`]). No volume test, no
-//! snapping: a cube is held only by friction and the squeeze, and can be missed, pushed away
-//! or slip out.
+//! **Held.** A cube is held when, over the robot's last 10 ms cycle, a finger collider *and*
+//! one of the wrist body's colliders (the thumb or the palm) pushed on it — it is squeezed
+//! between them — and no fixed body (the floor, a wall, a table) did: nothing but the hand
+//! carries it ([`CycleGrips`], [`Grip::holds`]). "Pushed" means a loaded contact in most of
+//! the cycle's physics steps; "a fixed body pushed" means in any of them; the squeeze is the
+//! fingers' mean normal force over the cycle (as the FSRs average their soles' forces over the
+//! cycle, [`super::sensors`]). The cycle, not the last physics step, because a cube squeezed
+//! between thumb and fingers is held by a statically indeterminate set of contacts: with few
+//! solver sweeps per step the projected Gauss–Seidel solver shares the load among them
+//! differently from one step to the next, and a contact carrying nothing in one 2 ms step
+//! carries the squeeze in the next; the cube does not move relative to the hand meanwhile.
+//! The cycle is also the time step at which the robot (and its truth) observes the world. No
+//! volume test, no snapping: a cube is held only by friction and the squeeze, and can be
+//! missed, pushed away or slip out. [`grip`] is the same rule for one physics step.
 //!
 //! **Foam.** The experiment's cubes are soft foam (thesis §1, §5), and the hand only holds
 //! the 5 cm cube because the foam gives: the cube's collider carries the foam's material and
@@ -213,7 +222,7 @@ pub struct HandColliders {
     pub fingers: Vec<ColliderHandle>,
 }
 
-/// What a cube touches after the last physics step.
+/// What a cube touches: in one physics step ([`grip`]) or over a robot cycle ([`CycleGrips`]).
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct Grip {
     /// A loaded contact with the thumb or the palm.
@@ -222,7 +231,8 @@ pub struct Grip {
     pub fingers: bool,
     /// A loaded contact with a fixed body (the floor, a wall, a table).
     pub supported: bool,
-    /// The fingers' normal force on the cube, N (the finger contacts' impulses over the step).
+    /// The fingers' normal force on the cube, N (the finger contacts' impulses over the step,
+    /// or their mean over the cycle).
     pub squeeze: f64,
 }
 
@@ -259,6 +269,96 @@ pub fn grip(world: &PhysicsWorld, hand: &HandColliders, cube: ColliderHandle) ->
         }
     }
     g
+}
+
+/// A cube's counts over the steps of the current cycle.
+#[derive(Clone, Copy, Debug)]
+struct GripCount {
+    cube: ColliderHandle,
+    wrist: usize,
+    fingers: usize,
+    supported: usize,
+    squeeze: f64,
+}
+
+/// The grips of the cubes the right hand touches, over the physics steps of one robot cycle
+/// (the rule in the module documentation): [`CycleGrips::after_step`] after every step,
+/// [`CycleGrips::end_cycle`] at the cycle's end, [`CycleGrips::grip`] for the last complete
+/// cycle. A cube counts from the step in which the hand first touches it (and in every
+/// cycle after one in which it was touched).
+#[derive(Clone, Debug, Default)]
+pub struct CycleGrips {
+    steps: usize,
+    counts: Vec<GripCount>,
+    last: Vec<(ColliderHandle, Grip)>,
+}
+
+impl CycleGrips {
+    /// After a physics step: every cube the hand touches (and every cube it touched in the
+    /// last cycle) adds this step's [`grip`] to the cycle's counts.
+    pub fn after_step(&mut self, world: &PhysicsWorld, hand: &HandColliders) {
+        self.steps += 1;
+        for &c in hand.wrist.iter().chain(&hand.fingers) {
+            for pair in world.contact_pairs_with(c).filter(|p| p.has_any_active_contact()) {
+                let other = if pair.collider1 == c { pair.collider2 } else { pair.collider1 };
+                let robot = hand.wrist.contains(&other) || hand.fingers.contains(&other);
+                let dynamic = world
+                    .colliders
+                    .get(other)
+                    .and_then(|o| o.parent())
+                    .and_then(|b| world.bodies.get(b))
+                    .is_some_and(|b| b.is_dynamic());
+                if !robot && dynamic && !self.counts.iter().any(|k| k.cube == other) {
+                    let k = GripCount { cube: other, wrist: 0, fingers: 0, supported: 0, squeeze: 0.0 };
+                    self.counts.push(k);
+                }
+            }
+        }
+        for k in &mut self.counts {
+            let g = grip(world, hand, k.cube);
+            k.wrist += usize::from(g.wrist);
+            k.fingers += usize::from(g.fingers);
+            k.supported += usize::from(g.supported);
+            k.squeeze += g.squeeze;
+        }
+    }
+
+    /// The end of a cycle: the counts become the cycle's grips; a cube the hand did not touch
+    /// in the cycle is dropped.
+    pub fn end_cycle(&mut self) {
+        let n = self.steps.max(1);
+        let most = |count: usize| 2 * count > n;
+        self.last = self
+            .counts
+            .iter()
+            .map(|k| {
+                let g = Grip {
+                    wrist: most(k.wrist),
+                    fingers: most(k.fingers),
+                    supported: k.supported > 0,
+                    squeeze: k.squeeze / n as f64,
+                };
+                (k.cube, g)
+            })
+            .collect();
+        self.counts.retain(|k| k.wrist + k.fingers > 0);
+        for k in &mut self.counts {
+            *k = GripCount { cube: k.cube, wrist: 0, fingers: 0, supported: 0, squeeze: 0.0 };
+        }
+        self.steps = 0;
+    }
+
+    /// The last complete cycle's grip of the cube collider `cube`; for a cube the hand did not
+    /// touch in the cycle, what touches it after the last step ([`grip`]).
+    pub fn grip(&self, world: &PhysicsWorld, hand: &HandColliders, cube: ColliderHandle) -> Grip {
+        let g = self.last.iter().find(|(c, _)| *c == cube).map(|(_, g)| *g);
+        g.unwrap_or_else(|| grip(world, hand, cube))
+    }
+
+    /// The last complete cycle's grips, each with its cube collider.
+    pub fn grips(&self) -> &[(ColliderHandle, Grip)] {
+        &self.last
+    }
 }
 
 #[cfg(test)]

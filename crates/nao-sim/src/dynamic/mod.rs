@@ -94,6 +94,8 @@ pub struct DynamicNao {
     /// The right hand's joint, and whether its target is closed (contact recycling off).
     hand_joint: Option<usize>,
     hand_closed: bool,
+    /// What the right hand touches over the cycle (the holding rule, [`hand`]).
+    grips: hand::CycleGrips,
 }
 
 impl DynamicNao {
@@ -144,6 +146,7 @@ impl DynamicNao {
             fall_manager: true,
             hand_joint,
             hand_closed,
+            grips: hand::CycleGrips::default(),
         };
         nao.read_sensors(world)?;
         Ok(nao)
@@ -248,15 +251,18 @@ impl DynamicNao {
         self.motors.apply(world, self.params.dt, self.params.kp, self.params.kd)
     }
 
-    /// After a physics step: the soles' contact forces are added to the cycle's FSR average.
+    /// After a physics step: the soles' contact forces are added to the cycle's FSR average,
+    /// the right hand's contacts to the cycle's grips ([`hand::CycleGrips`]).
     pub fn after_step(&mut self, world: &PhysicsWorld) {
         self.sensors.accumulate_fsr(world, &self.bodies, self.params.dt);
+        self.grips.after_step(world, &self.bodies.hand);
     }
 
     /// The end of a cycle: the sensors are read (the FSRs as the average over the steps since
-    /// the last cycle), the motors heat with the cycle's torque ([`thermal`]) and the fall
-    /// manager is updated.
+    /// the last cycle), the hand's grips of the cycle are decided, the motors heat with the
+    /// cycle's torque ([`thermal`]) and the fall manager is updated.
     pub fn end_cycle(&mut self, world: &PhysicsWorld) -> Result<(), DynamicError> {
+        self.grips.end_cycle();
         self.read_sensors(world)?;
         let p = &self.params;
         self.motors.heat(self.sensors.true_angles(), p.cycle, p.kp, p.kd, &p.thermal);
@@ -274,6 +280,12 @@ impl DynamicNao {
             self.fallen = true;
         }
         Ok(())
+    }
+
+    /// What the right hand held over the last cycle: each touched cube's [`hand::Grip`]
+    /// ([`hand::CycleGrips`], the rule in [`hand`]).
+    pub fn cycle_grips(&self) -> &hand::CycleGrips {
+        &self.grips
     }
 
     /// The sensors read at the end of the last cycle (with their noise).

@@ -9,7 +9,7 @@ use nalgebra::{Isometry3, Point3, Vector3};
 use rapier3d::prelude::*;
 
 use super::foam::{self, FoamParams};
-use super::hand::{grip, Grip};
+use super::hand::Grip;
 use super::{room_world, DynamicError, DynamicNao, DynamicParams};
 use crate::model::{ModelError, RobotModel, RIGHT_ARM};
 use crate::world::standing;
@@ -150,9 +150,9 @@ impl TableRig {
         self.cube_position().z - self.start.z
     }
 
-    /// What the cube touches ([`grip`]).
+    /// What the cube touched over the last robot cycle ([`super::hand::CycleGrips`]).
     pub fn grip(&self) -> Grip {
-        grip(&self.world, self.nao.bodies().right_hand(), self.collider)
+        self.nao.cycle_grips().grip(&self.world, self.nao.bodies().right_hand(), self.collider)
     }
 
     /// The deepest foam indentation of the cube by a finger, thumb or palm collider, m.

@@ -303,6 +303,7 @@ impl Body for DynamicBody {
             }
             _ => self.nao.cycle(physics.world_mut()).map_err(|e| e.to_string()),
         };
+        physics.set_cycle_grips(self.nao.cycle_grips().grips());
         let result = result.and_then(|_| self.read(physics).map_err(|e| e.to_string()));
         if let Err(e) = result {
             self.error = Some(e);
