@@ -110,6 +110,20 @@
 //!   it while the fingers close (0.28 N), which the test's first assertion excludes. Not
 //!   adopted: a holding rule over the whole cycle instead of the last step would be the next
 //!   thing to try, and it also decides the closed loop's hand check.
+//! - **Session 11: "held" over the 10 ms cycle** ([`super::hand::CycleGrips`]: finger and
+//!   thumb-or-palm contacts loaded in most of the cycle's 5 steps, no fixed body in any).
+//!   At 8 × 1 all of `dynamic_grasp` passes. At 4 × 3 the 2.5 cm cube is now held; the hand
+//!   too high still lifts nothing (rise 0.9 mm) but its wrist rests on the cube in most steps
+//!   (finger squeeze 0.22 N). The blocker is now the walk: `dynamic_walk`'s
+//!   `a_fine_positioning_step_ends_at_its_goal` walks (0.016, 0.003) m for the goal
+//!   (0.03, −0.03) m at 4 × 3 (the test allows 1 cm); every other dynamic test passes. 5 × 2
+//!   misses the goal (0.06, 0) by 1.1 cm and, in `dynamic_grasp`, the closing fingers touch
+//!   the small cube in too few steps of a cycle. Closed loop at 4 × 3 (share 0.78, seeds
+//!   1–10): 0/10, pushed away 3, hand check false positive 2, hand empty 2, fell 3, against
+//!   8 × 1 on main: fell 3, false positive 2, hand empty 4, pushed 1. Not adopted; the
+//!   default stays 2 ms / 8 iterations / 1 sweep, 0.763 / 0.903 / 0.821 G instructions per
+//!   simulated second standing / walking / kneeling (session 9; the rule adds one contact
+//!   scan of the hand's colliders a step).
 
 use rapier3d::prelude::*;
 
