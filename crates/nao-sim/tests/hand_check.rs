@@ -35,22 +35,25 @@ fn thesis_params() -> ControlParams {
 
 #[test]
 fn a_missed_cube_on_the_floor_below_the_hand_is_not_held() {
-    // seed 31337's trial 36: the first close misses, the cube stays on the floor 0.25 m from
-    // the camera, its corner inside the thumb tip ± 60 px (`examples/hand_check_frames.rs`)
+    // seed 31337's trial 24 (independent): the first close misses, the cube stays on the floor
+    // (`examples/kneel_closes.rs`, `examples/hand_check_frames.rs`); trial 36, the miss this
+    // test used before, is caught since the kinematic roll holds the thumb
     let p = thesis_params();
-    let v = verdicts(31337094036, &p, 40.0);
+    let v = verdicts(31337094035, &p, 70.0);
     assert_eq!(v.first(), Some(&(false, false)), "{v:?}");
     // the thesis's check: any 150 px blob in the fixed box is a held cube
     let mut thesis = p;
     thesis.hand_check.region_cube_sizes = 0.0;
     thesis.hand_check.min_face_fraction = 0.0;
     thesis.hand_check.max_centroid_offset = 0.0;
-    assert_eq!(verdicts(31337094036, &thesis, 40.0).first(), Some(&(true, false)));
+    assert_eq!(verdicts(31337094035, &thesis, 70.0).first(), Some(&(true, false)));
 }
 
 #[test]
 fn a_held_cube_passes_after_a_miss() {
-    // seed 2012's trial 0: the first close misses (the cube outside the region), the second holds
-    let v = verdicts(2012000000, &thesis_params(), 70.0);
+    // seed 31337's trial 24: the first close misses, the second holds (seed 2012's trial 0, the
+    // pair this test used before, holds at the first close since the kinematic roll holds the
+    // thumb)
+    let v = verdicts(31337094035, &thesis_params(), 70.0);
     assert_eq!(v, [(false, false), (true, true)]);
 }

@@ -162,6 +162,39 @@ impl World {
         }
     }
 
+    /// The kinematic body's roll of the hand by `angle` about its x axis with the thumb tip
+    /// held where it is sensed ([`HandRoll`]'s geometry, made in one command): the oriented IK
+    /// followed in steps of at most `[arm] ik_step_max` of roll, each seeded with the last, so
+    /// the arm stays on its branch. `None` when a step misses the thumb or jumps an arm joint
+    /// by more than π/4, or when the arm cannot level the hand that way (its y axis ends no
+    /// nearer the floor's plane than it began, as on the flat feet, where the held-thumb IK
+    /// tilts the hand further): then the wrist alone turns, as before. Without it the
+    /// kinematic roll turned the thumb about the wrist's axis, the approach's IK turned the
+    /// hand back, and the thumb closed ~2 cm from where the servo had left it (the kneeling
+    /// world's missed closes, `examples/kneel_closes.rs`).
+    fn held_thumb_roll(&self, angle: f64) -> Option<Vec<f64>> {
+        let up = self.sensed_up();
+        let tilt = |q: &[f64]| {
+            let hand = self.nominal.link("r_gripper").map(|l| self.nominal.forward(q)[l].rotation).ok()?;
+            Some((hand * Vector3::y()).dot(&up).abs())
+        };
+        let hand = self.sensed_hand().rotation;
+        let thumb = self.sensed_thumb();
+        let max = crate::dynamic::motion::dynamic_postures().arm.ik_step_max.max(1e-3);
+        let n = (angle.abs() / max).ceil().clamp(1.0, 200.0) as usize;
+        let mut q = self.body.targets().to_vec();
+        for i in 1..=n {
+            let a = angle * i as f64 / n as f64;
+            let z = hand * (UnitQuaternion::from_axis_angle(&Vector3::x_axis(), a) * Vector3::z());
+            let sol = self.nominal.ik_right_thumb_oriented(thumb, Some(z), &q).ok()?;
+            if self.arm_jump(&sol, &q) > std::f64::consts::FRAC_PI_4 {
+                return None;
+            }
+            q = sol;
+        }
+        (tilt(&q)? < tilt(self.body.targets())?).then_some(q)
+    }
+
     /// The sensed hand (`r_gripper`) in the torso frame (the nominal model's forward
     /// kinematics of the encoder readings).
     fn sensed_hand(&self) -> Isometry3<f64> {
@@ -337,6 +370,14 @@ impl Robot for World {
             });
             self.motions.note_arm_command(self.t);
             return;
+        }
+        if angle.is_finite() {
+            if let Some(sol) = self.held_thumb_roll(angle) {
+                // the kinematic body: the same roll with the thumb held, followed at once
+                self.set_right_arm(&sol);
+                self.motions.note_arm_command(self.t);
+                return;
+            }
         }
         if let (Ok(k), true) = (self.model.joint("RWristYaw"), angle.is_finite()) {
             let current = self.body.targets()[k];
