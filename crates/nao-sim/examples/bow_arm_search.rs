@@ -21,6 +21,29 @@
 //! start and the moves' ends; `LEVEL=1` gives, over the servo's region (0-8 cm ahead of the
 //! start, ±2 cm), the least |Φ| any of the 3^5 seeds reaches with the fingers ≥ 55 mm up.
 //!
+//! `LEVEL=1 HIP=d[,s[,k]]`: the same over a kneel changed by forward kinematics alone: both hip
+//! pitches opened by d rad, LShoulderPitch by s, both knee pitches by k, the right shin kept
+//! where the bow left it (a prediction: the physics decides where the body comes to rest).
+//!
+//! Measured (session 11, seed 3): opening the hips would level the hand in FK alone (`HIP=0.2`:
+//! the right shoulder 2 cm back and 3 cm up, least Φ 0.00-0.27 over the whole region, at
+//! the start 0.00), but the left hand leaves the floor (its gripper 3.1 cm up; no LShoulderPitch
+//! brings it down: the straight arm is too short). Played in the physics (`kneeling_bowed`'s
+//! hips −1.2, −1.1, −1.0 or −0.9, the last two with the knees at 2.1) the body tips forward
+//! over the knees onto the left hand again: the torso's z·up stays 0.47, the shoulder moves
+//! 1.0-3.8 cm *forward*, and the least Φ at the start is 1.11-1.12 (1.09 before); in the
+//! closed loop (`FRONT=1 grasp_trace 1`, hips −1.1, the arm re-solved) the fingers landed on
+//! the floor and pushed the cube 216 mm. With the left hand on the floor
+//! the straight left arm fixes the shoulders' height. LShoulderPitch 0.55 or 0.8 (the arm more
+//! vertical) changes nothing measurable (the left gripper stays at (0.359, 0.106, 0.025)). The
+//! hips closed to their −1.53 limit and the knees to 2.1 (near their 2.12 limit) move the
+//! shoulder 2.0 cm back (x 0.278 → 0.258 m, 0.7 cm lower) and the least Φ falls: at the start
+//! 1.09 → 1.09, 2 cm ahead 1.00 → 0.92, 4 cm ahead 0.84 → 0.69, 6 cm ahead 0.61 → 0.38, 8 cm
+//! ahead 0.28 → 0.00 (dy = 0); hips −1.45 alone: 4 cm 0.77, 6 cm 0.49. Not enough where the
+//! servo ends: with that kneel `FRONT=1 grasp_trace N` seeds 1-3 all end
+//! HandCheckFalsePositive, the grasps moving the cube 37, 34 and 38, 30 mm (session 10: 20, 3,
+//! 11 mm); not kept.
+//!
 //! Measured (session 10, seed 3, `LEVEL=1`): the kneeling arm cannot hold the hand level where
 //! the servo works: at the start (thumb at room (0.288, −0.059, 0.073)) the least Φ is 1.09
 //! rad (z·up 0.44), 2 cm left 0.87, 4 cm ahead 0.59-1.00, 6 cm ahead 0.32-0.78; only 8 cm
@@ -94,6 +117,44 @@ fn main() {
         return;
     }
     if std::env::var_os("LEVEL").is_some() {
+        // `HIP=d[,s[,k]]`: the kneel with both hip pitches opened by d rad (LShoulderPitch by
+        // s, both knee pitches by k), the right shin kept where it lies (FK about RTibia)
+        let hip: Vec<f64> =
+            std::env::var("HIP").unwrap_or_default().split(',').filter_map(|x| x.parse().ok()).collect();
+        if let (Some(&d), Ok(tib)) = (hip.first(), w.model.link("RTibia")) {
+            let m = &w.model;
+            let mut q1 = q0.clone();
+            for (name, dq) in [
+                ("LHipPitch", d),
+                ("RHipPitch", d),
+                ("LShoulderPitch", hip.get(1).copied().unwrap_or(0.0)),
+                ("LKneePitch", hip.get(2).copied().unwrap_or(0.0)),
+                ("RKneePitch", hip.get(2).copied().unwrap_or(0.0)),
+            ] {
+                if let Ok(k) = m.joint(name) {
+                    q1[k] += dq;
+                }
+            }
+            let tib_room = torso * m.forward(&q0)[tib];
+            let torso1 = tib_room * m.forward(&q1)[tib].inverse();
+            let up1 = torso1.rotation.inverse() * Vector3::z();
+            let to1 = torso1.inverse() * torso;
+            let on_plane1 = |xy: [f64; 2]| (to1 * Point3::from(on_plane(xy))).coords;
+            let poses = m.forward(&q1);
+            let at = |n: &str| m.link(n).map(|l| (torso1 * poses[l]).translation.vector).unwrap_or_default();
+            println!(
+                "HIP {d:+.2}: torso z·up {:.2}; RShoulder {:.3?}, l_gripper {:.3?} (room, m; before {:.3?})",
+                (torso1.rotation * Vector3::z()).z,
+                at("RShoulder").as_slice(),
+                at("l_gripper").as_slice(),
+                m.link("l_gripper")
+                    .map(|l| (torso * m.forward(&q0)[l]).translation.vector)
+                    .unwrap_or_default()
+                    .as_slice()
+            );
+            level(&w, &q1, up1, &torso1, &on_plane1, start);
+            return;
+        }
         level(&w, &q0, up, &torso, &on_plane, start);
         return;
     }
@@ -401,6 +462,7 @@ fn level(
         for dy in [-0.02, 0.0, 0.02] {
             let t = on_plane([start[0] + dx, start[1] + dy]);
             let (mut best_phi, mut z_there, mut best_z, mut n) = (f64::INFINITY, f64::NAN, -1.0f64, 0);
+            let mut best_q: Vec<f64> = Vec::new();
             for i in 0..243usize {
                 let mut q = q0.to_vec();
                 let mut c = i;
@@ -415,11 +477,12 @@ fn level(
                 let phi = phi_at(m, &s, up).abs();
                 if finger_low_at(m, &s, torso) >= 0.055 && phi < best_phi {
                     (best_phi, z_there) = (phi, z);
+                    best_q = ks.iter().map(|k| s[*k]).collect();
                 }
             }
             let r = torso * Point3::from(t);
             println!(
-                "{:3.0} {:3.0} | {:.3?} | {best_phi:5.2} {z_there:5.2} | {best_z:5.2} | {n}",
+                "{:3.0} {:3.0} | {:.3?} | {best_phi:5.2} {z_there:5.2} | {best_z:5.2} | {n} | {best_q:.3?}",
                 dx * 100.0,
                 dy * 100.0,
                 r.coords.as_slice()
