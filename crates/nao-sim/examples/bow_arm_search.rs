@@ -41,8 +41,10 @@
 //! 1.09 → 1.09, 2 cm ahead 1.00 → 0.92, 4 cm ahead 0.84 → 0.69, 6 cm ahead 0.61 → 0.38, 8 cm
 //! ahead 0.28 → 0.00 (dy = 0); hips −1.45 alone: 4 cm 0.77, 6 cm 0.49. Not enough where the
 //! servo ends: with that kneel `FRONT=1 grasp_trace N` seeds 1-3 all end
-//! HandCheckFalsePositive, the grasps moving the cube 37, 34 and 38, 30 mm (session 10: 20, 3,
-//! 11 mm); not kept.
+//! HandCheckFalsePositive, the grasps moving the cube 37, 34 and 38, 30 mm; with today's kneel
+//! (main 381bd79) the same seeds end Fell, HandEmpty, HandEmpty, the first grasps moving it 21,
+//! 10, 12 mm. Not kept. In both the hand closes with the cube's centre 31-67 mm to the hand's
+//! −y side in `r_gripper` (a hold needs about (38, 0, −28) mm).
 //!
 //! Measured (session 10, seed 3, `LEVEL=1`): the kneeling arm cannot hold the hand level where
 //! the servo works: at the start (thumb at room (0.288, −0.059, 0.073)) the least Φ is 1.09
