@@ -46,6 +46,13 @@
 //! 10, 12 mm. Not kept. In both the hand closes with the cube's centre 31-67 mm to the hand's
 //! −y side in `r_gripper` (a hold needs about (38, 0, −28) mm).
 //!
+//! `LEVEL=1 FAR=1` (session 11, seed 3, today's kneel): further ahead the arm levels the hand
+//! on every IK seed: least Φ 0.00-0.08 rad with z·up 1.00 at 10, 12 and 14 cm ahead of the
+//! start (±2 cm), 243 of 243 seeds solving (8 cm: 0.00-0.49). So a kneel that ends about 5-6
+//! cm further back from the cube (the cube's centre 13-14 cm ahead of the start, the servo's
+//! end 3-6 cm behind it) would put the close where the hand can be level; the kneel's own
+//! joints cannot move the shoulder that far back (above), the stop before the bow can.
+//!
 //! Measured (session 10, seed 3, `LEVEL=1`): the kneeling arm cannot hold the hand level where
 //! the servo works: at the start (thumb at room (0.288, −0.059, 0.073)) the least Φ is 1.09
 //! rad (z·up 0.44), 2 cm left 0.87, 4 cm ahead 0.59-1.00, 6 cm ahead 0.32-0.78; only 8 cm
@@ -460,7 +467,10 @@ fn level(
     let ks: Vec<usize> = RIGHT_ARM.iter().filter_map(|n| m.joint(n).ok()).collect();
     let grid = [[-0.6, 0.0, 0.8], [-1.2, -0.6, -0.2], [-1.0, 0.5, 1.5], [0.3, 0.9, 1.4], [-1.2, 0.0, 1.2]];
     println!("dx dy (cm) | thumb (room) | min |Φ| (fingers ≥ 55 mm) z·up there | best z·up | solutions");
-    for dx in [0.0, 0.02, 0.04, 0.06, 0.08] {
+    // `FAR=1`: 8-14 cm ahead (where a kneel further back from the cube would put the servo's end)
+    let far = std::env::var_os("FAR").is_some();
+    let ahead: &[f64] = if far { &[0.08, 0.10, 0.12, 0.14] } else { &[0.0, 0.02, 0.04, 0.06, 0.08] };
+    for &dx in ahead {
         for dy in [-0.02, 0.0, 0.02] {
             let t = on_plane([start[0] + dx, start[1] + dy]);
             let (mut best_phi, mut z_there, mut best_z, mut n) = (f64::INFINITY, f64::NAN, -1.0f64, 0);
