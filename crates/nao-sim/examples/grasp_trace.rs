@@ -13,6 +13,21 @@
 //! fine positioning (the last line: the outcome and, per grasp attempt, whether the cube was held when the
 //! sit-up ended and how far it moved during the grasp).
 //!
+//! Measured with `FRONT=1` (session 11, seeds 1-3, one at a time; the params files below are
+//! experiments in /tmp, not kept): main 381bd79 with `assets/params_sim.toml`: Fell,
+//! HandEmpty, HandEmpty, the first grasps moving the cube 21, 10, 12 mm. The fine positioning's
+//! target 5.5 cm further out (`[fine] target = [0.405, -0.06]`, so the robot kneels further
+//! back from the cube, where `LEVEL=1 FAR=1 bow_arm_search` levels the hand): PushedCubeAway
+//! ×3, the hand's z·up 0.85-0.88 just before the close, but the cube's centre in `r_gripper`
+//! still (−6..−12, −54..−62, −20..−25) mm. `[grasp] target_offset_px = [23, -25]`:
+//! PushedCubeAway, HandCheckFalsePositive, (seed 3 unfinished), the cube at y −30..−60 mm. What is left is the
+//! hand's heading, not its tilt: the Nao hand has no wrist pitch, so its x axis (the fingers)
+//! runs along the forearm; the hand ends with its x axis pointing left (+y in the room; read
+//! from the cube's place in `r_gripper` and the room, not searched), so the cube lies ahead of
+//! the hand (its −y side), not under the fingers (+x), where a hold needs it at about (38, 0,
+//! −28) mm. A level hand with the fingers pointing forward would need the forearm level ~15 cm
+//! below the shoulder, beyond the 9 cm upper arm.
+//!
 //! Measured with `FRONT=1` (session 10: §5.5's roll by −Φ made with the thumb held, `[arm]
 //! roll_speed`, world/robot.rs `HandRoll`; `assets/params_sim.toml`, seeds 1-10, one at a
 //! time): 0 of 10 succeed; all end HandCheckFalsePositive (before, main d185cda: false positive
