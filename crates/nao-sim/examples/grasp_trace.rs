@@ -19,8 +19,8 @@
 //! target 5.5 cm further out (`[fine] target = [0.405, -0.06]`, so the robot kneels further
 //! back from the cube, where `LEVEL=1 FAR=1 bow_arm_search` levels the hand): PushedCubeAway
 //! ×3, the hand's z·up 0.85-0.88 just before the close, but the cube's centre in `r_gripper`
-//! still (−6..−12, −54..−62, −20..−25) mm. `[grasp] target_offset_px = [23, -25]`:
-//! PushedCubeAway, HandCheckFalsePositive, (seed 3 unfinished), the cube at y −30..−60 mm. What is left is the
+//! still (−3..−16, −54..−62, −18..−25) mm. `[grasp] target_offset_px = [23, -25]`:
+//! PushedCubeAway, HandCheckFalsePositive, HandEmpty, the cube at y −30..−60 mm. What is left is the
 //! hand's heading, not its tilt: the Nao hand has no wrist pitch, so its x axis (the fingers)
 //! runs along the forearm; the hand ends with its x axis pointing left (+y in the room; read
 //! from the cube's place in `r_gripper` and the room, not searched), so the cube lies ahead of
