@@ -54,6 +54,21 @@ pub struct WalkParams {
     pub stop_x: f64,
     /// ... for this many consecutive steps (§4.3.4: 10).
     pub stop_steps: u32,
+    /// A tracked frame whose maximum back projection is below this is taken as showing no
+    /// object (ours: 128; the thesis thresholds at the frame's maximum whatever it is,
+    /// §4.3.1). The model's largest bin is 255, so the cube in view peaks at 255; with the
+    /// cube out of view the maximum falls on the floor's best match (41 measured on the
+    /// rigid-body robot, seed 7), whose "largest blob" the walk and fine positioning would
+    /// otherwise follow. 0 keeps the thesis's rule.
+    #[cfg_attr(feature = "std", serde(default = "WalkParams::default_min_peak"))]
+    pub min_peak: u8,
+}
+
+impl WalkParams {
+    /// [`WalkParams::min_peak`]'s default (for parameter files without it).
+    pub const fn default_min_peak() -> u8 {
+        128
+    }
 }
 
 /// The search pattern (§5.1).
@@ -251,6 +266,7 @@ impl Default for ControlParams {
                 stop_theta: 0.02,
                 stop_x: 0.21,
                 stop_steps: 10,
+                min_peak: WalkParams::default_min_peak(),
             },
             search: SearchParams {
                 pitches: [-0.4363, 0.0, 0.4363],

@@ -61,7 +61,10 @@ impl PickUp {
                 Ok(Some(b)) => tracker.specify(image, b.bbox, self.mode).map(|()| Some(b)),
                 other => other,
             }),
-            VisionRequest::Track => Vision::Tracked(tracker.track(image)),
+            VisionRequest::Track => {
+                let blob = tracker.track(image);
+                Vision::Tracked(blob.filter(|_| tracker.last_peak() >= self.core.params.walk.min_peak))
+            }
             VisionRequest::HandCheck(region) => {
                 let hc = &self.core.params.hand_check;
                 Vision::HandCheck(hand_check(image, region, hc.min_saturation, hc.min_area, labeller))
@@ -81,5 +84,90 @@ pub fn apply_command<R: Robot>(robot: &mut R, c: &Command) {
         Command::LiftSupportArm(dz) => robot.lift_support_arm(dz),
         Command::SetHandOpen(open) => robot.set_hand_open(open),
         Command::PlayMotion(m) => robot.play_motion(m),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    extern crate std;
+    use super::*;
+    use nao_vision::histogram::{Mode, BINS};
+    use nao_vision::{ObjectModel, TrackerParams, YuyvFrame};
+    use std::boxed::Box;
+
+    /// A black frame with a 40 × 40 px square of one colour (Y, U, V) in it.
+    fn uniform(y: u8, u: u8, v: u8) -> std::vec::Vec<u8> {
+        use nao_vision::frame::WIDTH;
+        let mut f = [0, 128, 0, 128].repeat(nao_vision::frame::PIXELS / 2);
+        for row in 100..140 {
+            for pair in 80..100 {
+                let i = 2 * (row * WIDTH + 2 * pair);
+                f[i..i + 4].copy_from_slice(&[y, u, y, v]);
+            }
+        }
+        f
+    }
+
+    /// A tracked frame (a coloured square) whose maximum back projection is below `walk.min_peak` (the object out
+    /// of view: the maximum is the background's best match) gives no blob; at or above it, or
+    /// with `min_peak` 0 (the thesis's rule), the tracker's blob is kept.
+    #[test]
+    fn a_frame_peaking_below_min_peak_tracks_no_blob() {
+        let mut hue = [0.0f32; BINS];
+        let mut sat = [0.0f32; BINS];
+        for b in 0..BINS {
+            hue[b] = (b % 7) as f32;
+            sat[b] = (b % 5 + 1) as f32;
+        }
+        let model = ObjectModel::from_counts(hue, sat, [[1.0; BINS]; BINS], Mode::Separable).unwrap();
+        let mut tracker = Box::new(Tracker::new(model, TrackerParams::default()));
+        let mut labeller = Box::new(Labeller::new());
+        let mut m = crate::machine::PickUp::new(
+            crate::ControlParams::default(),
+            nao_geom::camera::BOTTOM_CAMERA_V33,
+            Mode::Separable,
+            0.0,
+        );
+        let min = m.params().walk.min_peak;
+        let (mut below, mut above) = (0, 0);
+        for y in (16..=235u8).step_by(40) {
+            for u in (16..=240u8).step_by(16) {
+                for v in (16..=240u8).step_by(16) {
+                    let bytes = uniform(y, u, v);
+                    let f = YuyvFrame::new(&bytes).unwrap();
+                    let Vision::Tracked(got) =
+                        m.run_vision(VisionRequest::Track, &f, &mut tracker, &mut labeller)
+                    else {
+                        panic!("a Track request gives Tracked")
+                    };
+                    let peak = tracker.last_peak();
+                    if peak == 0 {
+                        continue;
+                    }
+                    let raw = tracker.track(&f);
+                    if raw.is_none() {
+                        continue;
+                    }
+                    if peak < min {
+                        below += 1;
+                        assert_eq!(got, None, "peak {peak} < {min} at ({y}, {u}, {v})");
+                    } else {
+                        above += 1;
+                        assert_eq!(got, raw, "peak {peak} >= {min} at ({y}, {u}, {v})");
+                    }
+                }
+            }
+        }
+        assert!(below > 0 && above > 0, "{below} frames below and {above} above: both cases must occur");
+        // min_peak 0: the thesis's rule, every blob kept
+        let mut p = crate::ControlParams::default();
+        p.walk.min_peak = 0;
+        m = crate::machine::PickUp::new(p, nao_geom::camera::BOTTOM_CAMERA_V33, Mode::Separable, 0.0);
+        for y in (16..=235u8).step_by(40) {
+            let bytes = uniform(y, 128, 200);
+            let f = YuyvFrame::new(&bytes).unwrap();
+            let got = m.run_vision(VisionRequest::Track, &f, &mut tracker, &mut labeller);
+            assert_eq!(got, Vision::Tracked(tracker.track(&f)));
+        }
     }
 }

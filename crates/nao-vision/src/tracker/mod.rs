@@ -128,6 +128,8 @@ pub struct Tracker {
     /// pair-table entries (pass 1's bounds of its levels), for pass 2's skip.
     span_bound: [[u32; SPANS]; HEIGHT],
     labeller: Labeller,
+    /// The last tracked frame's maximum back projection (0 before the first).
+    peak: u8,
 }
 
 impl Tracker {
@@ -178,6 +180,7 @@ impl Tracker {
             addr_of_mut!((*p).top).write_bytes(0, 1);
             addr_of_mut!((*p).row_bound).write([0; HEIGHT]);
             addr_of_mut!((*p).span_bound).write([[0; SPANS]; HEIGHT]);
+            addr_of_mut!((*p).peak).write(0);
             Labeller::init_in(&mut *addr_of_mut!((*p).labeller).cast::<MaybeUninit<Labeller>>());
         }
         // SAFETY: every field of the slot was initialised above.
@@ -202,6 +205,15 @@ impl Tracker {
     /// The model in use.
     pub fn model(&self) -> &ObjectModel {
         &self.model
+    }
+
+    /// The maximum back projection of the last frame [`Tracker::track`] or
+    /// [`Tracker::track_reference`] ran on (0 before the first): the level it thresholded at
+    /// (with δ = 0). The model is normalised so that its largest bin is 255, so a frame in
+    /// which the object is out of view peaks low (the floor's best match), and its "largest
+    /// blob at the maximum" is not the object (§4.3.1 keeps the maximum whatever it is).
+    pub fn last_peak(&self) -> u8 {
+        self.peak
     }
 
     /// The parameters in use.
@@ -269,6 +281,7 @@ impl Tracker {
                 max = max.max(value(x, y));
             }
         }
+        self.peak = max;
         if max == 0 {
             return None;
         }

@@ -10,6 +10,7 @@ impl Tracker {
         let mut undecided = [[0u32; ROW_WORDS]; LEVELS];
         let global = self.first_pass(frame, &mut undecided);
         let global = self.rescan(frame, &undecided, global);
+        self.peak = global;
         if global == 0 {
             return None;
         }

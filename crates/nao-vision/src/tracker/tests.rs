@@ -118,3 +118,29 @@ fn kept_top_cells_are_exact() {
     }
     assert!(kept > 0 && kept == t.top.len(), "{kept} cells kept of {}", t.top.len());
 }
+
+/// `last_peak` is the frame's maximum back projection, on the fast and the reference path
+/// alike: for uniform frames of many (Y, U, V) it equals the exact value of that colour,
+/// and it is 0 before the first frame.
+#[test]
+fn last_peak_is_the_frames_maximum_back_projection() {
+    let mut t = Box::new(Tracker::new(rich_model(3), TrackerParams::default()));
+    assert_eq!(t.last_peak(), 0);
+    let mut bytes = std::vec![0u8; 2 * PIXELS];
+    let (mut low, mut high) = (0, 0);
+    for w in words(300) {
+        let [y, u, v, _] = w.to_le_bytes();
+        for px in bytes.chunks_exact_mut(4) {
+            px.copy_from_slice(&[y, u, y, v]);
+        }
+        let f = YuyvFrame::new(&bytes).unwrap();
+        let want = t.exact_value(y, u, v);
+        t.track(&f);
+        assert_eq!(t.last_peak(), want, "fast path, ({y}, {u}, {v})");
+        t.track_reference(&f);
+        assert_eq!(t.last_peak(), want, "reference path, ({y}, {u}, {v})");
+        low += (want < 128) as u32;
+        high += (want >= 128) as u32;
+    }
+    assert!(low > 0 && high > 0, "{low} low and {high} high peaks: the colours must reach both");
+}
