@@ -25,7 +25,9 @@ fn a_frame_without_the_cube_tracks_no_blob() {
             find_saturated_blob(&f, BBox::FULL, 120, 500, &mut labeller).unwrap().expect("the cube in view");
         let model = ObjectModel::from_patch(&f, blob.bbox, Mode::Separable).unwrap();
         let mut tracker = Box::new(Tracker::new(model, TrackerParams::default()));
-        let m = PickUp::new(ControlParams::default(), BOTTOM_CAMERA_V33, Mode::Separable, 0.0);
+        let mut on = ControlParams::default();
+        on.walk.min_peak = 128; // off by default (its doc)
+        let m = PickUp::new(on, BOTTOM_CAMERA_V33, Mode::Separable, 0.0);
         w.step(1.0 / 15.0);
         let f = YuyvFrame::new(w.frame()).unwrap();
         let seen = m.run_vision(VisionRequest::Track, &f, &mut tracker, &mut labeller);

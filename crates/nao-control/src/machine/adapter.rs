@@ -122,12 +122,10 @@ mod tests {
         let model = ObjectModel::from_counts(hue, sat, [[1.0; BINS]; BINS], Mode::Separable).unwrap();
         let mut tracker = Box::new(Tracker::new(model, TrackerParams::default()));
         let mut labeller = Box::new(Labeller::new());
-        let mut m = crate::machine::PickUp::new(
-            crate::ControlParams::default(),
-            nao_geom::camera::BOTTOM_CAMERA_V33,
-            Mode::Separable,
-            0.0,
-        );
+        let mut on = crate::ControlParams::default();
+        on.walk.min_peak = 128;
+        let mut m =
+            crate::machine::PickUp::new(on, nao_geom::camera::BOTTOM_CAMERA_V33, Mode::Separable, 0.0);
         let min = m.params().walk.min_peak;
         let (mut below, mut above) = (0, 0);
         for y in (16..=235u8).step_by(40) {
