@@ -1,7 +1,7 @@
 //! The kneeling bow and the grasp's first hand move leave the cube where it lies (issue 12:
 //! the bowed right hand rested 3 cm above the floor beside the cube, and the joint-space swing
 //! to the first motion-plane point flung the cube 0.1–0.7 m). Run in release:
-//! `cargo test --release -p nao-sim --test dynamic_bow_hand` (~4 s).
+//! `cargo test --release -p nao-sim --test dynamic_bow_hand` (~5 s).
 
 use nalgebra::{Point3, Vector3};
 use nao_control::robot::{Motion, Robot};
@@ -68,6 +68,34 @@ fn the_bowed_hand_comes_over_the_cube_without_moving_it() {
     }
 }
 
+/// The kneeling bow lands its right hand beside a cube lying within ±2 cm of p_o, not on it:
+/// the cube is where it lay when the bow ends (issue 12). **Fails today** (ignored): with the
+/// right arm straight down in `kn_lean`/`kn_knees` the right thumb lands 3-4 cm from the
+/// centre of a cube at p_o and the bow pushes it 38.8 mm (this test, the cube at p_o;
+/// `FRONT=1 examples/grasp_trace.rs` seeds 1-3: 43, 12, 2 mm before the grasp began).
+/// Measured (session 13), `RShoulderRoll` in those two keyframes: −0.45 passes this test (the
+/// thumb lands at y −0.11..−0.13 m; FRONT seeds 1-4 0, 0, 0, 1 mm) but fails
+/// `the_bowed_hand_keeps_its_fingers_above_the_cube` (the kneel ends with the fingers 52 mm
+/// up, and the cube, no longer pushed aside by the bow, is brushed by the fingers and moved
+/// 12 mm by the thumb on the move above it; `kneeling_bowed`'s RShoulderPitch −0.32 instead
+/// of −0.267 does not help, 51 mm and 8.6 mm), and the closed loop stays 0/10 (seeds 1-10:
+/// hand empty 5, false positive 2, fell in the stand-up 3); −0.35 fails here (the cube at
+/// (0.33, −0.08) m moved 24 mm); −0.6 falls when the right hand rises in `kn_raise`.
+#[test]
+#[ignore = "fails today: the kneeling bow's right hand lands on a cube at p_o (issue 12)"]
+fn the_kneeling_bow_leaves_a_cube_near_p_o_where_it_lies() {
+    for (dx, dy) in [(0.0, 0.0), (-0.02, 0.02), (0.02, 0.02), (-0.02, -0.02), (0.02, -0.02)] {
+        let cube = [P_O[0] + dx, P_O[1] + dy];
+        let mut w = world(5, cube);
+        w.step(1.5); // the walking engine settles the legs
+        let before = w.cube_position(0).unwrap();
+        w.play_motion_until_done(Motion::BowDown, 30.0).expect("the bow ends");
+        assert!(!w.fallen(), "cube at {cube:?}: the bow fell");
+        let moved = (w.cube_position(0).unwrap() - before).xy().norm();
+        assert!(moved < 0.003, "cube at {cube:?}: the bow moved it {:.1} mm", moved * 1e3);
+    }
+}
+
 /// The lowest corner of the open finger boxes in the room, m.
 fn finger_low(w: &World) -> f64 {
     let Some(f) = w.frame_in_room("r_fingers") else { return f64::NAN };
@@ -86,7 +114,10 @@ fn finger_low(w: &World) -> f64 {
 /// After the bow (seed 3, the cube at p_o), from the end of the controller's first move to
 /// `grasp.start_xy` on the motion plane, through its two exploration moves (2 cm along each
 /// axis) and a move to the plane above the cube, the finger tips stay ≥ 55 mm above the floor
-/// (the cube's top is at 50 mm) every cycle, and the cube moves < 5 mm.
+/// (the cube's top is at 50 mm) every cycle, and the cube moves < 5 mm. Weak: the bow itself
+/// has pushed this cube 38.8 mm away from p_o before the moves begin (the ignored
+/// `the_kneeling_bow_leaves_a_cube_near_p_o_where_it_lies`); with the cube left at p_o (the
+/// right arm rolled out as the bow lands) this test fails (`TRACE=1` lists the contacts).
 ///
 /// Measured (`cargo test --release -p nao-sim --test dynamic_bow_hand`, ~5 s; `TRACE=1` prints
 /// every cycle): the bow now ends with the thumb at the start on the IK branch whose fingers
@@ -144,6 +175,13 @@ fn the_bowed_hand_keeps_its_fingers_above_the_cube() {
         eprintln!("thumb {:.3?}, finger tips down to {:.0} mm", thumb_in_room(&w).coords, low * 1e3);
     }
     eprintln!("finger tips down to {:.0} mm, the cube moved {:.1} mm", low * 1e3, moved * 1e3);
+    if std::env::var_os("TRACE").is_some() {
+        for e in w.events() {
+            if let nao_sim::world::SimEvent::Contact { t, links, .. } = e {
+                eprintln!("t {t:.2} the cube touches {links:?}");
+            }
+        }
+    }
     assert!(low >= 0.055, "the open fingers reach down to {:.0} mm", low * 1e3);
     assert!(moved < 0.005, "the hand moved the cube {:.1} mm", moved * 1e3);
     assert!(!w.fallen());
