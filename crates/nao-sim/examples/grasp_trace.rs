@@ -21,6 +21,22 @@
 //! true angles, the physics' link poses minus forward kinematics and the robot's colliders
 //! touching the floor; `LFINGERS=1` the support hand's finger plate's lowest point each sample.
 //!
+//! Measured with `FRONT=1` (session 13, `assets/params_sim.toml`, seeds 1-4): the kneeling
+//! bow itself moves the cube before the grasp (43, 12, 2 mm, seeds 1-3): the right hand lands
+//! straight down in `kn_lean`/`kn_knees` with the thumb 3-4 cm from the cube's centre (see the
+//! ignored test in `tests/dynamic_bow_hand.rs`). §5.5's roll by −Φ (−0.98 rad, seed 2) stalls
+//! after 15 %: RElbowRoll sits at its stop (1.5446 rad; `kneeling_bowed` has 1.54) and the
+//! held-thumb IK cannot turn the hand further, so the hand closes as tilted as the servo left it
+//! (z·up 0.45-0.63, fingers 25-30° down) with the cube 38-45 mm to the gripper's −y. Tried, not
+//! kept: the support hand open (LHand 1.0) from `kn_tip` on together with the right arm rolled
+//! out, falls in `kn_raise` (seeds 1-2); open from `kneeling_bowed` on, the hand as tilted
+//! (FP ×3); stepping `ik_step_max` a cycle towards the oriented solution with the thumb
+//! re-projected onto the path, the hand turned vertical (z·up ≈ 0, fingers 50-60° down; seeds
+//! 1-4 empty, pushed, FP, fell); the kinematic World's rest-seeded IK every cycle, palm up
+//! (z·up −0.1..−0.4), the cube swept 100-375 mm. The level branch needs the forearm
+//! horizontal, i.e. an elbow not folded to its stop: the next design step is a `kneeling_bowed`
+//! on that branch (forearm forward below the shoulder), not another IK policy.
+//!
 //! Measured with `FRONT=1 POSE=1` (session 12, `assets/params_sim.toml`, seeds 1-4), the rigid
 //! kneel against the kinematic one at the start of the grasp: the joint angles agree (no joint
 //! off its target by 0.02 rad) and the physics' links agree with forward kinematics within
