@@ -145,11 +145,12 @@ impl RobotModel {
         let arm: Vec<usize> = RIGHT_ARM.iter().map(|n| self.joint(n)).collect::<Result<_, _>>()?;
         let tip = self.link("r_thumb_tip")?;
         let hand = self.link("r_gripper")?;
+        let chain = self.chain_to(&[tip, hand]);
         let mut q = q0.to_vec();
         q.resize(self.joints.len(), 0.0);
         let w_orient = 0.05;
         let residual = |q: &[f64]| -> (nalgebra::SVector<f64, 6>, f64) {
-            let poses = self.forward(q);
+            let poses = self.forward_chain(q, &chain);
             let e = target - poses[tip].translation.vector;
             let o = match hand_up {
                 Some(u) => (u.normalize() - poses[hand].rotation * Vector3::z()) * w_orient,

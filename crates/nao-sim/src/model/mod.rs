@@ -404,6 +404,42 @@ impl RobotModel {
         poses
     }
 
+    /// The joints (in the order [`RobotModel::forward`] visits them) on the paths from the root
+    /// to `links`: what [`RobotModel::forward_chain`] needs to place those links.
+    pub fn chain_to(&self, links: &[usize]) -> Vec<usize> {
+        let mut need = vec![false; self.joints.len()];
+        for &l in links {
+            let mut link = l;
+            while let Some(k) = self.joints.iter().position(|j| j.child == link) {
+                if need[k] {
+                    break;
+                }
+                need[k] = true;
+                link = self.joints[k].parent;
+            }
+        }
+        self.order.iter().copied().filter(|&k| need[k]).collect()
+    }
+
+    /// As [`RobotModel::forward`] but only over `chain` (from [`RobotModel::chain_to`]): the
+    /// links it leads to get the same poses, bit for bit; the others stay the identity. The
+    /// arm's inverse kinematics places two links of 36 at each of its evaluations.
+    pub fn forward_chain(&self, q: &[f64], chain: &[usize]) -> Vec<Isometry3<f64>> {
+        let mut poses = vec![Isometry3::identity(); self.links.len()];
+        for &k in chain {
+            let j = &self.joints[k];
+            let rot = match j.axis {
+                Some(a) => {
+                    UnitQuaternion::from_axis_angle(&nalgebra::Unit::new_unchecked(a), self.angle(q, k))
+                }
+                None => UnitQuaternion::identity(),
+            };
+            poses[j.child] =
+                poses[j.parent] * j.origin * Isometry3::from_parts(Translation3::identity(), rot);
+        }
+        poses
+    }
+
     /// The pose of frame `name` in the root (`torso`) frame at joint angles `q`.
     pub fn frame(&self, name: &str, q: &[f64]) -> Result<Isometry3<f64>, ModelError> {
         let l = self.link(name)?;

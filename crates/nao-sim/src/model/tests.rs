@@ -136,3 +136,24 @@ fn malformed_urdf_names_the_element() {
     assert!(e.to_string().contains("HeadPitch") && e.to_string().contains("Nek"), "{e}");
     assert!(matches!(RobotModel::from_urdf_str("<robot"), Err(ModelError::Parse(_))));
 }
+
+/// The chain's forward kinematics places the links it leads to bit for bit as the whole
+/// model's does (random arm and leg angles, seeded), and leaves the other links alone.
+#[test]
+fn the_chain_forward_matches_the_full_forward_bit_for_bit() {
+    use rand::{Rng, SeedableRng};
+    let m = RobotModel::nao_v33();
+    let links = [m.link("r_thumb_tip").unwrap(), m.link("r_gripper").unwrap()];
+    let chain = m.chain_to(&links);
+    assert!(chain.len() < m.joints().len() / 2, "the arm's chain is short: {}", chain.len());
+    let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(13);
+    for _ in 0..50 {
+        let q: Vec<f64> = (0..m.joints().len()).map(|_| rng.random_range(-1.5..1.5)).collect();
+        let (full, part) = (m.forward(&q), m.forward_chain(&q, &chain));
+        for &l in &links {
+            assert_eq!(full[l], part[l], "link {}", m.links()[l].name);
+        }
+        let head = m.link("Head").unwrap();
+        assert_eq!(part[head], Isometry3::identity());
+    }
+}
