@@ -1,0 +1,73 @@
+//! Loading and saving the parameters as TOML (`std` builds).
+
+extern crate std;
+use super::ControlParams;
+use std::string::{String, ToString};
+
+impl ControlParams {
+    /// Parses TOML and validates it. Unknown keys and out-of-range values are errors
+    /// whose message names the field.
+    pub fn from_toml(text: &str) -> Result<Self, String> {
+        let p: ControlParams = toml::from_str(text).map_err(|e| e.to_string())?;
+        p.validate().map_err(|e| e.to_string())?;
+        Ok(p)
+    }
+    /// Parses TOML whose keys are merged over those of `base` (a complete TOML text, e.g.
+    /// `assets/params.toml`): a key present in `text` replaces the base's, tables merge key
+    /// by key. The result is validated.
+    pub fn from_toml_over(base: &str, text: &str) -> Result<Self, String> {
+        let mut merged: toml::Table = toml::from_str(base).map_err(|e| std::format!("base: {e}"))?;
+        let overlay: toml::Table = toml::from_str(text).map_err(|e| e.to_string())?;
+        merge(&mut merged, overlay);
+        let p: ControlParams = merged.try_into().map_err(|e: toml::de::Error| e.to_string())?;
+        p.validate().map_err(|e| e.to_string())?;
+        Ok(p)
+    }
+    /// Loads a TOML file (e.g. `assets/params.toml`). A file whose first key is
+    /// `extends = "other.toml"` holds only the keys that differ from that file (a path
+    /// relative to the file's folder), merged over it; chains of `extends` are followed
+    /// (at most 8 deep).
+    pub fn load(path: &std::path::Path) -> Result<Self, String> {
+        let text = resolve(path, 0)?;
+        Self::from_toml(&text).map_err(|e| std::format!("{}: {e}", path.display()))
+    }
+    /// The parameters as TOML.
+    pub fn to_toml(&self) -> String {
+        toml::to_string_pretty(self).unwrap_or_default()
+    }
+    /// Saves as TOML.
+    pub fn save(&self, path: &std::path::Path) -> Result<(), String> {
+        std::fs::write(path, self.to_toml()).map_err(|e| std::format!("{}: {e}", path.display()))
+    }
+}
+
+/// Merges `overlay` into `base`: tables key by key, any other value replaces.
+fn merge(base: &mut toml::Table, overlay: toml::Table) {
+    for (k, v) in overlay {
+        match (base.get_mut(&k), v) {
+            (Some(toml::Value::Table(b)), toml::Value::Table(o)) => merge(b, o),
+            (_, v) => {
+                base.insert(k, v);
+            }
+        }
+    }
+}
+
+/// The complete TOML text of `path` with its `extends` chain merged in.
+fn resolve(path: &std::path::Path, depth: usize) -> Result<String, String> {
+    let text = std::fs::read_to_string(path).map_err(|e| std::format!("{}: {e}", path.display()))?;
+    let mut table: toml::Table =
+        toml::from_str(&text).map_err(|e| std::format!("{}: {e}", path.display()))?;
+    let Some(parent) = table.remove("extends") else { return Ok(text) };
+    let Some(parent) = parent.as_str() else {
+        return Err(std::format!("{}: extends must be a file name (a string)", path.display()));
+    };
+    if depth >= 8 {
+        return Err(std::format!("{}: extends is nested more than 8 deep", path.display()));
+    }
+    let dir = path.parent().unwrap_or_else(|| std::path::Path::new("."));
+    let mut merged: toml::Table = toml::from_str(&resolve(&dir.join(parent), depth + 1)?)
+        .map_err(|e| std::format!("{}: {e}", dir.join(parent).display()))?;
+    merge(&mut merged, table);
+    Ok(toml::to_string(&merged).unwrap_or_default())
+}
