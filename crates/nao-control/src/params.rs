@@ -54,6 +54,12 @@ pub struct WalkParams {
     pub stop_x: f64,
     /// ... for this many consecutive steps (§4.3.4: 10).
     pub stop_steps: u32,
+}
+
+/// The tracked frames' use in the states that look at rest (§4.3.1; ours).
+#[derive(Copy, Clone, Debug, PartialEq)]
+#[cfg_attr(feature = "std", derive(Serialize, Deserialize), serde(deny_unknown_fields))]
+pub struct TrackParams {
     /// A tracked frame taken at rest (fine positioning's looks, the grasp's target look) whose
     /// maximum back projection is below this is taken as showing no object (ours; the thesis
     /// thresholds at the frame's maximum whatever it is, §4.3.1). The model's largest bin is
@@ -61,15 +67,22 @@ pub struct WalkParams {
     /// the floor's best match (2–41 measured), whose "largest blob" fine positioning would
     /// otherwise step to (rigid-body robot seed 7). The walk keeps the thesis's rule: its
     /// frames are smeared by the robot's motion and a smeared cube in view peaks low (22
-    /// measured, kinematic scenario `cube-ahead`). 0 turns the rule off.
-    #[cfg_attr(feature = "std", serde(default = "WalkParams::default_min_peak"))]
-    pub min_peak: u8,
+    /// measured, kinematic scenario `cube-ahead`). 0 turns the rule off. Older parameter files
+    /// name it `walk.min_peak`; they still load (the value moves here).
+    #[cfg_attr(feature = "std", serde(default = "TrackParams::default_min_peak_at_rest"))]
+    pub min_peak_at_rest: u8,
 }
 
-impl WalkParams {
-    /// [`WalkParams::min_peak`]'s default (for parameter files without it).
-    pub const fn default_min_peak() -> u8 {
+impl TrackParams {
+    /// [`TrackParams::min_peak_at_rest`]'s default (for parameter files without it).
+    pub const fn default_min_peak_at_rest() -> u8 {
         128
+    }
+}
+
+impl Default for TrackParams {
+    fn default() -> Self {
+        Self { min_peak_at_rest: Self::default_min_peak_at_rest() }
     }
 }
 
@@ -239,6 +252,9 @@ pub struct ControlParams {
     pub head: HeadParams,
     /// Walk velocity and stopping.
     pub walk: WalkParams,
+    /// Tracked frames at rest (a table older files lack: its defaults then).
+    #[cfg_attr(feature = "std", serde(default))]
+    pub track: TrackParams,
     /// Search.
     pub search: SearchParams,
     /// Fine positioning.
@@ -268,8 +284,8 @@ impl Default for ControlParams {
                 stop_theta: 0.02,
                 stop_x: 0.21,
                 stop_steps: 10,
-                min_peak: WalkParams::default_min_peak(),
             },
+            track: TrackParams::default(),
             search: SearchParams {
                 pitches: [-0.4363, 0.0, 0.4363],
                 yaws: [-1.047, -0.524, 0.0, 0.524, 1.047],

@@ -1,7 +1,7 @@
 //! The tracker with the cube out of view (issue 12): §4.3.1 thresholds each frame at its
 //! maximum back projection, so a frame without the cube still gives a "largest blob", the
 //! floor's best match. The machine's vision stage drops such a blob when a frame taken at
-//! rest peaks below `walk.min_peak`, so fine positioning counts the frame as lost instead
+//! rest peaks below `track.min_peak_at_rest`, so fine positioning counts the frame as lost instead
 //! of stepping to the floor (seed 7 of the rigid-body robot did, and ended as "pushed").
 use nalgebra::Vector3;
 use nao_control::machine::{Vision, VisionRequest};
@@ -26,7 +26,7 @@ fn a_frame_without_the_cube_tracks_no_blob() {
         let model = ObjectModel::from_patch(&f, blob.bbox, Mode::Separable).unwrap();
         let mut tracker = Box::new(Tracker::new(model, TrackerParams::default()));
         let m = PickUp::new(ControlParams::default(), BOTTOM_CAMERA_V33, Mode::Separable, 0.0);
-        assert!(m.params().walk.min_peak > 0, "the rule is on by default");
+        assert!(m.params().track.min_peak_at_rest > 0, "the rule is on by default");
         w.step(1.0 / 15.0);
         let f = YuyvFrame::new(w.frame()).unwrap();
         let seen = m.run_vision(VisionRequest::Track, &f, &mut tracker, &mut labeller);
@@ -40,7 +40,7 @@ fn a_frame_without_the_cube_tracks_no_blob() {
         let away = tracker.last_peak();
         eprintln!("{colour}: peak {in_view} with the cube in view, {away} without; raw blob {raw:?}");
         assert!(raw.is_some(), "{colour}: the thesis's threshold at the maximum still finds a blob");
-        assert!(in_view >= m.params().walk.min_peak && away < m.params().walk.min_peak);
+        assert!(in_view >= m.params().track.min_peak_at_rest && away < m.params().track.min_peak_at_rest);
         let seen = m.run_vision(VisionRequest::Track, &f, &mut tracker, &mut labeller);
         assert_eq!(seen, Vision::Tracked(None), "{colour}: no cube tracked on the floor");
     }

@@ -63,7 +63,7 @@ impl PickUp {
             }),
             VisionRequest::Track => {
                 let blob = tracker.track(image);
-                let min_peak = if self.looks_at_rest() { self.core.params.walk.min_peak } else { 0 };
+                let min_peak = if self.looks_at_rest() { self.core.params.track.min_peak_at_rest } else { 0 };
                 Vision::Tracked(blob.filter(|_| tracker.last_peak() >= min_peak))
             }
             VisionRequest::HandCheck(region) => {
@@ -74,7 +74,7 @@ impl PickUp {
     }
 
     /// Whether the state's tracked frames are taken with the camera at rest, where
-    /// `walk.min_peak` applies: fine positioning looks only once no step runs and the head has
+    /// `track.min_peak_at_rest` applies: fine positioning looks only once no step runs and the head has
     /// settled, the grasp's target look is taken bowed. The walk's frames are exposed while the
     /// robot steps and the head turns, and a smeared cube in view can peak low: in kinematic
     /// scenario `cube-ahead` at 3.03 s, the head pitching 0.14 rad a frame, a frame peaked at
@@ -122,9 +122,9 @@ mod tests {
         f
     }
 
-    /// A tracked frame (a coloured square) whose maximum back projection is below `walk.min_peak` (the object out
+    /// A tracked frame (a coloured square) whose maximum back projection is below `track.min_peak_at_rest` (the object out
     /// of view: the maximum is the background's best match) gives no blob in the states that
-    /// look at rest (fine positioning here); at or above it, with `min_peak` 0 (the thesis's
+    /// look at rest (fine positioning here); at or above it, with it 0 (the thesis's
     /// rule), or in the walk (smeared frames), the tracker's blob is kept.
     #[test]
     fn a_frame_peaking_below_min_peak_tracks_no_blob() {
@@ -138,12 +138,12 @@ mod tests {
         let mut tracker = Box::new(Tracker::new(model, TrackerParams::default()));
         let mut labeller = Box::new(Labeller::new());
         let mut on = crate::ControlParams::default();
-        on.walk.min_peak = 128;
+        on.track.min_peak_at_rest = 128;
         let mut m = machine_in(State::FinePosition(FineState::new()), 0.0);
         m.core.params = on;
         let mut walking = machine_in(State::Walk(WalkState::new()), 0.0);
         walking.core.params = on;
-        let min = m.params().walk.min_peak;
+        let min = m.params().track.min_peak_at_rest;
         let (mut below, mut above) = (0, 0);
         for y in (16..=235u8).step_by(40) {
             for u in (16..=240u8).step_by(16) {
@@ -177,9 +177,9 @@ mod tests {
             }
         }
         assert!(below > 0 && above > 0, "{below} frames below and {above} above: both cases must occur");
-        // min_peak 0: the thesis's rule, every blob kept
+        // min_peak_at_rest 0: the thesis's rule, every blob kept
         let mut p = crate::ControlParams::default();
-        p.walk.min_peak = 0;
+        p.track.min_peak_at_rest = 0;
         m.core.params = p;
         for y in (16..=235u8).step_by(40) {
             let bytes = uniform(y, 128, 200);

@@ -6,9 +6,20 @@ use std::string::{String, ToString};
 
 impl ControlParams {
     /// Parses TOML and validates it. Unknown keys and out-of-range values are errors
-    /// whose message names the field.
+    /// whose message names the field. Keys that older files name otherwise load under their
+    /// new names (`walk.min_peak` as `track.min_peak_at_rest`).
     pub fn from_toml(text: &str) -> Result<Self, String> {
-        let p: ControlParams = toml::from_str(text).map_err(|e| e.to_string())?;
+        let p: ControlParams = match toml::from_str(text) {
+            Ok(p) => p,
+            Err(e) => {
+                // an older file? with its renamed keys moved, it may parse; else the error stands
+                let mut table: toml::Table = toml::from_str(text).map_err(|_| e.to_string())?;
+                if !rename_legacy(&mut table)? {
+                    return Err(e.to_string());
+                }
+                table.try_into().map_err(|e: toml::de::Error| e.to_string())?
+            }
+        };
         p.validate().map_err(|e| e.to_string())?;
         Ok(p)
     }
@@ -17,7 +28,9 @@ impl ControlParams {
     /// by key. The result is validated.
     pub fn from_toml_over(base: &str, text: &str) -> Result<Self, String> {
         let mut merged: toml::Table = toml::from_str(base).map_err(|e| std::format!("base: {e}"))?;
-        let overlay: toml::Table = toml::from_str(text).map_err(|e| e.to_string())?;
+        let mut overlay: toml::Table = toml::from_str(text).map_err(|e| e.to_string())?;
+        rename_legacy(&mut merged).map_err(|e| std::format!("base: {e}"))?;
+        rename_legacy(&mut overlay)?;
         merge(&mut merged, overlay);
         let p: ControlParams = merged.try_into().map_err(|e: toml::de::Error| e.to_string())?;
         p.validate().map_err(|e| e.to_string())?;
@@ -39,6 +52,42 @@ impl ControlParams {
     pub fn save(&self, path: &std::path::Path) -> Result<(), String> {
         std::fs::write(path, self.to_toml()).map_err(|e| std::format!("{}: {e}", path.display()))
     }
+}
+
+/// Keys renamed since older parameter files were written, as (old table, old key, new table,
+/// new key): `walk.min_peak` applies to the frames tracked at rest, not to the walk's.
+const RENAMED: [(&str, &str, &str, &str); 1] = [("walk", "min_peak", "track", "min_peak_at_rest")];
+
+/// Moves each key of [`RENAMED`] that `table` holds under its old name to its new one. Returns
+/// whether any moved; an error when a file gives both names with different values, or the new
+/// table is not a table.
+fn rename_legacy(table: &mut toml::Table) -> Result<bool, String> {
+    let mut moved = false;
+    for (old_table, old_key, new_table, new_key) in RENAMED {
+        let Some(value) =
+            table.get_mut(old_table).and_then(toml::Value::as_table_mut).and_then(|t| t.remove(old_key))
+        else {
+            continue;
+        };
+        let new = table.entry(new_table).or_insert_with(|| toml::Value::Table(toml::Table::new()));
+        let Some(new) = new.as_table_mut() else {
+            return Err(std::format!("{new_table} must be a table"));
+        };
+        match new.get(new_key) {
+            Some(v) if *v != value => {
+                return Err(std::format!(
+                "{old_table}.{old_key} (the former name of {new_table}.{new_key}) = {value} disagrees with \
+                     {new_table}.{new_key} = {v}: give {new_table}.{new_key} alone"
+            ))
+            }
+            Some(_) => {}
+            None => {
+                new.insert(new_key.into(), value);
+            }
+        }
+        moved = true;
+    }
+    Ok(moved)
 }
 
 /// Merges `overlay` into `base`: tables key by key, any other value replaces.
@@ -68,6 +117,8 @@ fn resolve(path: &std::path::Path, depth: usize) -> Result<String, String> {
     let dir = path.parent().unwrap_or_else(|| std::path::Path::new("."));
     let mut merged: toml::Table = toml::from_str(&resolve(&dir.join(parent), depth + 1)?)
         .map_err(|e| std::format!("{}: {e}", dir.join(parent).display()))?;
+    rename_legacy(&mut merged).map_err(|e| std::format!("{}: {e}", dir.join(parent).display()))?;
+    rename_legacy(&mut table).map_err(|e| std::format!("{}: {e}", path.display()))?;
     merge(&mut merged, table);
     Ok(toml::to_string(&merged).unwrap_or_default())
 }

@@ -64,6 +64,81 @@ fn toml_round_trip_and_unknown_keys() {
 }
 
 #[cfg(feature = "std")]
+mod legacy {
+    extern crate std;
+    use super::ControlParams;
+    use std::string::ToString;
+
+    /// A file of the form written before `walk.min_peak` became `track.min_peak_at_rest`: the
+    /// defaults' TOML with `min_peak = value` in `[walk]` and no `[track]` table.
+    fn older_file(value: u8) -> std::string::String {
+        let text = ControlParams::default().to_toml();
+        let track = "[track]\nmin_peak_at_rest = 128\n";
+        assert!(text.contains(track), "the defaults' TOML has the [track] table");
+        text.replace(track, "")
+            .replace("stop_steps = 10\n", &std::format!("stop_steps = 10\nmin_peak = {value}\n"))
+    }
+
+    /// Older parameter files name `track.min_peak_at_rest` `walk.min_peak`: they load with the
+    /// same value, by every path (`from_toml`, `from_toml_over` both ways, `load` through
+    /// `extends`); a file that gives both names with different values is an error naming both.
+    #[test]
+    fn an_older_file_with_walk_min_peak_loads_to_the_same_value() {
+        for value in [0u8, 77, 128] {
+            let old = older_file(value);
+            let p = ControlParams::from_toml(&old).unwrap();
+            assert_eq!(p.track.min_peak_at_rest, value, "from_toml, walk.min_peak = {value}");
+            assert_eq!(
+                ControlParams { track: ControlParams::default().track, ..p },
+                ControlParams::default()
+            );
+            let new = ControlParams::default().to_toml();
+            let overlay = std::format!("[walk]\nmin_peak = {value}\n");
+            assert_eq!(ControlParams::from_toml_over(&new, &overlay).unwrap().track.min_peak_at_rest, value);
+            let overlay = std::format!("[track]\nmin_peak_at_rest = {value}\n");
+            assert_eq!(ControlParams::from_toml_over(&old, &overlay).unwrap().track.min_peak_at_rest, value);
+            let over_old = ControlParams::from_toml_over(&old, "[walk]\nc_x = 4.0\n").unwrap();
+            assert_eq!((over_old.track.min_peak_at_rest, over_old.walk.c_x), (value, 4.0));
+            // load: an older file extending a newer one, and a newer one extending an older one
+            let dir = std::env::temp_dir()
+                .join(std::format!("naopick-params-legacy-{}-{value}", std::process::id()));
+            std::fs::create_dir_all(&dir).unwrap();
+            std::fs::write(dir.join("new.toml"), &new).unwrap();
+            std::fs::write(dir.join("old.toml"), &old).unwrap();
+            std::fs::write(
+                dir.join("old_over_new.toml"),
+                std::format!("extends = \"new.toml\"\n[walk]\nmin_peak = {value}\n"),
+            )
+            .unwrap();
+            std::fs::write(dir.join("new_over_old.toml"), "extends = \"old.toml\"\n[grasp]\nlambda = 0.5\n")
+                .unwrap();
+            for name in ["old.toml", "old_over_new.toml", "new_over_old.toml"] {
+                let p = ControlParams::load(&dir.join(name)).unwrap();
+                assert_eq!(p.track.min_peak_at_rest, value, "load {name}");
+            }
+            std::fs::remove_dir_all(&dir).unwrap();
+        }
+        // a file without either name (older still) gets the default
+        let older = older_file(5).replace("min_peak = 5\n", "");
+        assert_eq!(ControlParams::from_toml(&older).unwrap(), ControlParams::default());
+        // both names: the same value loads, different values are an error naming both
+        let both = older_file(128) + "\n[track]\nmin_peak_at_rest = 128\n";
+        assert_eq!(ControlParams::from_toml(&both).unwrap(), ControlParams::default());
+        let err =
+            ControlParams::from_toml(&(older_file(64) + "\n[track]\nmin_peak_at_rest = 128\n")).unwrap_err();
+        assert!(err.contains("walk.min_peak") && err.contains("track.min_peak_at_rest"), "{err}");
+        // other unknown keys stay errors, with the parser's message
+        let bad = older_file(64).replace("[walk]", "[walk]\nspeed = 3.0");
+        assert!(ControlParams::from_toml(&bad).unwrap_err().contains("speed"));
+        let bad = ControlParams::default().to_toml().replace("[walk]", "[walk]\nspeed = 3.0");
+        assert_eq!(
+            ControlParams::from_toml(&bad).unwrap_err(),
+            toml::from_str::<ControlParams>(&bad).unwrap_err().to_string()
+        );
+    }
+}
+
+#[cfg(feature = "std")]
 mod asset_tests {
     extern crate std;
     use super::ControlParams;
