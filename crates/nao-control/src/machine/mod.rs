@@ -13,7 +13,8 @@
 //!
 //! The states live in one file per stage: [`search`] (Search, Specify), [`approach`] (Walk,
 //! FinePosition), [`grasp`] (BowDown, Grasp), [`check`] (SitUp, Check, StandUp); the cycle's
-//! types in [`context`], the robot adapter in `adapter`.
+//! types in [`context`], the state types ([`State`], [`StateKind`], [`Transition`],
+//! [`FailureReason`]) in `states`, the robot adapter in `adapter`, the tests in `tests`.
 
 mod adapter;
 pub use adapter::apply_command;
@@ -22,6 +23,7 @@ pub mod check;
 pub mod context;
 pub mod grasp;
 pub mod search;
+mod states;
 #[cfg(test)]
 mod test_support;
 
@@ -32,155 +34,13 @@ pub use context::{
 };
 pub use grasp::{GraspPhase, GraspState, ServoStep};
 pub use search::SearchState;
+pub use states::{FailureReason, State, StateKind, Transition};
 
 use crate::ibvs::Servo;
 use crate::params::ControlParams;
 use crate::robot::{Motion, SensedState};
 use nao_geom::camera::CameraModel;
 use nao_vision::{Blob, Mode};
-
-/// Why a pick-up failed (Table 5.2, plus the bounds this implementation adds).
-#[derive(Copy, Clone, Debug, PartialEq, Eq)]
-pub enum FailureReason {
-    /// No saturated blob in any search pose of any sweep (§5.1).
-    RoomEmpty,
-    /// The tracker lost the cube while walking (§5.7), and the searches after it
-    /// (`machine.walk_searches`) did not find it again.
-    LostCubeWhileWalking,
-    /// The walk did not end (the thesis's symptom of a pushed cube), or the cube's measured
-    /// position jumped away during fine positioning.
-    PushedCubeAway,
-    /// The robot fell.
-    Fell,
-    /// After the last attempt the hand check found no cube in the hand.
-    HandCheckFailed,
-    /// Fine positioning did not reach `p_o` within its step bound.
-    FinePositionFailed,
-    /// A state exceeded its time bound (payload: the state's name).
-    Timeout(&'static str),
-}
-
-impl FailureReason {
-    /// A short name, as in Table 5.2.
-    pub fn name(&self) -> &'static str {
-        match self {
-            FailureReason::RoomEmpty => "room is empty",
-            FailureReason::LostCubeWhileWalking => "lost cube during walking",
-            FailureReason::PushedCubeAway => "Nao pushed the cube away",
-            FailureReason::Fell => "Nao fell",
-            FailureReason::HandCheckFailed => "hand is empty",
-            FailureReason::FinePositionFailed => "fine positioning failed",
-            FailureReason::Timeout(_) => "state timed out",
-        }
-    }
-}
-
-/// The states, without their data.
-#[derive(Copy, Clone, Debug, PartialEq, Eq)]
-pub enum StateKind {
-    /// Looking for a saturated blob (§5.1).
-    Search,
-    /// Building the object model (§4.2).
-    Specify,
-    /// Walking with head tracking (§4.3).
-    Walk,
-    /// Stepping to `p_o` (§5.3).
-    FinePosition,
-    /// Bowing down (§5.4).
-    BowDown,
-    /// Visual servoing and closing the hand (§5.5).
-    Grasp,
-    /// Sitting up to look at the hand (§5.5).
-    SitUp,
-    /// Checking the hand (§5.5).
-    Check,
-    /// Standing up for another attempt (§5.6).
-    StandUp,
-    /// The cube is in the hand.
-    Done,
-    /// Gave up.
-    Failed(FailureReason),
-}
-
-impl StateKind {
-    /// The state's name, for logs.
-    pub fn name(&self) -> &'static str {
-        match self {
-            StateKind::Search => "Search",
-            StateKind::Specify => "Specify",
-            StateKind::Walk => "Walk",
-            StateKind::FinePosition => "FinePosition",
-            StateKind::BowDown => "BowDown",
-            StateKind::Grasp => "Grasp",
-            StateKind::SitUp => "SitUp",
-            StateKind::Check => "Check",
-            StateKind::StandUp => "StandUp",
-            StateKind::Done => "Done",
-            StateKind::Failed(_) => "Failed",
-        }
-    }
-}
-
-/// One transition, for logs.
-#[derive(Copy, Clone, Debug, PartialEq)]
-pub struct Transition {
-    /// State left.
-    pub from: StateKind,
-    /// State entered.
-    pub to: StateKind,
-    /// Robot time, s.
-    pub time: f64,
-    /// Grasp attempt (1-based) at the time of the transition.
-    pub attempt: u32,
-}
-
-/// The states with the data each one carries. A state's data is built by its constructor
-/// (e.g. [`WalkState::new`]) when the state is entered, so no state starts with another's
-/// leftovers.
-#[derive(Copy, Clone, Debug, PartialEq)]
-pub enum State {
-    /// Looking for a saturated blob (§5.1).
-    Search(SearchState),
-    /// Building the object model (§4.2); the search to resume if the blob is gone.
-    Specify(SearchState),
-    /// Walking with head tracking (§4.3).
-    Walk(WalkState),
-    /// Stepping to `p_o` (§5.3).
-    FinePosition(FineState),
-    /// Bowing down (§5.4).
-    BowDown,
-    /// Visual servoing and closing the hand (§5.5).
-    Grasp(GraspState),
-    /// Sitting up to look at the hand (§5.5).
-    SitUp,
-    /// Checking the hand (§5.5).
-    Check,
-    /// Standing up for another attempt (§5.6).
-    StandUp,
-    /// The cube is in the hand.
-    Done,
-    /// Gave up.
-    Failed(FailureReason),
-}
-
-impl State {
-    /// The state without its data.
-    pub fn kind(&self) -> StateKind {
-        match self {
-            State::Search(_) => StateKind::Search,
-            State::Specify(_) => StateKind::Specify,
-            State::Walk(_) => StateKind::Walk,
-            State::FinePosition(_) => StateKind::FinePosition,
-            State::BowDown => StateKind::BowDown,
-            State::Grasp(_) => StateKind::Grasp,
-            State::SitUp => StateKind::SitUp,
-            State::Check => StateKind::Check,
-            State::StandUp => StateKind::StandUp,
-            State::Done => StateKind::Done,
-            State::Failed(r) => StateKind::Failed(*r),
-        }
-    }
-}
 
 /// Where a state goes next: the state (with its fresh data) and how long the robot should
 /// settle before the new state trusts its sensors and frames.
@@ -502,42 +362,4 @@ impl PickUp {
 }
 
 #[cfg(test)]
-mod tests {
-    use super::test_support::{inputs, machine_in, standing};
-    use super::*;
-
-    #[test]
-    fn a_fall_ends_any_state_and_stops_the_walk() {
-        let mut m = machine_in(State::Walk(WalkState::new()), 0.0);
-        let mut sensed = standing(0.0, 0.0);
-        sensed.fallen = true;
-        let frame = FrameInfo { timestamp: 1.0, sequence: 1 };
-        assert_eq!(m.vision_request(1.0, &sensed, Some(&frame)), VisionRequest::None);
-        let out = m.step(&inputs(1.0, sensed, 1, Vision::None));
-        assert_eq!(out.commands.get(0), Some(&Command::WalkVelocity { vx: 0.0, vy: 0.0, vtheta: 0.0 }));
-        assert_eq!(
-            out.transition,
-            Some(Transition {
-                from: StateKind::Walk,
-                to: StateKind::Failed(FailureReason::Fell),
-                time: 1.0,
-                attempt: 1
-            })
-        );
-        assert!(m.finished());
-        assert_eq!(m.step(&inputs(2.0, sensed, 2, Vision::None)), CycleOutputs::default());
-    }
-
-    #[test]
-    fn time_bounds_fail_a_state_a_walk_counts_as_pushing_the_cube() {
-        let walk_bound = ControlParams::default().machine.walk_timeout_s + 1.0;
-        let mut m = machine_in(State::Walk(WalkState::new()), 0.0);
-        let out = m.step(&inputs(walk_bound + 0.01, standing(0.0, 0.0), 1, Vision::None));
-        assert_eq!(out.transition.map(|t| t.to), Some(StateKind::Failed(FailureReason::PushedCubeAway)));
-        let motion_bound = ControlParams::default().machine.motion_timeout_s;
-        let mut m = machine_in(State::SitUp, 0.0);
-        assert_eq!(m.step(&inputs(motion_bound, standing(0.0, 0.0), 1, Vision::None)).transition, None);
-        let out = m.step(&inputs(motion_bound + 0.01, standing(0.0, 0.0), 2, Vision::None));
-        assert_eq!(out.transition.map(|t| t.to), Some(StateKind::Failed(FailureReason::Timeout("SitUp"))));
-    }
-}
+mod tests;
