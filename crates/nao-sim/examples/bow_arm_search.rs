@@ -72,6 +72,9 @@
 //! reports `r_thumb` on it as the thumb tip passes over its near edge at 73 mm, the cube's
 //! top at 51 mm: not understood). `VIEW=1`: the
 //! start is below the bottom camera's image (the thumb enters it 4 cm further forward).
+mod common;
+
+use common::bowed::right_arm;
 use nalgebra::{Point3, Vector3};
 use nao_control::robot::{Motion, Robot};
 use nao_control::ControlParams;
@@ -80,15 +83,10 @@ use nao_sim::dynamic::hand::FINGER_LENGTH;
 use nao_sim::dynamic::hand_path::HandPath;
 use nao_sim::dynamic::motion::{MOTION_PLANE, P_O};
 use nao_sim::model::RIGHT_ARM;
-use nao_sim::world::{colour_rgb, Cube, PhysicsMode, SimParams, World};
+use nao_sim::world::World;
 
 fn main() {
-    let mut p = SimParams { physics: PhysicsMode::Dynamic, ..SimParams::default() };
-    p.camera.render_frames = false;
-    let colour = colour_rgb("blue").unwrap_or([0.0, 0.0, 1.0]);
-    let cube = Cube { position: Vector3::new(P_O[0], P_O[1], 0.025), yaw: 0.0, colour };
-    let Ok(mut w) = World::new(3, [0.0, 0.0, 0.0], vec![cube], p, false) else { return };
-    w.step(1.5);
+    let Some(mut w) = common::bowed::before_the_bow() else { return };
     if w.play_motion_until_done(Motion::BowDown, 30.0).is_err() {
         return;
     }
@@ -176,23 +174,12 @@ fn main() {
         return;
     }
     let m = &w.model;
-    let (Ok(g), Ok(f), Ok(tip)) = (m.link("r_gripper"), m.link("r_fingers"), m.link("r_thumb_tip")) else {
+    let (Ok(g), Ok(_), Ok(tip)) = (m.link("r_gripper"), m.link("r_fingers"), m.link("r_thumb_tip")) else {
         return;
     };
-    let ks: Vec<usize> = RIGHT_ARM.iter().filter_map(|n| m.joint(n).ok()).collect();
+    let ks = right_arm(m);
     let z_up = |q: &[f64]| (m.forward(q)[g].rotation * Vector3::z()).dot(&up);
-    let finger_low = |q: &[f64]| {
-        let poses = m.forward(q);
-        let mut low = f64::INFINITY;
-        for x in [0.0, FINGER_LENGTH] {
-            for y in [-0.0175, 0.0175] {
-                for z in [0.001, -0.011] {
-                    low = low.min((torso * (poses[f] * Point3::new(x, y, z))).z);
-                }
-            }
-        }
-        low
-    };
+    let finger_low = |q: &[f64]| finger_low_at(m, q, &torso);
     let ik = |t: Vector3<f64>, q: &[f64]| {
         m.ik_right_thumb_oriented(t, Some(up), q).or_else(|_| m.ik_right_thumb(t, q))
     };
@@ -285,7 +272,7 @@ fn main() {
 /// `PHYS=1`: the World's own hand moves after the bow, every 0.05 s the right arm's joint
 /// angles and targets, the true thumb and the cube's travel.
 fn phys(w: &mut World, start: Vector3<f64>, moves: &[Vector3<f64>]) {
-    let ks: Vec<usize> = RIGHT_ARM.iter().filter_map(|n| w.model.joint(n).ok()).collect();
+    let ks = right_arm(&w.model);
     let c0 = w.cube_position(0).unwrap_or_default();
     let Ok(tip) = w.model.link("r_thumb_tip") else { return };
     let Ok(fl) = w.model.link("r_fingers") else { return };
@@ -339,7 +326,7 @@ fn phys(w: &mut World, start: Vector3<f64>, moves: &[Vector3<f64>]) {
 /// finger tips) lowest height within 6 cm (horizontally) of p_o's cube centre.
 fn sweep(w: &World, q0: &[f64], spec: &str, cube: [f64; 2]) {
     let m = &w.model;
-    let ks: Vec<usize> = RIGHT_ARM.iter().filter_map(|n| m.joint(n).ok()).collect();
+    let ks = right_arm(m);
     let torso = w.torso_in_room();
     let mut keys = vec![vec![0.3, -0.2, 1.2, 0.4, 0.0]];
     keys.extend(spec.split('/').map(|k| k.split(',').filter_map(|x| x.parse().ok()).collect::<Vec<f64>>()));
@@ -382,19 +369,9 @@ fn phi_at(m: &nao_sim::model::RobotModel, q: &[f64], up: Vector3<f64>) -> f64 {
     (n.y / n.y.hypot(n.z)).clamp(-1.0, 1.0).asin()
 }
 
-/// The lowest point of the open finger boxes at `q` (room z, m).
+/// The lowest point of the open finger boxes at `q` (room z, m), base to tips.
 fn finger_low_at(m: &nao_sim::model::RobotModel, q: &[f64], torso: &nalgebra::Isometry3<f64>) -> f64 {
-    let Ok(f) = m.link("r_fingers") else { return f64::NAN };
-    let poses = m.forward(q);
-    let mut low = f64::INFINITY;
-    for x in [0.0, FINGER_LENGTH] {
-        for y in [-0.0175, 0.0175] {
-            for z in [0.001, -0.011] {
-                low = low.min((torso * (poses[f] * Point3::new(x, y, z))).z);
-            }
-        }
-    }
-    low
+    common::bowed::finger_low(m, q, torso, &common::bowed::BASE_AND_TIPS)
 }
 
 /// `ROLL=1`: at the start and the moves' ends (the arm following as the World's hand moves
@@ -411,7 +388,7 @@ fn roll(
 ) {
     let m = &w.model;
     let (Ok(g), Ok(tip)) = (m.link("r_gripper"), m.link("r_thumb_tip")) else { return };
-    let ks: Vec<usize> = RIGHT_ARM.iter().filter_map(|n| m.joint(n).ok()).collect();
+    let ks = right_arm(m);
     let mut q = q0.to_vec();
     for t in std::iter::once(start).chain(moves.iter().copied()) {
         let Ok(s) = m.ik_right_thumb_oriented(t, Some(up), &q).or_else(|_| m.ik_right_thumb(t, &q)) else {
@@ -464,7 +441,7 @@ fn level(
 ) {
     let m = &w.model;
     let Ok(g) = m.link("r_gripper") else { return };
-    let ks: Vec<usize> = RIGHT_ARM.iter().filter_map(|n| m.joint(n).ok()).collect();
+    let ks = right_arm(m);
     let grid = [[-0.6, 0.0, 0.8], [-1.2, -0.6, -0.2], [-1.0, 0.5, 1.5], [0.3, 0.9, 1.4], [-1.2, 0.0, 1.2]];
     println!("dx dy (cm) | thumb (room) | min |Φ| (fingers ≥ 55 mm) z·up there | best z·up | solutions");
     // `FAR=1`: 8-14 cm ahead (where a kneel further back from the cube would put the servo's end)

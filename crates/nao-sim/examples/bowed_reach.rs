@@ -21,20 +21,15 @@
 //! seeded IK reaches the thumb's place 3 cm behind the cube with z·up 0.56 (fingers 73 mm
 //! up), but 3 cm behind and 3 cm right of it the branch flips (z·up −0.32, fingers 15 mm) and
 //! stays flipped on the way back.
+mod common;
+
 use nalgebra::{Point3, Vector3};
 use nao_control::robot::{Motion, Robot};
 use nao_sim::dynamic::hand::FINGER_LENGTH;
 use nao_sim::dynamic::motion::{MOTION_PLANE, P_O};
-use nao_sim::model::RIGHT_ARM;
-use nao_sim::world::{colour_rgb, Cube, PhysicsMode, SimParams, World};
 
 fn main() {
-    let mut p = SimParams { physics: PhysicsMode::Dynamic, ..SimParams::default() };
-    p.camera.render_frames = false;
-    let colour = colour_rgb("blue").unwrap_or([0.0, 0.0, 1.0]);
-    let cube = Cube { position: Vector3::new(P_O[0], P_O[1], 0.025), yaw: 0.0, colour };
-    let Ok(mut w) = World::new(3, [0.0, 0.0, 0.0], vec![cube], p, false) else { return };
-    w.step(1.5);
+    let Some(mut w) = common::bowed::before_the_bow() else { return };
     w.play_motion(Motion::BowDown);
     for _ in 0..3000 {
         w.step(0.01);
@@ -46,21 +41,12 @@ fn main() {
     let up = torso.rotation.inverse() * Vector3::z();
     let q0 = w.joint_angles().to_vec();
     let m = &w.model;
-    let (Ok(g), Ok(f), Ok(elbow)) = (m.link("r_gripper"), m.link("r_fingers"), m.joint("RElbowRoll")) else {
+    let (Ok(g), Ok(_), Ok(elbow)) = (m.link("r_gripper"), m.link("r_fingers"), m.joint("RElbowRoll")) else {
         return;
     };
-    let ks: Vec<usize> = RIGHT_ARM.iter().filter_map(|n| m.joint(n).ok()).collect();
+    let ks = common::bowed::right_arm(m);
     let z_up = |q: &[f64]| (m.forward(q)[g].rotation * Vector3::z()).dot(&up);
-    let finger_low = |q: &[f64]| {
-        let poses = m.forward(q);
-        let mut low = f64::INFINITY;
-        for y in [-0.0175, 0.0175] {
-            for z in [0.001, -0.011] {
-                low = low.min((torso * (poses[f] * Point3::new(FINGER_LENGTH, y, z))).z);
-            }
-        }
-        low
-    };
+    let finger_low = |q: &[f64]| common::bowed::finger_low(m, q, &torso, &[FINGER_LENGTH]);
     let best_at = |t: Vector3<f64>| -> Option<(f64, Vec<f64>)> {
         let mut best: Option<(f64, Vec<f64>)> = None;
         for a in [-0.6, 0.0, 0.8] {

@@ -1,7 +1,8 @@
 //! Set-up shared by the examples (`mod common;` in each): a closed-loop trial on the
 //! rigid-body robot from the command line, the robots of a per-robot study, the scripted
 //! kneeling grasp of `tests/common/kneel.rs`, the rigid robot kneeling in an empty room
-//! (`kneeling`), marks on saved frames (`draw`) and independent jobs on a few threads (`jobs`).
+//! (`kneeling`), marks on saved frames (`draw`), independent jobs on a few threads (`jobs`),
+//! and the robot bowed over the cube at p_o (`bowed`).
 
 // each example compiles this module on its own and uses a part of it
 #![allow(dead_code)]
@@ -10,6 +11,7 @@ use nao_control::ControlParams;
 use nao_sim::trial::{world_of, RobotKind, TrialSetup};
 use nao_sim::world::{PhysicsMode, SimParams, World};
 
+pub mod bowed;
 pub mod draw;
 pub mod jobs;
 #[path = "../../tests/common/kneel.rs"]
