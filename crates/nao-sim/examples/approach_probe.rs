@@ -19,9 +19,9 @@ mod common;
 use nalgebra::Vector3;
 use nao_control::machine::State;
 use nao_control::robot::Robot;
-use nao_control::{ControlParams, PickUp, StateKind, Transition};
+use nao_control::{PickUp, StateKind, Transition};
 use nao_sim::trial::{run_trial_in, world_of, Observer, RobotKind, TrialSetup};
-use nao_sim::world::{PhysicsMode, SimEvent, SimParams, World};
+use nao_sim::world::{SimEvent, SimParams, World};
 
 /// The cube in the Nao frame (x forward, y left of the feet's midpoint on the floor), m.
 fn cube_in_nao(w: &World) -> [f64; 2] {
@@ -308,36 +308,20 @@ impl Observer for Probe {
 }
 
 fn main() {
-    let mut physics = PhysicsMode::Dynamic;
-    let mut params = ControlParams::default();
-    let mut seeds = Vec::new();
     let mut looks = false;
     let mut frames = None;
-    let mut args = std::env::args().skip(1);
-    while let Some(a) = args.next() {
-        match a.as_str() {
-            "--physics" => {
-                physics = match args.next().as_deref() {
-                    Some("kinematic") => PhysicsMode::Kinematic,
-                    _ => PhysicsMode::Dynamic,
-                }
-            }
-            "--params" => {
-                let p = args.next().expect("--params FILE");
-                params = ControlParams::load(std::path::Path::new(&p)).expect("control parameters");
-            }
+    let common::args::ProbeArgs { physics, params, seeds } = common::args::ProbeArgs::parse(|flag, args| {
+        match flag {
             "--looks" => looks = true,
             "--frames" => {
                 let d = std::path::PathBuf::from(args.next().expect("--frames DIR"));
                 std::fs::create_dir_all(&d).expect("frames directory");
                 frames = Some(d);
             }
-            s => seeds.push(s.parse::<u64>().expect("a seed")),
+            _ => return false,
         }
-    }
-    if seeds.is_empty() {
-        seeds.push(1);
-    }
+        true
+    });
     let sim = SimParams { physics, ..SimParams::default() };
     for seed in seeds {
         println!("seed {seed}");

@@ -12,10 +12,12 @@
 //! the most frames in a row it had without the cube, the head's largest lag behind its target
 //! and the torso's largest roll or pitch; `--transitions` also
 //! prints every state transition with the robot's pose and the cube in the Nao frame.
+mod common;
+
 use nalgebra::Vector3;
-use nao_control::{ControlParams, PickUp, StateKind, Transition};
+use nao_control::{PickUp, StateKind, Transition};
 use nao_sim::trial::{run_trial_in, world_of, Observer, RobotKind, TrialSetup};
-use nao_sim::world::{PhysicsMode, SimParams, World};
+use nao_sim::world::{SimParams, World};
 use std::collections::VecDeque;
 
 /// One observed control step.
@@ -175,33 +177,17 @@ impl Observer for Watch {
 }
 
 fn main() {
-    let mut physics = PhysicsMode::Dynamic;
-    let mut params = ControlParams::default();
     let (mut every, mut window) = (0.2, 3.0);
-    let mut seeds = Vec::new();
     let mut transitions = false;
-    let mut args = std::env::args().skip(1);
-    while let Some(a) = args.next() {
-        match a.as_str() {
-            "--physics" => {
-                physics = match args.next().as_deref() {
-                    Some("kinematic") => PhysicsMode::Kinematic,
-                    _ => PhysicsMode::Dynamic,
-                }
-            }
-            "--params" => {
-                let p = args.next().expect("--params FILE");
-                params = ControlParams::load(std::path::Path::new(&p)).expect("control parameters");
-            }
+    let common::args::ProbeArgs { physics, params, seeds } = common::args::ProbeArgs::parse(|flag, args| {
+        match flag {
             "--transitions" => transitions = true,
             "--every" => every = args.next().and_then(|v| v.parse().ok()).expect("--every S"),
             "--window" => window = args.next().and_then(|v| v.parse().ok()).expect("--window S"),
-            s => seeds.push(s.parse::<u64>().expect("a seed")),
+            _ => return false,
         }
-    }
-    if seeds.is_empty() {
-        seeds.push(1);
-    }
+        true
+    });
     let sim = SimParams { physics, ..SimParams::default() };
     for seed in seeds {
         let setup = TrialSetup::random(seed, RobotKind::Nominal);

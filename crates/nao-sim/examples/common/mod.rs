@@ -2,7 +2,7 @@
 //! rigid-body robot from the command line, the robots of a per-robot study, the scripted
 //! kneeling grasp of `tests/common/kneel.rs`, the rigid robot kneeling in an empty room
 //! (`kneeling`), marks on saved frames (`draw`), independent jobs on a few threads (`jobs`),
-//! and the robot bowed over the cube at p_o (`bowed`).
+//! the probes' command line (`args`) and the robot bowed over the cube at p_o (`bowed`).
 
 // each example compiles this module on its own and uses a part of it
 #![allow(dead_code)]
@@ -11,6 +11,7 @@ use nao_control::ControlParams;
 use nao_sim::trial::{world_of, RobotKind, TrialSetup};
 use nao_sim::world::{PhysicsMode, SimParams, World};
 
+pub mod args;
 pub mod bowed;
 pub mod draw;
 pub mod jobs;
