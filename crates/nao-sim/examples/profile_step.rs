@@ -1,7 +1,8 @@
 //! Profiling and timing.
 //!
-//! - No argument: renders 30 frames of the bowed view (for profiling with callgrind); with
-//!   `moving`, the room is re-rendered every frame as for a moving camera (no reuse).
+//! - No argument: renders 30 frames of the bowed view (for profiling with callgrind; `frames=N`
+//!   for another count) and prints the CPU time a frame; with `moving`, the room is
+//!   re-rendered every frame as for a moving camera (no reuse).
 //! - `world [SECONDS]`: the whole dynamic world (`physics = "dynamic"`, the bottom camera
 //!   rendering at 15 fps), standing, then walking forward at full speed, then (a fresh world)
 //!   kneeling in the bow after BowDown has played, one simulated second at a time; prints the
@@ -132,7 +133,12 @@ fn main() {
     if args.iter().any(|a| a == "moving") {
         w.set_render_reuse(false);
     }
-    for _ in 0..30 {
+    let frames: usize = args.iter().find_map(|a| a.strip_prefix("frames=")?.parse().ok()).unwrap_or(30);
+    let start = Instant::now();
+    let t0 = cpu_time(start);
+    for _ in 0..frames {
         w.render_bottom();
     }
+    let ms = 1000.0 * (cpu_time(start) - t0) / frames as f64;
+    println!("{frames} frames of the bowed view: {ms:.3} ms CPU a frame");
 }
