@@ -5,7 +5,9 @@ use super::*;
 
 /// Ray / box slab test in the box frame: the entry distance, or `None` when the ray misses
 /// the box, starts inside it or meets it behind the origin. Branch-light: the caller asks
-/// [`box_normal`] for the face only when the hit is the nearest.
+/// [`box_face`] for the face only when the hit is the nearest. The one-pass form's test
+/// (`render_solids_one_pass`, kept as the reference of [`ray_box_lanes`]).
+#[cfg(test)]
 #[inline(always)]
 fn ray_box(o: &Vector3<f32>, d: &Vector3<f32>, half: &Vector3<f32>) -> Option<f32> {
     let (mut t0, mut t1) = (f32::NEG_INFINITY, f32::INFINITY);
@@ -76,22 +78,60 @@ pub(super) fn render_solids(
         let rot_room = s.pose.rotation.to_rotation_matrix().into_inner().cast::<f32>();
         // each face's shaded colour once (the same `shade` of the same normal a pixel needs)
         let faces = FACE_NORMALS.map(|n| shade(s.colour, rot_room * Vector3::from(n)));
-        let (cx, cy, cz) = (&table.cam[0], &table.cam[1], &table.cam[2]);
+        let (cx, cy, cz) = (&table.cam[0][..], &table.cam[1][..], &table.cam[2][..]);
+        let mut hits = [f32::INFINITY; W];
         for (v, span) in spans.iter().enumerate().take(v1).skip(v0) {
             let (a, b) = if tight { (span.0 as usize, span.1 as usize) } else { (u0, u1) };
-            for u in a.max(u0)..b.min(u1) {
-                let i = v * W + u;
-                let d = rot * Vector3::new(cx[i], cy[i], cz[i]);
-                if let Some(t) = ray_box(&oc, &d, &half) {
-                    if t < depth[i] {
-                        depth[i] = t;
-                        rgb[3 * i..3 * i + 3].copy_from_slice(&faces[box_face(&oc, &d, &half, t)]);
-                    }
+            let (a, b) = (v * W + a.max(u0), v * W + b.min(u1));
+            if a >= b {
+                continue;
+            }
+            // the row's hit distances first, branch-free (SIMD lanes), then the nearer hits
+            // drawn; the same arithmetic per pixel as the one-pass form (`render/tests.rs`)
+            let ts = &mut hits[..b - a];
+            let rays = cx[a..b].iter().zip(&cy[a..b]).zip(&cz[a..b]);
+            for (t, ((&x, &y), &z)) in ts.iter_mut().zip(rays) {
+                *t = ray_box_lanes(&oc, &ray_in_box(&rot, x, y, z), &half);
+            }
+            for (k, &t) in ts.iter().enumerate() {
+                let i = a + k;
+                if t < depth[i] {
+                    let d = ray_in_box(&rot, cx[i], cy[i], cz[i]);
+                    depth[i] = t;
+                    rgb[3 * i..3 * i + 3].copy_from_slice(&faces[box_face(&oc, &d, &half, t)]);
                 }
             }
         }
     }
     written
+}
+
+/// A pixel's ray (camera frame `x`, `y`, `z`) in the box frame, `rot` × ray summed as
+/// nalgebra's matrix × vector sums it.
+#[inline(always)]
+fn ray_in_box(rot: &nalgebra::Matrix3<f32>, x: f32, y: f32, z: f32) -> Vector3<f32> {
+    Vector3::new(
+        rot[(0, 0)] * x + rot[(0, 1)] * y + rot[(0, 2)] * z,
+        rot[(1, 0)] * x + rot[(1, 1)] * y + rot[(1, 2)] * z,
+        rot[(2, 0)] * x + rot[(2, 1)] * y + rot[(2, 2)] * z,
+    )
+}
+
+/// [`ray_box`] without the branch: the entry distance, or infinity for no hit.
+#[inline(always)]
+fn ray_box_lanes(o: &Vector3<f32>, d: &Vector3<f32>, half: &Vector3<f32>) -> f32 {
+    let (mut t0, mut t1) = (f32::NEG_INFINITY, f32::INFINITY);
+    for i in 0..3 {
+        let inv = if d[i].abs() < 1e-12 { 1e30f32.copysign(d[i]) } else { 1.0 / d[i] };
+        let (a, b) = ((-half[i] - o[i]) * inv, (half[i] - o[i]) * inv);
+        t0 = fmax(t0, fmin(a, b));
+        t1 = fmin(t1, fmax(a, b));
+    }
+    if (t0 <= t1) & (t0 >= 1e-4) {
+        t0
+    } else {
+        f32::INFINITY
+    }
 }
 
 /// Samples along each of a box's 12 edges (the silhouette's boundary is made of edges).
@@ -235,4 +275,55 @@ fn projected_bounds(
         return None;
     }
     Some((a, b, c, d))
+}
+
+/// [`render_solids`] as it was before its pixel test was split into a branch-free pass
+/// (session 13): one pass testing and drawing each pixel. The reference `render/tests.rs`
+/// compares the two with, bit for bit.
+#[cfg(test)]
+pub(super) fn render_solids_one_pass(
+    table: &RayTable,
+    room_from_camera: &Isometry3<f64>,
+    solids: &[Solid],
+    rgb: &mut [f32],
+    depth: &mut [f32],
+) -> Option<(usize, usize, usize, usize)> {
+    let mut written: Option<(usize, usize, usize, usize)> = None;
+    let o = room_from_camera.translation.vector;
+    let camera_from_room = room_from_camera.inverse();
+    let mut spans = [(0u16, 0u16); H];
+    for s in solids {
+        let camera_from_box = camera_from_room * s.pose;
+        let Some((u0, v0, u1, v1)) = projected_bounds(table.camera(), &camera_from_box, &s.half) else {
+            continue;
+        };
+        written = Some(match written {
+            None => (u0, v0, u1, v1),
+            Some((a, b, c, d)) => (a.min(u0), b.min(v0), c.max(u1), d.max(v1)),
+        });
+        let tight = silhouette_spans(table.camera(), table.max_radius, &camera_from_box, &s.half, &mut spans);
+        let box_from_room = s.pose.inverse();
+        let oc = (box_from_room * Point3::from(o)).coords.cast::<f32>();
+        let rot = (box_from_room.rotation.to_rotation_matrix().into_inner()
+            * room_from_camera.rotation.to_rotation_matrix().into_inner())
+        .cast::<f32>();
+        let half = s.half.cast::<f32>();
+        let rot_room = s.pose.rotation.to_rotation_matrix().into_inner().cast::<f32>();
+        let faces = FACE_NORMALS.map(|n| shade(s.colour, rot_room * Vector3::from(n)));
+        let (cx, cy, cz) = (&table.cam[0], &table.cam[1], &table.cam[2]);
+        for (v, span) in spans.iter().enumerate().take(v1).skip(v0) {
+            let (a, b) = if tight { (span.0 as usize, span.1 as usize) } else { (u0, u1) };
+            for u in a.max(u0)..b.min(u1) {
+                let i = v * W + u;
+                let d = rot * Vector3::new(cx[i], cy[i], cz[i]);
+                if let Some(t) = ray_box(&oc, &d, &half) {
+                    if t < depth[i] {
+                        depth[i] = t;
+                        rgb[3 * i..3 * i + 3].copy_from_slice(&faces[box_face(&oc, &d, &half, t)]);
+                    }
+                }
+            }
+        }
+    }
+    written
 }

@@ -356,3 +356,61 @@ fn room_loop_matches_the_branching_reference_bit_for_bit() {
     // the poses saw the outside, the walls and the floor
     assert!(kinds.iter().all(|&n| n > 10_000), "outside / walls / floor pixels {kinds:?}");
 }
+
+#[test]
+fn solids_pass_matches_the_one_pass_reference_bit_for_bit() {
+    let table = RayTable::new(&BOTTOM_CAMERA_V33);
+    let mut g = rand_chacha::ChaCha8Rng::seed_from_u64(13);
+    let room = Room::default();
+    let (mut rgb0, mut dep0) = (vec![0f32; W * H * 3], vec![0f32; W * H]);
+    let mut drawn = 0usize;
+    for k in 0..40 {
+        let pose = Isometry3::from_parts(
+            Translation3::new(
+                g.random_range(-0.3..0.3),
+                g.random_range(-0.3..0.3),
+                g.random_range(0.05..0.5),
+            ),
+            UnitQuaternion::from_euler_angles(
+                g.random_range(-0.2..0.2),
+                g.random_range(0.0..0.9),
+                g.random_range(-3.2..3.2),
+            ),
+        );
+        // boxes around and below the camera: far small ones, near large ones (links), some
+        // reaching behind it, thin ones
+        let solids: Vec<Solid> = (0..12)
+            .map(|_| {
+                let at = pose * Point3::new(g.random_range(-0.1..0.8), g.random_range(-0.4..0.4), -0.2);
+                Solid {
+                    pose: Isometry3::from_parts(
+                        Translation3::new(at.x, at.y, g.random_range(0.0..0.3)),
+                        UnitQuaternion::from_euler_angles(
+                            g.random_range(-3.2..3.2),
+                            g.random_range(-3.2..3.2),
+                            g.random_range(-3.2..3.2),
+                        ),
+                    ),
+                    half: Vector3::new(
+                        g.random_range(0.001..0.1),
+                        g.random_range(0.01..0.1),
+                        g.random_range(0.01..0.2),
+                    ),
+                    colour: [g.random_range(0.0..255.0), 100.0, g.random_range(0.0..255.0)],
+                }
+            })
+            .collect();
+        render_room(&table, &pose, &room, &mut rgb0, &mut dep0);
+        let (mut a_rgb, mut a_dep) = (rgb0.clone(), dep0.clone());
+        let (mut b_rgb, mut b_dep) = (rgb0.clone(), dep0.clone());
+        let a = solids::render_solids(&table, &pose, &solids, &mut a_rgb, &mut a_dep);
+        let b = solids::render_solids_one_pass(&table, &pose, &solids, &mut b_rgb, &mut b_dep);
+        let bits = |v: &[f32]| v.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
+        assert_eq!(a, b, "written rectangle differs at pose {k}");
+        assert!(bits(&a_rgb) == bits(&b_rgb), "colour differs at pose {k}");
+        assert!(bits(&a_dep) == bits(&b_dep), "depth differs at pose {k}");
+        drawn += a_dep.iter().zip(&dep0).filter(|(a, b)| a.to_bits() != b.to_bits()).count();
+    }
+    // the boxes covered a good share of the pixels
+    assert!(drawn > 100_000, "pixels drawn over the room: {drawn}");
+}
