@@ -124,6 +124,13 @@
 //!   default stays 2 ms / 8 iterations / 1 sweep, 0.763 / 0.903 / 0.821 G instructions per
 //!   simulated second standing / walking / kneeling (session 9; the rule adds one contact
 //!   scan of the hand's colliders a step).
+//! - **Session 13: a whole closed-loop trial** (`examples/profile_trial.rs`, callgrind on
+//!   seed 1's first 10 simulated s): 0.924 G instructions per simulated second, rapier's step
+//!   0.716 G of it (the joints' rows rebuilt each substep 0.318 G, the solve 0.228 G), the
+//!   renderer 0.187 G (the moving head re-renders the room every frame), the World's own
+//!   code 0.018 G, vision and the controller 0.003 G: the trial does no costly work that
+//!   `profile_step world` lacks, and its lower speed in wall time is the machine's load.
+//!   The renderer's solid pixels in SIMD lanes (bit-identical) bring the trial to 0.902 G.
 
 use rapier3d::prelude::*;
 

@@ -23,7 +23,10 @@
 //! both giving the same bytes as before (`tests.rs` keeps the branching room loop and checks
 //! the two bit for bit). callgrind, `profile_step moving` (31 frames of the bowed view, the
 //! room re-rendered each): the renderer 406 M → 351 M instructions, the room 207 M → 167 M,
-//! the boxes 105.5 M → 91.3 M, the YUYV conversion 55 M, copying the room back 29 M.
+//! the boxes 105.5 M → 91.3 M, the YUYV conversion 55 M, copying the room back 29 M. A
+//! box's pixels in a row are tested in a branch-free pass (SIMD lanes), then the nearer hits
+//! drawn (the same bits; session 13): the boxes 188 M → 137 M (`profile_step moving
+//! frames=30`), a dynamic trial's renderer 1.87 G → 1.65 G in seed 1's first 10 s.
 
 mod sensor;
 mod solids;
