@@ -131,6 +131,9 @@
 //!   code 0.018 G, vision and the controller 0.003 G: the trial does no costly work that
 //!   `profile_step world` lacks, and its lower speed in wall time is the machine's load.
 //!   The renderer's solid pixels in SIMD lanes (bit-identical) bring the trial to 0.902 G.
+//!   The whole of seed 2 (95.9 s): 1.02 G a second, rapier 75 %, the renderer 16 %, the
+//!   hand path's inverse kinematics 6.4 % (450 calls of `ik_right_thumb_oriented`, 12.9 M
+//!   instructions each: full-body forward kinematics six times an iteration).
 
 use rapier3d::prelude::*;
 
