@@ -6,12 +6,27 @@
 //! the walk command.
 //!
 //! `cargo run --release -p nao-sim --example walk_lost -- [--physics dynamic|kinematic]
-//! [--params FILE] [--every S] [--window S] [--transitions] SEED...` (defaults dynamic, the default control
+//! [--params FILE] [--every S] [--window S] [--transitions] [--trace T0 T1] SEED...` (defaults dynamic, the default control
 //! parameters, a line every 0.2 s over the last 3 s). A summary line per trial (`SUMMARY`)
 //! gives the result, each loss's classification (see [`classify`]) and, per walk, its duration,
 //! the most frames in a row it had without the cube, the head's largest lag behind its target
 //! and the torso's largest roll or pitch; `--transitions` also
 //! prints every state transition with the robot's pose and the cube in the Nao frame.
+//! `--trace T0 T1` prints every control step in [T0, T1]: the blob, the cube's true pixel,
+//! the head's target and angle, the torso's yaw, the bottom camera's optical axis in the room
+//! (yaw, elevation) and how far it moved since the last step (one frame, 67 ms).
+//!
+//! **Session 13, dynamic seeds 1–20, `assets/params_sim.toml`** (1581472): 4 walks of about 50
+//! ended with the cube out of view (seed 4 walk 3, seeds 7, 16, 17 walk 1); the walks never fell
+//! (all 3 falls were in StandUp). Three of the four (seeds 4, 7, 17) follow one pattern, in the
+//! kinematic world too: after Specify the controller does not step for 1.8 s (the executive's
+//! model-building work), then eq. 4.1 corrects the whole pixel error in one frame — the camera
+//! axis moved 0.20–0.32 rad (60–100 px) between two frames — the tracker's window loses the
+//! cube and the head swings ±0.15–0.3 rad a frame after floor blobs. The kinematic robot turns
+//! its torso with the command at once and recovered on seed 17; the rigid one first turned
+//! 1.2 s after the command (seeds 7, 16). Seed 16 was lost while turning in place: the torso's
+//! yaw, the feet's mean yaw, moves only while a foot swings, at up to 1.75 rad/s (0.07–0.12 rad
+//! a frame; 0.7 rad/s on average), and the blob drifted 20–36 px off the cube until lost.
 use nalgebra::Vector3;
 use nao_control::{ControlParams, PickUp, StateKind, Transition};
 use nao_sim::trial::{run_trial_in, world_of, Observer, RobotKind, TrialSetup};
@@ -31,6 +46,10 @@ struct Sample {
     cube_rel: (f64, f64),
     cube_speed: f64,
     command: [f64; 3],
+    /// The bottom camera's optical axis in the room: (yaw, elevation), rad.
+    camera_axis: (f64, f64),
+    /// The torso's yaw in the room, rad.
+    torso_yaw: f64,
 }
 
 struct Watch {
@@ -44,6 +63,9 @@ struct Watch {
     /// Per walk: its duration (s), the most consecutive frames without the cube, the largest
     /// head lag (|target − angle| of yaw or pitch, rad) and the largest torso roll or pitch (rad).
     walks: Vec<(f64, u32, f64, f64)>,
+    /// `--trace T0 T1`: print every sample in that time span.
+    trace: Option<(f64, f64)>,
+    last_axis: Option<(f64, f64)>,
 }
 
 fn sample(w: &World, m: &PickUp, yaw_joint: usize, pitch_joint: usize) -> Sample {
@@ -52,7 +74,11 @@ fn sample(w: &World, m: &PickUp, yaw_joint: usize, pitch_joint: usize) -> Sample
     let (dx, dy) = (c.x - p[0], c.y - p[1]);
     let (s, co) = p[2].sin_cos();
     let torso = w.torso_in_room();
-    let (roll, pitch, _) = torso.rotation.euler_angles();
+    let (roll, pitch, torso_yaw) = torso.rotation.euler_angles();
+    let camera_axis = w.frame_in_room("CameraBottom_frame").map_or((0.0, 0.0), |c| {
+        let a = c.rotation * Vector3::x();
+        (a.y.atan2(a.x), a.z.atan2(a.xy().norm()))
+    });
     let q = w.joint_angles();
     let tg = w.body().targets();
     Sample {
@@ -66,6 +92,8 @@ fn sample(w: &World, m: &PickUp, yaw_joint: usize, pitch_joint: usize) -> Sample
         cube_rel: (co * dx + s * dy, -s * dx + co * dy),
         cube_speed: w.cube_velocity(0).map_or(0.0, |v| v.xy().norm()),
         command: w.walk_command(),
+        camera_axis,
+        torso_yaw,
     }
 }
 
@@ -116,6 +144,18 @@ impl Observer for Watch {
                 last.0 = w.time() - last.0;
             }
         }
+        if let Some((t0, t1)) = self.trace {
+            if s.t >= t0 && s.t <= t1 {
+                let (cy, ce) = self.last_axis.unwrap_or(s.camera_axis);
+                println!(
+                    "TRACE t {:6.2} {:<12} blob {:?} true {:?} head tgt ({:+.3},{:+.3}) is ({:+.3},{:+.3}) torso yaw {:+.3} camera axis ({:+.3},{:+.3}) moved ({:+.3},{:+.3}) rad cmd ({:+.2},{:+.2},{:+.2})",
+                    s.t, s.state, s.blob, s.truth_px.map(|(x, y)| (x.round(), y.round())), s.head_target.0,
+                    s.head_target.1, s.head.0, s.head.1, s.torso_yaw, s.camera_axis.0, s.camera_axis.1,
+                    s.camera_axis.0 - cy, s.camera_axis.1 - ce, s.command[0], s.command[1], s.command[2]
+                );
+            }
+        }
+        self.last_axis = Some(s.camera_axis);
         self.history.push_back(s);
         while self.history.front().is_some_and(|f| w.time() - f.t > self.window) {
             self.history.pop_front();
@@ -180,6 +220,7 @@ fn main() {
     let (mut every, mut window) = (0.2, 3.0);
     let mut seeds = Vec::new();
     let mut transitions = false;
+    let mut trace = None;
     let mut args = std::env::args().skip(1);
     while let Some(a) = args.next() {
         match a.as_str() {
@@ -194,6 +235,10 @@ fn main() {
                 params = ControlParams::load(std::path::Path::new(&p)).expect("control parameters");
             }
             "--transitions" => transitions = true,
+            "--trace" => {
+                let mut t = || args.next().and_then(|v| v.parse::<f64>().ok()).expect("--trace T0 T1");
+                trace = Some((t(), t()));
+            }
             "--every" => every = args.next().and_then(|v| v.parse().ok()).expect("--every S"),
             "--window" => window = args.next().and_then(|v| v.parse().ok()).expect("--window S"),
             s => seeds.push(s.parse::<u64>().expect("a seed")),
@@ -216,6 +261,8 @@ fn main() {
             pitch_joint: model.joint("HeadPitch").expect("HeadPitch"),
             transitions,
             walks: Vec::new(),
+            trace,
+            last_axis: None,
         };
         let r = run_trial_in(&mut w, &params, Some(&mut watch), setup.time_limit);
         println!(
