@@ -264,9 +264,10 @@ impl Plan {
                     Pose2::new(m[0], m[1], (self.left.theta + self.right.theta) / 2.0)
                 };
                 let from = self.midpoint();
-                // a walk from standing starts at the far end of the preview window, so the
-                // controller sees it coming and moves the CoM smoothly from rest
-                self.regular(p, command, t0.max(until), p.start_stop_double_support, Some(from))
+                // a walk from standing starts `start_lead` after the command (within the
+                // preview window, which sees its ZMP ramp from the feet's midpoint coming)
+                let start = t0.max(now + p.start_lead).min(t0.max(until));
+                self.regular(p, command, start, p.start_stop_double_support, Some(from))
             }
             (Some(StepKind::Regular | StepKind::Close), false) => {
                 self.regular(p, command, t0, p.step_period * p.double_support_ratio, None)

@@ -112,3 +112,42 @@ fn cycle_work_is_bounded() {
     assert!(max <= MAX_CYCLE_WORK, "{max} > {MAX_CYCLE_WORK}");
     assert!(max >= PREVIEW_SAMPLES as u32, "the preview looks at every sample: {max}");
 }
+
+/// A walk from standing starts `start_lead` after its command: the ZMP reference leaves the
+/// feet's midpoint then, and the first foot swings after the start double support (the first
+/// turn of the torso, the feet's mean yaw, comes with that swing).
+#[test]
+fn a_walk_from_standing_starts_start_lead_after_the_command() {
+    for lead in [0.4, StepParams::default_start_lead()] {
+        let mut p = WalkParams::default();
+        p.steps.start_lead = lead;
+        walk_starts_after(p);
+    }
+    let mut p = WalkParams::default();
+    p.steps.start_lead = 0.9;
+    assert!(matches!(WalkEngine::new(p), Err(WalkError::InvalidParameter("start_lead"))));
+}
+
+fn walk_starts_after(p: WalkParams) {
+    let s = &p.steps;
+    let mut e = WalkEngine::new(p).unwrap();
+    let (mut left_midpoint, mut swing, mut turned) = (None, None, None);
+    for k in 1..=300 {
+        let o = e.cycle(&input(0.0, 0.0, -1.0)).unwrap();
+        let t = k as f64 * CYCLE_TIME;
+        if left_midpoint.is_none() && o.zmp_reference[1].abs() > 1e-9 {
+            left_midpoint = Some(t);
+        }
+        if swing.is_none() && o.support != Support::Double {
+            swing = Some(t);
+        }
+        if turned.is_none() && o.odometry.theta < -0.01 {
+            turned = Some(t);
+        }
+    }
+    let (zmp, swing, turned) = (left_midpoint.unwrap(), swing.unwrap(), turned.unwrap());
+    let ds = s.start_stop_double_support;
+    assert!((zmp - s.start_lead).abs() <= 2.0 * CYCLE_TIME, "ZMP leaves the midpoint at {zmp} s");
+    assert!((swing - (s.start_lead + ds)).abs() <= 2.0 * CYCLE_TIME, "first swing at {swing} s");
+    assert!(turned < s.start_lead + ds + s.step_period, "the torso turns at {turned} s");
+}

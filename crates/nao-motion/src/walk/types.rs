@@ -111,6 +111,18 @@ pub struct StepParams {
     pub double_support_ratio: f64,
     /// Double support at the start and the end of a walk, s (NAO_FACTS §4, [AL-WO]: 0.4).
     pub start_stop_double_support: f64,
+    /// Time from the command that starts a walk from standing to the start of its first double
+    /// support, s (ours: 0.81, the preview horizon, the walk's behaviour before the field
+    /// existed; 0..0.81). The torso first turns after the start double support and the first
+    /// swing: about 1.4 s after a turn command at 0.81 (1.2 s measured on the rigid robot,
+    /// `examples/walk_lost.rs --trace`), 1.0 s at 0.4. The preview must see the first double
+    /// support's ZMP ramp coming: in `tests/walk.rs` the cart-table ZMP stays within 1 cm of
+    /// the reference from 0.4 on (0.3: 2.0 cm, 0: 14 cm). Measured at 0.4 (session 13,
+    /// dynamic closed loop, `params_sim.toml`, seeds 1–10): lost while walking 2 → 3, seeds
+    /// reaching BowDown 10 → 9, fell 1 → 0, 0/10 both; the 1 m walks unchanged
+    /// (`walk_accuracy 6 0.1`). So the default stays the horizon.
+    #[cfg_attr(feature = "serde", serde(default = "StepParams::default_start_lead"))]
+    pub start_lead: f64,
     /// Forward step at command 1, m (MaxStepX 0.04, NAO_FACTS §4); backwards the same.
     pub max_step_x: f64,
     /// Largest foot separation, m (MaxStepY 0.14, absolute lateral, NAO_FACTS §4).
@@ -138,6 +150,7 @@ impl Default for StepParams {
             step_period: 0.5,
             double_support_ratio: 1.0 / 3.0,
             start_stop_double_support: 0.4,
+            start_lead: StepParams::default_start_lead(),
             max_step_x: 0.04,
             max_step_y: 0.14,
             max_step_theta: 0.349066,
@@ -152,6 +165,12 @@ impl Default for StepParams {
 }
 
 impl StepParams {
+    /// [`StepParams::start_lead`]'s default, s (ours: 0.81, the preview horizon), also for
+    /// files written before it.
+    pub fn default_start_lead() -> f64 {
+        (super::PREVIEW_SAMPLES as f64 + 1.0) * super::CYCLE_TIME
+    }
+
     /// Checks every field; the error names the first bad one.
     pub fn validate(&self) -> Result<(), &'static str> {
         let ok = |v: f64, lo: f64, hi: f64| v.is_finite() && v >= lo && v <= hi;
@@ -163,6 +182,9 @@ impl StepParams {
         }
         if !ok(self.start_stop_double_support, 0.05, 2.0) {
             return Err("start_stop_double_support");
+        }
+        if !ok(self.start_lead, 0.0, (super::PREVIEW_SAMPLES as f64 + 1.0) * super::CYCLE_TIME) {
+            return Err("start_lead");
         }
         if !ok(self.max_step_x, 0.0, 0.08) {
             return Err("max_step_x");
