@@ -146,6 +146,33 @@ impl DynamicPostures {
         toml::from_str(text).map_err(|e| e.to_string())
     }
 
+    /// A named keyframe's angles for `model` in this file (see [`keyframe`]); `None`: no such
+    /// keyframe.
+    pub fn keyframe(&self, model: &RobotModel, name: &str) -> Option<Vec<f64>> {
+        let file = match name {
+            "standing" => Some(&self.standing),
+            "bowed" => Some(&self.bowed),
+            "sitting" => Some(&self.sitting),
+            _ => None,
+        };
+        if let Some(f) = file {
+            return Some(Postures::angles(model, f));
+        }
+        let joints = self.keyframes.get(name)?;
+        let mut m = self.standing.clone();
+        for (j, v) in joints {
+            m.insert(j.clone(), *v);
+        }
+        Some(Postures::angles(model, &m))
+    }
+
+    /// A recorded motion's keyframes in this file (duration s, keyframe name); `None`: no such
+    /// motion.
+    pub fn motion_frames(&self, name: &str) -> Option<Vec<(f64, &str)>> {
+        let frames = self.motions.get(name)?;
+        Some(frames.iter().map(|f| (f.t, f.to.as_str())).collect())
+    }
+
     /// The three postures in the kinematic world's form.
     pub fn postures(&self) -> Postures {
         Postures { standing: self.standing.clone(), bowed: self.bowed.clone(), sitting: self.sitting.clone() }
@@ -167,26 +194,10 @@ pub fn postures() -> &'static Postures {
 /// A named keyframe's angles for `model`: `[standing]` overridden by the keyframe's joints, or
 /// one of the file's three postures by its name. `None`: no such keyframe.
 pub fn keyframe(model: &RobotModel, name: &str) -> Option<Vec<f64>> {
-    let p = dynamic_postures();
-    let file = match name {
-        "standing" => Some(&p.standing),
-        "bowed" => Some(&p.bowed),
-        "sitting" => Some(&p.sitting),
-        _ => None,
-    };
-    if let Some(f) = file {
-        return Some(Postures::angles(model, f));
-    }
-    let joints = p.keyframes.get(name)?;
-    let mut m = p.standing.clone();
-    for (j, v) in joints {
-        m.insert(j.clone(), *v);
-    }
-    Some(Postures::angles(model, &m))
+    dynamic_postures().keyframe(model, name)
 }
 
 /// A recorded motion's keyframes (duration s, keyframe name); `None`: no such motion.
 pub fn motion_frames(name: &str) -> Option<Vec<(f64, &'static str)>> {
-    let frames = dynamic_postures().motions.get(name)?;
-    Some(frames.iter().map(|f| (f.t, f.to.as_str())).collect())
+    dynamic_postures().motion_frames(name)
 }

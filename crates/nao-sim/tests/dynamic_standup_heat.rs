@@ -1,0 +1,119 @@
+//! How long the stand-up from the kneeling bow holds motors at their torque limit (issue 12 §3,
+//! §5.7 heat): `cargo test --release -p nao-sim --test dynamic_standup_heat`. A motor held at
+//! its limit heats with the square of its torque (the arm motors' 1.5 N·m is ~2.7× their
+//! nominal torque), so a stand-up whose targets lie far beyond where the floor lets the arms
+//! go heats the robot on every attempt. Measured with `examples/standup_limits.rs`.
+
+use nalgebra::Isometry3;
+use nao_sim::dynamic::motion::{self, Motion};
+use nao_sim::dynamic::{room_world, DynamicNao, DynamicParams};
+use nao_sim::model::RobotModel;
+use nao_sim::world::standing;
+use rand::{Rng, SeedableRng};
+
+/// Per motor through the stand-up's own keyframes (`su_*`): the longest unbroken stretch with
+/// the commanded torque at ≥ 98 % of its limit, and the time at the limit in all, s; and
+/// whether the robot ended upright.
+struct AtLimit {
+    longest: Vec<f64>,
+    total: Vec<f64>,
+    upright: bool,
+}
+
+/// A draw (as `tests/dynamic_kneel.rs` draws them: standing ± 10 mrad, the durations scaled by
+/// 1 ± 2 %) at 35 °C: the World's bow, sit-up and stand-up (`[play]` of
+/// `assets/postures_dynamic.toml`), then 1 s standing.
+fn stand_up(seed: u64) -> (RobotModel, AtLimit) {
+    let model = RobotModel::nao_v33();
+    let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(seed);
+    let q0: Vec<f64> = standing(&model).iter().map(|v| v + rng.random_range(-0.01..0.01)).collect();
+    let params = DynamicParams::default();
+    let mut world = room_world(&params, 2.0).unwrap();
+    let mut nao = DynamicNao::insert(&mut world, &model, params, &q0, &Isometry3::identity(), seed).unwrap();
+    nao.set_fall_manager(false);
+    motion::play(&mut world, &mut nao, &Motion::new(q0, vec![]), 1.0, |_, _| {}).unwrap();
+    let play = &motion::dynamic_postures().play;
+    let frames = |name: &str, scale: f64| -> Vec<(f64, &'static str)> {
+        motion::motion_frames(name).unwrap().into_iter().map(|(t, k)| (t * scale, k)).collect()
+    };
+    let angles = |f: &[(f64, &str)]| -> Vec<(f64, Vec<f64>)> {
+        f.iter().map(|(t, k)| (*t, motion::keyframe(&model, k).unwrap())).collect()
+    };
+    for name in [&play.bow_down, &play.sit_up] {
+        let f = frames(name, 1.0 + rng.random_range(-0.02..0.02));
+        let m = Motion::new(nao.setpoints(), angles(&f));
+        motion::play(&mut world, &mut nao, &m, 1.0, |_, _| {}).unwrap();
+    }
+    let f = frames(&play.stand_up, 1.0 + rng.random_range(-0.02..0.02));
+    let ends: Vec<f64> = f
+        .iter()
+        .scan(0.0, |a, (t, _)| {
+            *a += t;
+            Some(*a)
+        })
+        .collect();
+    let m = Motion::new(nao.setpoints(), angles(&f));
+    let n = model.joints().len();
+    let (mut run, mut longest, mut total) = (vec![0.0; n], vec![0.0; n], vec![0.0; n]);
+    let th = nao.params().thermal.clone();
+    let dt = nao.params().cycle;
+    for k in 1..=((m.duration() + 1.0) / dt).round() as usize {
+        let t = k as f64 * dt;
+        nao.set_targets(&m.targets(t)).unwrap();
+        nao.cycle(&mut world).unwrap();
+        let key = ends.iter().position(|e| t <= *e + 0.5 * dt).map(|i| f[i].1);
+        if !key.is_some_and(|k| k.starts_with("su_")) {
+            run.iter_mut().for_each(|r| *r = 0.0);
+            continue;
+        }
+        let (tau, temp) = (nao.motor_torques(), nao.temperatures());
+        for j in 0..n {
+            let limit = model.joints()[j].effort * th.derate(temp[j]);
+            if limit > 0.0 && tau[j].abs() >= 0.98 * limit {
+                run[j] += dt;
+                total[j] += dt;
+                longest[j] = f64::max(longest[j], run[j]);
+            } else {
+                run[j] = 0.0;
+            }
+        }
+    }
+    let tilt = (nao.torso_pose(&world).unwrap().rotation * nalgebra::Vector3::z()).z.clamp(-1.0, 1.0).acos();
+    (model, AtLimit { longest, total, upright: tilt < 0.1 })
+}
+
+/// Through the stand-up's keyframes `su_rfoot` … `su_rise` on draws 1–2 the shoulder pitches
+/// push the body off the floor but do not hold at their limit for more than 3.5 s unbroken
+/// nor 4.5 s in all, and no other motor except the elbow rolls holds at its limit for more than
+/// 3.5 s unbroken; the robot stands. Measured (2026-12-17, `standup_limits`): with the targets
+/// near the reached angles, ShoulderPitch longest 2.6–3.2 s, in all 3.3–3.4 s, +5.0–5.3 K a
+/// stand-up; with the earlier targets (su_rfoot 0.6, su_feet 0.8, su_push/su_rise 1.154, up to
+/// 0.9 rad beyond the floor's reach) 3.9–4.0 s, 5.9–6.0 s, +8.5 K. The elbow rolls are left
+/// out: the load bends both elbows ~15 mrad off their targets next to the stop in `su_rfoot` and
+/// `su_feet` (LElbowRoll ~3 s at 1.5 N·m, +6.3 K), and no elbow target moved the load onto the
+/// stop (the kneeling support elbow's case, `examples/support_arm.rs`). The hip rolls hold the
+/// frog squat at their limit for ~1 s.
+#[test]
+fn the_stand_up_does_not_hold_the_arms_at_their_limit() {
+    for seed in [1, 2] {
+        let (model, a) = stand_up(seed);
+        let name = |j: usize| model.joints()[j].name.as_str();
+        let mut worst: Vec<(f64, f64, &str)> = (0..a.longest.len())
+            .filter(|&j| a.total[j] > 0.0)
+            .map(|j| (a.longest[j], a.total[j], name(j)))
+            .collect();
+        worst.sort_by(|x, y| y.0.total_cmp(&x.0));
+        eprintln!("draw {seed}: upright {}, at the limit (longest s, in all s): {worst:.2?}", a.upright);
+        assert!(a.upright, "draw {seed} did not stand up");
+        for (longest, total, joint) in worst {
+            if joint.ends_with("ShoulderPitch") {
+                assert!(
+                    longest <= 3.5 && total <= 4.5,
+                    "draw {seed}: {joint} at its limit {longest:.2} s unbroken, {total:.2} s in all"
+                );
+            } else if !joint.ends_with("ElbowRoll") {
+                assert!(longest <= 3.5, "draw {seed}: {joint} at its limit {longest:.2} s unbroken");
+            }
+        }
+    }
+}
