@@ -343,7 +343,8 @@ fn a_hot_robot_falls_standing_up_more_often() {
 /// (the arms carry the kneeling body), and the 4th stand-up falls on the derated arms (§5.7's
 /// "temperature of Nao's joints"). Without the `kneel_look` hold: 48.5 → 79.9 °C and all four
 /// stood; heating by the commanded torque (before `ThermalParams::solver_stiffness_share`) the
-/// elbow rolls went 52 → 84 °C and the 4th fell.
+/// elbow rolls went 52 → 84 °C and the 4th fell. With the stand-up's shoulder pitches aimed near the floor's reach
+/// (session 13, `tests/dynamic_standup_heat.rs`): again 20 of 20 stand (2026-12-17).
 #[test]
 #[ignore = "slow: 20 bow-sit-stand cycles (measured 20 of 20 stand)"]
 fn kneels_sits_and_stands_twenty_times() {
