@@ -389,19 +389,7 @@ impl RobotModel {
 
     /// Forward kinematics: the pose of every link in the root frame.
     pub fn forward(&self, q: &[f64]) -> Vec<Isometry3<f64>> {
-        let mut poses = vec![Isometry3::identity(); self.links.len()];
-        for &k in &self.order {
-            let j = &self.joints[k];
-            let rot = match j.axis {
-                Some(a) => {
-                    UnitQuaternion::from_axis_angle(&nalgebra::Unit::new_unchecked(a), self.angle(q, k))
-                }
-                None => UnitQuaternion::identity(),
-            };
-            poses[j.child] =
-                poses[j.parent] * j.origin * Isometry3::from_parts(Translation3::identity(), rot);
-        }
-        poses
+        self.forward_chain(q, &self.order)
     }
 
     /// The joints (in the order [`RobotModel::forward`] visits them) on the paths from the root
