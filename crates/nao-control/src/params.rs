@@ -144,6 +144,11 @@ pub struct GraspParams {
     pub support_arm_lift: f64,
     /// Final move along the plane normal towards the object, m (§5.5: 0.030).
     pub approach: f64,
+    /// The closed hand raised along the plane normal before sitting up, m. Ours: 0 (the
+    /// thesis sits up at once). The rigid-body robot's kneeling sit-up swings the hand
+    /// forward along the floor and drags a held cube out of it (`assets/params_dynamic.toml`).
+    #[cfg_attr(feature = "std", serde(default))]
+    pub raise_after_close: f64,
     /// The thumb tip in the hand frame, m (Table 2.3, mean of experiments 1–4).
     pub thumb_in_hand: [f64; 3],
     /// Start of the servo in the motion plane, as (x, y) along the right sole's axes from the
@@ -311,6 +316,7 @@ impl Default for ControlParams {
                 interaction_inverse: [[-0.001291, 0.0004441], [-0.0003545, -0.0007072]],
                 support_arm_lift: 0.025,
                 approach: 0.030,
+                raise_after_close: 0.0,
                 thumb_in_hand: [0.00295, -0.00305, -0.04205],
                 start_xy: [0.27, -0.01],
                 servo_after_roll: false,

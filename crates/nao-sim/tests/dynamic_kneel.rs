@@ -79,7 +79,7 @@ fn kneels_onto_the_shins_and_left_hand_and_holds() {
     assert!(rep.reached == 9, "the thumb reaches {} of 9 motion-plane points", rep.reached);
 }
 
-/// Sitting up from the kneeling bow as the World plays it (`kneel_look`, §5.5): the right hand
+/// Sitting up from the kneeling bow as the World plays it (`[play] sit_up`, §5.5): the right hand
 /// raised into the bottom camera's view while the torso stays on the shins and the left arm.
 /// Through the motion and a 3 s hold nothing but the shins, the feet and the hands touches the
 /// floor and the CoM margin stays positive; the right hand is off the floor and in view.
@@ -88,7 +88,13 @@ fn kneels_and_sits_up_to_look_at_the_hand() {
     let mut r = setup(9, None);
     let m = motion::kneel_down(&r.model, r.nao.setpoints());
     let bow = phase(&mut r, &m, 1.0, 0.0);
-    let m = motion::recorded(&r.model, "kneel_look", r.nao.setpoints()).unwrap();
+    // as the World plays it (`[play] sit_up_keeps_right_arm`: the arm where the bow left it)
+    let m = nao_sim::world::motions::dynamic_motion(
+        &r.model,
+        nao_control::robot::Motion::SitUp,
+        r.nao.setpoints(),
+    )
+    .unwrap();
     let look = phase(&mut r, &m, 3.0, 0.0);
     let (sb, sl) = (kneeling_allowed(&bow), kneeling_allowed(&look));
     let right = load_on(&r, &look.last, &["r_fingers", "r_thumb", "r_wrist", "RForeArm"]);

@@ -84,7 +84,8 @@ fn the_world_robot_kneels_holds_and_moves_its_hand_on_the_motion_plane() {
     assert!(rep.po_pixel.is_some() && rep.target_pixel.is_some(), "{rep:?}");
     // hand moves to points of the motion plane (the controller's eq. 3.16 form: along the right
     // leg's axes, 75 mm above the floor)
-    for xy in [[0.27, -0.01], [0.30, -0.04], [0.24, 0.02]] {
+    // (the last: the rigid robot's servo start beside p_o's right face, `assets/params_dynamic.toml`)
+    for xy in [[0.27, -0.01], [0.30, -0.04], [0.24, 0.02], [0.335, -0.05]] {
         let s = w.sensed();
         let target =
             s.torso_from_right_leg * frames::Point3::<frames::RightLeg>::new(xy[0], xy[1], MOTION_PLANE);
@@ -121,7 +122,9 @@ fn the_world_robot_kneels_holds_and_moves_its_hand_on_the_motion_plane() {
     );
     assert!(!w.fallen(), "lifting the support arm does not topple it");
     assert!(after > before + 0.02, "tilts forward: {before} → {after}");
-    // SitUp (§5.5): the right hand raised into the bottom camera's view, held 3 s
+    // SitUp (§5.5), held 3 s: the right arm stays where the grasp left it (`[play]
+    // sit_up_keeps_right_arm`), beside p_o, in the bottom camera's view
+    let before_sit = thumb_in_room(&w);
     play(&mut w, Motion::SitUp);
     w.step(3.0);
     let rep = bowed_report_in(&w.model, w.joint_angles(), &w.torso_in_room().inverse());
@@ -139,6 +142,7 @@ fn the_world_robot_kneels_holds_and_moves_its_hand_on_the_motion_plane() {
     // off the floor: the thumb 64 mm up with joint-space hand moves, 40 mm with the Cartesian
     // ones (the robot tilts 1.21 rather than 1.14 rad after the support-arm lift; issue 12)
     assert!(thumb.z > 0.03, "the hand is off the floor: {}", thumb.z);
+    assert!((thumb - before_sit).norm() < 0.03, "the arm stays: {before_sit} -> {thumb}");
     let (u, v) = rep.thumb_pixel.expect("the bottom camera sees the thumb");
     assert!((40.0..280.0).contains(&u) && (30.0..210.0).contains(&v), "thumb at ({u}, {v})");
 }

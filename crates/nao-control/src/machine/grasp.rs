@@ -81,6 +81,11 @@ pub enum ServoStep {
     Approach,
     /// Close the hand.
     Close,
+    /// Raise the closed hand along the normal, `grasp.raise_after_close` (ours; only when it
+    /// is > 0).
+    Raise,
+    /// The raise has ended: sit up.
+    Raised,
 }
 
 /// BowDown (§5.4): the recorded motion, then the grasp.
@@ -316,8 +321,21 @@ impl GraspState {
             }
             ServoStep::Close => {
                 out.command(Command::SetHandOpen(false));
+                if g.raise_after_close > 0.0 {
+                    core.start_motion(now);
+                    *step = ServoStep::Raise;
+                    return None;
+                }
                 Some(State::SitUp.into())
             }
+            ServoStep::Raise => {
+                let thumb = sensed.torso_from_hand * core.thumb();
+                out.command(Command::MoveHandTo(thumb + plane.normal().scale(g.raise_after_close)));
+                core.start_motion(now);
+                *step = ServoStep::Raised;
+                None
+            }
+            ServoStep::Raised => Some(State::SitUp.into()),
         }
     }
 }
@@ -513,6 +531,40 @@ mod tests {
         );
         let out = m.step(&inputs(1.0, sensed, 3, Vision::None));
         assert!(out.commands.len() == 1 && matches!(out.commands.get(0), Some(Command::MoveHandTo(_))));
+    }
+
+    /// After the approach the hand closes; with `grasp.raise_after_close` (ours) the closed
+    /// hand is raised that far along the floor's normal before the sit-up, without it (the
+    /// thesis, the default) the sit-up follows the close at once.
+    #[test]
+    fn the_closed_hand_is_raised_before_sitting_up_only_when_asked() {
+        use crate::machine::StateKind;
+        use nao_geom::plane::desired_plane;
+        let sensed = bowed();
+        for raise in [0.0, 0.05] {
+            let mut m = servoing_machine(&sensed);
+            m.core.params.grasp.raise_after_close = raise;
+            m.step(&inputs(0.0, sensed, 1, Vision::None));
+            m.step(&inputs(0.1, sensed, 2, Vision::None)); // the roll and the lift
+            m.step(&inputs(1.0, sensed, 3, Vision::None)); // the approach
+            let out = m.step(&inputs(2.0, sensed, 4, Vision::None));
+            assert!(matches!(out.commands.get(0), Some(Command::SetHandOpen(false))), "{:?}", out.commands);
+            if raise == 0.0 {
+                assert_eq!(m.state(), StateKind::SitUp);
+                continue;
+            }
+            assert_eq!(m.state(), StateKind::Grasp);
+            let out = m.step(&inputs(3.0, sensed, 5, Vision::None));
+            let Some(Command::MoveHandTo(target)) = out.commands.get(0) else { panic!("{:?}", out.commands) };
+            let floor = desired_plane(&sensed.torso_from_right_leg, 0.0).unwrap();
+            let thumb = sensed.torso_from_hand * m.core.thumb();
+            // farther from the floor by `raise`, straight along its normal
+            let up = floor.signed_distance(target).abs() - floor.signed_distance(&thumb).abs();
+            assert!((up - raise).abs() < 1e-9 && ((*target - thumb).norm() - raise).abs() < 1e-9, "{up}");
+            let out = m.step(&inputs(4.0, sensed, 6, Vision::None));
+            assert!(out.commands.is_empty(), "{:?}", out.commands);
+            assert_eq!(m.state(), StateKind::SitUp);
+        }
     }
 
     #[test]

@@ -91,6 +91,11 @@ impl ControlParams {
         )?;
         check(g.support_arm_lift.is_finite(), "grasp.support_arm_lift", "must be finite")?;
         check(g.approach.is_finite(), "grasp.approach", "must be finite")?;
+        check(
+            g.raise_after_close.is_finite() && g.raise_after_close >= 0.0,
+            "grasp.raise_after_close",
+            "must be finite and >= 0",
+        )?;
         finite(&g.thumb_in_hand, "grasp.thumb_in_hand")?;
         finite(&g.start_xy, "grasp.start_xy")?;
         let c = &self.hand_check;

@@ -83,13 +83,21 @@ fn dynamic_end(model: &RobotModel, name: &str) -> Option<JointAngles> {
 /// dynamic robot's bow-down (`[play] bow_down` of `assets/postures_dynamic.toml`, read from that
 /// file so both worlds kneel alike). `None` when the file names no such motion.
 pub fn kneeling_bowed(model: &RobotModel) -> Option<JointAngles> {
-    dynamic_end(model, &dmotion::dynamic_postures().play.bow_down)
+    let play = &dmotion::dynamic_postures().play;
+    match &play.kinematic_bowed {
+        Some(key) => dmotion::keyframe(model, key),
+        None => dynamic_end(model, &play.bow_down),
+    }
 }
 
 /// Sitting up kneeling (§5.5, `motions.kneeling`): the right hand raised into the bottom
 /// camera's view, the end of the dynamic robot's sit-up (`[play] sit_up`).
 pub fn kneeling_sitting(model: &RobotModel) -> Option<JointAngles> {
-    dynamic_end(model, &dmotion::dynamic_postures().play.sit_up)
+    let play = &dmotion::dynamic_postures().play;
+    match &play.kinematic_sitting {
+        Some(key) => dmotion::keyframe(model, key),
+        None => dynamic_end(model, &play.sit_up),
+    }
 }
 
 /// The posture the robot is in (the end of the last recorded motion).
@@ -113,6 +121,22 @@ pub fn dynamic_motion(model: &RobotModel, motion: Motion, from: JointAngles) -> 
         Motion::SitUp => &play.sit_up,
         Motion::StandUp => &play.stand_up,
     };
+    if motion == Motion::SitUp && play.sit_up_keeps_right_arm {
+        // the arm (and the closed hand) stays where the grasp left it
+        let held: Vec<usize> =
+            crate::model::RIGHT_ARM.iter().chain(&["RHand"]).filter_map(|n| model.joint(n).ok()).collect();
+        let frames = dmotion::motion_frames(name)?
+            .into_iter()
+            .map(|(t, key)| {
+                let mut q = dmotion::keyframe(model, key)?;
+                for &k in &held {
+                    q[k] = from[k];
+                }
+                Some((t, q))
+            })
+            .collect::<Option<Vec<_>>>()?;
+        return Some(dmotion::Motion::new(from, frames));
+    }
     dmotion::recorded(model, name, from)
 }
 

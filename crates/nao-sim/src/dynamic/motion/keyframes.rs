@@ -113,6 +113,20 @@ pub struct PlayNames {
     pub sit_up: String,
     /// For `Motion::StandUp` (§5.6).
     pub stand_up: String,
+    /// Whether `sit_up` keeps the right arm's joints (and the hand's) where the grasp left
+    /// them instead of its keyframes' values: the kneeling sit-up's swing of the arm into
+    /// view dropped or flung a held cube (issue 12, `examples/grasp_trace.rs`). Ours.
+    #[serde(default)]
+    pub sit_up_keeps_right_arm: bool,
+    /// The kinematic world's kneeling bow (`world::motions::kneeling_bowed`), when it is not
+    /// `bow_down`'s last keyframe: a keyframe name. Ours: the kinematic body grasps by a box
+    /// test and keeps the right arm the rigid robot had before its grasp branch (issue 12).
+    #[serde(default)]
+    pub kinematic_bowed: Option<String>,
+    /// The kinematic world's kneeling sit-up (`world::motions::kneeling_sitting`), when it is
+    /// not `sit_up`'s last keyframe: a keyframe name.
+    #[serde(default)]
+    pub kinematic_sitting: Option<String>,
 }
 
 /// The fall manager's threshold off the feet: the standing robot's
