@@ -8,10 +8,15 @@
 //! (mrad) of the joints that sat at a limit, and the longest unbroken stretch any motor held at
 //! its limit (for the stand-up: within its `su_*` keyframes), the reach the floor allowed them. The posture file
 //! (default: the compiled-in `assets/postures_dynamic.toml`) can be a temporary copy with other
-//! keyframes: nothing is written. `TRACE=1`: every 0.25 s of the stand-up, the motors at their
-//! limit with their angle minus setpoint (mrad).
+//! keyframes: nothing is written. Per stand-up keyframe: the largest torso tilt, when, the floor
+//! load per link group (feet, shins, thighs, hands) at that moment and the worst CoM margin
+//! against the support polygon (`dynamic::support`). `TRACE=1`: every 0.1 s of the stand-up the
+//! tilt, the CoM margin and the loads; every 0.25 s the motors at their limit with their angle
+//! minus setpoint (mrad). `TEMP=°C`: the motors' start temperature (default 35; above
+//! `[dynamic.thermal] hot` their torque is derated).
 use nalgebra::{Isometry3, Vector3};
 use nao_sim::dynamic::motion::{dynamic_postures, DynamicPostures, Motion};
+use nao_sim::dynamic::support::{collider_link, support, Support};
 use nao_sim::dynamic::{room_world, DynamicNao, DynamicParams};
 use nao_sim::model::RobotModel;
 use rand::{Rng, SeedableRng};
@@ -34,6 +39,42 @@ struct Watch {
     trace: bool,
     counted: Vec<bool>,
     max_tilt: f64,
+    /// Per keyframe: the largest tilt, when (s into the motion), the floor load per link group
+    /// at that moment (N), and the worst CoM margin against the support polygon (m).
+    keys: Vec<KeyStats>,
+}
+
+/// The tilt and the support through one keyframe (see [`Watch`]).
+#[derive(Clone, Default)]
+struct KeyStats {
+    max_tilt: f64,
+    at: f64,
+    loads: String,
+    worst_margin: f64,
+}
+
+/// The floor load on each group of links (left/right foot, shin, thigh, hand), N, as text.
+fn loads(world: &PhysicsWorld, nao: &DynamicNao, model: &RobotModel, s: &Support) -> String {
+    let mut by: Vec<(&str, f64)> = Vec::new();
+    for c in &s.contacts {
+        let Some(l) = collider_link(world, nao, c.collider) else { continue };
+        let name = model.links()[l].name.as_str();
+        let group = match name {
+            "l_ankle" => "Lfoot",
+            "r_ankle" => "Rfoot",
+            "LTibia" => "Lshin",
+            "RTibia" => "Rshin",
+            "LThigh" | "RThigh" => "thigh",
+            n if n.starts_with('l') || n.starts_with("LFore") => "Lhand",
+            n if n.starts_with('r') || n.starts_with("RFore") => "Rhand",
+            _ => "other",
+        };
+        match by.iter_mut().find(|(g, _)| *g == group) {
+            Some(e) => e.1 += c.force,
+            None => by.push((group, c.force)),
+        }
+    }
+    by.iter().map(|(g, f)| format!("{g} {f:.0}")).collect::<Vec<_>>().join(" ")
 }
 
 fn tilt(world: &PhysicsWorld, nao: &DynamicNao) -> f64 {
@@ -88,7 +129,28 @@ fn play(
                 run[j] = 0.0;
             }
         }
-        watch.max_tilt = watch.max_tilt.max(tilt(world, nao));
+        let now = tilt(world, nao);
+        watch.max_tilt = watch.max_tilt.max(now);
+        if !counted.is_empty() {
+            let sup = support(world, nao).unwrap();
+            if watch.keys.len() <= key {
+                watch.keys.resize(key + 1, KeyStats { worst_margin: f64::INFINITY, ..KeyStats::default() });
+            }
+            let ks = &mut watch.keys[key];
+            ks.worst_margin = ks.worst_margin.min(sup.margin);
+            if now > ks.max_tilt {
+                (ks.max_tilt, ks.at) = (now, t);
+                ks.loads = loads(world, nao, model, &sup);
+            }
+            if trace && k % 10 == 0 {
+                println!(
+                    "      {t:5.2} s tilt {now:.3} margin {:+.3} m com x {:.3}: {}",
+                    sup.margin,
+                    sup.com.x,
+                    loads(world, nao, model, &sup)
+                );
+            }
+        }
         if trace && k % 25 == 0 {
             let (q, sp) = (nao.joint_angles(world).unwrap(), nao.setpoints());
             let row: Vec<String> = (0..n)
@@ -155,7 +217,10 @@ fn draw(p: &DynamicPostures, model: &RobotModel, seed: u64) {
     let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(seed);
     let q0: Vec<f64> =
         nao_sim::world::standing(model).iter().map(|v| v + rng.random_range(-0.01..0.01)).collect();
-    let params = DynamicParams::default();
+    let mut params = DynamicParams::default();
+    if let Some(t) = std::env::var("TEMP").ok().and_then(|v| v.parse().ok()) {
+        params.thermal.start_temperature = t;
+    }
     let mut world = room_world(&params, 2.0).unwrap();
     let mut nao = DynamicNao::insert(&mut world, model, params, &q0, &Isometry3::identity(), seed).unwrap();
     nao.set_fall_manager(false);
@@ -175,6 +240,7 @@ fn draw(p: &DynamicPostures, model: &RobotModel, seed: u64) {
         trace: std::env::var("TRACE").is_ok_and(|v| v == "1"),
         counted: names.iter().map(|k| k.starts_with("su_")).collect(),
         max_tilt: 0.0,
+        keys: Vec::new(),
     };
     let stand = play(&mut world, &mut nao, model, stand, 1.0, &mut watch, |k, w, nao| {
         let q = nao.joint_angles(w).unwrap();
@@ -187,6 +253,16 @@ fn draw(p: &DynamicPostures, model: &RobotModel, seed: u64) {
         tilt(&world, &nao),
         nao.max_temperature()
     );
+    for (k, ks) in watch.keys.iter().enumerate() {
+        println!(
+            "    {:<12} max tilt {:.3} rad at {:5.2} s ({}), worst CoM margin {:+.3} m",
+            names.get(k).map_or("(hold)", |n| n.as_str()),
+            ks.max_tilt,
+            ks.at,
+            ks.loads,
+            ks.worst_margin
+        );
+    }
     report("sit-up", model, &sit);
     report("stand-up", model, &stand);
     let joints: Vec<usize> = (0..model.joints().len()).filter(|&j| stand.at_s[j] > 0.05).collect();

@@ -3,7 +3,9 @@
 //! variant of `kneel_look` (`assets/postures_dynamic.toml`, the posture SitUp, Check and the
 //! stand-up's first keyframe hold) with the listed joints' targets replaced; no argument: the
 //! file's posture alone. For each: the kneeling bow (`kneel_down`), `kneel_look` (1.5 s), then
-//! 3 s held with every motor at 35 °C: the torso's tilt, and the motors that heat fastest
+//! 3 s held with every motor at 35 °C: the torso's tilt, its roll, pitch and yaw (rad) and
+//! position (mm) in the room (the bottom camera's view of the floor follows them), and the
+//! motors that heat fastest
 //! (K/s over the hold, from the thermal model), with their mean commanded torque (N·m) and
 //! their angle minus setpoint (mrad). The posture file is not changed.
 mod common;
@@ -51,7 +53,10 @@ fn main() {
             k += 1.0;
         }
         let temps = nao.temperatures();
-        let tilt = (nao.torso_pose(&world).unwrap().rotation * nalgebra::Vector3::z()).z.acos();
+        let pose = nao.torso_pose(&world).unwrap();
+        let tilt = (pose.rotation * nalgebra::Vector3::z()).z.acos();
+        let (roll, pitch, yaw) = pose.rotation.euler_angles();
+        let p = pose.translation.vector * 1e3;
         let mut order: Vec<usize> = (0..n).filter(|&j| temps[j] != 0.0).collect();
         order.sort_by(|a, b| temps[*b].total_cmp(&temps[*a]));
         let row: Vec<String> = order
@@ -68,6 +73,12 @@ fn main() {
             })
             .collect();
         let label = if variant.is_empty() { "kneel_look" } else { variant };
-        println!("{label}: tilt {tilt:.3} rad | {}", row.join(", "));
+        println!(
+            "{label}: tilt {tilt:.3} rad (roll {roll:+.3} pitch {pitch:+.3} yaw {yaw:+.3}, at {:.0} {:.0} {:.0} mm) | {}",
+            p.x,
+            p.y,
+            p.z,
+            row.join(", ")
+        );
     }
 }
