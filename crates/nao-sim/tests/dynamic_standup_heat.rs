@@ -12,12 +12,19 @@ use nao_sim::world::standing;
 use rand::{Rng, SeedableRng};
 
 /// Per motor through the stand-up's own keyframes (`su_*`): the longest unbroken stretch with
-/// the commanded torque at ≥ 98 % of its limit, and the time at the limit in all, s; and
-/// whether the robot ended upright.
+/// the commanded torque at ≥ 98 % of its limit, and the time at the limit in all, s; whether
+/// the robot ended upright; and the torso's largest tilt from the vertical through the whole
+/// stand-up, rad (the World's fall tilt is `[fall] tilt`, 1.5).
 struct AtLimit {
     longest: Vec<f64>,
     total: Vec<f64>,
     upright: bool,
+    max_tilt: f64,
+}
+
+/// The torso's tilt from the vertical, rad.
+fn tilt(nao: &DynamicNao, world: &rapier3d::prelude::PhysicsWorld) -> f64 {
+    (nao.torso_pose(world).unwrap().rotation * nalgebra::Vector3::z()).z.clamp(-1.0, 1.0).acos()
 }
 
 /// A draw (as `tests/dynamic_kneel.rs` draws them: standing ± 10 mrad, the durations scaled by
@@ -57,10 +64,12 @@ fn stand_up(seed: u64) -> (RobotModel, AtLimit) {
     let (mut run, mut longest, mut total) = (vec![0.0; n], vec![0.0; n], vec![0.0; n]);
     let th = nao.params().thermal.clone();
     let dt = nao.params().cycle;
+    let mut max_tilt = 0.0f64;
     for k in 1..=((m.duration() + 1.0) / dt).round() as usize {
         let t = k as f64 * dt;
         nao.set_targets(&m.targets(t)).unwrap();
         nao.cycle(&mut world).unwrap();
+        max_tilt = max_tilt.max(tilt(&nao, &world));
         let key = ends.iter().position(|e| t <= *e + 0.5 * dt).map(|i| f[i].1);
         if !key.is_some_and(|k| k.starts_with("su_")) {
             run.iter_mut().for_each(|r| *r = 0.0);
@@ -78,8 +87,7 @@ fn stand_up(seed: u64) -> (RobotModel, AtLimit) {
             }
         }
     }
-    let tilt = (nao.torso_pose(&world).unwrap().rotation * nalgebra::Vector3::z()).z.clamp(-1.0, 1.0).acos();
-    (model, AtLimit { longest, total, upright: tilt < 0.1 })
+    (model, AtLimit { longest, total, upright: tilt(&nao, &world) < 0.1, max_tilt })
 }
 
 /// Through the stand-up's keyframes `su_rfoot` … `su_rise` on draws 1–2 the shoulder pitches
@@ -113,5 +121,22 @@ fn the_stand_up_does_not_hold_the_arms_at_their_limit() {
                 assert!(longest <= 3.8, "draw {seed}: {joint} at its limit {longest:.2} s unbroken");
             }
         }
+    }
+}
+
+/// The stand-up's tilt margin (issue 12 §3): on draws 3, 4, 5 and 111 at the nominal
+/// temperature the torso tilts at most 1.37 rad from the vertical (the World's fall tilt is 1.5
+/// rad) and the robot stands. The peak comes as the left foot is planted (`su_feet`) and as the
+/// frog squat begins (`su_frog`), the body on both feet and both hands. Measured (2026-12-17,
+/// `standup_limits`, draws 100–119): 1.337–1.359 rad with su_feet's shoulder pitches at 0.0 and
+/// su_frog's elbows straight; 1.365–1.388 rad with su_feet's −0.25 and su_frog's bent elbows
+/// (±0.356), and that fails here (draw 4: 1.380).
+#[test]
+fn the_stand_up_keeps_a_tilt_margin() {
+    for seed in [3, 4, 5, 111] {
+        let (_, a) = stand_up(seed);
+        eprintln!("draw {seed}: upright {}, largest tilt {:.3} rad", a.upright, a.max_tilt);
+        assert!(a.upright, "draw {seed} did not stand up");
+        assert!(a.max_tilt <= 1.37, "draw {seed}: the torso tilted {:.3} rad", a.max_tilt);
     }
 }
