@@ -130,7 +130,7 @@ fn the_stand_up_does_not_hold_the_arms_at_their_limit() {
 /// frog squat begins (`su_frog`), the body on both feet and both hands. Measured (2026-12-17,
 /// `standup_limits`, draws 100–119): 1.337–1.359 rad with su_feet's shoulder pitches at 0.0 and
 /// su_frog's elbows straight; 1.365–1.388 rad with su_feet's −0.25 and su_frog's bent elbows
-/// (±0.356), and that fails here (draw 4: 1.380).
+/// (±0.356), and that fails here (broken once: draw 3 tilted 1.380 rad).
 #[test]
 fn the_stand_up_keeps_a_tilt_margin() {
     for seed in [3, 4, 5, 111] {
