@@ -51,7 +51,10 @@
 //! - `tests/dynamic_kneel.rs` (`kneels_sits_up_and_stands_up_on_seeded_draws`, draws 1–3
 //!   and 111: starting joints ±0.01 rad, durations ±2 %): each ends standing, the torso
 //!   0.008 rad from the vertical, the CoM 4.3 cm inside the feet's contacts, only feet, shins
-//!   and hands on the floor, the torso ≤ 1.33 rad on the way; as the rise begins the robot
+//!   and hands on the floor, the torso ≤ 1.34–1.36 rad on the way (session 14: the peak
+//!   comes as the left foot is planted and as the frog squat begins, on feet and hands;
+//!   `tests/dynamic_standup_heat.rs` `the_stand_up_keeps_a_tilt_margin`, ≤ 1.37 rad; with
+//!   su_feet's shoulder pitches at −0.25 it was 1.37–1.39); as the rise begins the robot
 //!   squats on its feet alone, the CoM 1.8–1.9 cm inside their contacts (the hands off the
 //!   floor since the push). Through the whole stand-up the CoM leaves the support for
 //!   0.09–0.19 s in all, at worst by 3.8–4.6 cm (over draws 100–119 and 1–5: 0.06–0.28 s,
