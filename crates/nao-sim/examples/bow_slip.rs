@@ -10,6 +10,8 @@
 //! (its x, y, the heading of its x axis) times the standing Nao frame in the standing torso's
 //! floor frame (e's mean then holds a constant offset, ~0.2 m: the torso moves forward).
 //!
+//! `DT`, `IT` and `PGS` in the environment override the solver settings (`common::solver_from_env`).
+//!
 //! Every bow starts from the standing posture with the starting joints uniform ±0.01 rad and
 //! the bow's durations scaled by 1 ± 2 % (the base draw). The FACTORs add one physically
 //! plausible source of spread each (their own random streams, so the base draw stays):
@@ -106,6 +108,7 @@ fn bow(nominal: &RobotModel, f: Factors, k: u64) -> Bow {
     let off = var.joint_offsets.clone();
     let aim = |q: Vec<f64>| -> Vec<f64> { q.iter().zip(&off).map(|(a, o)| a - o).collect() };
     let mut params = DynamicParams::default();
+    common::solver_from_env(&mut params);
     if let Some(mu) = f.mu {
         params.friction = mu;
     }

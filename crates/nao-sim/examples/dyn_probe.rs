@@ -1,6 +1,9 @@
 //! Measures the dynamic Nao standing: `cargo run --release -p nao-sim --example dyn_probe --
 //! [seconds] [dt] [iterations] [kp] [kd] [push N·s]`. Prints drift, tilt, end velocities, the
-//! FSR sum against the weight, and the cost per physics step.
+//! FSR sum against the weight, and the cost per physics step. `DT`, `IT` and `PGS` in the
+//! environment override the solver settings (`common::solver_from_env`).
+
+mod common;
 
 use nalgebra::{Isometry3, Vector3};
 use nao_sim::dynamic::{room_world, DynamicNao, DynamicParams};
@@ -12,7 +15,7 @@ fn main() {
     let a: Vec<f64> = std::env::args().skip(1).filter_map(|s| s.parse().ok()).collect();
     let get = |i: usize, d: f64| a.get(i).copied().unwrap_or(d);
     let secs = get(0, 10.0);
-    let params = DynamicParams {
+    let mut params = DynamicParams {
         dt: get(1, 0.002),
         iterations: get(2, 8.0) as usize,
         kp: get(3, 200.0),
@@ -26,6 +29,7 @@ fn main() {
         pgs_iterations: get(13, 1.0) as usize,
         ..DynamicParams::default()
     };
+    common::solver_from_env(&mut params);
     let push = get(5, 0.0);
     let model = RobotModel::nao_v33();
     let q = standing(&model);

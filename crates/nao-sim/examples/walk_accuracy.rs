@@ -2,6 +2,7 @@
 //! against where physics put the robot, over many seeds.
 //!
 //! `cargo run --release -p nao-sim --example walk_accuracy -- [SEEDS] [PUSH]` (defaults 10, 0.1).
+//! `DT`, `IT` and `PGS` in the environment override the solver settings (`common::solver_from_env`).
 //! Each run: a fresh robot (sensor noise seeded by the seed), a random initial push of σ `PUSH`
 //! N·s on the torso, 1.5 s settle; then the command until the planned feet's midpoint has
 //! covered the scenario's goal (or the planned yaw its turn), then stop and 2 s to come to rest. The ground truth is the
@@ -30,6 +31,8 @@
 //! (2.117 of 2.443 rad; in place 2.317). With 10 seeds, push σ 0.1 N·s, friction ±10 %: the
 //! same means, σ of the straight distance ratio 0.004.
 
+mod common;
+
 use nalgebra::{Isometry3, Vector3};
 use nao_motion::walk::{Pose2, WalkCommand};
 use nao_sim::dynamic::walker::{Walker, WalkerParams};
@@ -57,10 +60,11 @@ fn wrap(a: f64) -> f64 {
 fn run(model: &RobotModel, cmd: WalkCommand, goal: f64, turn_goal: f64, seed: u64, push: f64) -> Run {
     let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(seed ^ 0x5eed);
     let spread = std::env::var("A_FRIC").ok().and_then(|v| v.parse().ok()).unwrap_or(0.1);
-    let dp = DynamicParams {
+    let mut dp = DynamicParams {
         friction: DynamicParams::default().friction * (1.0 + spread * (2.0 * rng.random::<f64>() - 1.0)),
         ..DynamicParams::default()
     };
+    common::solver_from_env(&mut dp);
     let mut world = room_world(&dp, 5.0).unwrap();
     let q = standing(model);
     let mut nao = DynamicNao::insert(&mut world, model, dp, &q, &Isometry3::identity(), seed).unwrap();

@@ -274,6 +274,12 @@ impl Physics {
         links
     }
 
+    /// The rigid-body robot's colliders, each with its model link (empty for the kinematic
+    /// world's robot): for analysis of contacts and collider pairs.
+    pub fn robot_collider_links(&self) -> &[(ColliderHandle, usize)] {
+        &self.robot.links
+    }
+
     /// The rapier world (for a rigid-body robot that lives in it).
     pub fn world(&self) -> &PhysicsWorld {
         &self.world

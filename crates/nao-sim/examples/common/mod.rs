@@ -19,6 +19,23 @@ pub mod jobs;
 pub mod kneel;
 pub mod kneeling;
 
+/// Overrides `p`'s solver settings from the environment: `DT` (the physics step, s), `IT`
+/// (the solver iterations), `PGS` (the PGS sweeps per iteration); unset variables keep `p`'s.
+/// For measuring the behaviour-changing solver settings with the probes (issue 12's speed,
+/// `dynamic/solver.rs`).
+pub fn solver_from_env(p: &mut nao_sim::dynamic::DynamicParams) {
+    let var = |k: &str| std::env::var(k).ok();
+    if let Some(v) = var("DT").and_then(|v| v.parse().ok()) {
+        p.dt = v;
+    }
+    if let Some(v) = var("IT").and_then(|v| v.parse().ok()) {
+        p.iterations = v;
+    }
+    if let Some(v) = var("PGS").and_then(|v| v.parse().ok()) {
+        p.pgs_iterations = v;
+    }
+}
+
 /// A closed-loop trial on the rigid-body robot from `SEED [PARAMS]`, the 1st and 2nd
 /// arguments: trial `SEED`'s random setup (a nominal robot; `default_seed` without one), the
 /// control parameters of the TOML file `PARAMS` (the thesis's without one) and its world with
