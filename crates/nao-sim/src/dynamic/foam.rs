@@ -180,6 +180,10 @@ pub struct FoamContacts {
     pub dt: f32,
 }
 
+/// How many corners' angles [`patch_radius`] keeps on the stack (a manifold of two boxes has
+/// at most 8 points).
+const CACHED_ANGLES: usize = 16;
+
 /// The radius of the contact patch the points `points` span on the plane normal to `normal`:
 /// the radius of a disc of the area of their convex polygon, at least a strip of
 /// `2 · min_radius` along its outline (an edge contact) and a disc of `min_radius` (a point).
@@ -189,7 +193,8 @@ pub struct FoamContacts {
 /// it walks the polygon from corner to corner, each time to the corner that follows in the
 /// order of a stable sort by angle (ties by position in `points`), O(n²) for a manifold's few
 /// points (at most 8 for two boxes) and for any count, and sums in that order, so the result is
-/// the sort's to the bit (checked by a test against the sorting version).
+/// the sort's to the bit (checked by a test against the sorting version). Each corner's angle is
+/// computed once (up to [`CACHED_ANGLES`] corners): the same bits, ~10 × fewer `atan2` calls.
 fn patch_radius<I>(points: I, normal: Vector, min_radius: f32) -> f32
 where
     I: Iterator<Item = Vector> + Clone,
@@ -201,11 +206,20 @@ where
     let centre = points.clone().fold(Vector::ZERO, |s, p| s + p) / n;
     // the corners on the plane: (their place in `points`, (u, v))
     let corners = points.map(move |p| ((p - centre).dot(t1), (p - centre).dot(t2))).enumerate();
+    // each corner's angle once (the same `atan2` of the same (u, v) the order needs: the walk
+    // compares O(n²) pairs, and the angles were most of the hook's cost), on the stack for
+    // the manifolds' few points, recomputed beyond that
+    let mut angles = [0.0f32; CACHED_ANGLES];
+    let cached = count <= CACHED_ANGLES;
+    if cached {
+        for (k, (u, v)) in corners.clone() {
+            angles[k] = v.atan2(u);
+        }
+    }
+    let angle = |c: &(usize, (f32, f32))| if cached { angles[c.0] } else { c.1 .1.atan2(c.1 .0) };
     // the stable sort's order: by angle, then by place
-    let order = |a: &(usize, (f32, f32)), b: &(usize, (f32, f32))| {
-        let (ta, tb) = (a.1 .1.atan2(a.1 .0), b.1 .1.atan2(b.1 .0));
-        ta.total_cmp(&tb).then(a.0.cmp(&b.0))
-    };
+    let order =
+        |a: &(usize, (f32, f32)), b: &(usize, (f32, f32))| angle(a).total_cmp(&angle(b)).then(a.0.cmp(&b.0));
     let (mut area, mut perimeter) = (0.0, 0.0);
     if let Some(first) = corners.clone().min_by(order) {
         let mut a = first;
@@ -372,7 +386,8 @@ mod tests {
         for _ in 0..2000 {
             let normal =
                 Vector::new(rng.random_range(-1.0..1.0), rng.random_range(-1.0..1.0), 1.0).normalize();
-            let count = rng.random_range(0..=12);
+            // beyond CACHED_ANGLES too: the angles recomputed
+            let count = rng.random_range(0..=24);
             let mut points: Vec<Vector> = (0..count)
                 .map(|_| {
                     Vector::new(
