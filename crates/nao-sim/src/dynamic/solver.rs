@@ -134,6 +134,57 @@
 //!   The whole of seed 2 (95.9 s): 1.02 G a second, rapier 75 %, the renderer 16 %, the
 //!   hand path's inverse kinematics 6.4 % (450 calls of `ik_right_thumb_oriented`, 12.9 M
 //!   instructions each: full-body forward kinematics six times an iteration).
+//! - **Session 14: rapier's stages, and the settings measured against behaviour**
+//!   (callgrind, `profile_step world 1 phase=P` with `--dump-before=profile_step::cpu_time`,
+//!   one simulated second, standing / walking / kneeling, 2 ms / 8 / 1): 0.763 / 0.904 /
+//!   0.874 G instructions. rapier's step 690 / 756 / 713 M: the joints' rows rebuilt each
+//!   substep 316 / 316 / 325 M (41 / 35 / 37 %), the solve passes 224 / 247 / 230 M (joint
+//!   rows 152 / 152 / 155 M, contact rows 47 / 70 / 50 M), contact constraints built 28 / 42 /
+//!   30 M, the rest of the solver worker (bodies, integration) 90 / 96 / 91 M; collision
+//!   detection 16 / 19 / 22 M (the narrow phase nearly all, broad phase < 0.5 M), the cubes'
+//!   CCD 0 / 3.5 / 0 M, world mass properties 3.3 M, islands 0.25 M, no query pipeline.
+//!   The renderer 56 / 128 / 147 M (kneeling: the robot's own arm in view, solids 70 M), ours
+//!   15–20 M. Collider pairs (`examples/profile_pairs.rs`, seeds 1–5, 9,311 observations):
+//!   of the 157 pairs the narrow phase held, 96 never had a contact point (half of the
+//!   pair-observations: the arms' lower parts against the torso and head, the upper arms
+//!   against the legs, most leg-against-leg pairs; smallest distances 2.3–9 cm). The whole
+//!   narrow phase is 2–2.5 % of the second, so filtering them would save at most ~1 %; not
+//!   done (a motion bringing a hand to the chest would then pass through it). The upper arms and the torso have contact points
+//!   (within the prediction distance) at every observation, RBicep–torso touches (distance
+//!   0), Head–RBicep in 25 %: these give contact rows every substep. The foam hook's patch
+//!   radius computes each corner's angle once ([`super::foam`], the same bits): the hook 4.1 → 1.5 M,
+//!   the standing second 0.763 → 0.761 G (the trial JSONs of seeds 1–3 identical).
+//!   Behaviour-changing settings, none adopted (the lead decides), step / iterations / PGS
+//!   sweeps → instructions per simulated second standing / walking / kneeling (as above); the
+//!   60 s stand (`DT= IT= PGS= dyn_probe 60`: drift after the first second, largest tilt,
+//!   end speed); the 1 m walk (`walk_accuracy 10 0.1`, `ONLY=0`: straight at vx = 1, 10
+//!   seeds, push σ 0.1 N·s, friction ± 10 %, planned 1.122 m: walked x mean ± σ, heading);
+//!   the kneeling bow's slip (`bow_slip 20 kneel`: e's mean x and σ (x, y), mm); the closed
+//!   loop, `naopick trial --seed 1..10 --physics dynamic --params assets/params_sim.toml
+//!   --sim-params S` (stand-ups that did not fall, outcomes; no success anywhere):
+//!   - 2 ms / 8 / 1 (default): 0.763 / 0.904 / 0.874 G; 0.231 mm, 0.0149 rad, 3.3e-4 m/s;
+//!     1.088 ± 0.003 m, −0.073 rad; −207, σ (3.2, 7.7); seeds 1–9: stand-ups 15 / 16, hand
+//!     empty 4, false positive 3, fell 1 (in a stand-up), lost walking 1.
+//!   - 2 ms / 7 / 1: 0.699 / 0.825 / 0.784 G (−8 / −9 / −10 %); 0.227 mm, 0.0153 rad,
+//!     4.3e-4; 1.116 ± 0.001 m, −0.025 rad; −215, σ (5.9, 8.4); closed loop not finished.
+//!   - 2 ms / 6 / 1: 0.634 / 0.745 / 0.732 G (−17 / −18 / −16 %); 0.239 mm, 0.0157 rad,
+//!     4.9e-4; 1.158 ± 0.001 m (overshoots, 1.03 of the plan), −0.032 rad; −223, σ (7.6,
+//!     7.6); stand-ups 18 / 18, hand empty 5, lost walking 4, false positive 1.
+//!   - 2 ms / 4 / 3: 0.577 / 0.688 / 0.608 G (−24 / −24 / −30 %); 0.515 mm, 0.0168 rad,
+//!     5.8e-4; 1.066 ± 0.004 m, −0.031 rad; −188, σ (4.3, 6.4); stand-ups 13 / 13, false
+//!     positive 5, hand empty 3, lost walking 2.
+//!   - 2 ms / 5 / 2: 0.640 / 0.729 / 0.650 G (−16 / −19 / −26 %); 0.446 mm, 0.0166 rad,
+//!     4.8e-4; 1.067 ± 0.007 m, −0.026 rad; −191, σ (5.4, 6.1); stand-ups 12 / 15 (three
+//!     falls standing up), hand empty 4, false positive 3, fell 3.
+//!   - 2.5 ms / 8 / 1: 0.652 / 0.759 / 0.717 G (−15 / −16 / −18 %); 0.247 mm, 0.0155 rad,
+//!     5.2e-4; 1.147 ± 0.001 m (1.02 of the plan), −0.003 rad; −218, σ (7.1, 8.9); closed
+//!     loop not finished.
+//!   - 2 ms / 4 / 1 (cost only): walking 0.578 G (−36 %), the nearest to the ~0.55 G that
+//!     20× needs; session 8 found 4 × 2 already lets the bow creep 12 mm in 5 s.
+//!
+//!   The walk's distance and heading move with every setting (the walking engine's gains and
+//!   the dynamic tests were tuned at 8 × 1), so any change of the default needs the walk
+//!   re-tuned; the bow's slip moves by up to 19 mm in its mean; 5 × 2 falls in stand-ups.
 
 use rapier3d::prelude::*;
 
