@@ -163,10 +163,11 @@
 //!   loop, `naopick trial --seed 1..10 --physics dynamic --params assets/params_sim.toml
 //!   --sim-params S` (stand-ups that did not fall, outcomes; no success anywhere):
 //!   - 2 ms / 8 / 1 (default): 0.763 / 0.904 / 0.874 G; 0.231 mm, 0.0149 rad, 3.3e-4 m/s;
-//!     1.088 ± 0.003 m, −0.073 rad; −207, σ (3.2, 7.7); seeds 1–9: stand-ups 15 / 16, hand
-//!     empty 4, false positive 3, fell 1 (in a stand-up), lost walking 1.
+//!     1.088 ± 0.003 m, −0.073 rad; −207, σ (3.2, 7.7); stand-ups 17 / 18, hand empty 5,
+//!     false positive 3, fell 1 (in a stand-up), lost walking 1 (as main's).
 //!   - 2 ms / 7 / 1: 0.699 / 0.825 / 0.784 G (−8 / −9 / −10 %); 0.227 mm, 0.0153 rad,
-//!     4.3e-4; 1.116 ± 0.001 m, −0.025 rad; −215, σ (5.9, 8.4); closed loop not finished.
+//!     4.3e-4; 1.116 ± 0.001 m, −0.025 rad; −215, σ (5.9, 8.4); stand-ups 14 / 14, false
+//!     positive 5, hand empty 3, lost walking 2.
 //!   - 2 ms / 6 / 1: 0.634 / 0.745 / 0.732 G (−17 / −18 / −16 %); 0.239 mm, 0.0157 rad,
 //!     4.9e-4; 1.158 ± 0.001 m (overshoots, 1.03 of the plan), −0.032 rad; −223, σ (7.6,
 //!     7.6); stand-ups 18 / 18, hand empty 5, lost walking 4, false positive 1.
@@ -177,14 +178,17 @@
 //!     4.8e-4; 1.067 ± 0.007 m, −0.026 rad; −191, σ (5.4, 6.1); stand-ups 12 / 15 (three
 //!     falls standing up), hand empty 4, false positive 3, fell 3.
 //!   - 2.5 ms / 8 / 1: 0.652 / 0.759 / 0.717 G (−15 / −16 / −18 %); 0.247 mm, 0.0155 rad,
-//!     5.2e-4; 1.147 ± 0.001 m (1.02 of the plan), −0.003 rad; −218, σ (7.1, 8.9); closed
-//!     loop not finished.
-//!   - 2 ms / 4 / 1 (cost only): walking 0.578 G (−36 %), the nearest to the ~0.55 G that
-//!     20× needs; session 8 found 4 × 2 already lets the bow creep 12 mm in 5 s.
+//!     5.2e-4; 1.147 ± 0.001 m (1.02 of the plan), −0.003 rad; −218, σ (7.1, 8.9); stand-ups 12 / 13,
+//!     hand empty 4, false positive 2, lost walking 2, fell 1, pushed away 1.
+//!   - Cost only: 2 ms / 4 / 1 walking 0.578 G (−36 %), the nearest to the ~0.55 G that 20×
+//!     needs, 2 ms / 4 / 2 0.627 G (−31 %); session 8 found 4 × 2 lets the bow creep 12 mm
+//!     in 5 s. (A 4 ms step does not divide the 10 ms cycle: the parameters refuse it.)
 //!
 //!   The walk's distance and heading move with every setting (the walking engine's gains and
 //!   the dynamic tests were tuned at 8 × 1), so any change of the default needs the walk
 //!   re-tuned; the bow's slip moves by up to 19 mm in its mean; 5 × 2 falls in stand-ups.
+//!   The closed loop's CPU time per simulated second was 70–96 ms for every setting (load
+//!   10–14: noise).
 
 use rapier3d::prelude::*;
 
