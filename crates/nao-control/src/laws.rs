@@ -18,6 +18,38 @@ pub fn head_control(
     Ok(((oy - ty) * params.gain_yaw, (op - tp) * params.gain_pitch))
 }
 
+/// A head change no longer than `max_step` rad (its length in (yaw, pitch)): a longer one
+/// is scaled down to it, its direction kept ([`HeadParams::max_step`], ours; an infinite bound
+/// keeps every change). A non-finite change, or a NaN or non-positive bound, gives no change.
+pub fn bound_step(delta: (f64, f64), max_step: f64) -> (f64, f64) {
+    let n = libm::hypot(delta.0, delta.1);
+    if !n.is_finite() || !(max_step > 0.0) {
+        return (0.0, 0.0);
+    }
+    if n <= max_step {
+        return delta;
+    }
+    let k = max_step / n;
+    (delta.0 * k, delta.1 * k)
+}
+
+/// The bound on one law step's head change, rad: the smaller of [`HeadParams::max_step`] and
+/// [`HeadParams::max_step_widths`] widths of the object, `object_width_px` wide as specified,
+/// at the image centre (`width / fx` rad). Without a width (nothing specified yet, or not a
+/// positive one) only `max_step` bounds it.
+pub fn step_bound(camera: &CameraModel, object_width_px: Option<f64>, params: &HeadParams) -> f64 {
+    let by_width = match object_width_px {
+        Some(w) if w > 0.0 && camera.intrinsics.fx > 0.0 => params.max_step_widths * w / camera.intrinsics.fx,
+        _ => f64::INFINITY,
+    };
+    // NaN (a NaN width) leaves the fixed bound
+    if by_width < params.max_step {
+        by_width
+    } else {
+        params.max_step
+    }
+}
+
 /// Applies a head change and clamps to the joint limits (§4.3.3).
 pub fn apply_head(yaw: f64, pitch: f64, delta: (f64, f64), params: &HeadParams) -> (f64, f64) {
     (
@@ -56,18 +88,20 @@ pub struct LawOutputs {
     pub walk: (f64, f64),
 }
 
-/// The laws task: head tracking (eq. 4.1, [`head_control`] and [`apply_head`]) towards the
-/// blob centred on `blob_center` from the sensed head angles, and the walk velocity
-/// ([`walk_velocity`]) at the commanded angles.
+/// The laws task: head tracking (eq. 4.1, [`head_control`], bounded by [`bound_step`] to
+/// [`step_bound`] for an object `object_width_px` wide, and applied by [`apply_head`])
+/// towards the blob centred on `blob_center` from the sensed head angles, and the walk
+/// velocity ([`walk_velocity`]) at the commanded angles.
 pub fn head_and_walk(
     camera: &CameraModel,
     blob_center: (f64, f64),
+    object_width_px: Option<f64>,
     sensed_head: (f64, f64),
     head: &HeadParams,
     walk: &WalkParams,
 ) -> LawOutputs {
     let (delta, head_error) = match head_control(camera, Pixel::new(blob_center.0, blob_center.1), head) {
-        Ok(d) => (d, None),
+        Ok(d) => (bound_step(d, step_bound(camera, object_width_px, head)), None),
         Err(e) => ((0.0, 0.0), Some(e)),
     };
     let (yaw, pitch) = apply_head(sensed_head.0, sensed_head.1, delta, head);
@@ -148,8 +182,74 @@ impl SearchPattern {
 }
 
 #[cfg(test)]
+#[path = "laws_blur.rs"]
+mod blur;
+
+#[cfg(test)]
 mod tests {
     use super::*;
+
+    /// A large error, as on the first walk frame after Specify (the cube found at the image's
+    /// left edge, the head at the search's yaw 1.047, the cube 40 px wide as specified): eq.
+    /// 4.1 asks about 0.3 rad at once; the laws task commands exactly the bound in eq. 4.1's
+    /// direction, and the walk law runs at the bounded angles. A small error is corrected in
+    /// full, and without bounds the law is the thesis's.
+    #[test]
+    fn a_large_error_gives_a_step_bounded_in_eq_4_1s_direction() {
+        let p = ControlParams::default();
+        let cam = BOTTOM_CAMERA_V33;
+        let sensed = (1.047, 0.0);
+        let width = Some(40.0);
+        let bound = step_bound(&cam, width, &p.head);
+        assert!(bound.is_finite() && bound > 0.0, "{bound}");
+        let full = head_control(&cam, Pixel::new(20.0, 139.0), &p.head).unwrap();
+        let n = libm::hypot(full.0, full.1);
+        assert!(n > 3.0 * bound, "eq. 4.1 asks {n} rad, the bound is {bound}");
+        let l = head_and_walk(&cam, (20.0, 139.0), width, sensed, &p.head, &p.walk);
+        let step = (l.head.0 - sensed.0, l.head.1 - sensed.1);
+        assert!((libm::hypot(step.0, step.1) - bound).abs() < 1e-12, "{step:?}");
+        let cross = step.0 * full.1 - step.1 * full.0;
+        assert!(cross.abs() < 1e-12 && step.0 * full.0 > 0.0, "{step:?} along {full:?}");
+        assert_eq!(l.walk, walk_velocity(l.head.0, l.head.1, &p.walk));
+        // within the bound: eq. 4.1's whole change
+        let near = head_and_walk(&cam, (163.0, 81.0), width, sensed, &p.head, &p.walk);
+        let d = head_control(&cam, Pixel::new(163.0, 81.0), &p.head).unwrap();
+        assert!(libm::hypot(d.0, d.1) < bound);
+        assert_eq!(near.head, apply_head(sensed.0, sensed.1, d, &p.head));
+        // no bounds: the thesis's law
+        let mut thesis = p.head;
+        (thesis.max_step, thesis.max_step_widths) = (f64::INFINITY, f64::INFINITY);
+        let t = head_and_walk(&cam, (20.0, 139.0), width, sensed, &thesis, &p.walk);
+        assert_eq!(t.head, apply_head(sensed.0, sensed.1, full, &thesis));
+    }
+
+    /// The bound is the smaller of the fixed one and the width's; without a (valid) width it
+    /// is the fixed one.
+    #[test]
+    fn the_step_bound_is_the_smaller_of_the_fixed_and_the_widths() {
+        let cam = BOTTOM_CAMERA_V33;
+        let mut h = ControlParams::default().head;
+        (h.max_step, h.max_step_widths) = (0.08, 0.5);
+        let w = 0.5 * 40.0 / cam.intrinsics.fx;
+        assert!((step_bound(&cam, Some(40.0), &h) - w).abs() < 1e-15);
+        assert_eq!(step_bound(&cam, Some(400.0), &h), 0.08);
+        for width in [None, Some(0.0), Some(-3.0), Some(f64::NAN)] {
+            assert_eq!(step_bound(&cam, width, &h), 0.08, "{width:?}");
+        }
+    }
+
+    #[test]
+    fn bound_step_keeps_short_changes_and_refuses_bad_input() {
+        assert_eq!(bound_step((0.03, -0.04), 0.1), (0.03, -0.04));
+        let (y, p) = bound_step((0.3, -0.4), 0.1);
+        assert!((y - 0.06).abs() < 1e-15 && (p + 0.08).abs() < 1e-15);
+        assert_eq!(bound_step((0.3, -0.4), f64::INFINITY), (0.3, -0.4));
+        for (d, b) in
+            [((f64::NAN, 0.0), 0.1), ((f64::INFINITY, 0.0), 0.1), ((0.2, 0.0), 0.0), ((0.2, 0.0), f64::NAN)]
+        {
+            assert_eq!(bound_step(d, b), (0.0, 0.0), "{d:?} {b}");
+        }
+    }
 
     #[test]
     fn walk_velocity_is_finite_for_any_finite_head_angles() {
@@ -236,13 +336,14 @@ mod tests {
     fn the_laws_task_is_the_head_law_then_the_walk_law_at_the_commanded_angles() {
         let p = ControlParams::default();
         let cam = BOTTOM_CAMERA_V33;
-        let l = head_and_walk(&cam, (250.0, 150.0), (0.1, 0.2), &p.head, &p.walk);
-        let delta = head_control(&cam, Pixel::new(250.0, 150.0), &p.head).unwrap();
+        let l = head_and_walk(&cam, (250.0, 150.0), Some(30.0), (0.1, 0.2), &p.head, &p.walk);
+        let bound = step_bound(&cam, Some(30.0), &p.head);
+        let delta = bound_step(head_control(&cam, Pixel::new(250.0, 150.0), &p.head).unwrap(), bound);
         assert_eq!(l.head, apply_head(0.1, 0.2, delta, &p.head));
         assert_eq!(l.walk, walk_velocity(l.head.0, l.head.1, &p.walk));
         assert_eq!((l.blob_center, l.head_error), ((250.0, 150.0), None));
         // a centre whose angles fail: the head holds (clamped) and the error is reported
-        let bad = head_and_walk(&cam, (f64::NAN, 150.0), (3.0, 0.2), &p.head, &p.walk);
+        let bad = head_and_walk(&cam, (f64::NAN, 150.0), Some(30.0), (3.0, 0.2), &p.head, &p.walk);
         assert!(bad.head_error.is_some());
         assert_eq!(bad.head, apply_head(3.0, 0.2, (0.0, 0.0), &p.head));
     }

@@ -36,6 +36,31 @@ pub struct HeadParams {
     pub yaw_limits: [f64; 2],
     /// HeadPitch limits, rad, positive down (§4.3.3: −0.6720 … 0.5149).
     pub pitch_limits: [f64; 2],
+    /// The longest head change one law step (one frame, 1/15 s) commands, rad, as the length
+    /// of (d_yaw, d_pitch): a longer change of eq. 4.1 is scaled down to it, its direction
+    /// kept, and the rest is corrected on the next frames ([`crate::laws::bound_step`]). Ours:
+    /// the thesis applies the whole change at once (§4.3.2) and gives no head speed. See
+    /// [`HeadParams::default_max_step`]; `inf`: no fixed bound.
+    #[cfg_attr(feature = "std", serde(default = "HeadParams::default_max_step"))]
+    pub max_step: f64,
+    /// A second bound on one law step's change, in widths of the object as specified (the
+    /// square root of the specified blob's area, turned into an angle by the camera's focal
+    /// length): the step moves the object's image by at most this many of its own widths
+    /// ([`crate::laws::step_bound`]). Ours; see [`HeadParams::default_max_step_widths`];
+    /// `inf`: no such bound.
+    #[cfg_attr(feature = "std", serde(default = "HeadParams::default_max_step_widths"))]
+    pub max_step_widths: f64,
+}
+
+impl HeadParams {
+    /// [`HeadParams::max_step`]'s default (for parameter files without it).
+    pub const fn default_max_step() -> f64 {
+        f64::INFINITY
+    }
+    /// [`HeadParams::max_step_widths`]'s default (for parameter files without it).
+    pub const fn default_max_step_widths() -> f64 {
+        0.5
+    }
 }
 
 /// Walking velocity from the head angles (§4.3.3, eq. 4.2–4.3) and the stop rule (§4.3.4).
@@ -276,6 +301,8 @@ impl Default for ControlParams {
                 target_px: [160.0, 80.0],
                 yaw_limits: [-2.0857, 2.0857],
                 pitch_limits: [-0.6720, 0.5149],
+                max_step: HeadParams::default_max_step(),
+                max_step_widths: HeadParams::default_max_step_widths(),
             },
             walk: WalkParams {
                 c_theta: 0.8,

@@ -6,7 +6,7 @@
 //! the walk command.
 //!
 //! `cargo run --release -p nao-sim --example walk_lost -- [--physics dynamic|kinematic]
-//! [--params FILE] [--every S] [--window S] [--transitions] [--trace T0 T1] SEED...` (defaults dynamic, the default control
+//! [--params FILE] [--sim-params FILE] [--every S] [--window S] [--transitions] [--trace T0 T1] SEED...` (defaults dynamic, the default control
 //! parameters, a line every 0.2 s over the last 3 s). A summary line per trial (`SUMMARY`)
 //! gives the result, each loss's classification (see [`classify`]) and, per walk, its duration,
 //! the most frames in a row it had without the cube, the head's largest lag behind its target
@@ -63,12 +63,36 @@ struct Watch {
     pitch_joint: usize,
     transitions: bool,
     /// Per walk: its duration (s), the most consecutive frames without the cube, the largest
-    /// head lag (|target − angle| of yaw or pitch, rad) and the largest torso roll or pitch (rad).
-    walks: Vec<(f64, u32, f64, f64)>,
+    /// head lag (|target − angle| of yaw or pitch, rad), the largest torso roll or pitch (rad)
+    /// and the time from its start to its first command (a head target or walk command other
+    /// than at the start, s; `None` if it never commanded).
+    walks: Vec<Walk>,
     /// `--trace T0 T1`: print every sample in that time span.
     trace: Option<(f64, f64)>,
     last_axis: Option<(f64, f64)>,
 }
+
+/// One walk's figures (see [`Watch::walks`]).
+struct Walk {
+    /// The start time until the walk ends, then its duration, s.
+    duration: f64,
+    lost: u32,
+    lag: f64,
+    tilt: f64,
+    /// The head target and walk command at the start.
+    start: ((f64, f64), [f64; 3]),
+    first_command: Option<f64>,
+    /// Of the first [`EARLY`] frames from the first command on: those whose tracked blob was
+    /// off the cube (none, or its centre more than [`OFF_PX`] from the cube's true pixel, or
+    /// the cube out of view), and how many were seen.
+    early_off: u32,
+    early_seen: u32,
+}
+
+/// Frames (1 s) after a walk's first command over which [`Walk::early_off`] counts.
+const EARLY: u32 = 15;
+/// A tracked blob farther than this from the cube's true pixel is off the cube, px.
+const OFF_PX: f64 = 20.0;
 
 fn sample(w: &World, m: &PickUp, yaw_joint: usize, pitch_joint: usize) -> Sample {
     let p = w.robot_pose();
@@ -133,17 +157,37 @@ impl Observer for Watch {
     fn cycle(&mut self, w: &World, m: &PickUp, tr: Option<&Transition>) {
         let s = sample(w, m, self.yaw_joint, self.pitch_joint);
         if tr.is_some_and(|t| t.to == StateKind::Walk) {
-            self.walks.push((w.time(), 0, 0.0, 0.0));
+            self.walks.push(Walk {
+                duration: w.time(),
+                lost: 0,
+                lag: 0.0,
+                tilt: 0.0,
+                start: (s.head_target, s.command),
+                first_command: None,
+                early_off: 0,
+                early_seen: 0,
+            });
         }
         if let (nao_control::machine::State::Walk(ws), Some(last)) = (m.current(), self.walks.last_mut()) {
-            last.1 = last.1.max(ws.lost_frames());
+            last.lost = last.lost.max(ws.lost_frames());
             let lag = (s.head_target.0 - s.head.0).abs().max((s.head_target.1 - s.head.1).abs());
-            last.2 = last.2.max(lag);
-            last.3 = last.3.max(s.roll_pitch.0.abs().max(s.roll_pitch.1.abs()));
+            last.lag = last.lag.max(lag);
+            last.tilt = last.tilt.max(s.roll_pitch.0.abs().max(s.roll_pitch.1.abs()));
+            if last.first_command.is_none() && (s.head_target, s.command) != last.start {
+                last.first_command = Some(w.time() - last.duration);
+            }
+            if last.first_command.is_some() && last.early_seen < EARLY {
+                last.early_seen += 1;
+                let on = match (s.blob, s.truth_px) {
+                    (Some(((bx, by), _)), Some((tx, ty))) => (bx - tx).hypot(by - ty) <= OFF_PX,
+                    _ => false,
+                };
+                last.early_off += u32::from(!on);
+            }
         }
         if tr.is_some_and(|t| t.from == StateKind::Walk) {
             if let Some(last) = self.walks.last_mut() {
-                last.0 = w.time() - last.0;
+                last.duration = w.time() - last.duration;
             }
         }
         if let Some((t0, t1)) = self.trace {
@@ -220,6 +264,7 @@ fn main() {
     let (mut every, mut window) = (0.2, 3.0);
     let mut transitions = false;
     let mut trace = None;
+    let mut sim = SimParams::default();
     let common::args::ProbeArgs { physics, params, seeds } = common::args::ProbeArgs::parse(|flag, args| {
         match flag {
             "--transitions" => transitions = true,
@@ -227,13 +272,17 @@ fn main() {
                 let mut t = || args.next().and_then(|v| v.parse::<f64>().ok()).expect("--trace T0 T1");
                 trace = Some((t(), t()));
             }
+            "--sim-params" => {
+                let f = args.next().expect("--sim-params FILE");
+                sim = SimParams::load(std::path::Path::new(&f)).expect("simulator parameters");
+            }
             "--every" => every = args.next().and_then(|v| v.parse().ok()).expect("--every S"),
             "--window" => window = args.next().and_then(|v| v.parse().ok()).expect("--window S"),
             _ => return false,
         }
         true
     });
-    let sim = SimParams { physics, ..SimParams::default() };
+    let sim = SimParams { physics, ..sim };
     for seed in seeds {
         let setup = TrialSetup::random(seed, RobotKind::Nominal);
         let mut w = world_of(&setup, &sim).expect("world");
@@ -252,13 +301,26 @@ fn main() {
         };
         let r = run_trial_in(&mut w, &params, Some(&mut watch), setup.time_limit);
         println!(
-            "SUMMARY seed {seed} success {} attempts {} reason {:?} duration {:.1} losses [{}] walks (duration, most frames without the cube, head lag, torso tilt) {:?}",
+            "SUMMARY seed {seed} success {} attempts {} reason {:?} duration {:.1} losses [{}] walks (duration, most frames without the cube, head lag, torso tilt, first command, frames off the cube in the first second from it) {:?}",
             r.success,
             r.attempts,
             r.failure_reason.map(|f| f.name()),
             r.duration_s,
             watch.losses.join(", "),
-            watch.walks.iter().map(|(d, n, l, t)| format!("{d:.1} s {n} fr lag {l:.3} tilt {t:.3}")).collect::<Vec<_>>()
+            watch
+                .walks
+                .iter()
+                .map(|k| format!(
+                    "{:.1} s {} fr lag {:.3} tilt {:.3} first {} off {}/{}",
+                    k.duration,
+                    k.lost,
+                    k.lag,
+                    k.tilt,
+                    k.first_command.map_or("never".into(), |f| format!("{f:.2} s")),
+                    k.early_off,
+                    k.early_seen
+                ))
+                .collect::<Vec<_>>()
         );
     }
 }

@@ -73,11 +73,21 @@ impl Core {
     }
 
     /// The laws task on this cycle's vision: the head and walk laws for the plausible tracked
-    /// blob, from the sensed head angles ([`head_and_walk`]); `None` without one.
+    /// blob, from the sensed head angles ([`head_and_walk`], its step bounded by the width of
+    /// the object as specified, the square root of the specified blob's area); `None` without
+    /// one.
     pub(super) fn run_laws(&self, vision: &Vision, sensed: &SensedState) -> Option<LawOutputs> {
         let blob = self.plausible(vision)?;
         let p = &self.params;
-        Some(head_and_walk(&self.camera, blob.center, (sensed.head_yaw, sensed.head_pitch), &p.head, &p.walk))
+        let width = (self.specified_area > 0).then(|| libm::sqrt(self.specified_area as f64));
+        Some(head_and_walk(
+            &self.camera,
+            blob.center,
+            width,
+            (sensed.head_yaw, sensed.head_pitch),
+            &p.head,
+            &p.walk,
+        ))
     }
 
     /// The cube's position on the floor in the Nao frame (§5.3.1).

@@ -24,8 +24,11 @@ fn bad_values_name_the_field() {
 #[test]
 fn bad_values_name_the_exact_key() {
     type Spoil = fn(&mut ControlParams);
-    let cases: [(Spoil, &str); 18] = [
+    let cases: [(Spoil, &str); 21] = [
         (|p| p.head.gain_yaw = f64::NAN, "head.gain_yaw"),
+        (|p| p.head.max_step = 0.0, "head.max_step"),
+        (|p| p.head.max_step = f64::NAN, "head.max_step"),
+        (|p| p.head.max_step_widths = -1.0, "head.max_step_widths"),
         (|p| p.head.gain_pitch = f64::INFINITY, "head.gain_pitch"),
         (|p| p.walk.c_theta = f64::NAN, "walk.c_theta"),
         (|p| p.walk.c_x = f64::NAN, "walk.c_x"),

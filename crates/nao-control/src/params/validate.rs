@@ -32,6 +32,8 @@ impl ControlParams {
         check(h.yaw_limits[0] < h.yaw_limits[1], "head.yaw_limits", "lower must be < upper")?;
         finite(&h.pitch_limits, "head.pitch_limits")?;
         check(h.pitch_limits[0] < h.pitch_limits[1], "head.pitch_limits", "lower must be < upper")?;
+        check(h.max_step > 0.0, "head.max_step", "must be > 0 (inf: no bound)")?;
+        check(h.max_step_widths > 0.0, "head.max_step_widths", "must be > 0 (inf: no bound)")?;
         let w = &self.walk;
         for (v, name) in [
             (w.c_theta, "walk.c_theta"),
