@@ -53,11 +53,32 @@ pub struct HeadParams {
 }
 
 impl HeadParams {
-    /// [`HeadParams::max_step`]'s default (for parameter files without it).
+    /// [`HeadParams::max_step`]'s default (for parameter files without it): no fixed bound;
+    /// [`HeadParams::max_step_widths`] bounds the step.
     pub const fn default_max_step() -> f64 {
         f64::INFINITY
     }
-    /// [`HeadParams::max_step_widths`]'s default (for parameter files without it).
+    /// [`HeadParams::max_step_widths`]'s default (for parameter files without it): 0.5, ours.
+    ///
+    /// Why a bound: the search leaves the cube anywhere in the image (up to about 0.35 rad off
+    /// the target pixel), and eq. 4.1 corrected 0.9 of that in the first walk frame. The
+    /// camera turned 0.20–0.32 rad in one frame, and a frame taken while walking blends two
+    /// views of the cube (the simulator's exposure is the mean of the frame's start and end).
+    /// They no longer overlapped, the tracker's maximum fell on the floor, and the walk
+    /// followed floor blobs (`examples/walk_lost.rs`, dynamic seeds 4, 7 and 17).
+    ///
+    /// Why half a width: the two views then still overlap by half the cube. For the cube at
+    /// the walk's usual start (blobs of 1517–1560 px at 0.55 m, 39 px wide) the bound is
+    /// 0.052 rad a frame (0.78 rad/s).
+    ///
+    /// Measured with `walk_lost`, seeds 1–20, `params_sim.toml`. The count is of frames in
+    /// the first second after a walk's first command whose blob lay more than 20 px off the
+    /// cube:
+    /// - no bound: dynamic 92/477, kinematic 42/308;
+    /// - 0.5: dynamic 12/461, kinematic 10/297;
+    /// - 0.8: kinematic 14/295;
+    /// - 0.3: kinematic 2/299, but the dynamic walk lost the cube in 2 of 12 seeds (the head
+    ///   too slow for the torso's turns).
     pub const fn default_max_step_widths() -> f64 {
         0.5
     }

@@ -27,6 +27,16 @@
 //! 1.2 s after the command (seeds 7, 16). Seed 16 was lost while turning in place: the torso's
 //! yaw, the feet's mean yaw, moves only while a foot swings, at up to 1.75 rad/s (0.07–0.12 rad
 //! a frame; 0.7 rad/s on average), and the blob drifted 20–36 px off the cube until lost.
+//!
+//! **Session 14** (0f40ab4 + the bounded head step, `nao-control` `HeadParams::max_step_widths`):
+//! the frame after the stall is a fresh one (the robot stood still during it), so the stall
+//! only delays the jump; the jump itself is eq. 4.1's whole change. Each walk's SUMMARY entry
+//! now also gives the time from its start to its first command (`first`: 1.87 s in every walk
+//! of seeds 1–20, both worlds: the model build, 225.6 M counted instructions = 0.90 G Geode
+//! cycles) and `off N/M`: of the first M ≤ 15 frames from that command, the N whose blob lay
+//! more than 20 px off the cube's true pixel (or the cube out of view). Seeds 1–20,
+//! `params_sim.toml`: dynamic 92/477 without the bound, 12/461 with it; kinematic 42/308 and
+//! 10/297. `--sim-params FILE` loads the simulator parameters (e.g. `assets/sim_flat.toml`).
 mod common;
 
 use nalgebra::Vector3;
