@@ -28,9 +28,14 @@ fn verdicts(seed: u64, params: &ControlParams, time_limit: f64) -> Vec<(bool, bo
     v.0
 }
 
+/// `assets/params.toml` with the thesis's head law (eq. 4.1's whole change each frame, no
+/// `head.max_step_widths` bound): the trials below were chosen for their grasps (a miss, then a
+/// hold) with it, and the bound changes where each approach ends, so the grasps too.
 fn thesis_params() -> ControlParams {
     let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../../assets");
-    ControlParams::load(&root.join("params.toml")).unwrap()
+    let mut p = ControlParams::load(&root.join("params.toml")).unwrap();
+    p.head.max_step_widths = f64::INFINITY;
+    p
 }
 
 #[test]
