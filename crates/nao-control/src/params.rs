@@ -36,6 +36,52 @@ pub struct HeadParams {
     pub yaw_limits: [f64; 2],
     /// HeadPitch limits, rad, positive down (§4.3.3: −0.6720 … 0.5149).
     pub pitch_limits: [f64; 2],
+    /// The longest head change one law step (one frame, 1/15 s) commands, rad, as the length
+    /// of (d_yaw, d_pitch): a longer change of eq. 4.1 is scaled down to it, its direction
+    /// kept, and the rest is corrected on the next frames ([`crate::laws::bound_step`]). Ours:
+    /// the thesis applies the whole change at once (§4.3.2) and gives no head speed. See
+    /// [`HeadParams::default_max_step`]; `inf`: no fixed bound.
+    #[cfg_attr(feature = "std", serde(default = "HeadParams::default_max_step"))]
+    pub max_step: f64,
+    /// A second bound on one law step's change, in widths of the object as specified (the
+    /// square root of the specified blob's area, turned into an angle by the camera's focal
+    /// length): the step moves the object's image by at most this many of its own widths
+    /// ([`crate::laws::step_bound`]). Ours; see [`HeadParams::default_max_step_widths`];
+    /// `inf`: no such bound.
+    #[cfg_attr(feature = "std", serde(default = "HeadParams::default_max_step_widths"))]
+    pub max_step_widths: f64,
+}
+
+impl HeadParams {
+    /// [`HeadParams::max_step`]'s default (for parameter files without it): no fixed bound;
+    /// [`HeadParams::max_step_widths`] bounds the step.
+    pub const fn default_max_step() -> f64 {
+        f64::INFINITY
+    }
+    /// [`HeadParams::max_step_widths`]'s default (for parameter files without it): 0.5, ours.
+    ///
+    /// Why a bound: the search leaves the cube anywhere in the image (up to about 0.35 rad off
+    /// the target pixel), and eq. 4.1 corrected 0.9 of that in the first walk frame. The
+    /// camera turned 0.20–0.32 rad in one frame, and a frame taken while walking blends two
+    /// views of the cube (the simulator's exposure is the mean of the frame's start and end).
+    /// They no longer overlapped, the tracker's maximum fell on the floor, and the walk
+    /// followed floor blobs (`examples/walk_lost.rs`, dynamic seeds 4, 7 and 17).
+    ///
+    /// Why half a width: the two views then still overlap by half the cube. For the cube at
+    /// the walk's usual start (blobs of 1517–1560 px at 0.55 m, 39 px wide) the bound is
+    /// 0.052 rad a frame (0.78 rad/s).
+    ///
+    /// Measured with `walk_lost`, seeds 1–20, `params_sim.toml`. The count is of frames in
+    /// the first second after a walk's first command whose blob lay more than 20 px off the
+    /// cube:
+    /// - no bound: dynamic 92/477, kinematic 42/308;
+    /// - 0.5: dynamic 12/461, kinematic 10/297;
+    /// - 0.8: kinematic 14/295;
+    /// - 0.3: kinematic 2/299, but the dynamic walk lost the cube in 2 of 12 seeds (the head
+    ///   too slow for the torso's turns).
+    pub const fn default_max_step_widths() -> f64 {
+        0.5
+    }
 }
 
 /// Walking velocity from the head angles (§4.3.3, eq. 4.2–4.3) and the stop rule (§4.3.4).
@@ -281,6 +327,8 @@ impl Default for ControlParams {
                 target_px: [160.0, 80.0],
                 yaw_limits: [-2.0857, 2.0857],
                 pitch_limits: [-0.6720, 0.5149],
+                max_step: HeadParams::default_max_step(),
+                max_step_widths: HeadParams::default_max_step_widths(),
             },
             walk: WalkParams {
                 c_theta: 0.8,
