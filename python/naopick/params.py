@@ -60,8 +60,11 @@ def _toml(v) -> str:
     if isinstance(v, bool):
         return "true" if v else "false"
     if isinstance(v, (int, float)):
-        if not math.isfinite(v):
-            raise ValueError(f"parameter values must be finite, got {v}")
+        if math.isnan(v):
+            raise ValueError(f"parameter values must be numbers, got {v}")
+        if math.isinf(v):
+            # TOML's infinities: a bound that is off (e.g. head.max_step)
+            return "inf" if v > 0 else "-inf"
         return repr(float(v)) if isinstance(v, float) else str(v)
     if isinstance(v, (list, tuple)):
         return "[" + ", ".join(_toml(x) for x in v) + "]"

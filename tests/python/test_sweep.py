@@ -184,3 +184,12 @@ def test_without_ray_a_sweep_that_has_work_says_what_to_install(tmp_path, monkey
     monkeypatch.setattr(builtins, "__import__", no_ray)
     with pytest.raises(ImportError, match=r"naopick\[cluster\]"):
         S.sweep({"walk.c_x": [5.0]}, 1, 3, tmp_path / "sw")
+
+
+def test_written_parameters_keep_an_infinite_bound_and_refuse_nan(tmp_path):
+    # head.max_step = inf (params.toml: no fixed bound on the head's step) is written as TOML's
+    # inf; NaN is refused
+    p = naopick.params.write_params({"head.max_step": float("inf")}, tmp_path / "p.toml")
+    assert "max_step = inf" in p.read_text()
+    with pytest.raises(ValueError, match="numbers"):
+        naopick.params.write_params({"head.max_step": float("nan")}, tmp_path / "q.toml")
