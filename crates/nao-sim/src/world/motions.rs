@@ -79,25 +79,31 @@ fn dynamic_end(model: &RobotModel, name: &str) -> Option<JointAngles> {
     dmotion::keyframe(model, key)
 }
 
-/// The kneeling bow of §5.4 (`motions.kneeling`): on the shins and the left arm, the end of the
-/// dynamic robot's bow-down (`[play] bow_down` of `assets/postures_dynamic.toml`, read from that
-/// file so both worlds kneel alike). `None` when the file names no such motion.
-pub fn kneeling_bowed(model: &RobotModel) -> Option<JointAngles> {
-    let play = &dmotion::dynamic_postures().play;
-    match &play.kinematic_bowed {
+/// The kinematic world's end of a kneeling motion: the keyframe `kinematic` names when it is
+/// set (`[play] kinematic_bowed` / `kinematic_sitting`), else the last keyframe of the dynamic
+/// robot's motion `motion`.
+fn kinematic_end(model: &RobotModel, kinematic: &Option<String>, motion: &str) -> Option<JointAngles> {
+    match kinematic {
         Some(key) => dmotion::keyframe(model, key),
-        None => dynamic_end(model, &play.bow_down),
+        None => dynamic_end(model, motion),
     }
 }
 
+/// The kneeling bow of §5.4 (`motions.kneeling`): on the shins and the left arm, read from
+/// `assets/postures_dynamic.toml` so both worlds kneel alike: `[play] kinematic_bowed` (the
+/// legs, torso and head of the dynamic robot's bow, the right arm the kinematic box-test grasp
+/// was designed on), else the end of `[play] bow_down`. `None` when the file names neither.
+pub fn kneeling_bowed(model: &RobotModel) -> Option<JointAngles> {
+    let play = &dmotion::dynamic_postures().play;
+    kinematic_end(model, &play.kinematic_bowed, &play.bow_down)
+}
+
 /// Sitting up kneeling (§5.5, `motions.kneeling`): the right hand raised into the bottom
-/// camera's view, the end of the dynamic robot's sit-up (`[play] sit_up`).
+/// camera's view: `[play] kinematic_sitting`, else the end of the dynamic robot's sit-up
+/// (`[play] sit_up`).
 pub fn kneeling_sitting(model: &RobotModel) -> Option<JointAngles> {
     let play = &dmotion::dynamic_postures().play;
-    match &play.kinematic_sitting {
-        Some(key) => dmotion::keyframe(model, key),
-        None => dynamic_end(model, &play.sit_up),
-    }
+    kinematic_end(model, &play.kinematic_sitting, &play.sit_up)
 }
 
 /// The posture the robot is in (the end of the last recorded motion).
