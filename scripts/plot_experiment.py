@@ -39,20 +39,24 @@ def main(argv=None):
     ap.add_argument("--seed", type=int, default=2012)
     ap.add_argument("--robot", default="nominal", choices=["nominal", "another"])
     ap.add_argument("--params", default=None, help="control parameters (TOML); default: the thesis's")
+    ap.add_argument("--physics", default=None, choices=["kinematic", "dynamic"],
+                    help="the robot's physics; default: the simulator parameters' (the rigid-body robot)")
+    ap.add_argument("--sim-params", default=None, help="simulator parameters (TOML); default: assets/sim.toml's")
     ap.add_argument("--threads", type=int, default=2)
     ap.add_argument("--out", default="experiment.png")
     args = ap.parse_args(argv)
     if args.trials < 1:
         ap.error("--trials must be >= 1")
 
-    result = naopick.run_experiment(args.trials, args.seed, args.robot, args.threads, args.params)
+    result = naopick.run_experiment(args.trials, args.seed, args.robot, args.threads, args.params,
+                                    sim_params=args.sim_params, physics=args.physics)
     trials = result.trials
     starts = [cube_in_robot_frame(naopick.trial_seed(args.seed, i), args.robot) for i in range(len(trials))]
     print(result.table())
 
     fig, (ax_map, ax_bar, ax_time) = plt.subplots(1, 3, figsize=(16, 5.2))
     fig.suptitle(f"naopick experiment: {args.trials} trials, seed {args.seed}, robot {args.robot}, "
-                 f"params {args.params or 'thesis'} — {result.success_rate:.0%} picked up")
+                 f"params {args.params or 'thesis'}, {args.physics or 'default'} physics — {result.success_rate:.0%} picked up")
 
     # where the cubes started, and how each trial ended
     greens = {1: "#1a9850", 2: "#91cf60", 3: "#d9ef8b"}

@@ -15,7 +15,7 @@ ROOT = Path(__file__).resolve().parents[2]
 @pytest.fixture(scope="module")
 def recorded(tmp_path_factory):
     path = tmp_path_factory.mktemp("rec") / "trial.mcap"
-    sim = naopick.Simulation(11, robot_pose=(0.0, 0.0, 0.0), cube=(0.5, 0.0))
+    sim = naopick.Simulation(11, robot_pose=(0.0, 0.0, 0.0), cube=(0.5, 0.0), physics="kinematic")
     result = sim.run_trial(mcap=str(path), time_limit=12.0)
     return path, result
 
@@ -72,7 +72,7 @@ def test_head_angles_from_the_frames_are_the_joint_angles(tmp_path):
     # a robot exactly its model: a drawn robot's camera mounting error would enter the angles
     exact = tmp_path / "exact.toml"
     exact.write_text("[variation]\nenabled = false\n")
-    sim = naopick.Simulation(3, robot_pose=(0.0, 0.0, 0.0), cube=[], sim_params=str(exact))
+    sim = naopick.Simulation(3, robot_pose=(0.0, 0.0, 0.0), cube=[], sim_params=str(exact), physics="kinematic")
     for yaw, pitch in [(0.0, 0.0), (0.6, -0.3), (-1.0, 0.4)]:
         sim.set_head(yaw, pitch)
         sim.step(1.5)
@@ -122,7 +122,7 @@ def test_figures_script_draws_every_figure(tmp_path):
     from naopick.figures import FIGURES
     from naopick.figures.__main__ import main
 
-    assert main(["--out", str(tmp_path), "--trials", "1", "--seed", "2012"]) == 0
+    assert main(["--out", str(tmp_path), "--trials", "1", "--seed", "2012", "--physics", "kinematic"]) == 0
     for name in FIGURES:
         img = _png_pixels(tmp_path / f"{name}.png")
         drawn = (np.abs(img - 255).sum(axis=2) > 30).sum()
@@ -155,7 +155,7 @@ def test_figures_script_draws_only_the_figures_asked_for(tmp_path):
     from naopick.figures import make_figures
     from naopick.figures.__main__ import main
 
-    assert main(["--out", str(tmp_path), "--only", "fig4_8"]) == 0
+    assert main(["--out", str(tmp_path), "--only", "fig4_8", "--physics", "kinematic"]) == 0
     assert sorted(p.name for p in tmp_path.iterdir()) == ["fig4_8.png"]
     for bad in ("fig9_9", "", "fig4_8,nope"):
         with pytest.raises(SystemExit):
@@ -201,9 +201,9 @@ def test_the_recorded_estimates_are_the_robots_not_the_truth(recorded):
 def test_figures_attempts_come_from_the_recorded_grasps():
     from naopick.figures import runs
 
-    trials = runs.record_experiment(1, 2012, params=str(naopick.params.asset("params_sim.toml")))
+    trials = runs.record_experiment(1, 2012, params=str(naopick.params.asset("params_sim.toml")), physics="kinematic")
     # the recorded trial is the experiment's trial (same seed, same set-up)
-    ref = naopick.run_experiment(1, 2012, params=str(naopick.params.asset("params_sim.toml"))).trials
+    ref = naopick.run_experiment(1, 2012, params=str(naopick.params.asset("params_sim.toml")), physics="kinematic").trials
     assert [(t.result.success, t.result.attempts) for t in trials] == [(r.success, r.attempts) for r in ref]
     att = runs.attempts(trials)
     assert len(att) == sum(t.result.attempts for t in trials if t.result.attempts and
@@ -217,7 +217,7 @@ def test_figures_attempts_come_from_the_recorded_grasps():
 def test_head_tracking_brings_the_cube_to_the_target_pixel():
     from naopick.figures import runs
 
-    run = runs.head_tracking(2012, seconds=2.0)
+    run = runs.head_tracking(2012, seconds=2.0, physics="kinematic")
     assert len(run.t) >= 25, "15 frames a second"
     start = np.hypot(*(run.px[0] - run.target))
     end = np.hypot(*(run.px[-5:] - run.target).T).max()
@@ -234,7 +234,7 @@ def test_the_package_carries_every_asset():
             assert naopick.asset(f.name).read_bytes() == f.read_bytes(), f"{f.name} differs in the package"
     p = naopick.asset("params_sim.toml")
     assert p.is_file() and "extends" in p.read_text()
-    assert naopick.run_experiment(1, 11, params=p).trials[0].duration_s > 0
+    assert naopick.run_experiment(1, 11, params=p, physics="kinematic").trials[0].duration_s > 0
     with pytest.raises(FileNotFoundError):
         naopick.asset("no_such_file.toml")
 
@@ -242,8 +242,8 @@ def test_the_package_carries_every_asset():
 def test_virtual_thumb_is_off_by_the_encoders_only():
     from naopick.figures import runs
 
-    nominal = runs.virtual_thumb(2012, robot="nominal")
-    another = runs.virtual_thumb(2012, robot="another")
+    nominal = runs.virtual_thumb(2012, robot="nominal", physics="kinematic")
+    another = runs.virtual_thumb(2012, robot="another", physics="kinematic")
     assert len(nominal.true_xy) >= 12, "most of the grid is reachable"
     err = lambda r: np.hypot(*(r.virtual_xy - r.true_xy).T)  # noqa: E731
     # the nominal robot's encoders only add noise; another robot's offsets add a bias
@@ -254,7 +254,7 @@ def test_virtual_thumb_is_off_by_the_encoders_only():
 def test_virtual_thumb_over_several_robots():
     from naopick.figures import runs
 
-    thumbs = runs.virtual_thumbs(2012, robots=3)
+    thumbs = runs.virtual_thumbs(2012, robots=3, physics="kinematic")
     assert [t.seed for t in thumbs] == [naopick.trial_seed(2012, k) for k in range(3)]
     assert all(len(t.true_xy) >= 12 for t in thumbs), "most of the grid is reachable on each robot"
     bias = np.array([t.error_mm.mean(axis=0) for t in thumbs])
@@ -267,7 +267,7 @@ def test_virtual_thumb_over_several_robots():
 
 
 def test_move_hand_and_sensed_frames_check_their_input():
-    sim = naopick.Simulation(1, robot_pose=(0.0, 0.0, 0.0), cube=[])
+    sim = naopick.Simulation(1, robot_pose=(0.0, 0.0, 0.0), cube=[], physics="kinematic")
     naopick.move_hand(sim, (0.15, -0.1, 0.0))
     sim.step(1.5)
     s = naopick.sensed_frames(sim)
@@ -319,7 +319,7 @@ def walked_twice(tmp_path_factory):
 
     d = tmp_path_factory.mktemp("walks")
     trial = runs.record_trial(naopick.trial_seed(2012, 1), str(d), params=str(naopick.asset("params_sim.toml")),
-                              time_limit=25.0)
+                              time_limit=25.0, physics="kinematic")
     (start, end), = runs.walk_segments(trial.rec)
     mid = start + 0.5 * (end - start)
     tr = list(trial.rec.transitions)

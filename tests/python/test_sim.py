@@ -41,8 +41,8 @@ def test_from_urdf_errors(tmp_path):
 
 
 def test_simulation_renders_and_is_deterministic():
-    a = naopick.Simulation(7, robot_pose=(0.0, 0.0, 0.0), cube=(0.5, 0.0, "red"))
-    b = naopick.Simulation(7, robot_pose=(0.0, 0.0, 0.0), cube=(0.5, 0.0, "red"))
+    a = naopick.Simulation(7, robot_pose=(0.0, 0.0, 0.0), cube=(0.5, 0.0, "red"), physics="kinematic")
+    b = naopick.Simulation(7, robot_pose=(0.0, 0.0, 0.0), cube=(0.5, 0.0, "red"), physics="kinematic")
     for s in (a, b):
         s.set_head(0.0, 0.3)
         s.step(1.0)
@@ -51,7 +51,7 @@ def test_simulation_renders_and_is_deterministic():
     assert (fa == fb).all()
     blob = naopick.find_saturated_blob(fa, 120, 50)
     assert blob is not None, "the red cube 0.5 m ahead must be seen"
-    c = naopick.Simulation(8, robot_pose=(0.0, 0.0, 0.0), cube=(0.5, 0.0, "red"))
+    c = naopick.Simulation(8, robot_pose=(0.0, 0.0, 0.0), cube=(0.5, 0.0, "red"), physics="kinematic")
     c.set_head(0.0, 0.3)
     c.step(1.0)
     assert (c.camera_frame() != fa).any(), "another seed, other sensor noise"
@@ -60,15 +60,15 @@ def test_simulation_renders_and_is_deterministic():
     with pytest.raises(ValueError, match="camera"):
         a.camera_frame("left")
     with pytest.raises(ValueError, match="colour"):
-        naopick.Simulation(1, cube=(0.1, 0.1, "purple"))
+        naopick.Simulation(1, cube=(0.1, 0.1, "purple"), physics="kinematic")
     with pytest.raises(ValueError, match="inside the walls"):
-        naopick.Simulation(1, cube=(0.99, 0.0))
+        naopick.Simulation(1, cube=(0.99, 0.0), physics="kinematic")
     with pytest.raises(ValueError):
         a.step(float("nan"))
 
 
 def test_walking_moves_the_robot():
-    s = naopick.Simulation(3, robot_pose=(0.0, 0.0, 0.0), cube=(0.6, 0.6))
+    s = naopick.Simulation(3, robot_pose=(0.0, 0.0, 0.0), cube=(0.6, 0.6), physics="kinematic")
     s.walk_velocity(1.0, 0.0, 0.0)
     s.step(5.0)
     x, y, th = s.robot_pose
@@ -81,15 +81,15 @@ ROOT = __import__("pathlib").Path(__file__).resolve().parents[2]
 @pytest.mark.parametrize("params", [None, str(ROOT / "assets" / "params_sim.toml")])
 def test_trial_i_of_an_experiment_equals_that_trial_on_its_own(params):
     # independent trials (sessions of one trial); §5.7's sessions are tested below
-    exp = naopick.run_experiment(2, 5, params=params, session_length=1)
+    exp = naopick.run_experiment(2, 5, params=params, session_length=1, physics="kinematic")
     assert len(exp.trials) == 2
     for i, t in enumerate(exp.trials):
-        r = naopick.Simulation(naopick.trial_seed(5, i), params=params).run_trial()
+        r = naopick.Simulation(naopick.trial_seed(5, i), params=params, physics="kinematic").run_trial()
         assert (r.success, r.attempts, r.failure_reason) == (t.success, t.attempts, t.failure_reason)
         assert r.duration_s == t.duration_s
         assert r.transitions == t.transitions
         # and with the parameters given to run_trial instead
-        r2 = naopick.Simulation(naopick.trial_seed(5, i)).run_trial(params=params)
+        r2 = naopick.Simulation(naopick.trial_seed(5, i), physics="kinematic").run_trial(params=params)
         assert r2.transitions == t.transitions
         assert (r.plane_error_deg, r.thumb_error_mm) == (t.plane_error_deg, t.thumb_error_mm)
         if r.plane_error_deg is not None:
@@ -101,20 +101,20 @@ def test_trial_i_of_an_experiment_equals_that_trial_on_its_own(params):
 
 def test_an_experiments_sessions_keep_one_robot_warm():
     # §5.7: five trials a session, the joints warm from trial to trial, each session cool
-    exp = naopick.run_experiment(3, 5, session_length=2)
+    exp = naopick.run_experiment(3, 5, session_length=2, physics="kinematic")
     t = exp.trials
-    start = naopick.run_experiment(1, 5).trials[0].start_temperature_c
+    start = naopick.run_experiment(1, 5, physics="kinematic").trials[0].start_temperature_c
     assert t[0].start_temperature_c == start == t[2].start_temperature_c, "a session starts cool"
     assert start < t[1].start_temperature_c < t[0].end_temperature_c, "warm, cooled over the rest"
     # a session's first trial is that trial on its own
-    alone = naopick.Simulation(naopick.trial_seed(5, 2)).run_trial()
+    alone = naopick.Simulation(naopick.trial_seed(5, 2), physics="kinematic").run_trial()
     assert alone.transitions == t[2].transitions
     # a longer rest cools more
-    rested = naopick.run_experiment(2, 5, session_length=2, rest_s=600.0).trials
+    rested = naopick.run_experiment(2, 5, session_length=2, rest_s=600.0, physics="kinematic").trials
     assert rested[1].start_temperature_c < t[1].start_temperature_c
     for bad in ({"session_length": 0}, {"rest_s": -1.0}, {"rest_s": float("nan")}):
         with pytest.raises(ValueError):
-            naopick.run_experiment(1, 5, **bad)
+            naopick.run_experiment(1, 5, **bad, physics="kinematic")
     # the L̂⁻¹ the exploration moves estimated, in the thesis's convention (torso x, y)
     for r in t:
         if r.interaction_inverse is not None:
@@ -123,7 +123,7 @@ def test_an_experiments_sessions_keep_one_robot_warm():
 
 
 def test_failure_reasons_are_the_known_names():
-    exp = naopick.run_experiment(3, 7)
+    exp = naopick.run_experiment(3, 7, physics="kinematic")
     known = {
         "room is empty", "lost cube during walking", "Nao pushed the cube away", "Nao fell",
         "hand is empty", "hand is empty (misdetection)", "hand check false positive",
@@ -133,7 +133,7 @@ def test_failure_reasons_are_the_known_names():
         assert (t.failure_reason is None) == t.success
         assert t.failure_reason is None or t.failure_reason in known
     with pytest.raises(ValueError, match="nominal, another"):
-        naopick.run_experiment(1, 7, robot="Another")
+        naopick.run_experiment(1, 7, robot="Another", physics="kinematic")
 
 
 def test_trial_recorded_to_mcap_is_readable(tmp_path):
@@ -142,7 +142,7 @@ def test_trial_recorded_to_mcap_is_readable(tmp_path):
     import json
 
     path = tmp_path / "trial.mcap"
-    sim = naopick.Simulation(11, robot_pose=(0.0, 0.0, 0.0), cube=(0.5, 0.0))
+    sim = naopick.Simulation(11, robot_pose=(0.0, 0.0, 0.0), cube=(0.5, 0.0), physics="kinematic")
     r = sim.run_trial(mcap=str(path), time_limit=8.0)
     assert r.duration_s == pytest.approx(8.0, abs=0.1)
     with open(path, "rb") as f:
@@ -165,7 +165,7 @@ def test_trial_recorded_to_mcap_is_readable(tmp_path):
         assert n_images >= 30  # 5 Hz for 8 s
         assert states[0] == "Search"
     with pytest.raises(ValueError):
-        naopick.Simulation(1).run_trial(mcap=str(tmp_path / "no" / "such" / "dir.mcap"))
+        naopick.Simulation(1, physics="kinematic").run_trial(mcap=str(tmp_path / "no" / "such" / "dir.mcap"))
 
 
 def test_experiment_parameters_and_plot(tmp_path):
@@ -173,17 +173,17 @@ def test_experiment_parameters_and_plot(tmp_path):
     from pathlib import Path
 
     root = Path(__file__).resolve().parents[2]
-    sim = naopick.run_experiment(2, 11, params=str(root / "assets" / "params_sim.toml"))
-    thesis = naopick.run_experiment(2, 11)
+    sim = naopick.run_experiment(2, 11, params=str(root / "assets" / "params_sim.toml"), physics="kinematic")
+    thesis = naopick.run_experiment(2, 11, physics="kinematic")
     assert len(sim.trials) == len(thesis.trials) == 2
     with pytest.raises(ValueError, match="params"):
-        naopick.run_experiment(1, 11, params=str(tmp_path / "missing.toml"))
+        naopick.run_experiment(1, 11, params=str(tmp_path / "missing.toml"), physics="kinematic")
     # the plotting script draws an experiment to a PNG
     spec = importlib.util.spec_from_file_location("plot_experiment", root / "scripts" / "plot_experiment.py")
     plot = importlib.util.module_from_spec(spec)
     spec.loader.exec_module(plot)
     out = tmp_path / "exp.png"
-    assert plot.main(["--trials", "2", "--seed", "11", "--out", str(out)]) == 0
+    assert plot.main(["--trials", "2", "--seed", "11", "--physics", "kinematic", "--out", str(out)]) == 0
     assert out.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
     import matplotlib.image
 
@@ -196,7 +196,7 @@ def test_experiment_parameters_and_plot(tmp_path):
 
     assert has("#4575b4"), "the simulated outcome bars are drawn"
     assert has("#bbbbbb"), "the thesis's bars are drawn beside them"
-    outcomes = naopick.run_experiment(2, 11)
+    outcomes = naopick.run_experiment(2, 11, physics="kinematic")
     if any(t.success for t in outcomes.trials):
         greens = ("#1a9850", "#91cf60", "#d9ef8b")
         assert any(has(g, 20) for g in greens), "successful trials are drawn as map markers"
@@ -225,7 +225,8 @@ def test_dynamic_robot_stands_falls_when_pushed_and_reports_its_truth():
 
 
 def test_pushes_need_the_dynamic_robot_and_bad_arguments_raise():
-    sim = naopick.Simulation(3)
+    assert naopick.Simulation(3).physics == "dynamic", "the rigid-body robot is the default"
+    sim = naopick.Simulation(3, physics="kinematic")
     assert sim.physics == "kinematic"
     with pytest.raises(ValueError, match="dynamic"):
         sim.push((1.0, 0.0, 0.0), 0.1)
@@ -241,7 +242,7 @@ def test_pushes_need_the_dynamic_robot_and_bad_arguments_raise():
 
 
 def test_play_motion_bows_the_kinematic_robot():
-    sim = naopick.Simulation(4, robot_pose=(0.0, 0.0, 0.0), cube=(0.5, 0.3))
+    sim = naopick.Simulation(4, robot_pose=(0.0, 0.0, 0.0), cube=(0.5, 0.3), physics="kinematic")
     z0 = sim.truth()["torso_position"][2]
     sim.play_motion("bow_down")
     sim.step(3.5)
@@ -252,18 +253,32 @@ def test_play_motion_bows_the_kinematic_robot():
 
 
 def test_any_scene_on_the_floor_and_clear_errors_for_impossible_ones():
-    near_wall = naopick.Simulation(1, robot_pose=(0.0, 0.0, 0.0), cube=(0.95, -0.95, "green"))
+    near_wall = naopick.Simulation(1, robot_pose=(0.0, 0.0, 0.0), cube=(0.95, -0.95, "green"), physics="kinematic")
     assert near_wall.cubes.shape == (1, 3)
-    several = naopick.Simulation(1, robot_pose=(0.0, 0.0, 0.0), cube=[(0.5, 0.0), (-0.5, 0.3, "red")])
+    several = naopick.Simulation(1, robot_pose=(0.0, 0.0, 0.0), cube=[(0.5, 0.0), (-0.5, 0.3, "red")], physics="kinematic")
     assert several.cubes.shape == (2, 3)
-    empty = naopick.Simulation(1, robot_pose=(0.0, 0.0, 0.0), cube=[])
+    empty = naopick.Simulation(1, robot_pose=(0.0, 0.0, 0.0), cube=[], physics="kinematic")
     assert empty.cubes.shape == (0, 3)
     assert empty.run_trial(time_limit=60.0).failure_reason == "room is empty"
     with pytest.raises(ValueError, match="inside the walls"):
-        naopick.Simulation(1, cube=(0.99, 0.0))
+        naopick.Simulation(1, cube=(0.99, 0.0), physics="kinematic")
     with pytest.raises(ValueError, match="feet"):
-        naopick.Simulation(1, robot_pose=(0.2, 0.1, 0.0), cube=(0.25, 0.1))
+        naopick.Simulation(1, robot_pose=(0.2, 0.1, 0.0), cube=(0.25, 0.1), physics="kinematic")
     with pytest.raises(ValueError, match="robot pose"):
-        naopick.Simulation(1, robot_pose=(0.95, 0.0, 0.0), cube=(0.0, 0.0))
+        naopick.Simulation(1, robot_pose=(0.95, 0.0, 0.0), cube=(0.0, 0.0), physics="kinematic")
     with pytest.raises(ValueError, match="colour"):
-        naopick.Simulation(1, cube=[(0.5, 0.0, "purple")])
+        naopick.Simulation(1, cube=[(0.5, 0.0, "purple")], physics="kinematic")
+
+
+def test_the_rigid_body_robot_is_the_default_and_physics_selects_the_world():
+    # the default world is the rigid-body robot (assets/sim.toml physics = "dynamic"); physics=
+    # or sim_kinematic.toml select the kinematic idealisation, and the records' hash tells them apart
+    kin_file = str(naopick.asset("sim_kinematic.toml"))
+    assert naopick.params_hash(physics="kinematic") == naopick.params_hash(sim_params=kin_file)
+    assert naopick.params_hash() == naopick.params_hash(physics="dynamic") != naopick.params_hash(physics="kinematic")
+    assert naopick.Simulation(3, sim_params=kin_file).physics == "kinematic"
+    assert naopick.Simulation(3, sim_params=kin_file, physics="dynamic").physics == "dynamic"
+    with pytest.raises(ValueError, match="physics"):
+        naopick.run_experiment(1, 5, physics="rigid")
+    with pytest.raises(ValueError, match="physics"):
+        naopick.params_hash(physics="")

@@ -15,6 +15,9 @@ RECORD_KEYS = {"trial", "seed", "robot", "robot_seed", "params_hash", "robot_pos
                "ticks", "frames", "overruns", "plane_error_deg", "thumb_error_mm", "session",
                "session_trial", "start_temperature_c", "end_temperatures", "interaction_inverse", "error"}
 """The fields of a ``naopick experiment --out`` record (``TrialRecord``)."""
+KIN = 'physics = "kinematic"\n'
+"""The kinematic world's simulator parameters (fast; the default is the rigid-body robot)."""
+KIN_FILE = str(naopick.params.asset("sim_kinematic.toml"))
 
 
 def test_grid_combinations_and_bad_grids():
@@ -49,28 +52,28 @@ def test_a_combination_is_the_experiment_with_those_parameters_in_sessions(tmp_p
     p.write_text(text)
     assert naopick.params_hash(str(p)) == naopick.params_hash()
     # session 0 of a 2-trial experiment in §5.7's sessions of 5: both trials, on one robot
-    recs = S.run_session(text, None, 0, 11, 2, "nominal")
+    recs = S.run_session(text, KIN, 0, 11, 2, "nominal")
     assert [set(r) for r in recs] == [RECORD_KEYS] * 2
     assert [(r["trial"], r["session"], r["session_trial"]) for r in recs] == [(0, 0, 0), (1, 0, 1)]
     assert recs[0]["robot_seed"] == recs[1]["robot_seed"] == naopick.trial_seed(11, 0)
     assert recs[1]["seed"] == naopick.trial_seed(11, 1)
     assert recs[1]["start_temperature_c"] > recs[0]["start_temperature_c"], "trial 1 starts warm"
-    ref = naopick.run_experiment(2, 11).trials
+    ref = naopick.run_experiment(2, 11, physics="kinematic").trials
     for rec, t in zip(recs, ref):
         _same(rec, t)
     # resumed after trial 0: only trial 1 runs, from trial 0's recorded end temperatures
-    assert S.run_session(text, None, 0, 11, 2, "nominal", done=[recs[0]]) == [recs[1]]
+    assert S.run_session(text, KIN, 0, 11, 2, "nominal", done=[recs[0]]) == [recs[1]]
     # sessions of one trial are independent trials
-    alone = S.run_session(text, None, 1, 11, 2, "nominal", session_length=1)
+    alone = S.run_session(text, KIN, 1, 11, 2, "nominal", session_length=1)
     assert len(alone) == 1 and alone[0]["session"] == 1
-    _same(alone[0], naopick.run_experiment(2, 11, session_length=1).trials[1])
+    _same(alone[0], naopick.run_experiment(2, 11, session_length=1, physics="kinematic").trials[1])
     # bad input is a ValueError
     for bad in [dict(session=1), dict(session_length=0), dict(rest_s=-1.0), dict(done=[{"trial": 0}]),
                 dict(done=[alone[0]])]:
         kw = dict(session=0, seed=11, trials=2, robot="nominal")
         kw.update(bad)
         with pytest.raises(ValueError):
-            S.run_session(text, None, **kw)
+            S.run_session(text, KIN, **kw)
     with pytest.raises(ValueError, match="session_length"):
         S.sweep(GRID, 2, 1, tmp_path / "unused", session_length=0)
 
@@ -91,7 +94,7 @@ def _fill(out, combos, trials, seed):
     lines = []
     for k, text in enumerate(texts):
         for s in range(S.session_count(trials, 5)):
-            for rec in S.run_session(text, None, s, seed, trials, "nominal"):
+            for rec in S.run_session(text, KIN, s, seed, trials, "nominal"):
                 rec["combo"], rec["overrides"] = k, combos[k]
                 lines.append(json.dumps(rec))
     return lines
@@ -112,7 +115,7 @@ def test_a_finished_sweep_resumes_without_running_anything_and_summarises(tmp_pa
             raise AssertionError("a finished sweep must not start Ray")
         return real_import(name, *a, **k)
     monkeypatch.setattr(builtins, "__import__", no_ray)
-    res = S.sweep(grid, 2, 5, out)
+    res = S.sweep(grid, 2, 5, out, sim_params=KIN_FILE)
     monkeypatch.undo()
     assert res.complete and len(res.records) == 4
     assert (out / "trials.jsonl").read_text().count("\n") == 4, "the cut-off line is dropped"
@@ -128,16 +131,16 @@ def test_a_finished_sweep_resumes_without_running_anything_and_summarises(tmp_pa
     assert img.std() > 0.05 and (np.abs(img - [0x45 / 255, 0x75 / 255, 0xb4 / 255]).sum(axis=2) < 0.03).sum() > 500
     # another sweep into the same folder is refused: more trials, or another protocol
     with pytest.raises(ValueError, match="holds another sweep"):
-        S.sweep(grid, 3, 5, out)
+        S.sweep(grid, 3, 5, out, sim_params=KIN_FILE)
     with pytest.raises(ValueError, match="sessions of 1"):
-        S.sweep(grid, 2, 5, out, session_length=1)
+        S.sweep(grid, 2, 5, out, session_length=1, sim_params=KIN_FILE)
 
 
 def test_sweep_on_a_local_ray_cluster_streams_and_resumes(tmp_path):
     ray = pytest.importorskip("ray", reason="ray is not installed (pip install 'naopick[cluster]')")
     out = tmp_path / "sw"
     seen = []
-    res = S.sweep(GRID, 2, 11, out, num_cpus=2, progress=lambda d, n: seen.append((d, n)))
+    res = S.sweep(GRID, 2, 11, out, num_cpus=2, progress=lambda d, n: seen.append((d, n)), sim_params=KIN_FILE)
     assert not ray.is_initialized(), "the local cluster the sweep started is shut down"
     assert res.complete and len(res.records) == 8 and seen[-1] == (8, 8)
     lines = (out / "trials.jsonl").read_text().splitlines()
@@ -154,7 +157,7 @@ def test_sweep_on_a_local_ray_cluster_streams_and_resumes(tmp_path):
         assert mine[1]["start_temperature_c"] > mine[0]["start_temperature_c"]
     # the thesis's own values (c_theta 0.8, offset (3, 40)) are the thesis's experiment, in sessions
     k = res.combos.index({"walk.c_theta": 0.8, "grasp.target_offset_px": [3, 40]})
-    ref = naopick.run_experiment(2, 11).trials
+    ref = naopick.run_experiment(2, 11, physics="kinematic").trials
     mine = sorted((r for r in res.records if r["combo"] == k), key=lambda r: r["trial"])
     for rec, t in zip(mine, ref):
         _same(rec, t)
@@ -166,7 +169,7 @@ def test_sweep_on_a_local_ray_cluster_streams_and_resumes(tmp_path):
     assert any(r["session_trial"] == 0 and not any(o["combo"] == r["combo"] and o["trial"] == 1 for o in kept)
                for r in kept), "a session cut after its first trial"
     seen.clear()
-    again = S.sweep(GRID, 2, 11, out, num_cpus=2, progress=lambda d, n: seen.append((d, n)))
+    again = S.sweep(GRID, 2, 11, out, num_cpus=2, progress=lambda d, n: seen.append((d, n)), sim_params=KIN_FILE)
     assert [d for d, _ in seen] == [6, 7, 8]
     key = lambda r: (r["combo"], r["trial"], r["success"], r["attempts"], r["duration_s"],  # noqa: E731
                      r["start_temperature_c"], json.dumps(r["end_temperatures"]))

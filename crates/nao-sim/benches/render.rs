@@ -10,7 +10,7 @@ use std::hint::black_box;
 fn bench(c: &mut Criterion) {
     let cube =
         Cube { position: Vector3::new(0.35, -0.06, 0.025), yaw: 0.0, colour: colour_rgb("blue").unwrap() };
-    let mut w = World::new(1, [0.0, 0.0, 0.0], vec![cube], SimParams::default(), false).unwrap();
+    let mut w = World::new(1, [0.0, 0.0, 0.0], vec![cube], SimParams::kinematic(), false).unwrap();
     w.play_motion(Motion::BowDown);
     w.step(4.0);
     c.bench_function("step_1_15_s_bowed_render_and_physics", |b| {
@@ -29,7 +29,7 @@ fn bench(c: &mut Criterion) {
     // walking: 1/15 s of physics and one motion-blurred frame (the camera moves every frame)
     let cube =
         Cube { position: Vector3::new(0.6, -0.1, 0.025), yaw: 0.0, colour: colour_rgb("red").unwrap() };
-    let mut walker = World::new(2, [-0.6, 0.0, 0.0], vec![cube], SimParams::default(), false).unwrap();
+    let mut walker = World::new(2, [-0.6, 0.0, 0.0], vec![cube], SimParams::kinematic(), false).unwrap();
     walker.walk_velocity(0.6, 0.0, 0.1);
     walker.step(1.0);
     c.bench_function("step_1_15_s_walking_blurred_frame_and_physics", |b| {

@@ -63,7 +63,7 @@ fn main() {
     let kind: RobotKind =
         std::env::args().nth(2).as_deref().unwrap_or("nominal").parse().expect("robot kind");
     let setup = TrialSetup::random(seed, kind);
-    let mut w = world_of(&setup, &nao_sim::world::SimParams::default()).unwrap();
+    let mut w = world_of(&setup, &nao_sim::world::SimParams::kinematic()).unwrap();
     let r = run_trial_in(&mut w, &params, Some(&mut P(0.0, None)), 60.0);
     eprintln!("{:?}", r.failure_reason);
 }

@@ -14,7 +14,7 @@ fn main() {
     let args: Vec<String> = std::env::args().skip(1).collect();
     let seed: u64 = args.first().and_then(|s| s.parse().ok()).unwrap_or(2012);
     let n: u64 = args.get(1).and_then(|s| s.parse().ok()).unwrap_or(20);
-    let sim = SimParams::default();
+    let sim = SimParams::kinematic();
     for file in args.iter().skip(2) {
         let params = match ControlParams::load(std::path::Path::new(file)) {
             Ok(p) => p,

@@ -101,7 +101,10 @@ fn main() {
     let a: Vec<String> = std::env::args().collect();
     let arg = a.get(1).cloned().unwrap_or_else(|| "1".into());
     let params = a.get(2).map(|p| ControlParams::load(std::path::Path::new(p)).unwrap()).unwrap_or_default();
-    let sim = a.get(3).map(|p| SimParams::load(std::path::Path::new(p)).unwrap()).unwrap_or_default();
+    let sim = a
+        .get(3)
+        .map(|p| SimParams::load(std::path::Path::new(p)).unwrap())
+        .unwrap_or_else(SimParams::kinematic);
     let out = std::path::PathBuf::from(a.get(4).cloned().unwrap_or_else(|| "/tmp".into()));
     std::fs::create_dir_all(&out).unwrap();
     // `E:I`: trial I of experiment E under the thesis's protocol, optionally from the previous

@@ -76,7 +76,7 @@ fn main() {
         ControlParams::load(std::path::Path::new(args.get(1).map_or("assets/params.toml", |s| s))).unwrap();
     let setup = TrialSetup::random(seed, RobotKind::Nominal);
     let mut t = Trace { next: 0.0, last: None };
-    let mut sim = SimParams::default();
+    let mut sim = SimParams::kinematic();
     sim.motions.kneeling = std::env::var("FLAT").is_err();
     let r = run_trial(&setup, &params, &sim, Some(&mut t)).unwrap();
     for e in &r.events {

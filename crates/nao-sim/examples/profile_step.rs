@@ -121,7 +121,7 @@ fn main() {
         [0.0, 0.0, 0.0],
         vec![cube()],
         {
-            let mut p = SimParams::default();
+            let mut p = SimParams::kinematic();
             p.camera.render_frames = false;
             p
         },

@@ -29,7 +29,7 @@ fn main() {
     let params = arg("--params").map_or_else(ControlParams::default, |p| {
         ControlParams::load(std::path::Path::new(&p)).expect("params")
     });
-    let sim = SimParams::default();
+    let sim = SimParams::kinematic();
     let timing = TrialTiming { latency, costs };
     let results = common::jobs::parallel_map(threads, trials, |i| {
         let setup = TrialSetup::random(trial_seed(seed, i as u64), RobotKind::Nominal);

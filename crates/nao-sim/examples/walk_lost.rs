@@ -274,7 +274,7 @@ fn main() {
     let (mut every, mut window) = (0.2, 3.0);
     let mut transitions = false;
     let mut trace = None;
-    let mut sim = SimParams::default();
+    let mut sim = SimParams::kinematic();
     let common::args::ProbeArgs { physics, params, seeds } = common::args::ProbeArgs::parse(|flag, args| {
         match flag {
             "--transitions" => transitions = true,

@@ -42,8 +42,9 @@ enum Command {
         /// Simulator parameters (TOML, the form of assets/sim.toml); default: assets/sim.toml's values.
         #[arg(long)]
         sim_params: Option<std::path::PathBuf>,
-        /// The robot's physics (overrides the simulator parameters' `physics`): the kinematic
-        /// idealisation, or the rigid-body robot (walks, kneels, grasps; no trial succeeds yet).
+        /// The robot's physics (overrides the simulator parameters' `physics`, default
+        /// "dynamic"): the rigid-body robot (its grasp wants --params assets/params_dynamic.toml),
+        /// or the kinematic idealisation (~7x faster).
         #[arg(long, value_enum)]
         physics: Option<PhysicsMode>,
         /// Results folder (trials.jsonl, the parameters); the same command with the same folder
@@ -79,8 +80,9 @@ enum Command {
         /// Simulator parameters (TOML, the form of assets/sim.toml); default: assets/sim.toml's values.
         #[arg(long)]
         sim_params: Option<std::path::PathBuf>,
-        /// The robot's physics (overrides the simulator parameters' `physics`): the kinematic
-        /// idealisation, or the rigid-body robot (walks, kneels, grasps; no trial succeeds yet).
+        /// The robot's physics (overrides the simulator parameters' `physics`, default
+        /// "dynamic"): the rigid-body robot (its grasp wants --params assets/params_dynamic.toml),
+        /// or the kinematic idealisation (~7x faster).
         #[arg(long, value_enum)]
         physics: Option<PhysicsMode>,
         /// Print the trial result as one JSON object instead of the log.
@@ -96,7 +98,8 @@ enum Command {
         #[arg(long, default_value = "scene.png")]
         out: std::path::PathBuf,
     },
-    /// Run a named scenario (exit code 0 when its expected outcome happens); --list lists them.
+    /// Run a named scenario in the kinematic world (exit code 0 when its expected outcome
+    /// happens); --list lists them.
     Scenario {
         /// The scenario's name.
         name: Option<String>,
@@ -351,7 +354,7 @@ fn main() {
                     std::process::exit(2);
                 }
             };
-            let run = or_exit(scenario.run(&params, &SimParams::default()));
+            let run = or_exit(scenario.run(&params, &SimParams::kinematic()));
             let r = &run.result;
             println!("{}: {}", scenario.name, scenario.description);
             println!(

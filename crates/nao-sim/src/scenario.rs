@@ -10,7 +10,8 @@ use nao_control::executive::CostModel;
 use nao_control::{ControlParams, StateKind};
 
 /// The control parameters the scenarios run with: the thesis's, `assets/params.toml`
-/// (compiled in), in the default world (the kinematic robot kneeling).
+/// (compiled in), in the kinematic world (`SimParams::kinematic()`, the robot kneeling; the CLI's
+/// `naopick scenario` runs them there).
 pub fn scenario_params() -> Result<ControlParams, String> {
     ControlParams::from_toml(include_str!("../../../assets/params.toml"))
 }

@@ -188,6 +188,6 @@ fn the_dynamic_world_holds_by_contact_only() {
     let caught =
         w.events().iter().any(|e| matches!(e, nao_sim::world::SimEvent::Grasp { check, .. } if check.caught));
     assert!(!caught, "no grasp event without contact");
-    let kinematic = World::new(4, [0.0; 3], vec![cube], SimParams::default(), false).unwrap();
+    let kinematic = World::new(4, [0.0; 3], vec![cube], SimParams::kinematic(), false).unwrap();
     assert!(kinematic.cube_grip(0).is_none(), "the kinematic world has no contact grasp");
 }

@@ -57,18 +57,19 @@ fn a_hard_push_topples_the_world_robot_and_a_soft_one_does_not() {
 #[test]
 fn the_kinematic_world_cannot_be_pushed_and_bad_parameters_are_errors() {
     let cube = Cube { position: Vector3::new(0.5, 0.0, 0.025), yaw: 0.0, colour: colour_rgb("red").unwrap() };
-    let mut w = World::new(3, [0.0; 3], vec![cube.clone()], SimParams::default(), false).unwrap();
+    let mut w = World::new(3, [0.0; 3], vec![cube.clone()], SimParams::kinematic(), false).unwrap();
     assert!(!w.push(Vector3::new(8.0, 0.0, 0.0)));
-    let mut p = SimParams::default();
+    let mut p = SimParams::kinematic();
     p.timing.dt = 0.0;
     let e = World::new(3, [0.0; 3], vec![cube.clone()], p, false).err().expect("dt 0 is refused");
     assert!(e.to_string().contains("timing.dt"), "{e}");
-    let mut p = SimParams::default();
+    let mut p = SimParams::kinematic();
     p.dynamic.kp = -1.0;
     let e = World::new(3, [0.0; 3], vec![cube.clone()], p, false).err().expect("kp < 0 is refused");
     assert!(e.to_string().contains("dynamic.kp"), "{e}");
     let outside = Cube { position: Vector3::new(1.2, 0.0, 0.025), ..cube };
-    let e = World::new(3, [0.0; 3], vec![outside], SimParams::default(), false).err().expect("off the floor");
+    let e =
+        World::new(3, [0.0; 3], vec![outside], SimParams::kinematic(), false).err().expect("off the floor");
     assert!(e.to_string().contains("cube 0"), "{e}");
 }
 

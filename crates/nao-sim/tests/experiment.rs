@@ -31,7 +31,7 @@ fn run_into(dir: &ResultsDir, spec: &ExperimentSpec, stop_after: Option<usize>) 
 
 #[test]
 fn an_interrupted_experiment_resumes_to_the_uninterrupted_table() {
-    let (p, s) = (ControlParams::default(), SimParams::default());
+    let (p, s) = (ControlParams::default(), SimParams::kinematic());
     let spec = ExperimentSpec::new(30, 9, RobotKind::Nominal, &p, &s);
     let whole = run_into(&ResultsDir::open(&tmp("whole"), &spec, &p, &s).unwrap(), &spec, None);
     assert_eq!(whole.len(), 30);
@@ -54,7 +54,7 @@ fn an_interrupted_experiment_resumes_to_the_uninterrupted_table() {
 
 #[test]
 fn another_experiment_in_the_same_folder_is_refused() {
-    let (p, s) = (ControlParams::default(), SimParams::default());
+    let (p, s) = (ControlParams::default(), SimParams::kinematic());
     let d = tmp("refuse");
     let spec = ExperimentSpec::new(3, 1, RobotKind::Nominal, &p, &s);
     ResultsDir::open(&d, &spec, &p, &s).unwrap();
@@ -73,7 +73,7 @@ fn another_experiment_in_the_same_folder_is_refused() {
 #[test]
 fn a_trial_that_panics_is_its_own_error_and_the_others_go_on() {
     let spec =
-        ExperimentSpec::new(6, 4, RobotKind::Nominal, &ControlParams::default(), &SimParams::default());
+        ExperimentSpec::new(6, 4, RobotKind::Nominal, &ControlParams::default(), &SimParams::kinematic());
     let bad = nao_sim::trial::trial_seed(4, 2);
     let trial = move |_: usize, setup: &TrialSetup| {
         if setup.seed == bad {
@@ -96,7 +96,7 @@ fn a_trial_that_panics_is_its_own_error_and_the_others_go_on() {
 
 #[test]
 fn a_real_trial_record_matches_its_result() {
-    let (p, s) = (ControlParams::default(), SimParams::default());
+    let (p, s) = (ControlParams::default(), SimParams::kinematic());
     let spec = ExperimentSpec::new(1, 3, RobotKind::Nominal, &p, &s);
     let d = tmp("real");
     let dir = ResultsDir::open(&d, &spec, &p, &s).unwrap();

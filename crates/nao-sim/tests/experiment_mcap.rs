@@ -40,7 +40,7 @@ fn parts_in(dir: &std::path::Path) -> usize {
 
 #[test]
 fn an_interrupted_recorded_experiment_resumes_with_every_mcap_finished() {
-    let (p, s) = (ControlParams::default(), SimParams::default());
+    let (p, s) = (ControlParams::default(), SimParams::kinematic());
     let spec = ExperimentSpec { mcap: true, ..ExperimentSpec::new(3, 5, RobotKind::Nominal, &p, &s) };
     let d = tmp("resume");
     let run = |dir: &ResultsDir, stop_after| {

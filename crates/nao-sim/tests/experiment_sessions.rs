@@ -36,7 +36,7 @@ fn robot_of(p: &Protocol, seed: u64, i: usize, sim: &SimParams) -> nao_geom::cam
 
 #[test]
 fn a_session_shares_its_robot_and_warms_from_trial_to_trial() {
-    let (p, sim) = (ControlParams::default(), SimParams::default());
+    let (p, sim) = (ControlParams::default(), SimParams::kinematic());
     let protocol = Protocol { session_length: 3, ..Protocol::THESIS };
     let spec = ExperimentSpec { protocol, ..ExperimentSpec::new(7, 21, RobotKind::Nominal, &p, &sim) };
     let trial = |_: usize, s: &TrialSetup| heating_trial(s, &sim);
@@ -69,7 +69,7 @@ fn a_session_shares_its_robot_and_warms_from_trial_to_trial() {
 
 #[test]
 fn an_interrupted_session_resumes_from_the_recorded_temperatures() {
-    let (p, sim) = (ControlParams::default(), SimParams::default());
+    let (p, sim) = (ControlParams::default(), SimParams::kinematic());
     let spec = ExperimentSpec::new(8, 4, RobotKind::Nominal, &p, &sim);
     let trial = |_: usize, s: &TrialSetup| heating_trial(s, &sim);
     let run_into = |dir: &ResultsDir, stop_after| common::run_into(dir, &spec, &trial, 1, stop_after).records;
@@ -88,7 +88,7 @@ fn an_interrupted_session_resumes_from_the_recorded_temperatures() {
 fn real_trials_carry_their_joint_temperature_to_the_next_of_the_session() {
     let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../..");
     let params = ControlParams::load(&root.join("assets/params_sim.toml")).unwrap();
-    let sim = SimParams::default();
+    let sim = SimParams::kinematic();
     let protocol = Protocol { session_length: 2, ..Protocol::THESIS };
     let r = run_experiment_with(3, 5, RobotKind::Nominal, &params, &sim, &protocol, 2, &|_, _| {}).unwrap();
     let end0 = r[0].end_temperatures.clone().unwrap();
@@ -123,7 +123,7 @@ fn the_rigid_body_robots_motor_temperatures_are_read_and_set() {
     // bad states are typed errors
     assert!(world.set_temperatures(&Temperatures::Motors(vec![40.0; 3])).is_err());
     assert!(world.set_temperatures(&Temperatures::All(f64::NAN)).is_err());
-    let mut kinematic = world_of(&setup, &SimParams::default()).unwrap();
+    let mut kinematic = world_of(&setup, &SimParams::kinematic()).unwrap();
     assert!(kinematic.set_temperatures(&Temperatures::Motors(t)).is_err());
     kinematic.set_temperatures(&Temperatures::All(39.0)).unwrap();
     assert_eq!(kinematic.temperature(), 39.0);

@@ -56,7 +56,7 @@ fn every_target_has_a_cargo_fuzz_file() {
 fn write_the_mcap_seed() {
     use nao_sim::trial::{run_trial_in, world_of, RobotKind, TrialSetup};
     let setup = TrialSetup::random(1, RobotKind::Nominal);
-    let mut world = world_of(&setup, &nao_sim::world::SimParams::default()).unwrap();
+    let mut world = world_of(&setup, &nao_sim::world::SimParams::kinematic()).unwrap();
     let path = fuzz_dir().join("corpus/mcap/seed-trial-1s.mcap");
     let params = nao_control::ControlParams::default();
     nao_sim::record::record_to(&path, |rec| {

@@ -19,7 +19,7 @@ impl Observer for Verdicts {
 }
 
 fn verdicts(seed: u64, params: &ControlParams, time_limit: f64) -> Vec<(bool, bool)> {
-    let mut sim = SimParams::default();
+    let mut sim = SimParams::kinematic();
     sim.motions.kneeling = true;
     let setup = TrialSetup::random(seed, RobotKind::Nominal);
     let mut world = world_of(&setup, &sim).unwrap();

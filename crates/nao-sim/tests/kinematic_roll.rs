@@ -16,7 +16,7 @@ use nao_sim::world::{colour_rgb, Cube, SimParams, World};
 /// A kinematic world (kneeling or on the feet), the robot at the room's origin, one cube at
 /// the fine positioning's p_o (§5.3.2, room = Nao frame).
 fn world(kneeling: bool) -> World {
-    let mut p = SimParams::default();
+    let mut p = SimParams::kinematic();
     p.motions.kneeling = kneeling;
     p.camera.render_frames = false;
     let cube =

@@ -8,7 +8,7 @@ use nao_sim::world::{Cube, SimParams, World};
 /// flat feet (`assets/sim_flat.toml`).
 fn world_with_cube(x: f64, y: f64, kneeling: bool) -> World {
     let cube = Cube { position: Vector3::new(x, y, 0.025), yaw: 0.0, colour: [25.0, 55.0, 190.0] };
-    let mut p = SimParams::default();
+    let mut p = SimParams::kinematic();
     p.motions.kneeling = kneeling;
     World::new(1, [0.0, 0.0, 0.0], vec![cube], p, false).unwrap()
 }
@@ -114,7 +114,7 @@ fn the_kneeling_bow_rests_on_the_shins_and_the_left_arm() {
 fn the_kneeling_world_bows_senses_its_floor_lifts_its_arm_and_stands_up() {
     use nao_control::robot::{Motion, Robot};
     use nao_geom::frames;
-    let mut p = SimParams::default();
+    let mut p = SimParams::kinematic();
     p.motions.kneeling = true;
     p.motions.bow_sigma = [0.0, 0.0];
     p.camera.render_frames = false;

@@ -6,7 +6,7 @@ use nao_sim::world::SimParams;
 #[test]
 fn every_scenario_has_its_expected_outcome() {
     let params = scenario_params().expect("the compiled-in parameter files parse");
-    let sim = SimParams::default();
+    let sim = SimParams::kinematic();
     let mut failed = Vec::new();
     for s in SCENARIOS {
         let run = s.run(&params, &sim).unwrap();
@@ -31,7 +31,7 @@ fn every_scenario_has_its_expected_outcome() {
 fn judging_tells_the_expected_outcome_from_others() {
     let params = scenario_params().unwrap();
     let empty = find("empty-room").unwrap();
-    let run = empty.run(&params, &SimParams::default()).unwrap();
+    let run = empty.run(&params, &SimParams::kinematic()).unwrap();
     assert!(run.passed);
     // the same run judged against another expectation fails
     let mut other = empty.clone();
@@ -51,7 +51,7 @@ fn a_schedule_whose_faults_never_fire_changes_nothing() {
     use nao_sim::faults::{Fault, FaultKind, Trigger};
     let params = scenario_params().unwrap();
     let plain = find("cube-ahead").unwrap();
-    let base = plain.run(&params, &SimParams::default()).unwrap().result;
+    let base = plain.run(&params, &SimParams::kinematic()).unwrap().result;
     // frame and sensor faults scheduled but never due: the frames go through the fault
     // pipeline's copies and the sensed state through its history, and nothing differs
     let never = |kind| Fault { at: Trigger::At(1e9), kind };
@@ -63,13 +63,13 @@ fn a_schedule_whose_faults_never_fire_changes_nothing() {
     ]));
     let mut quiet = plain.clone();
     quiet.faults = faults;
-    let r = quiet.run(&params, &SimParams::default()).unwrap().result;
+    let r = quiet.run(&params, &SimParams::kinematic()).unwrap().result;
     assert_eq!(r, base);
 }
 
 #[test]
 fn room_faults_act_on_the_physics_and_the_camera() {
-    let sim = SimParams::default();
+    let sim = SimParams::kinematic();
     let s = find("cube-ahead").unwrap();
     let mut w = s.world(&sim).unwrap();
     let seen = |w: &nao_sim::world::World| w.cube_position(0).and_then(|c| w.project_room_point(c));
@@ -113,12 +113,12 @@ fn duplicated_frames_count_for_nothing_like_dropped_ones() {
             Box::leak(Box::new([Fault { at: Trigger::After(StateKind::Walk, 4.0), kind }]));
         let mut s = plain.clone();
         s.faults = faults;
-        s.run(&params, &SimParams::default()).unwrap().result
+        s.run(&params, &SimParams::kinematic()).unwrap().result
     };
     let duplicated = run(FaultKind::DuplicateFrames { count: 20 });
     let dropped = run(FaultKind::DropFrames { count: 20 });
     assert_eq!(duplicated, dropped);
-    let base = plain.run(&params, &SimParams::default()).unwrap().result;
+    let base = plain.run(&params, &SimParams::kinematic()).unwrap().result;
     assert!(
         duplicated.frames < base.frames,
         "{} frames processed, {} without faults",

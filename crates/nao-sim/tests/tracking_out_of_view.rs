@@ -17,7 +17,7 @@ fn a_frame_without_the_cube_tracks_no_blob() {
     for colour in ["blue", "red", "green", "yellow"] {
         let cube =
             Cube { position: Vector3::new(0.45, 0.0, 0.025), yaw: 0.3, colour: colour_rgb(colour).unwrap() };
-        let mut w = World::new(3, [0.0, 0.0, 0.0], vec![cube], SimParams::default(), false).unwrap();
+        let mut w = World::new(3, [0.0, 0.0, 0.0], vec![cube], SimParams::kinematic(), false).unwrap();
         w.set_head(0.0, 0.4);
         w.step(1.0);
         let f = YuyvFrame::new(w.frame()).unwrap();

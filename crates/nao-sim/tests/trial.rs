@@ -13,7 +13,7 @@ fn a_short_seeded_experiment_runs_to_the_end_and_picks_up_cubes() {
     let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../..");
     let params = ControlParams::load(&root.join("assets/params_sim.toml")).unwrap();
     let results =
-        run_experiment(6, 7, RobotKind::Nominal, &params, &SimParams::default(), 2, &|_, _| {}).unwrap();
+        run_experiment(6, 7, RobotKind::Nominal, &params, &SimParams::kinematic(), 2, &|_, _| {}).unwrap();
     eprintln!("{}", table(&results));
     assert_eq!(results.len(), 6);
     for r in &results {
@@ -28,7 +28,7 @@ fn a_short_seeded_experiment_runs_to_the_end_and_picks_up_cubes() {
     assert!(results.iter().any(|r| r.success), "at least one of six seeded trials picks the cube up");
     // reproducible trial by trial: a session's first trial alone, a later one from the
     // previous trial's end temperatures on the session's robot (§5.7's protocol)
-    let sim = SimParams::default();
+    let sim = SimParams::kinematic();
     let first = run_trial(&TrialSetup::random(trial_seed(7, 0), RobotKind::Nominal), &params, &sim, None);
     assert_eq!(first.unwrap(), results[0]);
     let setup = Protocol::THESIS.setup(7, 2, RobotKind::Nominal, results[1].end_temperatures.as_ref());
@@ -53,7 +53,7 @@ fn timed(seed: u64, time_limit: f64, vision_factor: u64) -> nao_sim::trial::Tria
     let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../..");
     let params = ControlParams::load(&root.join("assets/params_sim.toml")).unwrap();
     let setup = TrialSetup::random(seed, RobotKind::Nominal);
-    let mut world = nao_sim::trial::world_of(&setup, &SimParams::default()).unwrap();
+    let mut world = nao_sim::trial::world_of(&setup, &SimParams::kinematic()).unwrap();
     let timing = nao_sim::trial::TrialTiming {
         latency: Latency::ROBOT,
         costs: CostModel { vision_factor, ..CostModel::MEASURED },
@@ -120,7 +120,7 @@ fn the_observer_sees_every_camera_period() {
         colour: nao_sim::world::colour_rgb("blue").unwrap(),
     };
     let mut world =
-        nao_sim::world::World::new(11, [0.0; 3], vec![cube], SimParams::default(), false).unwrap();
+        nao_sim::world::World::new(11, [0.0; 3], vec![cube], SimParams::kinematic(), false).unwrap();
     let mut gaps = Gaps(0.0, 0.0, 0);
     let r = nao_sim::trial::run_trial_in(&mut world, &ControlParams::default(), Some(&mut gaps), 8.0);
     assert!(r.dropped > 0, "Specify's model build was in the 8 s");

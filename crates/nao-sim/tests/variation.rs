@@ -29,7 +29,7 @@ fn camera_pose_error(w: &World) -> (f64, f64) {
 
 #[test]
 fn the_drawn_robot_is_not_the_controllers_model_unless_disabled() {
-    let mut sim = SimParams::default();
+    let mut sim = SimParams::kinematic();
     sim.body.encoder_sigma = 0.0;
     // no joint offsets: only the drawn kinematics (mounting, link lengths) differ
     sim.variation.joint_offset_sigma = 0.0;
@@ -52,7 +52,7 @@ fn grasp_start_errors_are_reported_and_vanish_for_a_perfect_robot() {
     let p = params();
     // trials of the experiment's seed 2012 that reach a grasp
     let setup = |i| TrialSetup::random(trial_seed(2012, i), RobotKind::Nominal);
-    let mut sim = SimParams::default();
+    let mut sim = SimParams::kinematic();
     let r = run_trial(&setup(0), &p, &sim, None).unwrap();
     let (plane, thumb) = (r.plane_error_deg.expect("a grasp started"), r.thumb_error_mm.unwrap());
     assert!(plane > 0.01 && plane < 5.0, "plane error {plane}°");

@@ -13,7 +13,7 @@ fn cube(x: f64, y: f64, colour: &str) -> Cube {
 
 /// Simulator parameters with a slip-free, sway-free walk and no rendering.
 fn exact_gait() -> SimParams {
-    let mut p = SimParams::default();
+    let mut p = SimParams::kinematic();
     p.camera.render_frames = false;
     p.gait.slip_sigma = 0.0;
     p.gait.turn_slip_sigma = 0.0;
@@ -49,7 +49,7 @@ fn a_slip_free_walk_lands_on_the_command_and_slip_makes_it_fall_short() {
     let exact = walk_one_metre(1, &exact_gait_with_shortfall(0.0));
     assert!((exact[0] - 1.0).abs() < 0.002 && exact[1].abs() < 1e-9, "exact walk: {exact:?}");
     // with the default slip the mean distance is 1 − shortfall, clearly below the command
-    let mut p = SimParams::default();
+    let mut p = SimParams::kinematic();
     p.camera.render_frames = false;
     let walked: Vec<f64> = (0..30u64).map(|seed| walk_one_metre(seed, &p)[0]).collect();
     let (m, s) = stats(&walked);
@@ -62,7 +62,7 @@ fn a_slip_free_walk_lands_on_the_command_and_slip_makes_it_fall_short() {
 
 #[test]
 fn turning_drifts_more_than_walking_straight() {
-    let mut p = SimParams::default();
+    let mut p = SimParams::kinematic();
     p.camera.render_frames = false;
     let (mut curved_err, mut straight_err) = (Vec::new(), Vec::new());
     for seed in 0..12u64 {
@@ -85,13 +85,14 @@ fn turning_drifts_more_than_walking_straight() {
 #[test]
 fn a_cube_in_the_path_of_a_foot_is_pushed() {
     let mut w =
-        World::new(1, [0.0, 0.0, 0.0], vec![cube(0.16, -0.05, "blue")], SimParams::default(), false).unwrap();
+        World::new(1, [0.0, 0.0, 0.0], vec![cube(0.16, -0.05, "blue")], SimParams::kinematic(), false)
+            .unwrap();
     w.walk_velocity(1.0, 0.0, 0.0);
     w.step(2.0);
     let c = w.cube_position(0).unwrap();
     assert!(c.x > 0.2, "the cube was pushed forward: {c:?}");
     let mut w =
-        World::new(1, [0.0, 0.0, 0.0], vec![cube(0.16, 0.4, "blue")], SimParams::default(), false).unwrap();
+        World::new(1, [0.0, 0.0, 0.0], vec![cube(0.16, 0.4, "blue")], SimParams::kinematic(), false).unwrap();
     w.walk_velocity(1.0, 0.0, 0.0);
     w.step(2.0);
     // a dynamic body settling on the floor moves by far less than a millimetre
@@ -133,7 +134,7 @@ fn bowed_world(cube_at: Vector3<f64>) -> World {
         [0.0, 0.0, 0.0],
         vec![Cube { position: cube_at, yaw: 0.0, colour: colour_rgb("blue").unwrap() }],
         {
-            let mut p = SimParams::default();
+            let mut p = SimParams::kinematic();
             p.motions.bow_sigma = [0.0, 0.0];
             p.motions.kneeling = false;
             p
@@ -174,7 +175,7 @@ fn enclosed_cube_is_lifted_and_one_beside_the_hand_is_not() {
 /// A named check of the kinematic world's noise model (not a physics result): the bow's
 /// displacement is drawn from `motions.bow_sigma` (Fig. 5.3's σ) and spread over the motion.
 fn noise_model_check_the_kinematic_bow_draws_its_displacement_with_the_configured_sigma() {
-    let mut p = SimParams::default();
+    let mut p = SimParams::kinematic();
     p.hazards.start_temperature = 30.0;
     p.camera.render_frames = false;
     let (mut dx, mut dy) = (Vec::new(), Vec::new());
@@ -233,7 +234,7 @@ fn cubes_of_every_colour_are_found_up_to_the_room_diagonal() {
                 3,
                 start,
                 vec![Cube { position: c, yaw: 0.0, colour: colour_rgb(colour).unwrap() }],
-                SimParams::default(),
+                SimParams::kinematic(),
                 false,
             )
             .unwrap();
@@ -311,7 +312,8 @@ fn cubes_of_every_colour_are_found_up_to_the_room_diagonal() {
 fn the_top_camera_sees_far_cubes_the_bottom_one_misses() {
     let mut labeller = Box::new(Labeller::new());
     let mut w =
-        World::new(4, [-0.6, 0.0, 0.0], vec![cube(0.6, 0.0, "yellow")], SimParams::default(), false).unwrap();
+        World::new(4, [-0.6, 0.0, 0.0], vec![cube(0.6, 0.0, "yellow")], SimParams::kinematic(), false)
+            .unwrap();
     w.set_head(0.0, 0.25);
     w.step(1.0);
     let bottom = YuyvFrame::new(w.frame()).unwrap();
@@ -328,7 +330,7 @@ fn the_top_camera_sees_far_cubes_the_bottom_one_misses() {
 fn room_reuse_gives_identical_frames() {
     let make = |reuse: bool| {
         let mut w =
-            World::new(9, [0.0, 0.0, 0.0], vec![cube(0.35, -0.06, "blue")], SimParams::default(), false)
+            World::new(9, [0.0, 0.0, 0.0], vec![cube(0.35, -0.06, "blue")], SimParams::kinematic(), false)
                 .unwrap();
         w.set_render_reuse(reuse);
         w

@@ -143,10 +143,11 @@ impl PyExperimentResult {
 /// Simulation(seed=trial_seed(seed, i)).run_trial() (trial_seed(s, i) = s * 1000003 + i); with
 /// session_length=1 every trial does (independent trials).
 /// `params` is a control-parameter TOML file (e.g. "assets/params_sim.toml"); None = the
-/// thesis's values (assets/params.toml). A session length of 0 or a negative rest is a
-/// ValueError.
+/// thesis's values (assets/params.toml). `physics` ("kinematic" | "dynamic") overrides the
+/// simulator parameters' (default: the rigid-body robot, "dynamic"). A session length of 0 or a
+/// negative rest is a ValueError.
 #[pyfunction]
-#[pyo3(signature = (trials, seed, robot = "nominal", threads = 2, params = None, sim_params = None, session_length = Protocol::THESIS.session_length, rest_s = Protocol::THESIS.rest_between_trials_s))]
+#[pyo3(signature = (trials, seed, robot = "nominal", threads = 2, params = None, sim_params = None, session_length = Protocol::THESIS.session_length, rest_s = Protocol::THESIS.rest_between_trials_s, physics = None))]
 #[allow(clippy::too_many_arguments)]
 pub fn run_experiment(
     py: Python<'_>,
@@ -158,13 +159,14 @@ pub fn run_experiment(
     sim_params: Option<std::path::PathBuf>,
     session_length: usize,
     rest_s: f64,
+    physics: Option<&str>,
 ) -> PyResult<PyExperimentResult> {
     let kind = parse_robot(robot)?;
     if trials > 10_000 {
         return Err(value_error("trials must be <= 10000"));
     }
     let params = control_params(params.as_deref())?;
-    let sim = crate::sim::sim_params(sim_params.as_deref())?;
+    let sim = crate::sim::sim_params(sim_params.as_deref(), physics)?;
     let protocol = Protocol { session_length, rest_between_trials_s: rest_s, ..Protocol::THESIS };
     protocol.validate(&sim).map_err(|e| value_error(e.to_string()))?;
     let results = py

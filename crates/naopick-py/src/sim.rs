@@ -32,23 +32,32 @@ pub(crate) fn control_params(path: Option<&std::path::Path>) -> PyResult<Control
     }
 }
 
-/// The simulator parameters of a TOML file (the form of assets/sim.toml), or the defaults.
-pub(crate) fn sim_params(path: Option<&std::path::Path>) -> PyResult<SimParams> {
-    match path {
-        Some(p) => SimParams::load(p).map_err(|e| value_error(format!("sim_params: {}: {e}", p.display()))),
-        None => Ok(SimParams::default()),
+/// The simulator parameters of a TOML file (the form of assets/sim.toml), or the defaults, with
+/// the robot's physics ("kinematic" | "dynamic") overriding the file's when given.
+pub(crate) fn sim_params(path: Option<&std::path::Path>, physics: Option<&str>) -> PyResult<SimParams> {
+    let mut sim = match path {
+        Some(p) => {
+            SimParams::load(p).map_err(|e| value_error(format!("sim_params: {}: {e}", p.display())))?
+        }
+        None => SimParams::default(),
+    };
+    if let Some(p) = physics {
+        sim.physics = p.parse::<PhysicsMode>().map_err(value_error)?;
     }
+    Ok(sim)
 }
 
 #[pymethods]
 impl PySimulation {
     /// Simulation(seed, robot="nominal"|"another", robot_pose=None, cube=None, params=None,
-    /// sim_params=None): robot_pose (x, y, theta) of the Nao frame in the room (centre =
+    /// sim_params=None, physics=None): robot_pose (x, y, theta) of the Nao frame in the room (centre =
     /// (0, 0)); cube (x, y) or (x, y, colour) with colour blue|red|green|yellow, or a list of
     /// them (an empty list: no cube); None = random (as TrialSetup.random). Any scene on the
     /// floor is allowed; a cube in a wall or under the robot's feet is a ValueError. `params`: the control parameters' TOML file used by
     /// `run_trial` (None: the thesis's values); `sim_params`: the simulator's (the form of
-    /// assets/sim.toml; None: its defaults).
+    /// assets/sim.toml; None: its defaults); `physics`: "dynamic" (the rapier rigid-body robot,
+    /// the default; its grasp wants params=asset("params_dynamic.toml")) or "kinematic" (the
+    /// fast idealisation), overriding `sim_params`' choice; anything else is a ValueError.
     #[new]
     #[pyo3(signature = (seed, robot = "nominal", robot_pose = None, cube = None, params = None, sim_params = None, physics = None))]
     #[allow(clippy::too_many_arguments)]
@@ -62,7 +71,7 @@ impl PySimulation {
         physics: Option<&str>,
     ) -> PyResult<Self> {
         let control = control_params(params.as_deref())?;
-        let mut sim = self::sim_params(sim_params.as_deref())?;
+        let mut sim = self::sim_params(sim_params.as_deref(), physics)?;
         let kind = parse_robot(robot)?;
         let mut setup = TrialSetup::random(seed, kind);
         if let Some((x, y, th)) = robot_pose {
@@ -100,9 +109,6 @@ impl PySimulation {
             }
             Some(c) => vec![one(c)?],
         };
-        if let Some(p) = physics {
-            sim.physics = p.parse::<PhysicsMode>().map_err(value_error)?;
-        }
         let world = world_of_scene(seed, kind, setup.robot_pose, &cubes, &sim)
             .map_err(|e| value_error(e.to_string()))?;
         Ok(Self { world, params: control })

@@ -33,7 +33,7 @@ fn record_dict<'py>(py: Python<'py>, r: &TrialRecord) -> PyResult<Bound<'py, PyD
     Ok(d)
 }
 
-/// experiment_trial(trial, seed, robot="nominal", params=None, sim_params=None) -> dict:
+/// experiment_trial(trial, seed, robot="nominal", params=None, sim_params=None, physics=None) -> dict:
 /// trial `trial` of the experiment `seed` (set up by `trial_seed(seed, trial)`) as an
 /// independent trial, as `naopick experiment --session-length 1` runs it (it shares no robot
 /// or warm joints with other trials; §5.7's sessions: `experiment_session`) (the GIL released
@@ -42,7 +42,7 @@ fn record_dict<'py>(py: Python<'py>, r: &TrialRecord) -> PyResult<Bound<'py, PyD
 /// failure_reason, duration_s, transitions, control_errors, ticks, frames, overruns, error. A
 /// trial that panics comes back with its message in `error`; bad parameters are a ValueError.
 #[pyfunction]
-#[pyo3(signature = (trial, seed, robot = "nominal", params = None, sim_params = None))]
+#[pyo3(signature = (trial, seed, robot = "nominal", params = None, sim_params = None, physics = None))]
 pub fn experiment_trial<'py>(
     py: Python<'py>,
     trial: usize,
@@ -50,10 +50,11 @@ pub fn experiment_trial<'py>(
     robot: &str,
     params: Option<std::path::PathBuf>,
     sim_params: Option<std::path::PathBuf>,
+    physics: Option<&str>,
 ) -> PyResult<Bound<'py, PyDict>> {
     let kind = parse_robot(robot)?;
     let control = control_params(params.as_deref())?;
-    let sim = self::sim_params(sim_params.as_deref())?;
+    let sim = self::sim_params(sim_params.as_deref(), physics)?;
     sim.validate().map_err(|e| value_error(e.to_string()))?;
     let hash = ExperimentSpec::params_hash(&control, &sim);
     let setup = TrialSetup::random(trial_seed(seed, trial as u64), kind);
@@ -82,7 +83,7 @@ pub fn experiment_trial<'py>(
 const MAX_TRIALS: usize = 10_000;
 
 /// experiment_session(session, seed, trials, robot="nominal", params=None, sim_params=None,
-/// session_length=5, rest_s=60.0, done=()) -> list[str]: session `session` of the experiment
+/// session_length=5, rest_s=60.0, done=(), physics=None) -> list[str]: session `session` of the experiment
 /// of `trials` trials and seed `seed` in §5.7's protocol (sessions of `session_length` trials
 /// on one robot, each trial from the previous one's joint temperatures cooled over `rest_s`
 /// seconds), exactly as `naopick experiment --out --session-length L --rest-s R` runs it: the
@@ -94,7 +95,7 @@ const MAX_TRIALS: usize = 10_000;
 /// experiment's last, more than 10000 trials, or a `done` entry that is not a record of this
 /// session (its trial, seed, session and parameter hash).
 #[pyfunction]
-#[pyo3(signature = (session, seed, trials, robot = "nominal", params = None, sim_params = None, session_length = Protocol::THESIS.session_length, rest_s = Protocol::THESIS.rest_between_trials_s, done = Vec::new()))]
+#[pyo3(signature = (session, seed, trials, robot = "nominal", params = None, sim_params = None, session_length = Protocol::THESIS.session_length, rest_s = Protocol::THESIS.rest_between_trials_s, done = Vec::new(), physics = None))]
 #[allow(clippy::too_many_arguments)]
 pub fn experiment_session(
     py: Python<'_>,
@@ -107,13 +108,14 @@ pub fn experiment_session(
     session_length: usize,
     rest_s: f64,
     done: Vec<String>,
+    physics: Option<&str>,
 ) -> PyResult<Vec<String>> {
     let kind = parse_robot(robot)?;
     if trials == 0 || trials > MAX_TRIALS {
         return Err(value_error(format!("trials must be in 1..={MAX_TRIALS}, got {trials}")));
     }
     let control = control_params(params.as_deref())?;
-    let sim = self::sim_params(sim_params.as_deref())?;
+    let sim = self::sim_params(sim_params.as_deref(), physics)?;
     sim.validate().map_err(|e| value_error(e.to_string()))?;
     let protocol = Protocol { session_length, rest_between_trials_s: rest_s, ..Protocol::THESIS };
     protocol.validate(&sim).map_err(|e| value_error(e.to_string()))?;
@@ -151,15 +153,16 @@ pub fn experiment_session(
         .collect()
 }
 
-/// params_hash(params=None, sim_params=None) -> str: the hash `trials.jsonl` records name the
+/// params_hash(params=None, sim_params=None, physics=None) -> str: the hash `trials.jsonl` records name the
 /// parameters by (FNV-1a of the control and simulator parameters' TOML).
 #[pyfunction]
-#[pyo3(signature = (params = None, sim_params = None))]
+#[pyo3(signature = (params = None, sim_params = None, physics = None))]
 pub fn params_hash(
     params: Option<std::path::PathBuf>,
     sim_params: Option<std::path::PathBuf>,
+    physics: Option<&str>,
 ) -> PyResult<String> {
     let control = control_params(params.as_deref())?;
-    let sim = self::sim_params(sim_params.as_deref())?;
+    let sim = self::sim_params(sim_params.as_deref(), physics)?;
     Ok(ExperimentSpec::params_hash(&control, &sim))
 }

@@ -17,7 +17,8 @@ drawn like the thesis's with the thesis's numbers beside the simulated ones wher
   (the standing robot's hand at a grid of positions, on :data:`runs.THUMB_ROBOTS` robots drawn
   with the robot variation: the robots of the experiment's first trials);
 - ``table5_1`` … ``table5_4``: the experiment with the thesis's parameters (5.1, 5.2) and with
-  the simulator's tuned ones (``assets/params_sim.toml``: 5.3, 5.4), beside the thesis's, each
+  the simulator's tuned ones (5.3, 5.4: :func:`tuned_params`, ``assets/params_dynamic.toml`` for
+  the rigid-body robot, ``assets/params_sim.toml`` for the kinematic one), beside the thesis's, each
   run as the thesis ran it: §5.7's sessions of 5 trials on one warming robot
   (``run_experiment``'s default). The figures drawn from recorded trials (4.10, 5.2, 5.3) use
   the same trials' set-ups as independent trials (:func:`runs.record_experiment`).
@@ -41,7 +42,21 @@ FIGURES = ("fig3_5", "fig3_6", "fig4_7", "fig4_8", "fig4_9", "fig4_10", "fig5_2"
 WALK_MIN_AREA = 300
 """Fig. 4.9's search.min_area, px: at p1 = (1, 0.8) (1.28 m) the simulated 5 cm cube covers ~350
 px, below the thesis's 500 px (the thesis lowered this threshold after its first experiment too,
-§5.7). The other parameters are ``assets/params_sim.toml``'s."""
+§5.7). The other parameters are :func:`tuned_params`'."""
+
+
+def default_physics() -> str:
+    """The robot's physics of the bundled ``sim.toml`` (what ``physics=None`` runs): "dynamic"."""
+    import tomllib
+
+    return tomllib.loads(asset("sim.toml").read_text()).get("physics", "dynamic")
+
+
+def tuned_params(physics: str | None = None) -> Path:
+    """The simulator's tuned control parameters for a robot's physics (None: the default's):
+    ``params_dynamic.toml`` (the rigid kneel's grasp geometry) or ``params_sim.toml``."""
+    physics = physics or default_physics()
+    return asset("params_dynamic.toml" if physics == "dynamic" else "params_sim.toml")
 
 
 def make_figures(out, trials: int = 20, seed: int = 2012, physics: str | None = None, threads: int = 2,
@@ -65,7 +80,7 @@ def make_figures(out, trials: int = 20, seed: int = 2012, physics: str | None = 
         paths[name] = Path(path)
         log(f"{name}: {path} ({time.time() - t0:.0f} s)")
 
-    tuned = str(asset("params_sim.toml"))
+    tuned = str(tuned_params(physics))
     if want & {"fig3_5", "fig3_6"}:
         thumbs = runs.virtual_thumbs(seed, physics=physics)
         if "fig3_5" in want:
@@ -96,30 +111,16 @@ def make_figures(out, trials: int = 20, seed: int = 2012, physics: str | None = 
     # the tables: the experiments in §5.7's sessions (run_experiment's default protocol)
     if not want & {"table5_1", "table5_2", "table5_3", "table5_4"}:
         return paths
-    sim_params = None
-    if physics is not None:
-        sim_params = _sim_params(physics, out)
     tables = [("table5_1", "5.1", thesis.TABLE5_1, "the pick-up experiment, the thesis's parameters"),
               ("table5_2", "5.2", thesis.TABLE5_2, "reasons for failing, the thesis's parameters"),
-              ("table5_3", "5.3", thesis.TABLE5_3, "the second experiment (params_sim.toml)"),
-              ("table5_4", "5.4", thesis.TABLE5_4, "reasons for failing (params_sim.toml)")]
+              ("table5_3", "5.3", thesis.TABLE5_3, f"the second experiment ({Path(tuned).name})"),
+              ("table5_4", "5.4", thesis.TABLE5_4, f"reasons for failing ({Path(tuned).name})")]
     for k, params in ((0, str(asset("params.toml"))), (2, tuned)):
         if not want & {tables[k][0], tables[k + 1][0]}:
             continue
-        results = nat.run_experiment(trials, seed, threads=threads, params=params, sim_params=sim_params).trials
+        results = nat.run_experiment(trials, seed, threads=threads, params=params, physics=physics).trials
         for name, number, ref, title in tables[k:k + 2]:
             if name in want:
                 table = draw.table_outcome if name in ("table5_1", "table5_3") else draw.table_reasons
                 done(name, table(results, ref, number, title, out / f"{name}.png"))
-    if sim_params is not None:
-        os.remove(sim_params)
     return paths
-
-
-def _sim_params(physics: str, out: Path) -> str:
-    """A simulator-parameter file: the bundled sim.toml with ``physics`` set."""
-    text = asset("sim.toml").read_text()
-    lines = [f'physics = "{physics}"' if ln.strip().startswith("physics") else ln for ln in text.splitlines()]
-    path = out / ".sim_physics.toml"
-    path.write_text("\n".join(lines) + "\n")
-    return str(path)

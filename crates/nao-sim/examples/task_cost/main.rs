@@ -185,7 +185,7 @@ fn main() {
         .unwrap_or(trial_seed(2012, 47));
     let params = ControlParams::load(std::path::Path::new("assets/params_sim.toml")).unwrap_or_default();
     let setup = TrialSetup::random(seed, RobotKind::Nominal);
-    let mut world = world_of(&setup, &SimParams::default()).expect("valid set-up");
+    let mut world = world_of(&setup, &SimParams::kinematic()).expect("valid set-up");
     world.params.camera.render_frames = false;
     let mut hue = [0.0f32; BINS];
     hue[0] = 1.0;

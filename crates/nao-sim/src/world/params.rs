@@ -266,11 +266,13 @@ impl Default for CameraParams {
 #[serde(rename_all = "lowercase")]
 pub enum PhysicsMode {
     /// The kinematic idealisation: joints reach their targets within their speed limits, the
-    /// base follows the walk command with drawn slip, falls are drawn (the reference results).
-    #[default]
+    /// base follows the walk command with drawn slip, falls are drawn from a temperature curve
+    /// (the fast reference world of sessions 1-14; README "Simplifications").
     Kinematic,
-    /// The rapier rigid-body robot driven by its motors (`crates/nao-sim/src/dynamic`): what
-    /// happens is the physics. It walks, kneels, grasps and stands up; no closed-loop trial succeeds yet (README).
+    /// The rapier rigid-body robot driven by its motors (`crates/nao-sim/src/dynamic`), the
+    /// default: what happens is the physics. It walks, kneels, grasps by friction and stands up;
+    /// its grasp geometry is `assets/params_dynamic.toml`'s (README "The rigid-body robot").
+    #[default]
     Dynamic,
 }
 
@@ -324,6 +326,14 @@ pub struct SimParams {
     pub camera: CameraParams,
     /// How the simulated robot differs from the controller's model.
     pub variation: super::variation::VariationParams,
+}
+
+impl SimParams {
+    /// Every default but the body: the kinematic idealisation (`physics = "kinematic"`), ~7x
+    /// faster than the rigid-body robot; the world most unit and integration tests use.
+    pub fn kinematic() -> Self {
+        Self { physics: PhysicsMode::Kinematic, ..Self::default() }
+    }
 }
 
 /// A simulator parameter file that could not be used.
@@ -442,12 +452,16 @@ mod tests {
     #[test]
     fn the_default_kneels_and_the_flat_file_bows_on_the_feet() {
         assert!(SimParams::default().motions.kneeling, "the thesis's bow near the floor is the default");
-        let flat = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../../assets/sim_flat.toml");
+        assert_eq!(SimParams::default().physics, PhysicsMode::Dynamic, "the rigid-body robot is the default");
+        let assets = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../../assets");
         let want = SimParams {
             motions: MotionParams { kneeling: false, ..MotionParams::default() },
-            ..SimParams::default()
+            ..SimParams::kinematic()
         };
-        assert_eq!(SimParams::load(&flat).unwrap(), want, "sim_flat.toml changes the bow alone");
+        let flat = SimParams::load(&assets.join("sim_flat.toml")).unwrap();
+        assert_eq!(flat, want, "sim_flat.toml: the kinematic robot bowing on its feet, nothing else");
+        let kinematic = SimParams::load(&assets.join("sim_kinematic.toml")).unwrap();
+        assert_eq!(kinematic, SimParams::kinematic(), "sim_kinematic.toml changes the physics alone");
     }
 
     #[test]

@@ -102,7 +102,7 @@ mod tests {
 
     #[test]
     fn a_rest_cools_towards_the_room_and_max_is_the_hottest_joint() {
-        let sim = SimParams::default();
+        let sim = SimParams::kinematic();
         let h = &sim.hazards;
         let hot = Temperatures::All(h.ambient_temperature + 20.0);
         let Temperatures::All(after) = hot.cooled(h.cooling_time_s, &sim) else { panic!() };

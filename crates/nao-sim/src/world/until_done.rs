@@ -69,7 +69,7 @@ mod tests {
     use crate::world::{SimParams, World};
 
     fn world() -> World {
-        let mut p = SimParams::default();
+        let mut p = SimParams::kinematic();
         p.camera.render_frames = false;
         World::new(1, [0.0, 0.0, 0.0], vec![], p, false).unwrap()
     }
