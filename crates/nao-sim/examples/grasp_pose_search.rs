@@ -16,6 +16,9 @@
 //! motion plane around its servo end as the World's hand moves reach it; `LIFT=1` (with
 //! `MAP`) raises that hold 2-10 cm with its attitude kept and gives the thumb's pixel.
 //! `cargo run --release -p nao-sim --example grasp_pose_search` (~60 s; `N=300` seeds: ~10 s).
+//! `VIEW=1` gives instead the bottom camera's view of the cube after the bow (the floor's mm
+//! a pixel at the cube, and where s* = the bounding box's bottom centre + an offset puts the
+//! thumb's floor point) for the bow's head and other head yaws.
 //!
 //! Measured (session 14, seed 3, the bow as on main 0f40ab4): 37 distinct holds with the hand
 //! right way up, a one-parameter family: the fingers' heading 32-84° (left of straight ahead),
@@ -27,6 +30,20 @@
 //! the plane 2-4 cm behind and beside the cube with the elbow 1.07-1.54 and Φ 0.1-0.3: the
 //! thumb belongs beside the cube's right face (the fingers reach over it to the left), which
 //! `assets/params_dynamic.toml` and `kneeling_bowed` now use.
+//!
+//! Measured (session 15, seed 3, main 126dea8's bow), why the thesis's s* offset (3, 40) px
+//! (`assets/params.toml`) cannot reach a hold on this kneel, whatever the arm: `VIEW=1`: the
+//! bottom camera sees the floor at the cube at 0.57 mm a pixel, +v pointing back to the robot
+//! ((−0.56, 0.11) mm room x, y a pixel), +u to its right; the box's lowest row is the top face's
+//! near edge (the camera is nearly above the cube), so s* with (3, −5) px is already 36 mm behind
+//! the cube's centre and (3, 40) px 60 mm (params_dynamic's (35, −25): (−29, −25) mm). A hold
+//! ([grasp] `hold_position` (30, 0, −25) mm in `r_gripper`, Table 2.3's thumb (3, −3, −42) mm)
+//! has the thumb 32 mm from the cube's centre, so its floor point is within 32 mm of it; with
+//! +v along the floor towards the robot, (3, 40) px would need ≤ 0.18 mm a pixel (a camera ~3×
+//! closer, ~7 cm from the cube). With `PLANE=1` (N=600) every hold with the hand right way up
+//! has its servo end 13-26 mm behind and 20-35 mm right of the cube's centre (the arm comes from
+//! the right): none behind it. Turning the head to rotate the view (the thesis's L̂⁻¹ has u along
+//! the torso's x) loses the cube: at HeadYaw −0.6 it is no longer wholly in view.
 
 mod common;
 
@@ -107,6 +124,10 @@ fn main() {
         SVector::<f64, 4>::new(e.x, e.y, e.z, 0.05 * y_up)
     };
     let s = w.sensed();
+    if std::env::var_os("VIEW").is_some() {
+        view(&m, &q0, &torso, &w.cube_pose(0).unwrap_or_default());
+        return;
+    }
     let mut rng = Rng(0x9e37_79b9_7f4a_7c15);
     let mut found: Vec<Vec<f64>> = Vec::new();
     for _ in 0..std::env::var("N").ok().and_then(|n| n.parse().ok()).unwrap_or(3000) {
@@ -310,5 +331,98 @@ fn main() {
                 println!("      {cm} cm back: arm [{}] {}", joints.join(" "), describe(&qb));
             }
         }
+    }
+}
+
+/// `VIEW=1`: the bottom camera's view of the cube after the bow, for the bow's head and other
+/// head yaws/pitches: the floor's scale at the cube (mm a pixel along u and v, and the room
+/// direction of +v), and where s* = the cube's bounding-box bottom centre + an offset puts the
+/// thumb's floor point, relative to the cube's centre in the room (mm), for the thesis's
+/// (3, 40) px and params_dynamic's (35, −25) px.
+fn view(m: &RobotModel, q0: &[f64], torso: &nalgebra::Isometry3<f64>, cube: &nalgebra::Isometry3<f64>) {
+    let cam = nao_geom::camera::BOTTOM_CAMERA_V33;
+    let (Ok(cl), Ok(hy), Ok(hp)) = (m.link("CameraBottom_frame"), m.joint("HeadYaw"), m.joint("HeadPitch"))
+    else {
+        return;
+    };
+    println!("bow's head: yaw {:.2} pitch {:.2}", q0[hy], q0[hp]);
+    for (yaw, pitch) in
+        [(q0[hy], q0[hp]), (-0.6, -0.3), (-0.9, -0.3), (-1.2, -0.3), (-1.2, 0.0), (-1.5, 0.0), (-1.5, 0.3)]
+    {
+        let mut q = q0.to_vec();
+        q[hy] = yaw;
+        q[hp] = pitch;
+        let room_cam = torso * m.forward(&q)[cl];
+        let project = |p: Point3<f64>| -> Option<(f64, f64)> {
+            let c = room_cam.inverse() * p;
+            let o = frames::Point3::<frames::Optical>::new(-c.y, -c.z, c.x);
+            cam.project_in_domain(&o).ok().map(|px| (px.x, px.y))
+        };
+        // the floor point (z = 0) seen at pixel `t`: Newton from the cube's foot
+        let floor_at = |t: (f64, f64)| -> Option<(f64, f64)> {
+            let (mut x, mut y) = (cube.translation.x, cube.translation.y);
+            for _ in 0..30 {
+                let f = project(Point3::new(x, y, 0.0))?;
+                let fx = project(Point3::new(x + 1e-4, y, 0.0))?;
+                let fy = project(Point3::new(x, y + 1e-4, 0.0))?;
+                let j = nalgebra::Matrix2::new(
+                    (fx.0 - f.0) / 1e-4,
+                    (fy.0 - f.0) / 1e-4,
+                    (fx.1 - f.1) / 1e-4,
+                    (fy.1 - f.1) / 1e-4,
+                );
+                let d = j.try_inverse()? * nalgebra::Vector2::new(t.0 - f.0, t.1 - f.1);
+                x += d.x;
+                y += d.y;
+                if d.norm() < 1e-7 {
+                    break;
+                }
+            }
+            Some((x, y))
+        };
+        let corners: Vec<Option<(f64, f64)>> = [-0.025, 0.025]
+            .iter()
+            .flat_map(|&a| [-0.025, 0.025].map(move |b| (a, b)))
+            .flat_map(|(a, b)| [-0.025, 0.025].map(move |c| Point3::new(a, b, c)))
+            .map(|p| project(cube * p))
+            .collect();
+        if corners
+            .iter()
+            .any(|c| c.is_none_or(|(u, v)| !(0.0..320.0).contains(&u) || !(0.0..240.0).contains(&v)))
+        {
+            println!("yaw {yaw:5.2} pitch {pitch:5.2}: the cube is not wholly in view");
+            continue;
+        }
+        let us = corners.iter().flatten().map(|c| c.0);
+        let vs = corners.iter().flatten().map(|c| c.1);
+        let (u0, u1) = us.clone().fold((f64::MAX, f64::MIN), |a, u| (a.0.min(u), a.1.max(u)));
+        let v1 = vs.fold(f64::MIN, f64::max);
+        let (uc, c) = ((u0 + u1) / 2.0, cube.translation);
+        let Some(base) = project(Point3::new(c.x, c.y, 0.0)) else { continue };
+        let (Some(f0), Some(fu), Some(fv)) =
+            (floor_at(base), floor_at((base.0 + 1.0, base.1)), floor_at((base.0, base.1 + 1.0)))
+        else {
+            continue;
+        };
+        let du = ((fu.0 - f0.0) * 1e3, (fu.1 - f0.1) * 1e3);
+        let dv = ((fv.0 - f0.0) * 1e3, (fv.1 - f0.1) * 1e3);
+        let mut line = format!(
+            "yaw {yaw:5.2} pitch {pitch:5.2}: camera {:.0} mm up, {:.0} mm from the cube; cube at px ({:.0}, {:.0}) box {:.0} px wide; +u ({:.2}, {:.2}) mm, +v ({:.2}, {:.2}) mm room x, y;",
+            room_cam.translation.z * 1e3,
+            (room_cam.translation.vector - c.vector).norm() * 1e3,
+            base.0,
+            base.1,
+            u1 - u0,
+            du.0,
+            du.1,
+            dv.0,
+            dv.1
+        );
+        for off in [(3.0, 40.0), (35.0, -25.0), (3.0, -5.0)] {
+            if let Some(p) = floor_at((uc + off.0, v1 + off.1)) {
+                line += &format!(" s*{off:?} at ({:.0}, {:.0}) mm", (p.0 - c.x) * 1e3, (p.1 - c.y) * 1e3);
+            }
+        }
+        println!("{line}");
     }
 }
