@@ -418,7 +418,7 @@ fn view(m: &RobotModel, q0: &[f64], torso: &nalgebra::Isometry3<f64>, cube: &nal
             dv.0,
             dv.1
         );
-        for off in [(3.0, 40.0), (35.0, -25.0), (3.0, -5.0)] {
+        for off in [(3.0, 40.0), (3.0, 25.0), (3.0, 10.0), (3.0, -5.0), (3.0, -25.0), (35.0, -25.0)] {
             if let Some(p) = floor_at((uc + off.0, v1 + off.1)) {
                 line += &format!(" s*{off:?} at ({:.0}, {:.0}) mm", (p.0 - c.x) * 1e3, (p.1 - c.y) * 1e3);
             }

@@ -21,6 +21,14 @@
 //! true angles, the physics' link poses minus forward kinematics and the robot's colliders
 //! touching the floor; `LFINGERS=1` the support hand's finger plate's lowest point each sample.
 //!
+//! Measured with `FRONT=1` (session 15, main 126dea8, the thesis's `assets/params.toml`, seeds
+//! 1-5): the bow ends on the heading-82° branch with the thumb over the cube; the servo takes it
+//! to the start 8 cm behind and ends 59-63 mm behind the cube's centre (within 3 mm sideways),
+//! the hand on its side (z·up 0.23-0.29, the fingers 33-40° down); every first close has the
+//! cube's centre at (−4..−12, −38..−42, 2..9) mm in `r_gripper`, beside the fingers' base, where
+//! a hold needs (30, 0, −25): seeds 1-2 hand empty after three grasps, seeds 3-5 fell after two
+//! empty ones (why s* lies there: `VIEW=1 examples/grasp_pose_search.rs`).
+//!
 //! Measured with `FRONT=1` (session 13, `assets/params_sim.toml`, seeds 1-4): the kneeling
 //! bow itself moves the cube before the grasp (43, 12, 2 mm, seeds 1-3): the right hand lands
 //! straight down in `kn_lean`/`kn_knees` with the thumb 3-4 cm from the cube's centre (see the
