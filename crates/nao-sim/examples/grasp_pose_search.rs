@@ -35,8 +35,8 @@
 //! (`assets/params.toml`) cannot reach a hold on this kneel, whatever the arm: `VIEW=1`: the
 //! bottom camera sees the floor at the cube at 0.57 mm a pixel, +v pointing back to the robot
 //! ((−0.56, 0.11) mm room x, y a pixel), +u to its right; the box's lowest row is the top face's
-//! near edge (the camera is nearly above the cube), so s* with (3, −5) px is already 36 mm behind
-//! the cube's centre and (3, 40) px 60 mm (params_dynamic's (35, −25): (−29, −25) mm). A hold
+//! near edge (the camera 216 mm up, above the cube's centre in x, 40 mm to its left), so s* with
+//! (3, −5) px is already 36 mm behind the cube's centre and (3, 40) px 60 mm (params_dynamic's (35, −25): (−29, −25) mm). A hold
 //! ([grasp] `hold_position` (30, 0, −25) mm in `r_gripper`, Table 2.3's thumb (3, −3, −42) mm)
 //! has the thumb 32 mm from the cube's centre, so its floor point is within 32 mm of it; with
 //! +v along the floor towards the robot, (3, 40) px would need ≤ 0.18 mm a pixel (a camera ~3×
@@ -407,9 +407,11 @@ fn view(m: &RobotModel, q0: &[f64], torso: &nalgebra::Isometry3<f64>, cube: &nal
         let du = ((fu.0 - f0.0) * 1e3, (fu.1 - f0.1) * 1e3);
         let dv = ((fv.0 - f0.0) * 1e3, (fv.1 - f0.1) * 1e3);
         let mut line = format!(
-            "yaw {yaw:5.2} pitch {pitch:5.2}: camera {:.0} mm up, {:.0} mm from the cube; cube at px ({:.0}, {:.0}) box {:.0} px wide; +u ({:.2}, {:.2}) mm, +v ({:.2}, {:.2}) mm room x, y;",
+            "yaw {yaw:5.2} pitch {pitch:5.2}: camera {:.0} mm up, {:.0} mm from the cube, ({:.0}, {:.0}) mm from it in x, y; cube at px ({:.0}, {:.0}) box {:.0} px wide; +u ({:.2}, {:.2}) mm, +v ({:.2}, {:.2}) mm room x, y;",
             room_cam.translation.z * 1e3,
             (room_cam.translation.vector - c.vector).norm() * 1e3,
+            (room_cam.translation.x - c.x) * 1e3,
+            (room_cam.translation.y - c.y) * 1e3,
             base.0,
             base.1,
             u1 - u0,
