@@ -189,6 +189,44 @@
 //!   re-tuned; the bow's slip moves by up to 19 mm in its mean; 5 × 2 falls in stand-ups.
 //!   The closed loop's CPU time per simulated second was 70–96 ms for every setting (load
 //!   10–14: noise).
+//! - **Session 15: the cheaper settings with the current grasp.** Closed loop
+//!   `naopick trial --seed N --physics dynamic --params assets/params_dynamic.toml --sim-params
+//!   S` (S holds only `[dynamic]`'s `dt`, `iterations`, `pgs_iterations`), seeds 1–10,
+//!   successes and the failures:
+//!   - 2 ms / 8 / 1 (default): 10 / 10.
+//!   - 2 ms / 9 / 1 (the control: more substeps): 9 / 10 (a hand-check false positive);
+//!     seeds 11–20 8 / 10 (hand empty 2; main 9 / 10).
+//!   - 2 ms / 7 / 1: 6 / 10 (false positive, hand empty, fell standing up, lost walking).
+//!   - 2 ms / 6 / 1: 5 / 10 (hand empty 3, pushed away 2).
+//!   - 2 ms / 5 / 1: 6 / 10 (hand empty 2, fell standing up 1, lost walking 1).
+//!   - 2 ms / 4 / 1: 3 / 10 (fell 5, each in the stand-up after a grasp; pushed away 2).
+//!   - 2.5 ms / 6 / 1: 7 / 10 (false positive, fine positioning failed, hand empty); seeds
+//!     11–20 6 / 10 (false positive 2, hand empty, pushed away) (main: 9 / 10).
+//!   - 2.5 ms / 5 / 1: 0 / 3, stopped there (fine positioning failed, pushed away, fell).
+//!
+//!   Instructions per simulated second (callgrind as in session 14; standing / walking /
+//!   kneeling): 2.5 ms / 6 / 1 0.554 / 0.622 / 0.675 G (−27 / −31 / −23 %; the room is
+//!   re-rendered for 13–14 of 14 frames, against 10 / 1 of 114 standing / kneeling at 8 × 1
+//!   (session 7): the robot no longer rests within the renderer's pose tolerance; the
+//!   renderer 115 M standing);
+//!   2 ms / 5 / 1 0.577 / 0.655 G standing / walking. 2.5 ms / 6 / 1 against behaviour:
+//!   60 s stand (`DT=0.0025 IT=6 PGS=1 dyn_probe 60`) drift 0.264 mm, largest tilt 0.0162
+//!   rad, end speed 4.6e-4 m/s; the 1 m walk (`A_FRIC=0.1 ONLY=0 walk_accuracy 10 0.1`)
+//!   1.174 ± 0.026 m (1.049 of the 1.122 m plan; 8 × 1: 1.088 ± 0.003), heading −0.032 ±
+//!   0.171 rad; the kneeling bow's e (`THREADS=1 bow_slip 20 kneel`) mean x −237 mm, σ
+//!   (54.9, 31.5) mm, worst hold margin −1.8 mm (8 × 1, the same binary:
+//!   −194 mm, σ (3.3, 7.9) mm, worst margin 30.8 mm). No cheaper setting keeps
+//!   the closed loop, and even 9 × 1 gives 17 / 20 against main's 19 / 20: the closed
+//!   loop's result is partly fit to 8 × 1's exact motion. Of the 23 failures at 4–7 / 1 and 2.5 ms / 6 / 1 (seeds
+//!   1–10), 7 were an empty hand, 7 falls (all in the stand-up after a grasp), 4 a cube
+//!   pushed away, 2 false positives, 2 lost walking, 1 fine positioning: mostly the grasp
+//!   (`assets/params_dynamic.toml`'s geometry was searched at 8 × 1) and the stand-up, not
+//!   the walk. So re-tuning the walk alone would not bring them back, and the default stays
+//!   2 ms / 8 / 1. Matching the motors' stiffness per setting is no principled re-tune
+//!   either: `examples/motor_rig.rs` shows the rig's static stiffness is not monotone in kp
+//!   or in the iterations (see its doc). The closed loop's CPU time per simulated second
+//!   (user time over simulated time, load 9–15: noisy) was 73 / 85 / 105 / 108 / 113 / 125
+//!   ms at 4 / 5 / 6 / 7 / 8 / 9 iterations, 85 ms at 2.5 ms / 6.
 
 use rapier3d::prelude::*;
 
