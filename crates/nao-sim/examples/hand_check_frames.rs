@@ -5,7 +5,11 @@
 //! faces and its centroid's distance from the thumb tip in cube edges (`[hand_check]`).
 //!
 //! `hand_check_frames <trial seed | experiment seed:trial> <params.toml> <sim.toml> <out dir>
-//! [previous trial's end temperature, °C]`
+//! [previous trial's end temperature, °C | the experiment's trials.jsonl]`
+//!
+//! `REGIONS=0.6,1.0,1.5` also prints, for each listed region half-size (apparent cube edges,
+//! `[hand_check] region_cube_sizes`), the largest blob's area (faces) and centroid distance
+//! from the thumb tip (edges) in that region, and the true cube centre's distance (edges).
 mod common;
 
 use nao_control::robot::Robot;
@@ -80,6 +84,29 @@ impl Observer for Frames {
                 .zip(thumb_px)
                 .map_or(f64::NAN, |(b, t)| (b.centroid.0 - t.x).hypot(b.centroid.1 - t.y) / edge),
         );
+        let rhand = w.model.joint("RHand").ok().and_then(|k| w.joint_angles().get(k).copied());
+        println!("  RHand (true angle, 0 closed, 1 open): {rhand:?}");
+        let regions = std::env::var("REGIONS").unwrap_or_default();
+        for k in regions.split(',').filter_map(|k| k.trim().parse::<f64>().ok()) {
+            let (Ok(v), Some(t)) = (view, thumb_px) else { break };
+            let Ok(r) = v.region(&cam, k * edge) else { continue };
+            let blob = hand_check(
+                &f,
+                BBox::new(r.x, r.y, r.w, r.h),
+                hc_p.min_saturation,
+                hc_p.min_area,
+                &mut self.labeller,
+            )
+            .ok()
+            .and_then(|h| h.blob);
+            let true_off = cube_px.map_or(f64::NAN, |c| (c.x - t.x).hypot(c.y - t.y) / edge);
+            println!(
+                "  region {k:.2} edges: held {:?} area {:.3} faces centroid {:.3} edges; true centre {true_off:.3} edges",
+                w.held_cube().is_some(),
+                blob.map_or(0.0, |b| b.area as f64 / (edge * edge)),
+                blob.map_or(f64::NAN, |b| (b.centroid.0 - t.x).hypot(b.centroid.1 - t.y) / edge),
+            );
+        }
         let mut rgb = nao_sim::render::yuyv_to_rgb8(w.frame());
         let mut canvas =
             common::draw::Canvas { rgb: &mut rgb, width: cam.width as i64, height: cam.height as i64 };
@@ -108,7 +135,24 @@ fn main() {
     // trial's end temperature (°C, the kinematic world's one temperature) as the 5th argument
     let setup = match arg.split_once(':') {
         Some((e, i)) => {
-            let prev = a.get(5).and_then(|t| t.parse().ok()).map(nao_sim::world::Temperatures::All);
+            let i_prev = i.parse::<u64>().ok().and_then(|i| i.checked_sub(1));
+            let prev = a.get(5).and_then(|t| match t.parse() {
+                Ok(t) => Some(nao_sim::world::Temperatures::All(t)),
+                // a `naopick experiment`'s trials.jsonl: the previous trial's end temperatures
+                Err(_) => std::fs::read_to_string(t).ok().and_then(|f| {
+                    f.lines().filter_map(|l| serde_json::from_str::<serde_json::Value>(l).ok()).find_map(
+                        |v| {
+                            (v["trial"].as_u64() == i_prev).then(|| {
+                                let m =
+                                    v["end_temperatures"]["motors"].as_array().cloned().unwrap_or_default();
+                                nao_sim::world::Temperatures::Motors(
+                                    m.iter().filter_map(|x| x.as_f64()).collect(),
+                                )
+                            })
+                        },
+                    )
+                }),
+            });
             nao_sim::protocol::Protocol::default().setup(
                 e.parse().unwrap(),
                 i.parse().unwrap(),
