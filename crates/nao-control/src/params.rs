@@ -248,6 +248,15 @@ pub struct HandCheckParams {
     /// limit.
     #[cfg_attr(feature = "std", serde(default = "HandCheckParams::default_max_centroid_offset"))]
     pub max_centroid_offset: f64,
+    /// When > 0, a held cube must also keep the closed hand at least this open, from the
+    /// hand's position sensor (`RHand`, 0 closed, 1 open; [`crate::robot::SensedState`]).
+    /// Ours (the thesis's check is the image alone): the fingers of a hand closed on a cube
+    /// stop on it, while a hand that closed on nothing reaches its closed stop, whatever the
+    /// camera sees beside it (a missed cube lying at the hand, or on the floor beyond it,
+    /// passes the image tests: issue 12, session 15). 0 (the default): not used; the
+    /// kinematic world's hand closes fully around its box-test grasp, so it needs 0.
+    #[cfg_attr(feature = "std", serde(default))]
+    pub min_hand_opening: f64,
 }
 
 impl HandCheckParams {
@@ -377,6 +386,7 @@ impl Default for ControlParams {
                 region_cube_sizes: HandCheckParams::default_region_cube_sizes(),
                 min_face_fraction: HandCheckParams::default_min_face_fraction(),
                 max_centroid_offset: HandCheckParams::default_max_centroid_offset(),
+                min_hand_opening: 0.0,
             },
             machine: MachineParams {
                 max_attempts: 3,

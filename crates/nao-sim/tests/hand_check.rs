@@ -62,3 +62,44 @@ fn a_held_cube_passes_after_a_miss() {
     let v = verdicts(31337094035, &thesis_params(), 70.0);
     assert_eq!(v, [(false, false), (true, true)]);
 }
+
+/// The rigid-body robot's world (`assets/sim.toml` with `physics = "dynamic"`, set here rather
+/// than taken from the file's default).
+fn dynamic_verdicts(seed: u64, params: &ControlParams, time_limit: f64) -> Vec<(bool, bool)> {
+    let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../../assets");
+    let mut sim = SimParams::load(&root.join("sim.toml")).unwrap();
+    sim.physics = nao_sim::world::PhysicsMode::Dynamic;
+    let setup = TrialSetup::random(seed, RobotKind::Nominal);
+    let mut world = world_of(&setup, &sim).unwrap();
+    let mut v = Verdicts::default();
+    run_trial_in(&mut world, params, Some(&mut v), time_limit);
+    v.0
+}
+
+fn dynamic_params() -> ControlParams {
+    let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../../assets");
+    ControlParams::load(&root.join("params_dynamic.toml")).unwrap()
+}
+
+#[test]
+fn the_rigid_hand_closed_on_nothing_is_empty_though_the_image_shows_a_cube() {
+    // seed 2012006036 (trial 0 of `experiment --seed 2012`): the hand closes beside the cube,
+    // which lies on the floor just beyond it, 5 cm deeper than the thumb tip; in the sitting
+    // robot's view its blob passes the image tests (0.24 faces, 0.34 edges from the thumb
+    // tip; `examples/hand_check_frames.rs`), but the fingers went to their closed stop
+    let p = dynamic_params();
+    assert!(p.hand_check.min_hand_opening > 0.0);
+    let v = dynamic_verdicts(2012006036, &p, 56.0);
+    assert_eq!(v.first(), Some(&(false, false)), "{v:?}");
+    // the image alone: the false positive
+    let mut image_only = p;
+    image_only.hand_check.min_hand_opening = 0.0;
+    assert_eq!(dynamic_verdicts(2012006036, &image_only, 56.0).first(), Some(&(true, false)));
+}
+
+#[test]
+fn the_rigid_hand_closed_on_a_cube_holds_it() {
+    // seed 9: the first close holds (the fingers stop on the cube)
+    let v = dynamic_verdicts(9, &dynamic_params(), 40.0);
+    assert_eq!(v.first(), Some(&(true, true)), "{v:?}");
+}

@@ -80,11 +80,13 @@ pub(super) fn check_vision_request(core: &Core, sensed: &SensedState) -> VisionR
 
 /// Check (§5.5): a cube in the hand's region → Done; else the attempt failed. The vision's
 /// blob (at least `hand_check.min_area`) must also look like a cube held at the hand
-/// ([`HandExpectation::holds`]), not one lying on the floor behind it. A region that cannot
-/// be projected, or a failed hand check, is reported and counts as an empty hand.
+/// ([`HandExpectation::holds`]), not one lying on the floor behind it, and — with
+/// `hand_check.min_hand_opening` > 0 — the hand's position sensor must show fingers stopped
+/// on something ([`hand_closed_on_something`]). A region that cannot be projected, or a
+/// failed hand check, is reported and counts as an empty hand.
 pub(super) fn check(core: &mut Core, ctx: &CycleInputs, out: &mut CycleOutputs) -> Option<Next> {
     core.new_frame(ctx)?;
-    let held = match core.hand_expectation(&ctx.sensed) {
+    let seen = match core.hand_expectation(&ctx.sensed) {
         Err(e) => {
             out.error(e);
             false
@@ -98,7 +100,14 @@ pub(super) fn check(core: &mut Core, ctx: &CycleInputs, out: &mut CycleOutputs) 
             _ => false,
         },
     };
+    let held = seen && hand_closed_on_something(&core.params.hand_check, &ctx.sensed);
     Some(if held { State::Done.into() } else { core.attempt_failed() })
+}
+
+/// True unless `hand_check.min_hand_opening` is set (> 0) and the closed hand's sensed opening
+/// is below it: the fingers went to their closed stop, so no cube is between them.
+pub(super) fn hand_closed_on_something(params: &HandCheckParams, sensed: &SensedState) -> bool {
+    params.min_hand_opening <= 0.0 || sensed.right_hand >= params.min_hand_opening
 }
 
 /// StandUp (§5.6): open the hand, stand up, look back at where the cube was measured last
@@ -226,6 +235,28 @@ mod tests {
         let mut small = at(0.0, 5.0);
         small.area -= 2;
         assert_eq!(judge(small), Some(StateKind::StandUp));
+    }
+
+    #[test]
+    fn a_hand_closed_to_its_stop_holds_nothing_whatever_the_image() {
+        let mut sensed = standing(0.0, 0.0);
+        let m = machine_in(State::Check, 0.0);
+        let e = m.core.hand_expectation(&sensed).unwrap();
+        // a blob the image tests take for a held cube
+        let blob = blob_at(e.thumb[0], e.thumb[1] + 5.0, e.min_area as u32 + 1);
+        let judge = |sensed: SensedState, min_hand_opening: f64| {
+            let mut m = machine_in(State::Check, 0.0);
+            m.core.params.hand_check.min_hand_opening = min_hand_opening;
+            let v = Vision::HandCheck(Ok(HandCheck { held: true, blob: Some(blob) }));
+            m.step(&inputs(0.1, sensed, 1, v)).transition.map(|t| t.to)
+        };
+        // the fingers on a cube (the rigid hand stops at ≈ 0.36), and closed on nothing
+        sensed.right_hand = 0.36;
+        assert_eq!(judge(sensed, 0.1), Some(StateKind::Done));
+        sensed.right_hand = 0.0;
+        assert_eq!(judge(sensed, 0.1), Some(StateKind::StandUp));
+        // 0: the image alone (the thesis's check and the kinematic world's)
+        assert_eq!(judge(sensed, 0.0), Some(StateKind::Done));
     }
 
     #[test]

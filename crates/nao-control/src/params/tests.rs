@@ -24,7 +24,7 @@ fn bad_values_name_the_field() {
 #[test]
 fn bad_values_name_the_exact_key() {
     type Spoil = fn(&mut ControlParams);
-    let cases: [(Spoil, &str); 21] = [
+    let cases: [(Spoil, &str); 23] = [
         (|p| p.head.gain_yaw = f64::NAN, "head.gain_yaw"),
         (|p| p.head.max_step = 0.0, "head.max_step"),
         (|p| p.head.max_step = f64::NAN, "head.max_step"),
@@ -46,6 +46,8 @@ fn bad_values_name_the_exact_key() {
         (|p| p.hand_check.region_cube_sizes = f64::NAN, "hand_check.region_cube_sizes"),
         (|p| p.hand_check.min_face_fraction = -0.1, "hand_check.min_face_fraction"),
         (|p| p.hand_check.max_centroid_offset = f64::INFINITY, "hand_check.max_centroid_offset"),
+        (|p| p.hand_check.min_hand_opening = 1.0, "hand_check.min_hand_opening"),
+        (|p| p.hand_check.min_hand_opening = f64::NAN, "hand_check.min_hand_opening"),
     ];
     for (spoil, key) in cases {
         let mut p = ControlParams::default();

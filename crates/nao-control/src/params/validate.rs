@@ -115,6 +115,11 @@ impl ControlParams {
         ] {
             check(v.is_finite() && v >= 0.0, name, "must be a number >= 0")?;
         }
+        check(
+            c.min_hand_opening.is_finite() && (0.0..1.0).contains(&c.min_hand_opening),
+            "hand_check.min_hand_opening",
+            "must be in [0, 1)",
+        )?;
         let m = &self.machine;
         check(m.max_attempts >= 1 && m.max_attempts <= 10, "machine.max_attempts", "must be in 1..=10")?;
         check(m.lost_frames >= 1, "machine.lost_frames", "must be >= 1")?;
