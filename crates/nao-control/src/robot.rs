@@ -58,14 +58,14 @@ pub struct SensedState {
     pub last_hand_target_reachable: bool,
     /// The right hand's opening from its position sensor (`RHand`: 0 closed, 1 open). The
     /// fingers of a hand closed on a cube stop on it; a hand closed on nothing reaches 0.
-    pub right_hand: f64,
+    pub right_hand_opening: f64,
 }
 
 impl SensedState {
     /// A neutral reading for stubs and tests: the head at (`head_yaw`, `head_pitch`) rad,
     /// every kinematic transform the identity (the torso, camera, hand, sole and Nao frames
-    /// coincide), not moving, not fallen, the last hand target reachable, the hand open. Not a physically
-    /// meaningful pose (the floor passes through the camera): a robot that only serves frames
+    /// coincide), not moving, not fallen, the last hand target reachable, the hand open. Not a
+    /// physically meaningful pose (the floor passes through the camera): a robot that only serves frames
     /// and a clock reports it, so that the machine searches and the vision runs.
     pub fn at_rest(head_yaw: f64, head_pitch: f64) -> Self {
         Self {
@@ -78,7 +78,7 @@ impl SensedState {
             moving: false,
             fallen: false,
             last_hand_target_reachable: true,
-            right_hand: 1.0,
+            right_hand_opening: 1.0,
         }
     }
 }

@@ -191,7 +191,7 @@ impl Robot for Fake {
             moving: self.t < self.moving_until,
             fallen: self.fallen,
             last_hand_target_reachable: true,
-            right_hand: 1.0,
+            right_hand_opening: 1.0,
         }
     }
     fn set_head(&mut self, yaw: f64, pitch: f64) {

@@ -18,22 +18,31 @@ impl Observer for Verdicts {
     }
 }
 
-fn verdicts(seed: u64, params: &ControlParams, time_limit: f64) -> Vec<(bool, bool)> {
-    let mut sim = SimParams::kinematic();
-    sim.motions.kneeling = true;
+/// Each Check's (the controller said held, the World holds a cube) of trial `seed` in `sim`.
+fn verdicts_in(seed: u64, params: &ControlParams, sim: &SimParams, time_limit: f64) -> Vec<(bool, bool)> {
     let setup = TrialSetup::random(seed, RobotKind::Nominal);
-    let mut world = world_of(&setup, &sim).unwrap();
+    let mut world = world_of(&setup, sim).unwrap();
     let mut v = Verdicts::default();
     run_trial_in(&mut world, params, Some(&mut v), time_limit);
     v.0
+}
+
+/// The kinematic world, kneeling.
+fn verdicts(seed: u64, params: &ControlParams, time_limit: f64) -> Vec<(bool, bool)> {
+    let mut sim = SimParams::kinematic();
+    sim.motions.kneeling = true;
+    verdicts_in(seed, params, &sim, time_limit)
+}
+
+fn assets() -> std::path::PathBuf {
+    std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../../assets")
 }
 
 /// `assets/params.toml` with the thesis's head law (eq. 4.1's whole change each frame, no
 /// `head.max_step_widths` bound): the trials below were chosen for their grasps (a miss, then a
 /// hold) with it, and the bound changes where each approach ends, so the grasps too.
 fn thesis_params() -> ControlParams {
-    let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../../assets");
-    let mut p = ControlParams::load(&root.join("params.toml")).unwrap();
+    let mut p = ControlParams::load(&assets().join("params.toml")).unwrap();
     p.head.max_step_widths = f64::INFINITY;
     p
 }
@@ -63,22 +72,15 @@ fn a_held_cube_passes_after_a_miss() {
     assert_eq!(v, [(false, false), (true, true)]);
 }
 
-/// The rigid-body robot's world (`assets/sim.toml` with `physics = "dynamic"`, set here rather
-/// than taken from the file's default).
+/// The rigid-body robot's world (the default's, with `physics = "dynamic"` set here rather than
+/// taken from the default).
 fn dynamic_verdicts(seed: u64, params: &ControlParams, time_limit: f64) -> Vec<(bool, bool)> {
-    let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../../assets");
-    let mut sim = SimParams::load(&root.join("sim.toml")).unwrap();
-    sim.physics = nao_sim::world::PhysicsMode::Dynamic;
-    let setup = TrialSetup::random(seed, RobotKind::Nominal);
-    let mut world = world_of(&setup, &sim).unwrap();
-    let mut v = Verdicts::default();
-    run_trial_in(&mut world, params, Some(&mut v), time_limit);
-    v.0
+    let sim = SimParams { physics: nao_sim::world::PhysicsMode::Dynamic, ..SimParams::default() };
+    verdicts_in(seed, params, &sim, time_limit)
 }
 
 fn dynamic_params() -> ControlParams {
-    let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../../assets");
-    ControlParams::load(&root.join("params_dynamic.toml")).unwrap()
+    ControlParams::load(&assets().join("params_dynamic.toml")).unwrap()
 }
 
 #[test]

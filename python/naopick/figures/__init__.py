@@ -32,7 +32,7 @@ import time
 from pathlib import Path
 
 from .. import _native as nat
-from ..params import asset, write_params
+from ..params import asset, tomllib, write_params
 from . import draw, runs, thesis
 
 FIGURES = ("fig3_5", "fig3_6", "fig4_7", "fig4_8", "fig4_9", "fig4_10", "fig5_2", "fig5_3",
@@ -47,8 +47,6 @@ px, below the thesis's 500 px (the thesis lowered this threshold after its first
 
 def default_physics() -> str:
     """The robot's physics of the bundled ``sim.toml`` (what ``physics=None`` runs): "dynamic"."""
-    import tomllib
-
     return tomllib.loads(asset("sim.toml").read_text()).get("physics", "dynamic")
 
 

@@ -107,7 +107,7 @@ pub(super) fn check(core: &mut Core, ctx: &CycleInputs, out: &mut CycleOutputs) 
 /// True unless `hand_check.min_hand_opening` is set (> 0) and the closed hand's sensed opening
 /// is below it: the fingers went to their closed stop, so no cube is between them.
 pub(super) fn hand_closed_on_something(params: &HandCheckParams, sensed: &SensedState) -> bool {
-    params.min_hand_opening <= 0.0 || sensed.right_hand >= params.min_hand_opening
+    params.min_hand_opening <= 0.0 || sensed.right_hand_opening >= params.min_hand_opening
 }
 
 /// StandUp (§5.6): open the hand, stand up, look back at where the cube was measured last
@@ -251,9 +251,9 @@ mod tests {
             m.step(&inputs(0.1, sensed, 1, v)).transition.map(|t| t.to)
         };
         // the fingers on a cube (the rigid hand stops at ≈ 0.36), and closed on nothing
-        sensed.right_hand = 0.36;
+        sensed.right_hand_opening = 0.36;
         assert_eq!(judge(sensed, 0.1), Some(StateKind::Done));
-        sensed.right_hand = 0.0;
+        sensed.right_hand_opening = 0.0;
         assert_eq!(judge(sensed, 0.1), Some(StateKind::StandUp));
         // 0: the image alone (the thesis's check and the kinematic world's)
         assert_eq!(judge(sensed, 0.0), Some(StateKind::Done));

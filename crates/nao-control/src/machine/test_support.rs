@@ -55,7 +55,7 @@ fn sensed(yaw: f64, pitch: f64, nao_from_torso: Isometry<Torso, Nao>, hand: [f64
         moving: false,
         fallen: false,
         last_hand_target_reachable: true,
-        right_hand: 1.0,
+        right_hand_opening: 1.0,
     }
 }
 

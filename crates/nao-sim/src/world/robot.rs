@@ -308,7 +308,7 @@ impl Robot for World {
                 || self.hand_roll.is_some(),
             fallen: self.fall_detected(),
             last_hand_target_reachable: self.reachable,
-            right_hand: joint("RHand"),
+            right_hand_opening: joint("RHand"),
         }
     }
     fn set_head(&mut self, yaw: f64, pitch: f64) {
