@@ -45,13 +45,18 @@ struct Rig {
 
 /// A robot settled in the engine's standing posture (1.5 s).
 fn rig(seed: u64) -> Rig {
+    rig_with(seed, params())
+}
+
+/// [`rig`] with these walker parameters.
+fn rig_with(seed: u64, walker_params: WalkerParams) -> Rig {
     let model = RobotModel::nao_v33();
     let friction = if std::env::var("WALK_BREAK").as_deref() == Ok("slip") { 0.03 } else { 0.7 };
     let dp = DynamicParams { friction, ..DynamicParams::default() };
     let mut world = room_world(&dp, 5.0).unwrap();
     let q = standing(&model);
     let mut nao = DynamicNao::insert(&mut world, &model, dp, &q, &Isometry3::identity(), seed).unwrap();
-    let mut walker = Walker::new(&model, params(), &q).unwrap();
+    let mut walker = Walker::new(&model, walker_params, &q).unwrap();
     for _ in 0..150 {
         walker.cycle(&mut nao, &mut world, WalkCommand::default()).unwrap();
     }
@@ -242,4 +247,49 @@ fn a_fine_positioning_step_ends_at_its_goal() {
         eprintln!("walk-to {goal:?}: walked ({x:.4}, {y:.4})");
         assert!((x - goal.0).hypot(y - goal.1) < 0.01, "{goal:?}: walked ({x:.3}, {y:.3})");
     }
+}
+
+/// Standing after a walk, the legs stop squeezing each other through the floor
+/// ([`WalkerParams::relax_time`]): the feet stand where the steps put them and the engine's
+/// targets ask for its own stance, so without the relaxation the roll joints hold errors of
+/// opposite sign and their motors heat while the robot only stands. After a walk with turning
+/// and 40 s of standing, the hip rolls' errors (target − angle) are within 4 mrad and their
+/// windings cool over the last 20 s (measured −0.06 K/s, errors < 1 mrad); with the
+/// relaxation off (0) they do not (`RELAX_BREAK=1`: LHipRoll +11 mrad, +0.05 K/s). The
+/// torso does not move while the legs relax.
+#[test]
+fn standing_after_a_walk_the_legs_stop_squeezing() {
+    let model = RobotModel::nao_v33();
+    let hips = ["LHipRoll", "RHipRoll"].map(|n| model.joint(n).unwrap());
+    let off = std::env::var("RELAX_BREAK").is_ok();
+    let relax_time = if off { 0.0 } else { WalkerParams::default().relax_time };
+    let mut r = rig_with(13, WalkerParams { relax_time, ..params() });
+    for _ in 0..300 {
+        r.cycle(WalkCommand::new(1.0, 0.3, 0.2));
+    }
+    r.stop(0.0, Pose2::default());
+    let mut out = None;
+    for _ in 0..2000 {
+        out = Some(r.cycle(WalkCommand::default()));
+    }
+    let (w0, _) = r.nao.motor_heat();
+    let torso0 = r.nao.torso_pose(&r.world).unwrap();
+    for _ in 0..2000 {
+        out = Some(r.cycle(WalkCommand::default()));
+    }
+    let (w1, _) = r.nao.motor_heat();
+    let q = r.nao.joint_angles(&r.world).unwrap();
+    let targets = out.unwrap().targets;
+    let moved = (r.nao.torso_pose(&r.world).unwrap().translation.vector - torso0.translation.vector).norm();
+    for j in hips {
+        let (error, rate) = (targets[j] - q[j], (w1[j] - w0[j]) / 20.0);
+        eprintln!(
+            "{}: error {error:+.4} rad, winding {:.1} °C, {rate:+.4} K/s",
+            model.joints()[j].name,
+            w1[j]
+        );
+        assert!(error.abs() < 0.004, "{}: error {error:+.4} rad", model.joints()[j].name);
+        assert!(rate < 0.0, "{}: {rate:+.4} K/s", model.joints()[j].name);
+    }
+    assert!(moved < 0.002, "the torso moved {moved:.4} m while standing");
 }

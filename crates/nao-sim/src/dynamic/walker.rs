@@ -103,6 +103,22 @@ pub struct WalkerParams {
     pub settle: f64,
     /// Least FSR total for a measured ZMP, N (below it the robot is not on its feet).
     pub min_fsr: f64,
+    /// Standing still this long (s, no step planned or under way), the legs stop squeezing
+    /// each other through the floor: see [`WalkerParams::relax_time`]. Ours: 5 s, longer
+    /// than fine positioning's pause between two corrective steps.
+    pub relax_after: f64,
+    /// Time constant (s) of the standing legs' relaxation; 0 = none. The feet stand where
+    /// the last steps put them, friction holds them, and the engine's standing targets ask for
+    /// its own stance width: the two legs' roll joints (hip and ankle) then push against each
+    /// other through the floor — a statically indeterminate squeeze that no posture change can
+    /// relieve and that heats those motors while the robot only stands (measured, seed 3 at
+    /// `p_o`, `examples/cool_stand.rs`: the hip rolls held −0.019 / +0.015 rad of error, their
+    /// housings +0.1 K/s, 81 °C after 10 minutes). Standing still for
+    /// [`WalkerParams::relax_after`], the walker moves the rolls' *differential* targets
+    /// (left minus right, the squeeze mode; the common mode, which holds the torso's sway,
+    /// stays the engine's) towards the encoders' with this time constant; a walk takes the
+    /// offset back with it. Ours: 1 s.
+    pub relax_time: f64,
 }
 
 impl Default for WalkerParams {
@@ -115,6 +131,8 @@ impl Default for WalkerParams {
             use_zmp: true,
             settle: 1.0,
             min_fsr: 5.0,
+            relax_after: 5.0,
+            relax_time: 1.0,
         }
     }
 }
@@ -154,6 +172,11 @@ pub struct Walker {
     pending_goal: Option<Pose2>,
     /// Whether the engine stepped at the last cycle.
     walking: bool,
+    /// Cycles the robot has stood still (no step planned or under way).
+    still_cycles: u64,
+    /// The standing legs' differential roll offsets, rad, (hip, ankle): added to the left
+    /// leg's targets and taken from the right's ([`WalkerParams::relax_time`]).
+    relaxed: [f64; 2],
 }
 
 impl Walker {
@@ -172,6 +195,12 @@ impl Walker {
         }
         if !(p.min_fsr.is_finite() && p.min_fsr >= 0.0) {
             return Err(WalkerError::Param("min_fsr"));
+        }
+        if !(p.relax_after.is_finite() && p.relax_after >= 0.0) {
+            return Err(WalkerError::Param("relax_after"));
+        }
+        if !(p.relax_time.is_finite() && p.relax_time >= 0.0) {
+            return Err(WalkerError::Param("relax_time"));
         }
         if initial.len() != model.joints().len() {
             return Err(DynamicError::Length {
@@ -199,6 +228,8 @@ impl Walker {
             cycles: 0,
             pending_goal: None,
             walking: false,
+            still_cycles: 0,
+            relaxed: [0.0; 2],
         })
     }
 
@@ -279,6 +310,33 @@ impl Walker {
         Some([c.x, c.y])
     }
 
+    /// The differential roll offsets ([`WalkerParams::relax_time`]) of this cycle, applied to
+    /// the engine's 12 leg targets: while the robot has stood still for
+    /// [`WalkerParams::relax_after`] they follow the encoders' differential error, otherwise
+    /// they decay to 0 with the same time constant.
+    fn relax(&mut self, nao: &DynamicNao, legs: &mut [f64; 12], still: bool) {
+        let tau = self.params.relax_time;
+        if tau <= 0.0 {
+            return;
+        }
+        self.still_cycles = if still { self.still_cycles + 1 } else { 0 };
+        let rate = (nao_motion::walk::CYCLE_TIME / tau).min(1.0);
+        let standing = self.still_cycles as f64 * nao_motion::walk::CYCLE_TIME >= self.params.relax_after;
+        let encoders = &nao.sensors().encoders;
+        // (left, right) engine outputs of hip roll and ankle roll (WalkOutput::JOINT_NAMES)
+        for (m, (l, r)) in [(1, 7), (5, 11)].into_iter().enumerate() {
+            if standing {
+                let error_l = legs[l] + self.relaxed[m] - encoders[self.legs[l]];
+                let error_r = legs[r] - self.relaxed[m] - encoders[self.legs[r]];
+                self.relaxed[m] -= rate * 0.5 * (error_l - error_r);
+            } else {
+                self.relaxed[m] -= rate * self.relaxed[m];
+            }
+            legs[l] += self.relaxed[m];
+            legs[r] -= self.relaxed[m];
+        }
+    }
+
     /// One 10 ms cycle: sense, run the engine on `command`, set the robot's targets and step
     /// its physics (the whole `world` steps).
     pub fn cycle(
@@ -315,6 +373,7 @@ impl Walker {
                 _ => legs[7] -= c * w,
             }
         }
+        self.relax(nao, &mut legs, settled && !out.walking && command == WalkCommand::default());
         let mut targets = self.base.clone();
         for (k, &j) in self.legs.iter().enumerate() {
             targets[j] = legs[k];
