@@ -272,6 +272,8 @@ def test_move_hand_and_sensed_frames_check_their_input():
     sim.step(1.5)
     s = naopick.sensed_frames(sim)
     assert s["hand_target_reachable"] and np.asarray(s["torso_from_hand"]).shape == (4, 4)
+    # the kinematic world's one joint temperature, at its start temperature after 1.5 s standing
+    assert 25.0 < s["max_joint_temperature"] < 40.0 and s["right_hand_opening"] == pytest.approx(1.0, abs=0.05)
     tip = np.asarray(s["torso_from_hand"]) @ np.array([0.00295, -0.00305, -0.04205, 1.0])
     assert tip[:3] == pytest.approx([0.15, -0.1, 0.0], abs=0.03)
     naopick.move_hand(sim, (0.6, -0.1, 0.0))  # out of the arm's reach

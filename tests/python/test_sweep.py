@@ -202,9 +202,9 @@ def test_written_parameters_keep_an_infinite_bound_and_refuse_nan(tmp_path):
 
 
 def test_the_default_parameters_are_the_robots_file_not_the_thesiss():
-    # no params: assets/params.toml (the thesis's values but four, marked CHANGED in the file)
+    # no params: assets/params.toml (the thesis's values but five, marked CHANGED in the file)
     robot = str(naopick.params.asset("params.toml"))
     assert naopick.params_hash() == naopick.params_hash(robot) != naopick.params_hash(THESIS)
     changed = {k for k, v in naopick.params.defaults(robot).items() if naopick.params.defaults(THESIS)[k] != v}
     assert changed == {"grasp.target_offset_px", "grasp.start_xy", "grasp.raise_after_close",
-                       "hand_check.min_hand_opening"}
+                       "hand_check.min_hand_opening", "machine.max_bow_temperature"}

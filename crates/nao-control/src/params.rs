@@ -302,6 +302,31 @@ pub struct MachineParams {
     /// The cube counts as pushed away when its measured position jumps by more than this
     /// between two fine-positioning looks, m (ours: 0.10 m).
     pub pushed_jump: f64,
+    /// The hottest joint's temperature ([`SensedState::max_joint_temperature`], °C) above
+    /// which the robot does not start a bow: once fine positioning has reached `p_o` it stands
+    /// in [`StateKind::Cool`] until its joints have cooled to this, then bows. §5.7's remedy for
+    /// its fall ("The case where Nao fell should be overcome by paying attention, that the
+    /// temperature of Nao's joints is not too hot"), which its controller did not have: 0 = no
+    /// check, the thesis's (files without the key get 0).
+    ///
+    /// [`SensedState::max_joint_temperature`]: crate::robot::SensedState::max_joint_temperature
+    /// [`StateKind::Cool`]: crate::machine::StateKind::Cool
+    #[cfg_attr(feature = "std", serde(default))]
+    pub max_bow_temperature: f64,
+    /// Longest wait in [`StateKind::Cool`], s (ours: 600 s, longer than the housing's cooling
+    /// time constant, so that only a robot that cannot cool — a room hotter than the limit —
+    /// times out).
+    ///
+    /// [`StateKind::Cool`]: crate::machine::StateKind::Cool
+    #[cfg_attr(feature = "std", serde(default = "MachineParams::default_cool_timeout_s"))]
+    pub cool_timeout_s: f64,
+}
+
+impl MachineParams {
+    /// [`MachineParams::cool_timeout_s`]'s default (for parameter files without it).
+    pub fn default_cool_timeout_s() -> f64 {
+        600.0
+    }
 }
 
 /// All control parameters.
@@ -396,6 +421,8 @@ impl Default for ControlParams {
                 motion_timeout_s: 20.0,
                 search_timeout_s: 120.0,
                 pushed_jump: 0.10,
+                max_bow_temperature: 0.0,
+                cool_timeout_s: MachineParams::default_cool_timeout_s(),
             },
         }
     }

@@ -59,6 +59,10 @@ pub struct SensedState {
     /// The right hand's opening from its position sensor (`RHand`: 0 closed, 1 open). The
     /// fingers of a hand closed on a cube stop on it; a hand closed on nothing reaches 0.
     pub right_hand_opening: f64,
+    /// The hottest joint's temperature sensor, °C (NAOqi's
+    /// `Device/SubDeviceList/<joint>/Temperature/Sensor/Value`; §5.7's "maximal joint
+    /// temperature"); 0 when the robot reports none.
+    pub max_joint_temperature: f64,
 }
 
 impl SensedState {
@@ -66,7 +70,8 @@ impl SensedState {
     /// every kinematic transform the identity (the torso, camera, hand, sole and Nao frames
     /// coincide), not moving, not fallen, the last hand target reachable, the hand open. Not a
     /// physically meaningful pose (the floor passes through the camera): a robot that only serves frames
-    /// and a clock reports it, so that the machine searches and the vision runs.
+    /// and a clock reports it, so that the machine searches and the vision runs. No temperature
+    /// reading (0 °C).
     pub fn at_rest(head_yaw: f64, head_pitch: f64) -> Self {
         Self {
             head_yaw,
@@ -79,6 +84,7 @@ impl SensedState {
             fallen: false,
             last_hand_target_reachable: true,
             right_hand_opening: 1.0,
+            max_joint_temperature: 0.0,
         }
     }
 }

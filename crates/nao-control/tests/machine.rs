@@ -192,6 +192,7 @@ impl Robot for Fake {
             fallen: self.fallen,
             last_hand_target_reachable: true,
             right_hand_opening: 1.0,
+            max_joint_temperature: 0.0,
         }
     }
     fn set_head(&mut self, yaw: f64, pitch: f64) {

@@ -29,7 +29,9 @@ pub struct TrialSetup {
     pub cube: (f64, f64, String),
     /// The cube's yaw, rad (None: the simulator's `cubes.setup_yaw`).
     pub cube_yaw: Option<f64>,
-    /// Simulated-time limit, s.
+    /// Simulated-time limit, s ([`TrialSetup::random`]: 900 s, room for three attempts of a
+    /// robot that waits for its joints to cool before each bow, `machine.max_bow_temperature`;
+    /// a trial without those waits takes at most ~190 s).
     pub time_limit: f64,
     /// The seed the robot is drawn from ([`crate::world::variation`]): `seed` for a trial on
     /// its own, the session's first trial's seed for the trials of one session of §5.7's
@@ -70,7 +72,7 @@ impl TrialSetup {
             robot_pose,
             cube,
             cube_yaw,
-            time_limit: 400.0,
+            time_limit: 900.0,
             robot_seed: seed,
             start_temperatures: None,
             rest_before_s: 0.0,

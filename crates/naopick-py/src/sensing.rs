@@ -19,7 +19,8 @@ fn matrix<'py>(py: Python<'py>, m: nalgebra::Matrix4<f64>) -> PyResult<Bound<'py
 /// robot's offsets and noise, through the model), as (4, 4) poses: `torso_from_hand`
 /// (r_gripper), `torso_from_bottom_camera`, `torso_from_right_leg` (r_sole), `nao_from_torso`;
 /// and `head` (yaw, pitch), `moving`, `fallen`, `hand_target_reachable` (the last
-/// `move_hand` target).
+/// `move_hand` target), `right_hand_opening` (RHand, 0 closed, 1 open) and
+/// `max_joint_temperature` (°C, the hottest joint's temperature sensor).
 #[pyfunction]
 pub fn sensed_frames<'py>(py: Python<'py>, sim: PyRef<'py, PySimulation>) -> PyResult<Bound<'py, PyDict>> {
     let s = sim.world.sensed();
@@ -32,6 +33,8 @@ pub fn sensed_frames<'py>(py: Python<'py>, sim: PyRef<'py, PySimulation>) -> PyR
     d.set_item("moving", s.moving)?;
     d.set_item("fallen", s.fallen)?;
     d.set_item("hand_target_reachable", s.last_hand_target_reachable)?;
+    d.set_item("right_hand_opening", s.right_hand_opening)?;
+    d.set_item("max_joint_temperature", s.max_joint_temperature)?;
     Ok(d)
 }
 

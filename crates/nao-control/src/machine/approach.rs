@@ -262,7 +262,7 @@ impl FineState {
         let e = [obj[0] - f.target[0], obj[1] - f.target[1]];
         let n = libm::hypot(e[0], e[1]);
         if n <= f.tolerance {
-            return Some(State::BowDown.into());
+            return Some(core.bow_when_cool(sensed).into());
         }
         if self.iterations >= f.max_iterations {
             return Some(State::Failed(FailureReason::FinePositionFailed).into());
@@ -274,6 +274,30 @@ impl FineState {
         core.start_motion(now);
         None
     }
+}
+
+impl Core {
+    /// At `p_o`: bow, or stand in Cool first while the hottest joint is above
+    /// `machine.max_bow_temperature` (0: never).
+    fn bow_when_cool(&self, sensed: &SensedState) -> State {
+        if too_hot_to_bow(self.params.machine.max_bow_temperature, sensed) {
+            State::Cool
+        } else {
+            State::BowDown
+        }
+    }
+}
+
+/// True when the check is on (`limit` > 0) and the hottest joint is above `limit`, °C.
+fn too_hot_to_bow(limit: f64, sensed: &SensedState) -> bool {
+    limit > 0.0 && sensed.max_joint_temperature > limit
+}
+
+/// Cool (§5.7's remedy for its fall): stand still at `p_o` until the hottest joint has cooled
+/// to `machine.max_bow_temperature`, then bow. Standing, the arms hang without load, so the
+/// support arm that carries the bow cools towards the room.
+pub(super) fn cool(core: &mut Core, ctx: &CycleInputs) -> Option<Next> {
+    (!too_hot_to_bow(core.params.machine.max_bow_temperature, &ctx.sensed)).then(|| State::BowDown.into())
 }
 
 #[cfg(test)]
@@ -499,5 +523,46 @@ mod tests {
             "{:?}",
             out.events
         );
+    }
+
+    /// §5.7's remedy for its fall: at `p_o`, a robot whose hottest joint reads above
+    /// `machine.max_bow_temperature` stands in Cool — no command, no vision — until it has
+    /// cooled to it, then bows; with the check off (0, the thesis's controller) or a robot
+    /// cool enough it bows at once; one that does not cool within `machine.cool_timeout_s`
+    /// fails on Cool's time bound.
+    #[test]
+    fn a_hot_robot_cools_before_it_bows() {
+        let at_p_o = |limit: f64, temperature: f64| {
+            let mut m = machine_in(State::FinePosition(FineState::new()), 0.0);
+            m.core.params.fine.tolerance = 10.0; // the first look is at p_o
+            m.core.params.machine.max_bow_temperature = limit;
+            let mut sensed = standing(0.0, 0.5);
+            sensed.max_joint_temperature = temperature;
+            let blob = blob_at(160.0, 80.0, 900);
+            let out = step_with_laws(&mut m, inputs(0.5, sensed, 1, Vision::Tracked(Some(blob))));
+            (m, out.transition.map(|t| t.to))
+        };
+        assert_eq!(at_p_o(0.0, 95.0).1, Some(StateKind::BowDown), "no check: the thesis's");
+        assert_eq!(at_p_o(65.0, 65.0).1, Some(StateKind::BowDown), "at the limit");
+        let (mut m, to) = at_p_o(65.0, 70.0);
+        assert_eq!(to, Some(StateKind::Cool));
+        let mut sensed = standing(0.0, 0.5);
+        for (i, temperature) in [70.0, 68.0, 65.5].into_iter().enumerate() {
+            sensed.max_joint_temperature = temperature;
+            let t = 1.0 + i as f64;
+            let frame = Some(FrameInfo { timestamp: t, sequence: 2 + i as u64 });
+            assert_eq!(m.vision_request(t, &sensed, frame.as_ref()), VisionRequest::None);
+            let out = m.step(&inputs(t, sensed, 2 + i as u64, Vision::None));
+            assert!(out.commands.is_empty() && out.transition.is_none(), "{temperature} °C: {out:?}");
+        }
+        sensed.max_joint_temperature = 64.9;
+        let out = m.step(&inputs(5.0, sensed, 9, Vision::None));
+        assert_eq!(out.transition.map(|t| t.to), Some(StateKind::BowDown));
+        // a robot that does not cool: Cool's time bound
+        let (mut m, _) = at_p_o(65.0, 70.0);
+        sensed.max_joint_temperature = 70.0;
+        let late = 0.5 + m.params().machine.cool_timeout_s + 0.1;
+        let out = m.step(&inputs(late, sensed, 3, Vision::None));
+        assert_eq!(out.transition.map(|t| t.to), Some(StateKind::Failed(FailureReason::Timeout("Cool"))));
     }
 }

@@ -1,9 +1,10 @@
 //! The pick-up state machine of §5 (Fig. 5.1) itself: its [`State`]s with their data, the one
 //! entry function every transition goes through, the time bounds and the dispatch of a step.
 //!
-//! Search → Specify → Walk → FinePosition → BowDown → Grasp → SitUp → Check → (StandUp →
-//! FinePosition …) → Done | Failed(reason); a walk that loses the cube searches again
-//! (Walk → Search, at most `machine.walk_searches` times).
+//! Search → Specify → Walk → FinePosition → (Cool →) BowDown → Grasp → SitUp → Check →
+//! (StandUp → FinePosition …) → Done | Failed(reason); a walk that loses the cube searches
+//! again (Walk → Search, at most `machine.walk_searches` times); a robot too hot to bow
+//! (`machine.max_bow_temperature`) stands in Cool first.
 //!
 //! Every state has a time bound, so the machine can never hang. A cycle is a pure step,
 //! [`PickUp::step`], from one [`CycleInputs`] (time, sensed state, frame, vision result) to
@@ -12,7 +13,7 @@
 //! the inputs from a [`Robot`](crate::robot::Robot) and applies the commands.
 //!
 //! The states live in one file per stage: [`search`] (Search, Specify), [`approach`] (Walk,
-//! FinePosition), [`grasp`] (BowDown, Grasp), [`check`] (SitUp, Check, StandUp); the cycle's
+//! FinePosition, Cool), [`grasp`] (BowDown, Grasp), [`check`] (SitUp, Check, StandUp); the cycle's
 //! types in [`context`], the state types ([`State`], [`StateKind`], [`Transition`],
 //! [`FailureReason`]) in `states`, the robot adapter in `adapter`, the tests in `tests`.
 
@@ -150,6 +151,7 @@ impl Core {
             StateKind::Search => m.search_timeout_s,
             StateKind::Walk => m.walk_timeout_s + 1.0,
             StateKind::FinePosition => 8.0 * (self.params.fine.max_iterations as f64 + 1.0),
+            StateKind::Cool => m.cool_timeout_s,
             StateKind::Grasp => (g.max_steps as f64 + 4.0) * g.period_s + 6.0 * m.motion_timeout_s,
             _ => m.motion_timeout_s,
         }
@@ -352,6 +354,7 @@ impl PickUp {
             State::Specify(s) => search::specify(*s, core, ctx, out),
             State::Walk(w) => w.step(core, ctx, out),
             State::FinePosition(f) => f.step(core, ctx, out),
+            State::Cool => approach::cool(core, ctx),
             State::BowDown => grasp::bow_down(core, ctx, out),
             State::Grasp(g) => g.step(core, ctx, out),
             State::SitUp => check::sit_up(core, ctx, out),

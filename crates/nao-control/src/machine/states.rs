@@ -50,6 +50,9 @@ pub enum StateKind {
     Walk,
     /// Stepping to `p_o` (§5.3).
     FinePosition,
+    /// Standing at `p_o` until the joints have cooled enough to bow (§5.7's remedy for its
+    /// fall; `machine.max_bow_temperature`).
+    Cool,
     /// Bowing down (§5.4).
     BowDown,
     /// Visual servoing and closing the hand (§5.5).
@@ -74,6 +77,7 @@ impl StateKind {
             StateKind::Specify => "Specify",
             StateKind::Walk => "Walk",
             StateKind::FinePosition => "FinePosition",
+            StateKind::Cool => "Cool",
             StateKind::BowDown => "BowDown",
             StateKind::Grasp => "Grasp",
             StateKind::SitUp => "SitUp",
@@ -111,6 +115,8 @@ pub enum State {
     Walk(WalkState),
     /// Stepping to `p_o` (§5.3).
     FinePosition(FineState),
+    /// Standing at `p_o` until the joints have cooled enough to bow (§5.7).
+    Cool,
     /// Bowing down (§5.4).
     BowDown,
     /// Visual servoing and closing the hand (§5.5).
@@ -135,6 +141,7 @@ impl State {
             State::Specify(_) => StateKind::Specify,
             State::Walk(_) => StateKind::Walk,
             State::FinePosition(_) => StateKind::FinePosition,
+            State::Cool => StateKind::Cool,
             State::BowDown => StateKind::BowDown,
             State::Grasp(_) => StateKind::Grasp,
             State::SitUp => StateKind::SitUp,

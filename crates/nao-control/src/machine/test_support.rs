@@ -56,6 +56,7 @@ fn sensed(yaw: f64, pitch: f64, nao_from_torso: Isometry<Torso, Nao>, hand: [f64
         fallen: false,
         last_hand_target_reachable: true,
         right_hand_opening: 1.0,
+        max_joint_temperature: 0.0,
     }
 }
 

@@ -160,12 +160,12 @@ mod asset_tests {
         assert_eq!(loaded, ControlParams::default());
     }
 
-    /// `assets/params.toml`, the robot's file, is the thesis's but the four keys it documents
+    /// `assets/params.toml`, the robot's file, is the thesis's but the five keys it documents
     /// as CHANGED, and [`ControlParams::robot`] is that file.
     #[test]
-    fn the_robots_file_is_the_thesis_file_but_four_keys() {
+    fn the_robots_file_is_the_thesis_file_but_five_keys() {
         let text = std::fs::read_to_string(asset("params.toml")).unwrap();
-        assert_eq!(text.matches("# CHANGED").count(), 4);
+        assert_eq!(text.matches("# CHANGED").count(), 5);
         let robot = ControlParams::load(&asset("params.toml")).unwrap();
         assert_eq!(ControlParams::robot().unwrap(), robot);
         let mut expected = ControlParams::default();
@@ -173,6 +173,7 @@ mod asset_tests {
         expected.grasp.start_xy = [0.335, -0.05];
         expected.grasp.raise_after_close = 0.05;
         expected.hand_check.min_hand_opening = 0.05;
+        expected.machine.max_bow_temperature = 65.0;
         assert_eq!(robot, expected);
     }
 }

@@ -128,9 +128,15 @@ impl ControlParams {
             (m.motion_timeout_s, "machine.motion_timeout_s"),
             (m.search_timeout_s, "machine.search_timeout_s"),
             (m.pushed_jump, "machine.pushed_jump"),
+            (m.cool_timeout_s, "machine.cool_timeout_s"),
         ] {
             check(v.is_finite() && v > 0.0, name, "must be a positive number")?;
         }
+        check(
+            m.max_bow_temperature.is_finite() && m.max_bow_temperature >= 0.0,
+            "machine.max_bow_temperature",
+            "must be a temperature >= 0 °C (0: no check)",
+        )?;
         Ok(())
     }
 }
