@@ -1,0 +1,297 @@
+//! Per grasp attempt, where the hand closes relative to the cube (issue 12, "hand is empty"):
+//! replays trials of a `naopick experiment` run from its `trials.jsonl` as
+//! `session_trial.rs` does (trial I from trial I−1's recorded end temperatures) and prints one
+//! line per attempt that reached the bow:
+//! - `fp`: where fine positioning left the robot: the cube's centre in the Nao frame minus p_o
+//!   (mm) and the cube's yaw relative to the robot's heading (deg, folded to [−45°, 45°));
+//! - `bow`: how far the bow moved the cube (mm, in the floor plane);
+//! - `servo`: the steps and the final ‖e‖ (px) of the IBVS run, the commanded thumb position
+//!   (the right sole's x, y, mm) and L̂⁻¹ as estimated;
+//! - `close`: at the close command, the cube's centre in `r_gripper` (mm), its yaw relative to
+//!   the fingers' direction on the floor (deg, folded), the hand's z·up, how far the grasp moved
+//!   the cube before the close (mm);
+//! - `grip`: 1 s after the close, the contacts (wrist/thumb, fingers, a fixed body) and the
+//!   fingers' squeeze; `held`: held when the sit-up ended; the hottest motor at the close.
+//!
+//! `grasp_attempts <trials.jsonl> <params.toml> <sim.toml> TRIAL...`
+use nalgebra::{Point3, Vector3};
+use nao_control::{ControlParams, PickUp, StateKind, Transition};
+use nao_sim::dynamic::motion::P_O;
+use nao_sim::protocol::Protocol;
+use nao_sim::trial::{run_trial_in, world_of, Observer, RobotKind};
+use nao_sim::world::{SimParams, Temperatures, World};
+
+/// An angle folded to [−45°, 45°) (a cube looks the same every quarter turn), deg.
+fn fold(a: f64) -> f64 {
+    let q = std::f64::consts::FRAC_PI_2;
+    (a + q / 2.0).rem_euclid(q).to_degrees() - 45.0
+}
+
+/// The yaw of a frame's x axis on the floor, rad.
+fn yaw_of(r: &nalgebra::UnitQuaternion<f64>) -> f64 {
+    let x = r * Vector3::x();
+    x.y.atan2(x.x)
+}
+
+#[derive(Default)]
+struct Attempt {
+    n: u32,
+    fp: Option<(f64, f64, f64)>,
+    estimate: Option<String>,
+    bow_start: Option<Vector3<f64>>,
+    bow_moved: f64,
+    grasp_start: Option<Vector3<f64>>,
+    servo: Option<(u32, f64, [f64; 2])>,
+    close: Option<String>,
+    close_t: f64,
+    grip: String,
+    /// the cube's travel since the grasp began at each change of the grasp's step, mm
+    phases: Vec<(String, f64)>,
+    /// the first links that touched the cube after the grasp began, with the step
+    touched: Option<String>,
+    /// after the close: each change of the truth's held cube (time after the close, state,
+    /// the cube's centre in `r_gripper` and the fingers' squeeze then)
+    held_log: Vec<String>,
+    was_held: bool,
+    held: Option<bool>,
+    end: String,
+}
+
+#[derive(Default)]
+struct Trace {
+    attempts: Vec<Attempt>,
+    cur: Attempt,
+    l_inv: String,
+    /// fine positioning's last look: the cube in the Nao frame as the controller measured it
+    estimate: Option<[f64; 2]>,
+    seen: usize,
+}
+
+/// The grasp's step, by name.
+fn step_name(m: &PickUp) -> String {
+    match m.current() {
+        nao_control::machine::State::Grasp(g) => match g.phase() {
+            nao_control::machine::GraspPhase::Target { .. } => "Target".into(),
+            nao_control::machine::GraspPhase::Servoing { step, .. } => {
+                let d = format!("{step:?}");
+                d.split([' ', '{', '(']).next().unwrap_or("").to_string()
+            }
+        },
+        _ => m.state().name().to_string(),
+    }
+}
+
+impl Trace {
+    fn flush(&mut self, end: String) {
+        if self.cur.fp.is_some() || self.cur.close.is_some() {
+            let mut a = std::mem::take(&mut self.cur);
+            a.end = end;
+            self.attempts.push(a);
+        }
+    }
+}
+
+impl Trace {
+    /// The close: where the cube is in the hand.
+    fn close(&mut self, w: &World, cube: Vector3<f64>) {
+        let hand = w.frame_in_room("r_gripper").unwrap_or_else(nalgebra::Isometry3::identity);
+        let in_hand = (hand.inverse() * Point3::from(cube)).coords * 1e3;
+        let cy = w.cube_pose(0).map(|p| yaw_of(&p.rotation)).unwrap_or_default();
+        let up = (hand.rotation * Vector3::z()).z;
+        let moved = self.cur.grasp_start.map_or(f64::NAN, |s| (cube - s).xy().norm() * 1e3);
+        self.cur.close = Some(format!(
+            "({:4.0}, {:4.0}, {:4.0}) mm yaw {:5.1}° z·up {:.2} moved {:3.0} mm {:.0} °C",
+            in_hand.x,
+            in_hand.y,
+            in_hand.z,
+            fold(cy - yaw_of(&hand.rotation)),
+            up,
+            moved,
+            w.temperatures().max()
+        ));
+        self.cur.close_t = w.time();
+    }
+}
+
+impl Observer for Trace {
+    fn cycle(&mut self, w: &World, m: &PickUp, t: Option<&Transition>) {
+        let cube = w.cube_position(0).unwrap_or_default();
+        if m.state() == StateKind::Grasp {
+            if let Some(s) = m.servo() {
+                self.cur.servo = Some((s.steps, s.last_error, s.position));
+            }
+            let name = step_name(m);
+            if self.cur.phases.last().map(|p| &p.0) != Some(&name) {
+                let moved = self.cur.grasp_start.map_or(f64::NAN, |s| (cube - s).xy().norm() * 1e3);
+                self.cur.phases.push((name.clone(), moved));
+                if name == "Raise" {
+                    // the hand has just been told to close
+                    self.close(w, cube);
+                }
+            }
+            let events = w.events();
+            for e in &events[self.seen.min(events.len())..] {
+                if let nao_sim::world::SimEvent::Contact { cube: 0, links, .. } = e {
+                    if self.cur.touched.is_none() && !links.is_empty() {
+                        self.cur.touched = Some(format!("{name}:{}", links.join("+")));
+                    }
+                }
+            }
+        }
+        self.seen = w.events().len();
+        if let Some(e) = m.events().iter().find_map(|e| match e {
+            nao_control::Event::InteractionInverse { l_inv, estimated, .. } => Some((*l_inv, *estimated)),
+            _ => None,
+        }) {
+            let (l, est) = e;
+            self.l_inv = format!(
+                "[{:.4} {:.4}; {:.4} {:.4}]{}",
+                l[0][0] * 1e3,
+                l[0][1] * 1e3,
+                l[1][0] * 1e3,
+                l[1][1] * 1e3,
+                if est { "" } else { " (file)" }
+            );
+        }
+        if self.cur.close.is_some() && self.cur.grip.is_empty() && w.time() - self.cur.close_t >= 1.0 {
+            let g = w.cube_grip(0).unwrap_or_default();
+            let in_hand = w
+                .frame_in_room("r_gripper")
+                .map(|h| (h.inverse() * Point3::from(cube)).coords * 1e3)
+                .unwrap_or_default();
+            self.cur.grip = format!(
+                "w{} f{} s{} {:.1} N at ({:.0}, {:.0}, {:.0})",
+                u8::from(g.wrist),
+                u8::from(g.fingers),
+                u8::from(g.supported),
+                g.squeeze,
+                in_hand.x,
+                in_hand.y,
+                in_hand.z
+            );
+        }
+        if self.cur.close.is_some() {
+            let now = w.held_cube() == Some(0);
+            if now != self.cur.was_held {
+                self.cur.was_held = now;
+                let in_hand = w
+                    .frame_in_room("r_gripper")
+                    .map(|h| (h.inverse() * Point3::from(cube)).coords * 1e3)
+                    .unwrap_or_default();
+                let g = w.cube_grip(0).unwrap_or_default();
+                self.cur.held_log.push(format!(
+                    "{}@{:.2}s {}/{} ({:.0},{:.0},{:.0}) {:.1}N s{}",
+                    if now { "held" } else { "lost" },
+                    w.time() - self.cur.close_t,
+                    m.state().name(),
+                    step_name(m),
+                    in_hand.x,
+                    in_hand.y,
+                    in_hand.z,
+                    g.squeeze,
+                    u8::from(g.supported)
+                ));
+            }
+        }
+        if let nao_control::machine::State::FinePosition(f) = m.current() {
+            self.estimate = f.last_object();
+        }
+        let Some(t) = t else { return };
+        if t.from == StateKind::FinePosition {
+            let [x, y, th] = w.robot_pose();
+            let d = cube.xy() - nalgebra::Vector2::new(x, y);
+            let (c, s) = (th.cos(), th.sin());
+            let (tx, ty) = (c * d.x + s * d.y, -s * d.x + c * d.y);
+            if let Some([ex, ey]) = self.estimate {
+                self.cur.estimate =
+                    Some(format!("est−truth ({:.0}, {:.0}) mm", (ex - tx) * 1e3, (ey - ty) * 1e3));
+            }
+        }
+        match (t.from, t.to) {
+            (_, StateKind::BowDown) => {
+                let [x, y, th] = w.robot_pose();
+                let d = cube.xy() - nalgebra::Vector2::new(x, y);
+                let (c, s) = (th.cos(), th.sin());
+                let nao = nalgebra::Vector2::new(c * d.x + s * d.y, -s * d.x + c * d.y);
+                let cy = w.cube_pose(0).map(|p| yaw_of(&p.rotation)).unwrap_or_default();
+                self.cur.n = t.attempt;
+                self.cur.fp = Some(((nao.x - P_O[0]) * 1e3, (nao.y - P_O[1]) * 1e3, fold(cy - th)));
+                self.cur.bow_start = Some(cube);
+            }
+            (StateKind::BowDown, StateKind::Grasp) => {
+                self.cur.bow_moved = self.cur.bow_start.map_or(f64::NAN, |s| (cube - s).xy().norm() * 1e3);
+                self.cur.grasp_start = Some(cube);
+            }
+            (StateKind::Grasp, StateKind::SitUp) => {
+                if self.cur.close.is_none() {
+                    self.close(w, cube)
+                }
+            }
+            (StateKind::SitUp, to) => {
+                self.cur.held = Some(w.held_cube() == Some(0));
+                self.flush(format!("{to:?}"));
+            }
+            (StateKind::Grasp, to) | (StateKind::BowDown, to) => self.flush(format!("{to:?} (no close)")),
+            _ => {}
+        }
+    }
+}
+
+fn main() {
+    let a: Vec<String> = std::env::args().collect();
+    if a.len() < 5 {
+        eprintln!("grasp_attempts <trials.jsonl> <params.toml> <sim.toml> TRIAL...");
+        std::process::exit(2);
+    }
+    let params = ControlParams::load(std::path::Path::new(&a[2])).expect("control parameters");
+    let sim = SimParams::load(std::path::Path::new(&a[3])).expect("simulator parameters");
+    let lines: Vec<serde_json::Value> = std::fs::read_to_string(&a[1])
+        .expect("trials.jsonl")
+        .lines()
+        .map(|l| serde_json::from_str(l).expect("a trial record"))
+        .collect();
+    let seed_of = |v: &serde_json::Value| v["seed"].as_u64().unwrap_or(0);
+    for trial in a[4..].iter().filter_map(|s| s.parse::<usize>().ok()) {
+        let Some(this) = lines.iter().find(|v| v["trial"].as_u64() == Some(trial as u64)) else { continue };
+        let experiment = (seed_of(this) - trial as u64) / 1_000_003;
+        let previous =
+            (trial as u64).checked_sub(1).and_then(|p| lines.iter().find(|v| v["trial"].as_u64() == Some(p)));
+        let temps =
+            previous.and_then(|v| serde_json::from_value::<Temperatures>(v["end_temperatures"].clone()).ok());
+        let setup = Protocol::default().setup(experiment, trial, RobotKind::Nominal, temps.as_ref());
+        assert_eq!(setup.seed, seed_of(this));
+        let mut w = world_of(&setup, &sim).expect("world");
+        let mut tr = Trace { seen: w.events().len(), ..Trace::default() };
+        let r = run_trial_in(&mut w, &params, Some(&mut tr), setup.time_limit);
+        tr.flush("end".into());
+        println!(
+            "== {experiment} trial {trial}: {} attempts {} {:?} (recorded {} {} {}) L̂⁻¹ {}",
+            r.success,
+            r.attempts,
+            r.failure_reason.map(|f| f.name()),
+            this["success"],
+            this["attempts"],
+            this["failure_reason"],
+            tr.l_inv
+        );
+        for at in &tr.attempts {
+            let (fx, fy, fyaw) = at.fp.unwrap_or((f64::NAN, f64::NAN, f64::NAN));
+            let (st, err, pos) = at.servo.unwrap_or((0, f64::NAN, [f64::NAN; 2]));
+            println!(
+                "{experiment} {trial} a{} fp ({fx:4.0}, {fy:4.0}) mm yaw {fyaw:5.1}° | bow {:3.0} mm | servo {st:2} steps e {err:5.1} px at ({:.0}, {:.0}) | close {} | grip {} | held {:?} -> {} | travel {} | first touch {} | {} | {}",
+                at.n,
+                at.bow_moved,
+                pos[0] * 1e3,
+                pos[1] * 1e3,
+                at.close.as_deref().unwrap_or("-"),
+                at.grip,
+                at.held,
+                at.end,
+                at.phases.iter().map(|(n, d)| format!("{n} {d:.0}")).collect::<Vec<_>>().join(", "),
+                at.touched.as_deref().unwrap_or("-"),
+                at.held_log.join(" "),
+                at.estimate.as_deref().unwrap_or("-")
+            );
+        }
+    }
+}
