@@ -37,7 +37,6 @@ fn yaw_of(r: &nalgebra::UnitQuaternion<f64>) -> f64 {
 struct Attempt {
     n: u32,
     fp: Option<(f64, f64, f64)>,
-    estimate: Option<String>,
     bow_start: Option<Vector3<f64>>,
     bow_moved: f64,
     grasp_start: Option<Vector3<f64>>,
@@ -62,8 +61,6 @@ struct Trace {
     attempts: Vec<Attempt>,
     cur: Attempt,
     l_inv: String,
-    /// fine positioning's last look: the cube in the Nao frame as the controller measured it
-    estimate: Option<[f64; 2]>,
     seen: usize,
 }
 
@@ -193,20 +190,7 @@ impl Observer for Trace {
                 ));
             }
         }
-        if let nao_control::machine::State::FinePosition(f) = m.current() {
-            self.estimate = f.last_object();
-        }
         let Some(t) = t else { return };
-        if t.from == StateKind::FinePosition {
-            let [x, y, th] = w.robot_pose();
-            let d = cube.xy() - nalgebra::Vector2::new(x, y);
-            let (c, s) = (th.cos(), th.sin());
-            let (tx, ty) = (c * d.x + s * d.y, -s * d.x + c * d.y);
-            if let Some([ex, ey]) = self.estimate {
-                self.cur.estimate =
-                    Some(format!("est−truth ({:.0}, {:.0}) mm", (ex - tx) * 1e3, (ey - ty) * 1e3));
-            }
-        }
         match (t.from, t.to) {
             (_, StateKind::BowDown) => {
                 let [x, y, th] = w.robot_pose();
@@ -222,11 +206,8 @@ impl Observer for Trace {
                 self.cur.bow_moved = self.cur.bow_start.map_or(f64::NAN, |s| (cube - s).xy().norm() * 1e3);
                 self.cur.grasp_start = Some(cube);
             }
-            (StateKind::Grasp, StateKind::SitUp) => {
-                if self.cur.close.is_none() {
-                    self.close(w, cube)
-                }
-            }
+            (StateKind::Grasp, StateKind::SitUp) if self.cur.close.is_none() => self.close(w, cube),
+            (StateKind::Grasp, StateKind::SitUp) => {}
             (StateKind::SitUp, to) => {
                 self.cur.held = Some(w.held_cube() == Some(0));
                 self.flush(format!("{to:?}"));
@@ -278,7 +259,7 @@ fn main() {
             let (fx, fy, fyaw) = at.fp.unwrap_or((f64::NAN, f64::NAN, f64::NAN));
             let (st, err, pos) = at.servo.unwrap_or((0, f64::NAN, [f64::NAN; 2]));
             println!(
-                "{experiment} {trial} a{} fp ({fx:4.0}, {fy:4.0}) mm yaw {fyaw:5.1}° | bow {:3.0} mm | servo {st:2} steps e {err:5.1} px at ({:.0}, {:.0}) | close {} | grip {} | held {:?} -> {} | travel {} | first touch {} | {} | {}",
+                "{experiment} {trial} a{} fp ({fx:4.0}, {fy:4.0}) mm yaw {fyaw:5.1}° | bow {:3.0} mm | servo {st:2} steps e {err:5.1} px at ({:.0}, {:.0}) | close {} | grip {} | held {:?} -> {} | travel {} | first touch {} | {}",
                 at.n,
                 at.bow_moved,
                 pos[0] * 1e3,
@@ -289,8 +270,7 @@ fn main() {
                 at.end,
                 at.phases.iter().map(|(n, d)| format!("{n} {d:.0}")).collect::<Vec<_>>().join(", "),
                 at.touched.as_deref().unwrap_or("-"),
-                at.held_log.join(" "),
-                at.estimate.as_deref().unwrap_or("-")
+                at.held_log.join(" ")
             );
         }
     }
