@@ -14,6 +14,22 @@
 //!   fingers' squeeze; `held`: held when the sit-up ended; the hottest motor at the close.
 //!
 //! `grasp_attempts <trials.jsonl> <params.toml> <sim.toml> TRIAL...`
+//!
+//! Measured (session 19, main 400a041, /tmp/lead19/exp{7171,8080,6061,4242}: the 20 trials ending
+//! "hand is empty" or "false positive" and 18 successful ones, 79 attempts; every replay reproduced
+//! its recorded outcome): the servo converges in every attempt (6-12 steps, ‖e‖ 0.6-5.0 px); fine
+//! positioning leaves the cube 4-49 mm short of p_o; the bow moves it ≤ 2 mm (76 of 79); the hand
+//! first touches the cube during the exploration moves in 72 of 79 attempts (5 more in the servo)
+//! and drags it 2-87 mm before the close. What separates holds from misses is where the drag leaves
+//! the cube across the hand: its centre's y in `r_gripper` at the close, median −0.5 mm in the 16
+//! first attempts that held, +9.5 mm in the 12 that caught it (6.5-11.4 N) and lost it 0.4-3.6 s
+//! later as it slid out along +y, +14.5 mm in the 10 that never caught it; with it the drag (17.5 /
+//! 25.5 / 30 mm) and the hand's z·up (0.42 / 0.35 / 0.32). Not separating: the servo's steps or
+//! error, the cube's yaw (to the robot or to the fingers), the hottest motor (64-68 °C in every
+//! class, after Cool), and, among first attempts, the fine positioning's shortfall (−14 / −16.5 /
+//! −13.5 mm). Retries stop 7 mm nearer (median −22 against −15 mm) and drag the cube further
+//! (median 36 mm in the retries that miss). Tried, not kept: `[fine] target` 17 mm further out (the
+//! cube at p_o by the truth), seeds 1-20 single trials: 14/20 against 17/20.
 use nalgebra::{Point3, Vector3};
 use nao_control::{ControlParams, PickUp, StateKind, Transition};
 use nao_sim::dynamic::motion::P_O;
