@@ -25,8 +25,8 @@
 //! first attempts that held, +9.5 mm in the 12 that caught it (6.5-11.4 N) and lost it 0.4-3.6 s
 //! later as it slid out along +y, +14.5 mm in the 10 that never caught it; with it the drag (17.5 /
 //! 25.5 / 30 mm) and the hand's z·up (0.42 / 0.35 / 0.32). Not separating: the servo's steps or
-//! error, the cube's yaw (to the robot or to the fingers), the hottest motor (64-68 °C in every
-//! class, after Cool), and, among first attempts, the fine positioning's shortfall (−14 / −16.5 /
+//! error, the cube's yaw (to the robot or to the fingers), the hottest motor (38-68 °C in every
+//! class), and, among first attempts, the fine positioning's shortfall (−14 / −16.5 /
 //! −13.5 mm). Retries stop 7 mm nearer (median −22 against −15 mm) and drag the cube further
 //! (median 36 mm in the retries that miss). Tried, not kept: `[fine] target` 17 mm further out (the
 //! cube at p_o by the truth), seeds 1-20 single trials: 14/20 against 17/20.
