@@ -30,12 +30,13 @@
 //! −13.5 mm). Retries stop 7 mm nearer (median −22 against −15 mm) and drag the cube further
 //! (median 36 mm in the retries that miss). Tried, not kept: `[fine] target` 17 mm further out (the
 //! cube at p_o by the truth), seeds 1-20 single trials: 14/20 against 17/20.
+mod common;
+
 use nalgebra::{Point3, Vector3};
 use nao_control::{ControlParams, PickUp, StateKind, Transition};
 use nao_sim::dynamic::motion::P_O;
-use nao_sim::protocol::Protocol;
-use nao_sim::trial::{run_trial_in, world_of, Observer, RobotKind};
-use nao_sim::world::{SimParams, Temperatures, World};
+use nao_sim::trial::{run_trial_in, world_of, Observer};
+use nao_sim::world::{SimParams, World};
 
 /// An angle folded to [−45°, 45°) (a cube looks the same every quarter turn), deg.
 fn fold(a: f64) -> f64 {
@@ -242,21 +243,11 @@ fn main() {
     }
     let params = ControlParams::load(std::path::Path::new(&a[2])).expect("control parameters");
     let sim = SimParams::load(std::path::Path::new(&a[3])).expect("simulator parameters");
-    let lines: Vec<serde_json::Value> = std::fs::read_to_string(&a[1])
-        .expect("trials.jsonl")
-        .lines()
-        .map(|l| serde_json::from_str(l).expect("a trial record"))
-        .collect();
-    let seed_of = |v: &serde_json::Value| v["seed"].as_u64().unwrap_or(0);
+    let records = common::replay::read_trials(&a[1]);
     for trial in a[4..].iter().filter_map(|s| s.parse::<usize>().ok()) {
-        let Some(this) = lines.iter().find(|v| v["trial"].as_u64() == Some(trial as u64)) else { continue };
-        let experiment = (seed_of(this) - trial as u64) / 1_000_003;
-        let previous =
-            (trial as u64).checked_sub(1).and_then(|p| lines.iter().find(|v| v["trial"].as_u64() == Some(p)));
-        let temps =
-            previous.and_then(|v| serde_json::from_value::<Temperatures>(v["end_temperatures"].clone()).ok());
-        let setup = Protocol::default().setup(experiment, trial, RobotKind::Nominal, temps.as_ref());
-        assert_eq!(setup.seed, seed_of(this));
+        let Some((this, experiment, setup)) = common::replay::session_setup(&records, trial) else {
+            continue;
+        };
         let mut w = world_of(&setup, &sim).expect("world");
         let mut tr = Trace { seen: w.events().len(), ..Trace::default() };
         let r = run_trial_in(&mut w, &params, Some(&mut tr), setup.time_limit);

@@ -5,11 +5,12 @@
 //! fall — the state, the time into it, and the five hottest motors with their derating.
 //!
 //! `session_trial <trials.jsonl> <trial index> <params.toml> <sim.toml>`
+mod common;
+
 use nalgebra::Vector3;
 use nao_control::{ControlParams, PickUp, Transition};
-use nao_sim::protocol::Protocol;
-use nao_sim::trial::{run_trial_in, world_of, Observer, RobotKind};
-use nao_sim::world::{SimParams, Temperatures, World};
+use nao_sim::trial::{run_trial_in, world_of, Observer};
+use nao_sim::world::{SimParams, World};
 
 struct Replay {
     entered: f64,
@@ -68,19 +69,9 @@ fn main() {
     };
     let params = a.get(3).map(|p| ControlParams::load(std::path::Path::new(p)).unwrap()).unwrap_or_default();
     let sim = a.get(4).map(|p| SimParams::load(std::path::Path::new(p)).unwrap()).unwrap_or_default();
-    let lines: Vec<serde_json::Value> =
-        std::fs::read_to_string(jsonl).unwrap().lines().map(|l| serde_json::from_str(l).unwrap()).collect();
-    let seed_of = |v: &serde_json::Value| v["seed"].as_u64().unwrap();
-    let this = lines.iter().find(|v| v["trial"].as_u64() == Some(trial as u64)).expect("trial in the file");
-    // the experiment's seed, from trial_seed(seed, i) = seed·1 000 003 + i
-    let experiment = (seed_of(this) - trial as u64) / 1_000_003;
-    let previous =
-        (trial as u64).checked_sub(1).and_then(|p| lines.iter().find(|v| v["trial"].as_u64() == Some(p)));
-    // the record's state as it was written (one node per motor before 2026-12-18, two after)
-    let temps =
-        previous.map(|v| serde_json::from_value::<Temperatures>(v["end_temperatures"].clone()).unwrap());
-    let setup = Protocol::default().setup(experiment, trial, RobotKind::Nominal, temps.as_ref());
-    assert_eq!(setup.seed, seed_of(this));
+    let records = common::replay::read_trials(jsonl);
+    let (this, experiment, setup) =
+        common::replay::session_setup(&records, trial).expect("trial in the file");
     let mut w = world_of(&setup, &sim).unwrap();
     let names = w.model.joints().iter().map(|j| j.name.clone()).collect();
     let mut obs = Replay { entered: 0.0, fell: false, names, derate: sim.dynamic.thermal.clone() };

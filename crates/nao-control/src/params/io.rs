@@ -9,7 +9,8 @@ const ROBOT_PARAMS_TOML: &str = include_str!("../../../../assets/params.toml");
 
 impl ControlParams {
     /// The robot's control parameters, `assets/params.toml` (compiled in): the thesis's values
-    /// ([`ControlParams::default`]) but the four that the kneeling bow changes, each documented
+    /// ([`ControlParams::default`]) but five (four that the kneeling bow changes, and the
+    /// temperature check before a bow), each documented
     /// in the file with the reason and what the thesis's value gives (README "The thesis's
     /// parameters"). What the CLI and the Python bindings use when no file is given. An error
     /// (a bad edit of the file before the build) names the file and the key.

@@ -2,7 +2,8 @@
 //! rigid-body robot from the command line, the robots of a per-robot study, the scripted
 //! kneeling grasp of `tests/common/kneel.rs`, the rigid robot kneeling in an empty room
 //! (`kneeling`), marks on saved frames (`draw`), independent jobs on a few threads (`jobs`),
-//! the probes' command line (`args`) and the robot bowed over the cube at p_o (`bowed`).
+//! the probes' command line (`args`), the robot bowed over the cube at p_o (`bowed`) and the
+//! replay of an experiment's trial from its `trials.jsonl` (`replay`).
 
 // each example compiles this module on its own and uses a part of it
 #![allow(dead_code)]
@@ -18,6 +19,7 @@ pub mod jobs;
 #[path = "../../tests/common/kneel.rs"]
 pub mod kneel;
 pub mod kneeling;
+pub mod replay;
 
 /// Overrides `p`'s solver settings from the environment: `DT` (the physics step, s), `IT`
 /// (the solver iterations), `PGS` (the PGS sweeps per iteration); unset variables keep `p`'s.

@@ -309,7 +309,7 @@ impl Robot for World {
             fallen: self.fall_detected(),
             last_hand_target_reachable: self.reachable,
             right_hand_opening: joint("RHand"),
-            max_joint_temperature: self.temperatures().max(),
+            max_joint_temperature: self.temperature(),
         }
     }
     fn set_head(&mut self, yaw: f64, pitch: f64) {
