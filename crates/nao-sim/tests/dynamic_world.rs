@@ -125,3 +125,24 @@ fn the_phase_solver_runs_cheap_only_while_the_walking_engine_holds_the_legs() {
     assert!(cheap2 - cheap <= 155, "{} cheap cycles in 3.5 s", cheap2 - cheap);
     assert!(!w.fallen(), "the bow goes on");
 }
+
+/// The phase solver with `stepping` off: standing still runs cheap, every step accurate.
+#[test]
+fn the_phase_solver_can_run_cheap_only_while_standing_still() {
+    let mut p = SimParams { physics: PhysicsMode::Dynamic, ..SimParams::default() };
+    p.dynamic.phase_solver.enabled = true;
+    p.dynamic.phase_solver.stepping = false;
+    p.camera.render_frames = false;
+    let cube =
+        Cube { position: Vector3::new(0.5, 0.0, 0.025), yaw: 0.0, colour: colour_rgb("blue").unwrap() };
+    let mut w = World::new(5, [0.0, 0.0, 0.0], vec![cube], p, false).unwrap();
+    w.step(1.0);
+    let [accurate, cheap] = w.body().solver_cycles().unwrap();
+    assert!(cheap >= 99 && accurate <= 1, "standing runs cheap: {accurate} accurate, {cheap} cheap");
+    w.walk_velocity(1.0, 0.0, 0.0);
+    w.step(1.0);
+    let [accurate2, cheap2] = w.body().solver_cycles().unwrap();
+    assert!(accurate2 - accurate >= 99, "walking runs accurate: {} cycles", accurate2 - accurate);
+    assert!(cheap2 - cheap <= 1, "{} cheap cycles walking", cheap2 - cheap);
+    assert!(!w.fallen());
+}

@@ -54,6 +54,16 @@ pub enum JointHandle {
 }
 
 impl JointHandle {
+    /// The joint's data.
+    pub fn data<'a>(&self, world: &'a PhysicsWorld) -> Option<&'a GenericJoint> {
+        match *self {
+            JointHandle::Impulse(h) => world.impulse_joints.get(h).map(|j| &j.data),
+            JointHandle::Multibody(h) => {
+                let (mb, id) = world.multibody_joints.get(h)?;
+                mb.link(id).map(|l| &l.joint.data)
+            }
+        }
+    }
     /// The joint's data, mutably (marks it modified in rapier).
     pub fn data_mut<'a>(&self, world: &'a mut PhysicsWorld) -> Option<&'a mut GenericJoint> {
         match *self {

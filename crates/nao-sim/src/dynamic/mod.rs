@@ -228,6 +228,15 @@ impl DynamicNao {
         self.motors.torques()
     }
 
+    /// The torque each motor's constraint row applied in the world's last solver substep (its
+    /// impulse over the substep, [`DynamicNao::dt`] over the world's solver iterations), N·m,
+    /// indexed like the model's joints (0 for joints without a motor): what the physics
+    /// applied, against the controller's commanded [`DynamicNao::motor_torques`].
+    pub fn applied_motor_torques(&self, world: &PhysicsWorld) -> Vec<f64> {
+        let substep = self.dt() / world.integration_parameters.num_solver_iterations.max(1) as f64;
+        self.motors.applied_torques(world, substep)
+    }
+
     /// Whether a joint's angle limit is handed to rapier only while the joint is near it
     /// (default on: the same physics with fewer constraint rows, see [`motors`]); off hands
     /// every limit to rapier at every step (for measurements and the equivalence test).

@@ -329,6 +329,18 @@ impl Motors {
         self.motors.iter().map(|m| m.temperature).fold(f64::NEG_INFINITY, f64::max)
     }
 
+    /// The torque every motor's rapier row applied in the world's last solver substep (its
+    /// impulse over the substep of `substep` s), N·m, model-indexed (0 without one).
+    pub(crate) fn applied_torques(&self, world: &PhysicsWorld, substep: f64) -> Vec<f64> {
+        let mut t = vec![0.0; self.by_joint.len()];
+        for m in &self.motors {
+            if let Some(j) = m.handle.data(world) {
+                t[m.joint] = f64::from(j.motors[JointAxis::AngX as usize].impulse) / substep;
+            }
+        }
+        t
+    }
+
     /// Every motor's commanded torque over the last cycle, N·m, model-indexed (0 without one).
     pub(crate) fn torques(&self) -> Vec<f64> {
         let mut t = vec![0.0; self.by_joint.len()];

@@ -155,6 +155,11 @@ pub struct PhaseSolverParams {
     /// runs cheap; false keeps it accurate, so a recorded motion starts from the accurate
     /// setting's stance.
     pub standing: bool,
+    /// Whether walking (steps planned: the walk and, with [`Self::walk_to`], the walk-to) runs
+    /// cheap; false keeps every step accurate, so that with [`Self::standing`] only standing
+    /// still (the search's head scan, the wait in `Cool`) is cheap. Ours: true (session 18's
+    /// variants all stepped cheap).
+    pub stepping: bool,
 }
 
 impl Default for PhaseSolverParams {
@@ -167,6 +172,7 @@ impl Default for PhaseSolverParams {
             simd_joints: false,
             walk_to: true,
             standing: true,
+            stepping: true,
         }
     }
 }

@@ -311,6 +311,26 @@
 //!   16/20 (hand empty 3, lost walking 1); a *more* accurate 2 ms / 9 / 1 only while the legs
 //!   step 15/20 (hand empty 4, false positive 1). Any change of the walk's exact motion loses
 //!   3–6 of these 20 trials, a cheaper one or not. It stays off.
+//! - **Session 20: cheap only while standing still** ([`super::PhaseSolverParams::stepping`]
+//!   false): the search and the wait in `Cool` stand, about half of a warm session's simulated
+//!   time. Standing 60 s after a 2 s walk (CPU per standing second on this machine, load ~3,
+//!   the room's image reused): 2 ms / 8 / 1 113 ms; 2.5 ms / 6 / 1 with SIMD joints 63 ms;
+//!   5 ms / 12 / 1 with SIMD 59 ms; 5 ms / 10 / 1 SIMD 50–56 ms; 10 ms / 16 / 1 41 ms. The
+//!   robot stands at all of them (torso drift 0.2–1.0 mm over 60–120 s; 5 ms / 4 and 10 ms / 8
+//!   drift 6–7 mm). But the motors heat differently: after 60 s the hottest housing is 35.1 °C
+//!   at 2 ms / 8 / 1 and 36.0 °C at 2.5 ms / 6 and 5 ms / 12 (both 2 400 substeps a second; the
+//!   shoulder and elbow rolls), 40.7 °C after 120 s at 5 ms / 10. The cause is the heat model,
+//!   not the physics: the motors' rows apply the same torque at every setting
+//!   ([`super::DynamicNao::applied_motor_torques`]: RMS over the joints 1.017 / 1.021 /
+//!   1.021 N·m, the knees 0.665–0.670 N·m), but the heat comes from the commanded torque kp ×
+//!   the position error the solver leaves (RMS 1.18 at 2 ms / 8, 1.51 at 2.5 / 6 and 5 / 12:
+//!   the shoulder rolls 0.28 → 0.48 N·m while they apply 0.105), scaled by
+//!   `solver_stiffness_share` (`examples/motor_torque.rs`; the test
+//!   `the_motors_applied_torque_does_not_depend_on_the_solver`). The cheap standing would warm
+//!   the arms by ~1 K a minute that the physics does not, which lengthens `Cool`, so it stays
+//!   off. Next: heat with the applied torque (solver-independent; needs the thermal model's
+//!   calibration redone, since the legs' applied torque is ~1.6× the estimate), then measure
+//!   the cheap standing again.
 
 use rapier3d::prelude::*;
 

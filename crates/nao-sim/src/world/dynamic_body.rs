@@ -287,15 +287,19 @@ impl Body for DynamicBody {
         _held: Option<(usize, Isometry3<f64>)>,
     ) {
         // the phase solver (`[dynamic.phase_solver]`): its cheap setting only while the walking
-        // engine holds the legs (and, unless `standing`, walks them) and the hand is open
+        // engine holds the legs and the hand is open; standing still unless `standing` is off,
+        // stepping unless `stepping` is off (a walk-to only with `walk_to`)
         let ps = &self.nao.params().phase_solver;
-        let (walk_to, standing) = (ps.walk_to, ps.standing);
+        let (walk_to, standing, stepping) = (ps.walk_to, ps.standing, ps.stepping);
         let cheap = self.walking
             && !self.nao.hand_closed()
-            && self
-                .walker
-                .as_ref()
-                .is_some_and(|w| (walk_to || !w.walking_to()) && (standing || w.walking()));
+            && self.walker.as_ref().is_some_and(|w| {
+                if w.walking() {
+                    stepping && (walk_to || !w.walking_to())
+                } else {
+                    standing
+                }
+            });
         self.nao.set_cheap_solver(physics.world_mut(), cheap);
         let result = match (self.walking, self.walker.as_mut()) {
             (true, Some(w)) => {

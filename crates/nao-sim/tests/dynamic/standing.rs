@@ -140,3 +140,34 @@ fn stands_still_on_the_simd_joint_path() {
     }
     assert_ne!(ends[0], ends[1], "the SIMD path gave the scalar path's physics bit for bit");
 }
+
+/// The torque the motors' rows apply ([`DynamicNao::applied_motor_torques`]) is the physics':
+/// standing, the knees hold the body's weight with the same torque at the accurate setting and
+/// at a cheaper one (gravity does not depend on the solver), ~0.67 N·m each, while the
+/// controller's commanded torque (kp times the position error the solver leaves) differs
+/// between them at the arms and ankles, so heating with the commanded torque would depend on
+/// the solver setting (measured: `examples/motor_torque.rs`).
+#[test]
+fn the_motors_applied_torque_does_not_depend_on_the_solver() {
+    let measure = |dt: f64, iterations: usize| {
+        let (model, mut world, mut nao, _) =
+            setup(DynamicParams { dt, iterations, ..DynamicParams::default() });
+        run(&mut nao, &mut world, 2.0);
+        let applied = nao.applied_motor_torques(&world);
+        let commanded = nao.motor_torques();
+        let k = ["LKneePitch", "RKneePitch", "LShoulderRoll", "RAnklePitch"].map(|n| model.joint(n).unwrap());
+        (k.map(|j| applied[j]), k.map(|j| commanded[j]))
+    };
+    let (a, c) = measure(0.002, 8);
+    let (a2, c2) = measure(0.0025, 6);
+    eprintln!("applied {a:?} / {a2:?}, commanded {c:?} / {c2:?}");
+    for knee in 0..2 {
+        assert!((0.6..0.75).contains(&a[knee].abs()), "knee holds the weight: {}", a[knee]);
+        assert!((a[knee] - a2[knee]).abs() < 0.02 * a[knee].abs(), "knee {} vs {}", a[knee], a2[knee]);
+    }
+    // the commanded torque is not the applied one and changes with the setting
+    assert!(
+        (c[2] - c2[2]).abs() > 0.1 && (a[2] - a2[2]).abs() < 0.01,
+        "shoulder roll {c:?} {c2:?} {a:?} {a2:?}"
+    );
+}
