@@ -121,7 +121,7 @@ struct WorldArgs {
     #[arg(long, value_enum, default_value_t = RobotKind::Nominal)]
     robot: RobotKind,
     /// Control parameters (TOML), e.g. assets/params_thesis.toml (the thesis's own values);
-    /// default: assets/params.toml (the robot's: the thesis's but four, documented there).
+    /// default: assets/params.toml (the robot's: the thesis's but five, documented there).
     #[arg(long)]
     params: Option<std::path::PathBuf>,
     /// Simulator parameters (TOML, the form of assets/sim.toml); default: assets/sim.toml's values.
