@@ -67,7 +67,7 @@ pub use error::DynamicError;
 pub use params::{DynamicParams, PhaseSolverParams};
 pub use sensors::{DynamicSensors, FootFsr};
 pub use solver::{configure, room_world};
-pub use thermal::{MotorHeat, ThermalNode, ThermalParams};
+pub use thermal::{HeatTorque, MotorHeat, ThermalNode, ThermalParams};
 
 /// The dynamic Nao: its bodies and joints in a rapier world, its motors and its sensors.
 ///
@@ -233,8 +233,7 @@ impl DynamicNao {
     /// indexed like the model's joints (0 for joints without a motor): what the physics
     /// applied, against the controller's commanded [`DynamicNao::motor_torques`].
     pub fn applied_motor_torques(&self, world: &PhysicsWorld) -> Vec<f64> {
-        let substep = self.dt() / world.integration_parameters.num_solver_iterations.max(1) as f64;
-        self.motors.applied_torques(world, substep)
+        self.motors.applied_torques(world, self.substep(world))
     }
 
     /// Whether a joint's angle limit is handed to rapier only while the joint is near it
@@ -279,6 +278,11 @@ impl DynamicNao {
         } else {
             self.params.dt
         }
+    }
+
+    /// The solver substep of the world's step, s: [`DynamicNao::dt`] over its iterations.
+    fn substep(&self, world: &PhysicsWorld) -> f64 {
+        self.dt() / world.integration_parameters.num_solver_iterations.max(1) as f64
     }
 
     /// Physics steps in the next cycle at the setting in force.
@@ -329,6 +333,9 @@ impl DynamicNao {
     /// After a physics step: the soles' contact forces are added to the cycle's FSR average,
     /// the right hand's contacts to the cycle's grips ([`hand::CycleGrips`]).
     pub fn after_step(&mut self, world: &PhysicsWorld) {
+        if self.params.thermal.heat_torque == HeatTorque::Applied {
+            self.motors.accumulate_applied(world, self.substep(world));
+        }
         self.sensors.accumulate_fsr(world, &self.bodies, self.dt());
         self.grips.after_step(world, &self.bodies.hand);
     }

@@ -31,7 +31,7 @@ use nalgebra::{UnitQuaternion, Vector3};
 use rapier3d::prelude::*;
 
 use super::body::{joint_angle, JointHandle, RobotBodies};
-use super::thermal::{MotorHeat, ThermalParams};
+use super::thermal::{HeatTorque, MotorHeat, ThermalParams};
 use super::DynamicError;
 use super::{from_vec, to_iso};
 use crate::model::RobotModel;
@@ -68,6 +68,9 @@ struct Motor {
     derate: f64,
     /// The joint's true angle at the last cycle (for its velocity), rad.
     last_angle: Option<f64>,
+    /// The torque the motor's row applied, summed over the cycle's physics steps, N·m, and
+    /// their count ([`super::thermal::HeatTorque::Applied`]).
+    applied: (f64, u32),
     /// The (setpoint, velocity, max torque, kp, kd) last written to rapier.
     written: [f32; 5],
     /// The joint's parent and child bodies and its frame in each (x along the axis), to
@@ -130,6 +133,7 @@ impl Motors {
                 torque: 0.0,
                 derate: quantised(thermal.derate(thermal.start_temperature)),
                 last_angle: None,
+                applied: (0.0, 0),
                 written: [f32::NAN; 5],
                 bodies: (parent, child),
                 frames: (part.frame1, part.frame2),
@@ -260,6 +264,12 @@ impl Motors {
             // the torque rapier's motor applies: its static stiffness is a share of kp
             let applied = (thermal.solver_stiffness_share * g.kp * (aim - angle) + g.kd * (rate - velocity))
                 .clamp(-limit, limit);
+            let applied = match thermal.heat_torque {
+                HeatTorque::Estimated => applied,
+                HeatTorque::Applied if m.applied.1 > 0 => m.applied.0 / f64::from(m.applied.1),
+                HeatTorque::Applied => 0.0,
+            };
+            m.applied = (0.0, 0);
             let heating = thermal.heating_torque(applied, m.driven, m.self_locking);
             m.driven = false;
             m.heat = thermal.step_nodes(m.heat, heating, m.nominal, dt);
@@ -327,6 +337,17 @@ impl Motors {
     /// The hottest motor's sensed temperature, °C.
     pub(crate) fn max_temperature(&self) -> f64 {
         self.motors.iter().map(|m| m.temperature).fold(f64::NEG_INFINITY, f64::max)
+    }
+
+    /// Adds the torque every motor's row applied in the world's last solver substep (of
+    /// `substep` s) to its cycle's sum, for [`super::thermal::HeatTorque::Applied`].
+    pub(crate) fn accumulate_applied(&mut self, world: &PhysicsWorld, substep: f64) {
+        for m in &mut self.motors {
+            if let Some(j) = m.handle.data(world) {
+                m.applied.0 += f64::from(j.motors[JointAxis::AngX as usize].impulse) / substep;
+                m.applied.1 += 1;
+            }
+        }
     }
 
     /// The torque every motor's rapier row applied in the world's last solver substep (its

@@ -2,7 +2,7 @@
 
 use crate::common::dynamic::{all_finite, center_of_pressure, run, setup, tilt};
 use nalgebra::Vector3;
-use nao_sim::dynamic::DynamicParams;
+use nao_sim::dynamic::{DynamicParams, HeatTorque, ThermalParams};
 use nao_sim::model::LegSide;
 
 /// Standing 60 s at the standing posture: after the first second (the robot settling onto its
@@ -170,4 +170,30 @@ fn the_motors_applied_torque_does_not_depend_on_the_solver() {
         (c[2] - c2[2]).abs() > 0.1 && (a[2] - a2[2]).abs() < 0.01,
         "shoulder roll {c:?} {c2:?} {a:?} {a2:?}"
     );
+}
+
+/// Heating with the applied torque ([`HeatTorque::Applied`]) makes the motors' temperatures a
+/// property of the physics, not of the solver setting: standing 30 s, every motor's
+/// temperature at 2 ms / 8 iterations and at 2.5 ms / 6 agree within 0.05 K, while the
+/// estimated torque ([`HeatTorque::Estimated`], the default) heats the arms' rolls more at the
+/// cheaper setting.
+#[test]
+fn heating_with_the_applied_torque_does_not_depend_on_the_solver() {
+    let temperatures = |dt: f64, iterations: usize, heat_torque: HeatTorque| {
+        let thermal = ThermalParams { heat_torque, ..ThermalParams::default() };
+        let (_, mut world, mut nao, _) =
+            setup(DynamicParams { dt, iterations, thermal, ..DynamicParams::default() });
+        run(&mut nao, &mut world, 30.0);
+        nao.temperatures()
+    };
+    let worst = |a: &[f64], b: &[f64]| a.iter().zip(b).map(|(x, y)| (x - y).abs()).fold(0.0, f64::max);
+    let applied =
+        worst(&temperatures(0.002, 8, HeatTorque::Applied), &temperatures(0.0025, 6, HeatTorque::Applied));
+    let estimated = worst(
+        &temperatures(0.002, 8, HeatTorque::Estimated),
+        &temperatures(0.0025, 6, HeatTorque::Estimated),
+    );
+    eprintln!("largest difference between the settings: applied {applied:.3} K, estimated {estimated:.3} K");
+    assert!(applied < 0.05, "applied: {applied} K");
+    assert!(estimated > 0.2, "estimated: {estimated} K");
 }

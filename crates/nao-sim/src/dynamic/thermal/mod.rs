@@ -225,6 +225,27 @@ pub struct ThermalParams {
     /// torque limit (the stand-up's and the kneeling bow's arms) heats the same. Not changed
     /// (a per-joint share is a model change left open).
     pub solver_stiffness_share: f64,
+    /// Which torque heats a motor ([`HeatTorque`]). Ours: [`HeatTorque::Estimated`], the model
+    /// every measurement up to session 20 was made with (its calibration and `[machine]`'s
+    /// 65 °C bow limit); [`HeatTorque::Applied`] is the physics' torque, the same at every
+    /// solver setting (session 20, the module documentation of [`super::solver`]).
+    #[serde(default)]
+    pub heat_torque: HeatTorque,
+}
+
+/// The torque a motor heats with.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Deserialize, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum HeatTorque {
+    /// Estimated from the joint's error: [`ThermalParams::solver_stiffness_share`] × kp × the
+    /// position error plus kd × the rate error. Depends on the solver setting: the error a
+    /// setting leaves under the same load differs (standing, the shoulder rolls' estimate is
+    /// 0.18 N·m at 2 ms / 8 iterations and 0.31 at 2.5 ms / 6, while they apply 0.105).
+    #[default]
+    Estimated,
+    /// The torque the motor's constraint row applied: its impulse over the solver substep,
+    /// averaged over the cycle's physics steps ([`super::DynamicNao::applied_motor_torques`]).
+    Applied,
 }
 
 impl Default for ThermalParams {
@@ -249,6 +270,7 @@ impl Default for ThermalParams {
             critical: 90.0,
             hand_self_locking: true,
             solver_stiffness_share: 0.63,
+            heat_torque: HeatTorque::Estimated,
         }
     }
 }
