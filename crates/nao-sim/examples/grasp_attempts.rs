@@ -11,7 +11,11 @@
 //!   the fingers' direction on the floor (deg, folded), the hand's z·up, how far the grasp moved
 //!   the cube before the close (mm);
 //! - `grip`: 1 s after the close, the contacts (wrist/thumb, fingers, a fixed body) and the
-//!   fingers' squeeze; `held`: held when the sit-up ended; the hottest motor at the close.
+//!   fingers' squeeze; `held`: held when the sit-up ended; the hottest motor at the close;
+//! - `hand low`: the lowest point of the open finger and thumb boxes over the moves before the
+//!   approach (room z, mm) and the thumb's height above it then; `servo end`: the thumb's height
+//!   and the lowest point's depth below it as the servo ends; `approach low`: the lowest point
+//!   over the approach and the close.
 //!
 //! `grasp_attempts <trials.jsonl> <params.toml> <sim.toml> TRIAL...`
 //!
@@ -30,6 +34,15 @@
 //! −13.5 mm). Retries stop 7 mm nearer (median −22 against −15 mm) and drag the cube further
 //! (median 36 mm in the retries that miss). Tried, not kept: `[fine] target` 17 mm further out (the
 //! cube at p_o by the truth), seeds 1-20 single trials: 14/20 against 17/20.
+//!
+//! Session 20 (`grasp.descent`, the motion plane raised; /tmp/hover_runs, seed 4242's trials 1 2 3 4
+//! 7 41 42 46): on main's 75 mm plane the hand first touches the cube in the exploration moves in
+//! all 17 attempts (drag there median 10 mm, then 19 mm in the servo). Plane 85 mm + descent 10 mm:
+//! the exploration still touches it in 12 of 14 (drag there 0 mm median, servo 22 mm), the hand's
+//! lowest point 36-60 mm up, 23-46 mm below the thumb. Plane 100 mm + descent 25 mm: the
+//! exploration leaves the cube alone (0 of 19 first touches), but the servo drags it (median
+//! 27 mm): the raised hand hangs 34-66 mm below its thumb (z·up at the close median 0.10, main
+//! 0.3), and 2 of 19 attempts hold (main 4 of 17).
 mod common;
 
 use nalgebra::{Point3, Vector3};
@@ -71,6 +84,14 @@ struct Attempt {
     was_held: bool,
     held: Option<bool>,
     end: String,
+    /// the hand's heights over the moves before the approach (Start, Explore, Servo, Level,
+    /// Lift): the lowest point of the open finger and thumb boxes (room z, m), and at that
+    /// cycle the thumb (the controller's `grasp.thumb_in_hand`) minus it
+    low: Option<(f64, f64)>,
+    /// at the end of the servo: the thumb's height and the thumb minus the lowest hand point, m
+    servo_end: Option<(f64, f64)>,
+    /// the lowest hand point over the approach (room z, m)
+    approach_low: Option<f64>,
 }
 
 #[derive(Default)]
@@ -79,6 +100,7 @@ struct Trace {
     cur: Attempt,
     l_inv: String,
     seen: usize,
+    thumb_in_hand: [f64; 3],
 }
 
 /// The grasp's step, by name.
@@ -127,6 +149,27 @@ impl Trace {
     }
 }
 
+/// The thumb's height (the controller's thumb point in `r_gripper`) and the lowest corner of the
+/// right hand's finger and thumb boxes (room z, m).
+fn hand_heights(w: &World, thumb_in_hand: [f64; 3]) -> Option<(f64, f64)> {
+    use nao_sim::dynamic::hand::{hand_boxes, FINGERS_LINK, THUMB_LINK};
+    let links = w.links_in_room();
+    let pose = |name: &str| w.model.link(name).ok().and_then(|l| links.get(l).copied());
+    let thumb = (pose("r_gripper")? * Point3::from(Vector3::from(thumb_in_hand))).z;
+    let mut low = f64::INFINITY;
+    for link in [FINGERS_LINK, THUMB_LINK] {
+        let room_from_link = pose(link)?;
+        for b in hand_boxes(link)? {
+            for i in 0..8 {
+                let sign = |k: usize| if i >> k & 1 == 1 { 1.0 } else { -1.0 };
+                let c = Point3::new(sign(0) * b.half.x, sign(1) * b.half.y, sign(2) * b.half.z);
+                low = low.min((room_from_link * (b.link_from_box * c)).z);
+            }
+        }
+    }
+    Some((thumb, low))
+}
+
 impl Observer for Trace {
     fn cycle(&mut self, w: &World, m: &PickUp, t: Option<&Transition>) {
         let cube = w.cube_position(0).unwrap_or_default();
@@ -135,6 +178,22 @@ impl Observer for Trace {
                 self.cur.servo = Some((s.steps, s.last_error, s.position));
             }
             let name = step_name(m);
+            if let Some((thumb, low)) = hand_heights(w, self.thumb_in_hand) {
+                match name.as_str() {
+                    "Start" | "Explore" | "Servo" | "Level" | "Lift" => {
+                        if self.cur.low.is_none_or(|(l, _)| low < l) {
+                            self.cur.low = Some((low, thumb - low));
+                        }
+                        if name == "Servo" {
+                            self.cur.servo_end = Some((thumb, thumb - low));
+                        }
+                    }
+                    "Approach" | "Close" => {
+                        self.cur.approach_low = Some(self.cur.approach_low.map_or(low, |l: f64| l.min(low)));
+                    }
+                    _ => {}
+                }
+            }
             if self.cur.phases.last().map(|p| &p.0) != Some(&name) {
                 let moved = self.cur.grasp_start.map_or(f64::NAN, |s| (cube - s).xy().norm() * 1e3);
                 self.cur.phases.push((name.clone(), moved));
@@ -249,7 +308,8 @@ fn main() {
             continue;
         };
         let mut w = world_of(&setup, &sim).expect("world");
-        let mut tr = Trace { seen: w.events().len(), ..Trace::default() };
+        let mut tr =
+            Trace { seen: w.events().len(), thumb_in_hand: params.grasp.thumb_in_hand, ..Trace::default() };
         let r = run_trial_in(&mut w, &params, Some(&mut tr), setup.time_limit);
         tr.flush("end".into());
         println!(
@@ -266,7 +326,7 @@ fn main() {
             let (fx, fy, fyaw) = at.fp.unwrap_or((f64::NAN, f64::NAN, f64::NAN));
             let (st, err, pos) = at.servo.unwrap_or((0, f64::NAN, [f64::NAN; 2]));
             println!(
-                "{experiment} {trial} a{} fp ({fx:4.0}, {fy:4.0}) mm yaw {fyaw:5.1}° | bow {:3.0} mm | servo {st:2} steps e {err:5.1} px at ({:.0}, {:.0}) | close {} | grip {} | held {:?} -> {} | travel {} | first touch {} | {}",
+                "{experiment} {trial} a{} fp ({fx:4.0}, {fy:4.0}) mm yaw {fyaw:5.1}° | bow {:3.0} mm | servo {st:2} steps e {err:5.1} px at ({:.0}, {:.0}) | close {} | grip {} | held {:?} -> {} | hand low {} | servo end {} | approach low {} | travel {} | first touch {} | {}",
                 at.n,
                 at.bow_moved,
                 pos[0] * 1e3,
@@ -275,6 +335,10 @@ fn main() {
                 at.grip,
                 at.held,
                 at.end,
+                at.low.map_or("-".into(), |(l, d)| format!("{:.0} mm (thumb +{:.0})", l * 1e3, d * 1e3)),
+                at.servo_end
+                    .map_or("-".into(), |(t, d)| format!("thumb {:.0} mm, lowest {:.0} below", t * 1e3, d * 1e3)),
+                at.approach_low.map_or("-".into(), |l| format!("{:.0} mm", l * 1e3)),
                 at.phases.iter().map(|(n, d)| format!("{n} {d:.0}")).collect::<Vec<_>>().join(", "),
                 at.touched.as_deref().unwrap_or("-"),
                 at.held_log.join(" ")
