@@ -328,9 +328,12 @@
 //!   `solver_stiffness_share` (`examples/motor_torque.rs`; the test
 //!   `the_motors_applied_torque_does_not_depend_on_the_solver`). The cheap standing would warm
 //!   the arms by ~1 K a minute that the physics does not, which lengthens `Cool`, so it stays
-//!   off. Next: heat with the applied torque (solver-independent; needs the thermal model's
-//!   calibration redone, since the legs' applied torque is ~1.6× the estimate), then measure
-//!   the cheap standing again.
+//!   off. [`super::thermal::HeatTorque::Applied`] heats with the applied torque instead
+//!   (solver-independent; not the default: every measurement was made with the estimate, and
+//!   the legs' applied torque is ~1.6× it). With it, `naopick experiment --trials 50 --seed
+//!   7171 --threads 1`: 41/50 (main 40/50), 9108 s simulated, 96.4 ms CPU a simulated second;
+//!   with it and the cheap standing (5 ms / 12 / 1, SIMD joints, `stepping` false): 40/50,
+//!   11782 s simulated (86 attempts against 75), 65.6 ms CPU a simulated second (−32 %).
 
 use rapier3d::prelude::*;
 
