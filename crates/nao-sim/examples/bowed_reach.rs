@@ -24,19 +24,11 @@
 mod common;
 
 use nalgebra::{Point3, Vector3};
-use nao_control::robot::{Motion, Robot};
 use nao_sim::dynamic::hand::FINGER_LENGTH;
 use nao_sim::dynamic::motion::{MOTION_PLANE, P_O};
 
 fn main() {
-    let Some(mut w) = common::bowed::before_the_bow() else { return };
-    w.play_motion(Motion::BowDown);
-    for _ in 0..3000 {
-        w.step(0.01);
-        if !w.sensed().moving {
-            break;
-        }
-    }
+    let Some(w) = common::bowed::bowed() else { return };
     let torso = w.torso_in_room();
     let up = torso.rotation.inverse() * Vector3::z();
     let q0 = w.joint_angles().to_vec();

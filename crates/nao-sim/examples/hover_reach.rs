@@ -19,7 +19,7 @@
 mod common;
 
 use nalgebra::{Isometry3, Point3, Vector3};
-use nao_control::robot::{Motion, Robot};
+use nao_control::robot::Robot;
 use nao_geom::frames::{Point3 as GeomPoint, RightLeg};
 use nao_sim::dynamic::hand::{hand_boxes, FINGERS_LINK, THUMB_LINK};
 use nao_sim::model::RobotModel;
@@ -42,14 +42,7 @@ fn hand_low(m: &RobotModel, q: &[f64], torso: &Isometry3<f64>) -> f64 {
 }
 
 fn main() {
-    let Some(mut w) = common::bowed::before_the_bow() else { return };
-    w.play_motion(Motion::BowDown);
-    for _ in 0..3000 {
-        w.step(0.01);
-        if !w.sensed().moving {
-            break;
-        }
-    }
+    let Some(w) = common::bowed::bowed() else { return };
     let torso = w.torso_in_room();
     let up = torso.rotation.inverse() * Vector3::z();
     let sole = w.sensed().torso_from_right_leg;

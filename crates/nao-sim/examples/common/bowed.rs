@@ -1,5 +1,5 @@
 //! The rigid-body robot bowed over the cube at p_o, for the studies of the kneeling arm
-//! (`bow_arm_search`, `bowed_reach`): the world before the bow, the right arm's joints and
+//! (`bow_arm_search`, `bowed_reach`, `hover_reach`): the world before and after the bow, the right arm's joints and
 //! the lowest point of the open finger boxes.
 
 use nalgebra::{Isometry3, Point3, Vector3};
@@ -17,6 +17,21 @@ pub fn before_the_bow() -> Option<World> {
     let cube = Cube { position: Vector3::new(P_O[0], P_O[1], 0.025), yaw: 0.0, colour };
     let mut w = World::new(3, [0.0, 0.0, 0.0], vec![cube], p, false).ok()?;
     w.step(1.5);
+    Some(w)
+}
+
+/// [`before_the_bow`], then the bow played until the robot has come to rest (at most 30 s).
+#[allow(dead_code)] // not every example that uses this module bows
+pub fn bowed() -> Option<World> {
+    use nao_control::robot::{Motion, Robot};
+    let mut w = before_the_bow()?;
+    w.play_motion(Motion::BowDown);
+    for _ in 0..3000 {
+        w.step(0.01);
+        if !w.sensed().moving {
+            break;
+        }
+    }
     Some(w)
 }
 
