@@ -1,6 +1,6 @@
 //! The rigid-body robot bowed over the cube at p_o, for the studies of the kneeling arm
-//! (`bow_arm_search`, `bowed_reach`, `hover_reach`): the world before and after the bow, the right arm's joints and
-//! the lowest point of the open finger boxes.
+//! (`bow_arm_search`, `bowed_reach`, `hover_reach`): the world before and after the bow, the
+//! right arm's joints and the lowest point of the open finger boxes.
 
 use nalgebra::{Isometry3, Point3, Vector3};
 use nao_sim::dynamic::hand::FINGER_LENGTH;
