@@ -95,6 +95,18 @@ fn the_world_robot_walks_on_its_walking_engine_when_commanded() {
     assert!(moved < 0.01, "stands after the stop: {moved}");
 }
 
+/// Seed 5's rigid-body world (no rendering) with the phase solver on, its steps cheap or not
+/// (`[dynamic.phase_solver] stepping`), a cube 0.5 m ahead.
+fn phase_solver_world(stepping: bool) -> World {
+    let mut p = SimParams { physics: PhysicsMode::Dynamic, ..SimParams::default() };
+    p.dynamic.phase_solver.enabled = true;
+    p.dynamic.phase_solver.stepping = stepping;
+    p.camera.render_frames = false;
+    let cube =
+        Cube { position: Vector3::new(0.5, 0.0, 0.025), yaw: 0.0, colour: colour_rgb("blue").unwrap() };
+    World::new(5, [0.0, 0.0, 0.0], vec![cube], p, false).unwrap()
+}
+
 /// The phase solver (`[dynamic.phase_solver]`): off, every cycle runs the accurate setting;
 /// on, standing and walking run the cheap one (and the world steps at its dt), a recorded
 /// motion the accurate one.
@@ -104,12 +116,7 @@ fn the_phase_solver_runs_cheap_only_while_the_walking_engine_holds_the_legs() {
     let mut w = dynamic_world(5);
     w.step(0.5);
     assert_eq!(w.body().solver_cycles(), Some([50, 0]), "off: all accurate");
-    let mut p = SimParams { physics: PhysicsMode::Dynamic, ..SimParams::default() };
-    p.dynamic.phase_solver.enabled = true;
-    p.camera.render_frames = false;
-    let cube =
-        Cube { position: Vector3::new(0.5, 0.0, 0.025), yaw: 0.0, colour: colour_rgb("blue").unwrap() };
-    let mut w = World::new(5, [0.0, 0.0, 0.0], vec![cube], p, false).unwrap();
+    let mut w = phase_solver_world(true);
     w.step(1.0);
     w.walk_velocity(1.0, 0.0, 0.0);
     w.step(1.0);
@@ -129,13 +136,7 @@ fn the_phase_solver_runs_cheap_only_while_the_walking_engine_holds_the_legs() {
 /// The phase solver with `stepping` off: standing still runs cheap, every step accurate.
 #[test]
 fn the_phase_solver_can_run_cheap_only_while_standing_still() {
-    let mut p = SimParams { physics: PhysicsMode::Dynamic, ..SimParams::default() };
-    p.dynamic.phase_solver.enabled = true;
-    p.dynamic.phase_solver.stepping = false;
-    p.camera.render_frames = false;
-    let cube =
-        Cube { position: Vector3::new(0.5, 0.0, 0.025), yaw: 0.0, colour: colour_rgb("blue").unwrap() };
-    let mut w = World::new(5, [0.0, 0.0, 0.0], vec![cube], p, false).unwrap();
+    let mut w = phase_solver_world(false);
     w.step(1.0);
     let [accurate, cheap] = w.body().solver_cycles().unwrap();
     assert!(cheap >= 99 && accurate <= 1, "standing runs cheap: {accurate} accurate, {cheap} cheap");

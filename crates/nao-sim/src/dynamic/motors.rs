@@ -343,8 +343,8 @@ impl Motors {
     /// `substep` s) to its cycle's sum, for [`super::thermal::HeatTorque::Applied`].
     pub(crate) fn accumulate_applied(&mut self, world: &PhysicsWorld, substep: f64) {
         for m in &mut self.motors {
-            if let Some(j) = m.handle.data(world) {
-                m.applied.0 += f64::from(j.motors[JointAxis::AngX as usize].impulse) / substep;
+            if let Some(t) = m.applied_torque(world, substep) {
+                m.applied.0 += t;
                 m.applied.1 += 1;
             }
         }
@@ -355,8 +355,8 @@ impl Motors {
     pub(crate) fn applied_torques(&self, world: &PhysicsWorld, substep: f64) -> Vec<f64> {
         let mut t = vec![0.0; self.by_joint.len()];
         for m in &self.motors {
-            if let Some(j) = m.handle.data(world) {
-                t[m.joint] = f64::from(j.motors[JointAxis::AngX as usize].impulse) / substep;
+            if let Some(a) = m.applied_torque(world, substep) {
+                t[m.joint] = a;
             }
         }
         t
@@ -373,6 +373,13 @@ impl Motors {
 }
 
 impl Motor {
+    /// The torque the motor's rapier row applied in the world's last solver substep (its
+    /// impulse over the substep of `substep` s), N·m; `None` without the joint.
+    fn applied_torque(&self, world: &PhysicsWorld, substep: f64) -> Option<f64> {
+        let j = self.handle.data(world)?;
+        Some(f64::from(j.motors[JointAxis::AngX as usize].impulse) / substep)
+    }
+
     /// Whether the joint is near enough to one of its limits that the coming step of `dt` s
     /// may reach it ([`LIMIT_MARGIN`], [`LIMIT_SPEED_STEPS`]); true when unsure (a body
     /// gone, a non-finite angle).
